@@ -1,0 +1,24 @@
+// imutrace-cli: the headless command line. Thin: options here, work in imutrace_core.
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"imutrace-cli: IMU logs to trustworthy trajectories (headless)", "imutrace-cli"};
+  app.set_version_flag("--version", std::string("imutrace-cli ") + IMUTRACE_VERSION);
+  app.require_subcommand(1);
+  const auto run_info = imutrace::cli::addInfoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return imutrace::cli::kExitBadInput;
+  }
+  if (app.got_subcommand("info")) return run_info();
+  return imutrace::cli::kExitBadInput;
+}

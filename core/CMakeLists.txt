@@ -1,0 +1,21 @@
+# imutrace_core: the algorithms. Eigen, nlohmann/json and the standard library only; nothing of
+# Qt or VTK is reachable from here, so an include of theirs fails to compile.
+add_library(imutrace_core STATIC
+  src/atomic_file.cpp
+  src/clock_model.cpp
+  src/diagnostic.cpp
+  src/generic_csv.cpp
+  src/line_reader.cpp
+  src/metabase.cpp
+  src/sensor.cpp
+  src/session.cpp
+  src/timing_report.cpp
+  src/trial.cpp
+  src/trial_file.cpp
+  src/units.cpp
+)
+add_library(imutrace::core ALIAS imutrace_core)
+target_include_directories(imutrace_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(imutrace_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+imutrace_target_settings(imutrace_core)

@@ -1,0 +1,47 @@
+#pragma once
+/// \file metabase.hpp
+/// MetaWear/MetaBase CSV exports: one file per sensor, named
+/// `LABEL_DEVICE_START_MAC_SENSOR_RATEHz_FIRMWARE.csv`, with a header like
+/// `epoch (ms),time (-05:00),elapsed (s),x-axis (g),y-axis (g),z-axis (g)`. The iOS app writes
+/// `epoc (ms),timestamp (-0700),...`. The epoch (Unix milliseconds, UTC) is the time base; the
+/// local time column (whose offset label is often wrong) and `elapsed` (which restarts at 0 in
+/// every file) are not used.
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/import_options.hpp"
+#include "imutrace/sensor.hpp"
+#include "imutrace/stream.hpp"
+
+namespace imutrace {
+
+struct MetaBaseFileName {
+  std::string label;           ///< e.g. "1", "A-bench-heavy2-rpe8" (trailing blanks trimmed)
+  std::string device_name;     ///< e.g. "MetaWear"
+  std::string start_local;     ///< session start, local time, e.g. "2019-09-14T13.41.43.335"
+  std::string device_address;  ///< MAC without colons, e.g. "F1E55E2FE95F"
+  std::string sensor;          ///< as written, e.g. "Accelerometer", "LinearAcceleration"
+  double rate_hz = 0;          ///< nominal output rate
+  std::string firmware;        ///< e.g. "1.4.5"
+
+  /// The files of one recording share device and start time (not always the label).
+  [[nodiscard]] std::string sessionKey() const { return start_local + "_" + device_address; }
+  [[nodiscard]] SensorKind kind() const;
+  /// Stable stream name: the kind's name, or the sensor in kebab case ("linear-acceleration").
+  [[nodiscard]] std::string streamName() const;
+};
+
+/// Parses a file name (not a path); nothing if it does not follow the MetaBase pattern.
+[[nodiscard]] std::optional<MetaBaseFileName> parseMetaBaseFileName(std::string_view file_name);
+
+/// True for a first line that starts like a MetaBase header ("epoch (ms)," or "epoc (ms),").
+[[nodiscard]] bool isMetaBaseHeader(std::string_view first_line);
+
+/// Reads one MetaBase CSV: values converted to SI, raw epochs in seconds, provenance filled.
+/// The clock is not fitted here (assembleTrial does it for all streams of a trial together).
+[[nodiscard]] Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOptions& options = {});
+
+}  // namespace imutrace

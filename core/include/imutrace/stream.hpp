@@ -1,0 +1,58 @@
+#pragma once
+/// \file stream.hpp
+/// One sensor stream of a trial: values in SI, raw epochs, corrected times, provenance.
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "imutrace/clock_model.hpp"
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/sensor.hpp"
+
+namespace imutrace {
+
+/// Where a stream came from. Line numbers are 1-based lines of `file`.
+struct StreamProvenance {
+  std::string file;            ///< path as given to the importer
+  std::string format;          ///< "metabase" or "csv"
+  std::string device_address;  ///< MAC from the MetaBase file name, e.g. "F1E55E2FE95F"
+  std::string firmware;        ///< e.g. "1.4.5"
+  std::string session;         ///< the file name's leading label, e.g. "1" or "A-bench-heavy2"
+  std::string session_start;   ///< local start time from the file name, e.g. "2019-09-14T13.41.43.335"
+  double nominal_rate_hz = 0;  ///< from the file name; 0 when unknown
+  std::string raw_unit;        ///< unit label of the value columns as written in the file
+  std::vector<std::uint32_t> line_of_sample;  ///< file line of every kept sample
+  std::size_t skipped_rows = 0;               ///< rows that could not be used
+  std::vector<Diagnostic> skipped_examples;   ///< the first few of them, with their reasons
+};
+
+struct SensorStream {
+  SensorKind kind = SensorKind::Other;
+  std::string name;                        ///< sensorKindName(kind), or the file's own for Other
+  std::vector<std::string> channel_names;  ///< e.g. {"x", "y", "z"} or {"pressure"}
+  std::string unit;                        ///< SI unit of `values`, e.g. "m/s^2"
+  std::vector<double> raw_epoch_s;         ///< time stamps as read, in their own time base
+  std::vector<double> time_s;              ///< clock-corrected, seconds since the trial origin
+  std::vector<double> values;              ///< row-major, channels() values per sample, SI
+  ClockFit clock;                          ///< fit of raw_epoch_s, see clock_model.hpp
+  std::size_t saturated = 0;               ///< samples with a channel at the sensor's range limit
+  StreamProvenance provenance;
+
+  [[nodiscard]] std::size_t size() const { return raw_epoch_s.size(); }
+  [[nodiscard]] std::size_t channels() const { return channel_names.size(); }
+  [[nodiscard]] double value(std::size_t sample, std::size_t channel) const {
+    return values[sample * channels() + channel];
+  }
+  /// The three channels of sample i; only for three-axis streams.
+  [[nodiscard]] Eigen::Vector3d vector3(std::size_t i) const {
+    return Eigen::Vector3d::Map(&values[i * 3]);
+  }
+  [[nodiscard]] double duration_s() const {
+    return size() < 2 ? 0.0 : time_s.back() - time_s.front();
+  }
+};
+
+}  // namespace imutrace

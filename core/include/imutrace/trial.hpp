@@ -1,0 +1,36 @@
+#pragma once
+/// \file trial.hpp
+/// A trial: the sensor streams of one recording, on one time axis (see conventions.hpp).
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/import_options.hpp"
+#include "imutrace/stream.hpp"
+
+namespace imutrace {
+
+struct Trial {
+  std::string name;
+  double origin_epoch_s = 0;  ///< raw epoch of time 0: the first accelerometer row
+  std::vector<SensorStream> streams;
+  std::vector<Diagnostic> warnings;  ///< things a user should know, none of them fatal
+
+  [[nodiscard]] const SensorStream* find(SensorKind kind) const;
+  [[nodiscard]] const SensorStream* find(std::string_view name) const;
+};
+
+/// Checks the streams, fits their clocks (one oscillator per clock group, see sensor.hpp), sets
+/// the origin and every sample's corrected time, and counts samples at the range limit.
+/// Refuses epochs that run backwards by more than options.backwards_tolerance_s and two streams
+/// of the same sensor.
+[[nodiscard]] Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> streams,
+                                            const ImportOptions& options = {});
+
+/// Samples with a channel at the full-scale limit of the sensor's range (the smallest standard
+/// BMI160/BMM150 range that holds the stream's largest value); 0 for other kinds.
+[[nodiscard]] std::size_t countAtRangeLimit(const SensorStream& stream);
+
+}  // namespace imutrace

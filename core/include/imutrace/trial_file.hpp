@@ -1,0 +1,60 @@
+#pragma once
+/// \file trial_file.hpp
+/// The trial file (format "imutrace-trial", version 1, JSON; documented in the README). Paths in
+/// it are relative to the file. Keys this version does not know are kept and written back, so
+/// files from newer tools and other programs survive a round trip; a newer version is refused.
+
+#include <Eigen/Core>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/generic_csv.hpp"
+#include "imutrace/import_options.hpp"
+#include "imutrace/trial.hpp"
+
+namespace imutrace {
+
+inline constexpr int kTrialFileVersion = 1;
+
+/// A straight pipe or rail from the IMU's rest position (the origin) along `direction_global`.
+struct PathSpec {
+  Eigen::Vector3d direction_global = Eigen::Vector3d::UnitX();  ///< unit vector, global frame
+  double length_m = 0;
+  double inner_diameter_m = 0;  ///< 0 for a rail
+  bool exit_at_end = false;     ///< the IMU leaves the path at its far end and falls
+};
+
+/// One sensor's file: MetaBase (detected from its header) or generic CSV with a format.
+struct SensorSource {
+  std::string name;  ///< "accelerometer", "gyroscope", "magnetometer", or another stream's name
+  std::filesystem::path file;            ///< absolute, resolved against the trial file
+  std::optional<GenericCsvFormat> csv;   ///< set for generic CSV
+};
+
+struct TrialFile {
+  std::filesystem::path location;  ///< the trial file itself (absolute)
+  nlohmann::json document;         ///< everything read, including keys imutrace does not know
+  std::vector<SensorSource> sensors;
+  std::optional<std::filesystem::path> calibration;  ///< absolute
+  std::optional<PathSpec> path;
+  std::vector<double> landmark_distances_m;  ///< magnets, distances along the path
+  std::optional<Eigen::Vector3d> reference_final_position_m;
+};
+
+[[nodiscard]] Expected<TrialFile> parseTrialFile(const std::string& json_text, const std::filesystem::path& location);
+[[nodiscard]] Expected<TrialFile> loadTrialFile(const std::string& path);
+
+/// The JSON text of a trial file to be stored at `location`: the document with the known keys
+/// brought up to date, paths made relative to `location`'s folder.
+[[nodiscard]] std::string serializeTrialFile(const TrialFile& trial, const std::filesystem::path& location);
+/// Writes atomically (see atomic_file.hpp).
+[[nodiscard]] std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const std::filesystem::path& location);
+
+/// Reads the sensor files a trial file names. The accelerometer is required.
+[[nodiscard]] Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options = {});
+
+}  // namespace imutrace

@@ -1,0 +1,261 @@
+#include "imutrace/generic_csv.hpp"
+
+#include <algorithm>
+#include <array>
+
+#include "line_reader.hpp"
+#include "text_fields.hpp"
+
+namespace imutrace {
+namespace {
+
+using detail::LineReader;
+
+constexpr std::size_t kSniffLines = 5;
+
+char detectDelimiter(const std::vector<std::string>& lines) {
+  for (const char candidate : {'\t', ';', ','}) {
+    std::ptrdiff_t count = -1;
+    bool consistent = true;
+    for (const auto& l : lines) {
+      const auto n = std::count(l.begin(), l.end(), candidate);
+      if (n == 0 || (count >= 0 && n != count)) consistent = false;
+      count = n;
+    }
+    if (consistent && count > 0) return candidate;
+  }
+  return ',';
+}
+
+bool allNumbers(const std::vector<std::string_view>& fields, bool decimal_comma) {
+  double v = 0;
+  for (const auto f : fields)
+    if (!(decimal_comma ? detail::parseNumberDecimalComma(f, v) : detail::parseNumber(f, v))) return false;
+  return true;
+}
+
+/// The kind a header label names, by keyword; nothing for other columns.
+std::optional<SensorKind> kindOfLabel(const std::string& lower_name) {
+  if (lower_name.find("acc") != std::string::npos) return SensorKind::Accelerometer;
+  if (lower_name.find("gyr") != std::string::npos) return SensorKind::Gyroscope;
+  if (lower_name.find("mag") != std::string::npos) return SensorKind::Magnetometer;
+  return std::nullopt;
+}
+
+/// 0, 1, 2 for a name ending in x, y, z (after separators); -1 otherwise.
+int axisOfLabel(const std::string& lower_name) {
+  if (lower_name.empty()) return -1;
+  const char last = lower_name.back();
+  if (last < 'x' || last > 'z') return -1;
+  if (lower_name.size() > 1) {
+    const char before = lower_name[lower_name.size() - 2];
+    if (before != ' ' && before != '_' && before != '-' && before != '.') return -1;
+  }
+  return last - 'x';
+}
+
+struct Header {
+  std::vector<std::string> names;  ///< without units
+  std::vector<std::string> units;
+};
+
+/// Index of a column given by header name (case-insensitive) or 1-based number.
+std::optional<std::size_t> findColumn(const Header& header, std::size_t columns, const std::string& ref) {
+  double number = 0;
+  if (detail::parseNumber(ref, number) && number >= 1 && number <= static_cast<double>(columns) &&
+      number == static_cast<double>(static_cast<std::size_t>(number))) {
+    return static_cast<std::size_t>(number) - 1;
+  }
+  for (std::size_t i = 0; i < header.names.size(); ++i) {
+    if (detail::lowercase(header.names[i]) == detail::lowercase(ref)) return i;
+  }
+  return std::nullopt;
+}
+
+struct MappedSensor {
+  SensorKind kind;
+  std::array<std::size_t, 3> columns;
+  UnitConversion conversion;
+  std::string raw_unit;
+};
+
+}  // namespace
+
+Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, const GenericCsvFormat& format,
+                                                   const ImportOptions& options) {
+  auto opened = LineReader::open(path);
+  if (!opened) return opened.error();
+  LineReader& reader = *opened;
+
+  // Keep the first non-empty lines to detect the format, then read on.
+  std::vector<std::string> sniff;
+  std::vector<std::size_t> sniff_numbers;
+  LineReader::Line line;
+  while (sniff.size() < kSniffLines && reader.next(line)) {
+    if (line.too_long) return Diagnostic{path, line.number, "line longer than 1 MiB: this is not a CSV of sensor samples"};
+    if (detail::trim(line.text).empty()) continue;
+    sniff.emplace_back(line.text);
+    sniff_numbers.push_back(line.number);
+  }
+  if (sniff.empty()) return Diagnostic{path, 0, "empty file: expected CSV rows of a time and sensor columns"};
+
+  const char delimiter = format.delimiter != 0 ? format.delimiter : detectDelimiter(sniff);
+  std::vector<std::string_view> fields;
+  const std::size_t first_data = sniff.size() > 1 ? 1 : 0;
+  detail::splitFields(sniff[first_data], delimiter, fields);
+  const bool decimal_comma =
+      format.decimal_comma.value_or(delimiter != ',' && sniff[first_data].find(',') != std::string::npos);
+  detail::splitFields(sniff[0], delimiter, fields);
+  const std::size_t columns = fields.size();
+  const bool has_header = format.header.value_or(!allNumbers(fields, decimal_comma));
+  Header header;
+  if (has_header) {
+    for (const auto f : fields) {
+      std::string_view name, unit;
+      detail::splitLabelUnit(f, name, unit);
+      header.names.emplace_back(name);
+      header.units.emplace_back(unit);
+    }
+  }
+  const std::size_t header_line = has_header ? sniff_numbers[0] : 0;
+  const auto missing = [&](const std::string& what) {
+    return Diagnostic{path, header_line, what + " (columns: " + std::to_string(columns) +
+                                             (has_header ? ", header found" : ", no header row") + ")"};
+  };
+
+  // Time column and unit.
+  std::size_t time_column = 0;
+  if (!format.time_column.empty()) {
+    const auto found = findColumn(header, columns, format.time_column);
+    if (!found) return missing("no time column '" + format.time_column + "'");
+    time_column = *found;
+  } else if (has_header) {
+    const auto it = std::find_if(header.names.begin(), header.names.end(), [](const std::string& n) {
+      const std::string l = detail::lowercase(n);
+      return l.starts_with("time") || l == "t" || l.starts_with("epoch");
+    });
+    if (it == header.names.end()) return missing("no time column found: name it, e.g. --time-column 1");
+    time_column = static_cast<std::size_t>(it - header.names.begin());
+  }
+  std::string time_unit = format.time_unit;
+  if (time_unit.empty()) time_unit = has_header && !header.units[time_column].empty() ? header.units[time_column] : "s";
+  const auto time_conversion = unitConversion(time_unit);
+  if (!time_conversion || time_conversion->quantity != Quantity::Time) {
+    return Diagnostic{path, header_line, "unknown time unit '" + time_unit + "' (expected s, ms, us or ns)"};
+  }
+
+  // Sensor columns: given, or detected from header names.
+  std::vector<MappedSensor> sensors;
+  const auto addSensor = [&](SensorKind kind, std::array<std::size_t, 3> cols, std::string unit) -> std::optional<Diagnostic> {
+    if (unit.empty() && has_header) unit = header.units[cols[0]];
+    const auto conversion = unitConversion(unit);
+    const std::string what = std::string(sensorKindName(kind));
+    if (unit.empty()) return missing("no unit for the " + what + " columns: give it, e.g. --accel-unit g");
+    if (!conversion) return missing("unknown unit '" + unit + "' for the " + what);
+    if (conversion->quantity != sensorQuantity(kind)) {
+      return missing("unit '" + unit + "' measures " + std::string(quantityName(conversion->quantity)) + ", not what a " +
+                     what + " measures");
+    }
+    sensors.push_back({kind, cols, *conversion, unit});
+    return std::nullopt;
+  };
+  if (!format.sensors.empty()) {
+    for (const auto& s : format.sensors) {
+      if (s.columns.size() != 3) return missing(std::string(sensorKindName(s.kind)) + ": expected three columns");
+      std::array<std::size_t, 3> cols{};
+      for (std::size_t a = 0; a < 3; ++a) {
+        const auto found = findColumn(header, columns, s.columns[a]);
+        if (!found) return missing("no column '" + s.columns[a] + "' for the " + std::string(sensorKindName(s.kind)));
+        cols[a] = *found;
+      }
+      if (auto error = addSensor(s.kind, cols, s.unit)) return *error;
+    }
+  } else if (has_header) {
+    for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope, SensorKind::Magnetometer}) {
+      std::array<std::optional<std::size_t>, 3> cols;
+      for (std::size_t c = 0; c < columns; ++c) {
+        const std::string l = detail::lowercase(header.names[c]);
+        const int axis = axisOfLabel(l);
+        if (axis >= 0 && kindOfLabel(l) == kind && !cols[static_cast<std::size_t>(axis)]) cols[static_cast<std::size_t>(axis)] = c;
+      }
+      if (cols[0] && cols[1] && cols[2]) {
+        if (auto error = addSensor(kind, {*cols[0], *cols[1], *cols[2]}, "")) return *error;
+      }
+    }
+  }
+  if (sensors.empty()) {
+    return missing("no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "
+                   "--accel-columns 2,3,4 --accel-unit g");
+  }
+
+  std::vector<SensorStream> streams(sensors.size());
+  for (std::size_t s = 0; s < sensors.size(); ++s) {
+    SensorStream& stream = streams[s];
+    stream.kind = sensors[s].kind;
+    stream.name = std::string(sensorKindName(stream.kind));
+    stream.channel_names = {"x", "y", "z"};
+    stream.unit = sensors[s].conversion.si_unit;
+    stream.provenance.file = path;
+    stream.provenance.format = "csv";
+    stream.provenance.raw_unit = sensors[s].raw_unit;
+  }
+  std::size_t skipped = 0;
+  std::vector<Diagnostic> examples;
+  const auto skip = [&](std::size_t number, std::string message) {
+    if (skipped++ < options.reported_rows) examples.push_back({path, number, std::move(message)});
+  };
+  const auto parse = [&](std::string_view f, double& v) {
+    return decimal_comma ? detail::parseNumberDecimalComma(f, v) : detail::parseNumber(f, v);
+  };
+  std::vector<double> row(3 * sensors.size());
+  const auto processRow = [&](std::string_view text, std::size_t number) {
+    detail::splitFields(text, delimiter, fields);
+    if (fields.size() != columns) {
+      skip(number, "expected " + std::to_string(columns) + " fields, found " + std::to_string(fields.size()));
+      return;
+    }
+    double t = 0;
+    if (!parse(fields[time_column], t)) {
+      skip(number, "time is not a number: '" + detail::excerpt(fields[time_column]) + "'");
+      return;
+    }
+    for (std::size_t s = 0; s < sensors.size(); ++s) {
+      for (std::size_t a = 0; a < 3; ++a) {
+        const std::size_t c = sensors[s].columns[a];
+        if (!parse(fields[c], row[3 * s + a])) {
+          skip(number, "column " + std::to_string(c + 1) + " is not a finite number: '" + detail::excerpt(fields[c]) + "'");
+          return;
+        }
+      }
+    }
+    for (std::size_t s = 0; s < sensors.size(); ++s) {
+      SensorStream& stream = streams[s];
+      stream.raw_epoch_s.push_back(t * time_conversion->scale);
+      stream.provenance.line_of_sample.push_back(static_cast<std::uint32_t>(number));
+      for (std::size_t a = 0; a < 3; ++a) {
+        stream.values.push_back(sensors[s].conversion.scale * row[3 * s + a] + sensors[s].conversion.offset);
+      }
+    }
+  };
+  for (std::size_t i = has_header ? 1 : 0; i < sniff.size(); ++i) processRow(sniff[i], sniff_numbers[i]);
+  while (reader.next(line)) {
+    if (line.too_long) {
+      skip(line.number, "line longer than 1 MiB");
+    } else if (!detail::trim(line.text).empty()) {
+      processRow(line.text, line.number);
+    }
+  }
+  if (reader.readError()) return Diagnostic{path, 0, "read error"};
+  if (streams.front().raw_epoch_s.empty()) {
+    std::string message = "no usable rows";
+    if (!examples.empty()) message += " (first problem: line " + std::to_string(examples.front().line) + ": " + examples.front().message + ")";
+    return Diagnostic{path, 0, message};
+  }
+  for (auto& stream : streams) {
+    stream.provenance.skipped_rows = skipped;
+    stream.provenance.skipped_examples = examples;
+  }
+  return streams;
+}
+
+}  // namespace imutrace

@@ -1,0 +1,216 @@
+#include "imutrace/metabase.hpp"
+
+#include <array>
+#include <filesystem>
+
+#include "line_reader.hpp"
+#include "text_fields.hpp"
+
+namespace imutrace {
+namespace {
+
+bool isDigits(std::string_view s) {
+  return !s.empty() && s.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+/// "2019-09-14T13.41.43.335": MetaBase's start time in file names.
+bool isStartTime(std::string_view s) {
+  return s.size() == 23 && s[4] == '-' && s[7] == '-' && s[10] == 'T' && s[13] == '.' && s[16] == '.' &&
+         s[19] == '.' && isDigits(s.substr(0, 4)) && isDigits(s.substr(20, 3));
+}
+
+bool isMacAddress(std::string_view s) {
+  return s.size() == 12 && s.find_first_not_of("0123456789ABCDEFabcdef") == std::string_view::npos;
+}
+
+std::string kebabCase(std::string_view s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c == ' ' || c == '_' || c == '-') {
+      if (!out.empty() && out.back() != '-') out += '-';
+    } else if (c >= 'A' && c <= 'Z') {
+      if (i > 0 && !out.empty() && out.back() != '-' && !(s[i - 1] >= 'A' && s[i - 1] <= 'Z')) out += '-';
+      out += static_cast<char>(c - 'A' + 'a');
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+constexpr std::size_t kMaxValueColumns = 8;
+
+}  // namespace
+
+SensorKind MetaBaseFileName::kind() const {
+  return sensorKindFromName(detail::lowercase(sensor)).value_or(SensorKind::Other);
+}
+
+std::string MetaBaseFileName::streamName() const {
+  const SensorKind k = kind();
+  return k == SensorKind::Other ? kebabCase(sensor) : std::string(sensorKindName(k));
+}
+
+std::optional<MetaBaseFileName> parseMetaBaseFileName(std::string_view name) {
+  if (name.size() < 4 || detail::lowercase(name.substr(name.size() - 4)) != ".csv") return std::nullopt;
+  name.remove_suffix(4);
+  // Fields from the right: FIRMWARE, RATEHz, SENSOR, MAC, START; the rest is LABEL_DEVICE.
+  std::array<std::string_view, 5> right;
+  for (std::size_t i = 0; i < right.size(); ++i) {
+    const std::size_t at = name.rfind('_');
+    if (at == std::string_view::npos) return std::nullopt;
+    right[i] = name.substr(at + 1);
+    name = name.substr(0, at);
+  }
+  const auto [firmware, rate, sensor, mac, start] = right;
+  if (!isStartTime(start) || !isMacAddress(mac) || rate.size() < 3 || rate.substr(rate.size() - 2) != "Hz") {
+    return std::nullopt;
+  }
+  MetaBaseFileName out;
+  if (!detail::parseNumber(rate.substr(0, rate.size() - 2), out.rate_hz) || out.rate_hz <= 0) return std::nullopt;
+  const std::size_t at = name.rfind('_');
+  out.device_name = std::string(at == std::string_view::npos ? name : name.substr(at + 1));
+  out.label = std::string(detail::trim(at == std::string_view::npos ? std::string_view{} : name.substr(0, at)));
+  out.start_local = std::string(start);
+  out.device_address = std::string(mac);
+  out.sensor = std::string(sensor);
+  out.firmware = std::string(firmware);
+  return out;
+}
+
+bool isMetaBaseHeader(std::string_view first_line) {
+  if (first_line.substr(0, 3) == "\xEF\xBB\xBF") first_line.remove_prefix(3);
+  return first_line.starts_with("epoch (ms),") || first_line.starts_with("epoc (ms),");
+}
+
+Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOptions& options) {
+  auto opened = detail::LineReader::open(path);
+  if (!opened) return opened.error();
+  detail::LineReader& reader = *opened;
+  detail::LineReader::Line line;
+  if (!reader.next(line)) return Diagnostic{path, 0, "empty file: expected a MetaBase CSV header"};
+  constexpr const char* kExpected =
+      "expected a MetaBase header 'epoch (ms),time (...),elapsed (s),<columns with units>'";
+  if (line.too_long || !isMetaBaseHeader(line.text)) {
+    return Diagnostic{path, 1, std::string(kExpected) + ", found '" + detail::excerpt(line.text) + "'"};
+  }
+
+  std::vector<std::string_view> header;
+  detail::splitFields(line.text, ',', header);
+  if (header.size() < 4 || header.size() > 3 + kMaxValueColumns) {
+    return Diagnostic{path, 1, std::string(kExpected) + ", found " + std::to_string(header.size()) + " columns"};
+  }
+  SensorStream stream;
+  const std::string file_name = std::filesystem::path(path).filename().string();
+  const auto name = parseMetaBaseFileName(file_name);
+  std::string raw_unit;
+  for (std::size_t c = 3; c < header.size(); ++c) {
+    std::string_view channel, unit;
+    detail::splitLabelUnit(header[c], channel, unit);
+    if (c == 3) raw_unit = std::string(unit);
+    if (unit != raw_unit) {
+      return Diagnostic{path, 1, "columns in different units ('" + raw_unit + "' and '" + std::string(unit) + "')"};
+    }
+    if (channel.ends_with("-axis")) channel.remove_suffix(5);
+    stream.channel_names.emplace_back(channel);
+  }
+
+  const auto conversion = unitConversion(raw_unit);
+  stream.kind = name ? name->kind() : SensorKind::Other;
+  if (!name && conversion) {
+    // A renamed file: the unit tells what it measured.
+    for (const SensorKind k : {SensorKind::Accelerometer, SensorKind::Gyroscope, SensorKind::Magnetometer,
+                               SensorKind::Pressure, SensorKind::Temperature}) {
+      if (sensorQuantity(k) == conversion->quantity) stream.kind = k;
+    }
+  }
+  if (stream.kind != SensorKind::Other) {
+    if (!conversion) {
+      return Diagnostic{path, 1, "unknown unit '" + raw_unit + "' for the " + std::string(sensorKindName(stream.kind)) +
+                                     " (known: g, m/s^2, deg/s, rad/s, T, uT, Pa, hPa, C, K and others)"};
+    }
+    if (conversion->quantity != sensorQuantity(stream.kind)) {
+      return Diagnostic{path, 1, "unit '" + raw_unit + "' measures " + std::string(quantityName(conversion->quantity)) +
+                                     ", not what a " + std::string(sensorKindName(stream.kind)) + " measures"};
+    }
+  }
+  stream.name = name ? name->streamName() : std::string(sensorKindName(stream.kind));
+  const double scale = stream.kind != SensorKind::Other && conversion ? conversion->scale : 1.0;
+  const double offset = stream.kind != SensorKind::Other && conversion ? conversion->offset : 0.0;
+  stream.unit = stream.kind != SensorKind::Other && conversion ? conversion->si_unit : raw_unit;
+
+  StreamProvenance& prov = stream.provenance;
+  prov.file = path;
+  prov.format = "metabase";
+  prov.raw_unit = raw_unit;
+  if (name) {
+    prov.device_address = name->device_address;
+    prov.firmware = name->firmware;
+    prov.session = name->label;
+    prov.session_start = name->start_local;
+    prov.nominal_rate_hz = name->rate_hz;
+  }
+
+  const std::size_t columns = header.size();
+  const std::size_t channels = columns - 3;
+  std::array<std::string_view, 3 + kMaxValueColumns + 1> fields;
+  const auto skip = [&](std::size_t line_number, std::string message) {
+    if (prov.skipped_rows++ < options.reported_rows) prov.skipped_examples.push_back({path, line_number, std::move(message)});
+  };
+  while (reader.next(line)) {
+    if (line.too_long) {
+      skip(line.number, "line longer than " + std::to_string(detail::LineReader::kMaxLineBytes) + " bytes");
+      continue;
+    }
+    std::string_view rest = line.text;
+    if (detail::trim(rest).empty()) continue;  // blank lines, e.g. at the end
+    std::size_t found = 0;
+    for (;;) {
+      const std::size_t at = rest.find(',');
+      if (found < fields.size()) fields[found] = rest.substr(0, at);
+      ++found;
+      if (at == std::string_view::npos) break;
+      rest.remove_prefix(at + 1);
+    }
+    if (found != columns) {
+      skip(line.number, "expected " + std::to_string(columns) + " fields, found " + std::to_string(found));
+      continue;
+    }
+    double epoch_ms = 0;
+    if (!detail::parseNumber(fields[0], epoch_ms)) {
+      skip(line.number, "epoch (ms) is not a number: '" + detail::excerpt(fields[0]) + "'");
+      continue;
+    }
+    const std::size_t before = stream.values.size();
+    bool good = true;
+    for (std::size_t c = 0; c < channels && good; ++c) {
+      double v = 0;
+      good = detail::parseNumber(fields[3 + c], v);
+      if (good) {
+        stream.values.push_back(scale * v + offset);
+      } else {
+        skip(line.number, "column '" + std::string(header[3 + c]) + "' is not a finite number: '" +
+                              detail::excerpt(fields[3 + c]) + "'");
+      }
+    }
+    if (!good) {
+      stream.values.resize(before);
+      continue;
+    }
+    stream.raw_epoch_s.push_back(epoch_ms * 1e-3);
+    prov.line_of_sample.push_back(static_cast<std::uint32_t>(line.number));
+  }
+  if (reader.readError()) return Diagnostic{path, 0, "read error"};
+  if (stream.raw_epoch_s.empty()) {
+    std::string message = "no usable rows";
+    if (!prov.skipped_examples.empty()) {
+      message += " (" + std::to_string(prov.skipped_rows) + " skipped; first: line " +
+                 std::to_string(prov.skipped_examples.front().line) + ": " + prov.skipped_examples.front().message + ")";
+    }
+    return Diagnostic{path, 0, message};
+  }
+  return stream;
+}
+
+}  // namespace imutrace

@@ -1,0 +1,102 @@
+#include "imutrace/timing_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+
+namespace imutrace {
+namespace {
+
+std::string format(const char* pattern, auto... args) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof buffer, pattern, args...);
+  return buffer;
+}
+
+}  // namespace
+
+StreamHealth streamHealth(const SensorStream& s) {
+  StreamHealth h;
+  const ClockFit& c = s.clock;
+  h.sensor = s.name;
+  h.file = s.provenance.file;
+  h.samples = s.size();
+  h.duration_s = s.duration_s();
+  h.nominal_rate_hz = s.provenance.nominal_rate_hz;
+  h.rate_hz = c.rate_hz();
+  h.drift_ppm = c.drift_ppm;
+  h.jitter_ms = c.jitter_rms_s * 1e3;
+  h.dropped = c.dropped;
+  h.gaps = c.drops.size();
+  h.max_gap_s = c.max_gap_s;
+  h.duplicate_epochs = c.duplicate_epochs;
+  h.skipped_rows = s.provenance.skipped_rows;
+  for (const auto& d : s.provenance.skipped_examples) h.first_skipped_lines.push_back(d.line);
+  h.saturated = s.saturated;
+
+  if (c.fitted && c.period_s > 0 && c.jitter_rms_s > 0.25 * c.period_s) {
+    h.warnings.push_back(format("epoch jitter %.1f ms is over a quarter of the %.1f ms sample period: only the "
+                                "corrected times are fit for integration",
+                                h.jitter_ms, c.period_s * 1e3));
+  }
+  if (h.dropped > 0) {
+    h.warnings.push_back(format("%zu samples dropped in %zu gaps, the longest %.3f s", h.dropped, h.gaps, h.max_gap_s));
+  }
+  if (h.nominal_rate_hz > 0 && std::abs(h.drift_ppm) > 2000) {
+    h.warnings.push_back(format("measured rate %.3f Hz differs from the file name's %.3f Hz by %.2f %%", h.rate_hz,
+                                h.nominal_rate_hz, h.drift_ppm * 1e-4));
+  }
+  if (h.saturated > 0) h.warnings.push_back(format("%zu samples at the range limit: the readings there are clipped", h.saturated));
+  if (h.skipped_rows > 0) {
+    h.warnings.push_back(format("%zu rows skipped, the first at line %zu", h.skipped_rows,
+                                h.first_skipped_lines.empty() ? std::size_t{0} : h.first_skipped_lines.front()));
+  }
+  if (h.samples > 0 && h.duplicate_epochs * 100 > h.samples) {
+    h.warnings.push_back(format("%zu samples share their epoch with the previous one: they arrived in bursts",
+                                h.duplicate_epochs));
+  }
+  if (!c.fitted) h.warnings.emplace_back("too few samples to fit a clock");
+  return h;
+}
+
+std::vector<StreamHealth> timingHealth(const Trial& trial) {
+  std::vector<StreamHealth> out;
+  for (const auto& s : trial.streams) out.push_back(streamHealth(s));
+  return out;
+}
+
+nlohmann::json toJson(const StreamHealth& h) {
+  return {{"sensor", h.sensor},
+          {"file", h.file},
+          {"samples", h.samples},
+          {"duration_s", h.duration_s},
+          {"nominal_rate_hz", h.nominal_rate_hz > 0 ? nlohmann::json(h.nominal_rate_hz) : nlohmann::json(nullptr)},
+          {"rate_hz", h.rate_hz},
+          {"drift_ppm", h.drift_ppm},
+          {"jitter_ms", h.jitter_ms},
+          {"dropped", h.dropped},
+          {"gaps", h.gaps},
+          {"max_gap_s", h.max_gap_s},
+          {"duplicate_epochs", h.duplicate_epochs},
+          {"skipped_rows", h.skipped_rows},
+          {"first_skipped_lines", h.first_skipped_lines},
+          {"saturated", h.saturated},
+          {"warnings", h.warnings}};
+}
+
+std::string formatHealthTable(const std::vector<StreamHealth>& health) {
+  std::string out = format("%-14s %8s %9s %9s %10s %9s %9s %7s %9s %6s %7s %5s\n", "sensor", "samples", "duration",
+                           "nominal", "rate", "drift", "jitter", "dropped", "max gap", "dup", "skipped", "sat");
+  out += format("%-14s %8s %9s %9s %10s %9s %9s %7s %9s %6s %7s %5s\n", "", "", "s", "Hz", "Hz", "ppm", "ms", "", "s", "", "", "");
+  for (const auto& h : health) {
+    const std::string nominal = h.nominal_rate_hz > 0 ? format("%.3f", h.nominal_rate_hz) : std::string("-");
+    out += format("%-14s %8zu %9.3f %9s %10.4f %9.1f %9.3f %7zu %9.3f %6zu %7zu %5zu\n", h.sensor.c_str(), h.samples,
+                  h.duration_s, nominal.c_str(), h.rate_hz, h.drift_ppm, h.jitter_ms, h.dropped, h.max_gap_s,
+                  h.duplicate_epochs, h.skipped_rows, h.saturated);
+  }
+  for (const auto& h : health) {
+    for (const auto& w : h.warnings) out += "warning: " + h.sensor + ": " + w + "\n";
+  }
+  return out;
+}
+
+}  // namespace imutrace

@@ -1,0 +1,114 @@
+#include "imutrace/trial.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <span>
+
+#include "imutrace/conventions.hpp"
+
+namespace imutrace {
+
+const SensorStream* Trial::find(SensorKind kind) const {
+  for (const auto& s : streams)
+    if (s.kind == kind) return &s;
+  return nullptr;
+}
+
+const SensorStream* Trial::find(std::string_view stream_name) const {
+  for (const auto& s : streams)
+    if (s.name == stream_name) return &s;
+  return nullptr;
+}
+
+std::size_t countAtRangeLimit(const SensorStream& stream) {
+  constexpr double g = kStandardGravity_mps2;
+  constexpr double deg = kPi / 180.0;
+  std::vector<double> ranges;  // full-scale limits in SI
+  switch (stream.kind) {
+    case SensorKind::Accelerometer: ranges = {2 * g, 4 * g, 8 * g, 16 * g}; break;
+    case SensorKind::Gyroscope: ranges = {125 * deg, 250 * deg, 500 * deg, 1000 * deg, 2000 * deg}; break;
+    case SensorKind::Magnetometer: ranges = {1300e-6, 2500e-6}; break;
+    default: return 0;
+  }
+  constexpr double kMargin = 1e-3;  // 16-bit outputs stop one LSB short of the nominal range
+  double largest = 0;
+  for (const double v : stream.values) largest = std::max(largest, std::abs(v));
+  const auto range = std::find_if(ranges.begin(), ranges.end(), [&](double r) { return largest <= r * (1 + kMargin); });
+  if (range == ranges.end()) return 0;
+  const double limit = *range * (1 - kMargin);
+  std::size_t count = 0;
+  const std::size_t channels = stream.channels();
+  for (std::size_t i = 0; i < stream.size(); ++i) {
+    for (std::size_t c = 0; c < channels; ++c) {
+      if (std::abs(stream.values[i * channels + c]) >= limit) {
+        ++count;
+        break;
+      }
+    }
+  }
+  return count;
+}
+
+Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> streams, const ImportOptions& options) {
+  Trial trial;
+  trial.name = std::move(name);
+  for (std::size_t i = 0; i < streams.size(); ++i) {
+    const SensorStream& s = streams[i];
+    for (std::size_t j = 0; j < i; ++j) {
+      if (streams[j].name == s.name) {
+        return Diagnostic{s.provenance.file, 0, "a second " + s.name + " stream; the first is " + streams[j].provenance.file};
+      }
+    }
+    if (const auto back = firstBackwardJump(s.raw_epoch_s, options.backwards_tolerance_s)) {
+      const double latest = *std::max_element(s.raw_epoch_s.begin(), s.raw_epoch_s.begin() + static_cast<std::ptrdiff_t>(*back));
+      const double step_ms = (latest - s.raw_epoch_s[*back]) * 1e3;
+      return Diagnostic{s.provenance.file, s.provenance.line_of_sample[*back],
+                        "time runs backwards by " + std::to_string(std::lround(step_ms)) +
+                            " ms; expected epochs in order (tolerance " +
+                            std::to_string(std::lround(options.backwards_tolerance_s * 1e3)) + " ms)"};
+    }
+  }
+
+  std::map<int, std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < streams.size(); ++i) groups[clockGroup(streams[i].kind)].push_back(i);
+  for (const auto& [group, members] : groups) {
+    std::vector<std::span<const double>> epochs;
+    std::vector<ClockOptions> clock_options;
+    std::vector<ClockFit> fits(members.size());
+    for (const std::size_t i : members) {
+      epochs.emplace_back(streams[i].raw_epoch_s);
+      clock_options.push_back(options.clock);
+      clock_options.back().nominal_rate_hz = streams[i].provenance.nominal_rate_hz;
+    }
+    if (group == clockGroup(SensorKind::Other)) {
+      for (std::size_t m = 0; m < members.size(); ++m) fits[m] = fitClock(epochs[m], clock_options[m]);
+    } else {
+      fitSharedClock(epochs, clock_options, fits);
+    }
+    for (std::size_t m = 0; m < members.size(); ++m) streams[members[m]].clock = std::move(fits[m]);
+  }
+
+  const auto accel = std::find_if(streams.begin(), streams.end(), [](const auto& s) { return s.kind == SensorKind::Accelerometer; });
+  if (accel != streams.end()) {
+    trial.origin_epoch_s = accel->raw_epoch_s.front();
+  } else if (!streams.empty()) {
+    trial.origin_epoch_s = std::min_element(streams.begin(), streams.end(), [](const auto& a, const auto& b) {
+                             return a.raw_epoch_s.front() < b.raw_epoch_s.front();
+                           })->raw_epoch_s.front();
+    trial.warnings.push_back({"", 0, "no accelerometer: time 0 is the earliest first sample of any stream"});
+  }
+  for (SensorStream& s : streams) {
+    s.time_s.resize(s.size());
+    // Subtract the origin first: epochs near 1.6e9 s leave only 0.2 µs of resolution in a double.
+    const double offset_s = s.clock.offset_epoch_s - trial.origin_epoch_s;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      s.time_s[i] = offset_s + static_cast<double>(s.clock.sample_index[i]) * s.clock.period_s;
+    }
+    s.saturated = countAtRangeLimit(s);
+  }
+  trial.streams = std::move(streams);
+  return trial;
+}
+
+}  // namespace imutrace

@@ -1,0 +1,294 @@
+#include "imutrace/trial_file.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+#include "imutrace/atomic_file.hpp"
+#include "imutrace/metabase.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace imutrace {
+namespace {
+
+/// Best-effort line of a key in the JSON text, for messages (nlohmann keeps no positions).
+std::size_t lineOfKey(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find("\"" + key + "\"");
+  if (at == std::string::npos) return 0;
+  return static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + 1;
+}
+
+struct Reader {
+  const std::string& text;
+  std::string file;
+
+  Diagnostic error(const std::string& key_path, const std::string& expected) const {
+    const std::string last = key_path.substr(key_path.find_last_of('.') + 1);
+    return {file, lineOfKey(text, last), key_path + ": expected " + expected};
+  }
+};
+
+std::optional<Eigen::Vector3d> vector3(const json& j) {
+  if (!j.is_array() || j.size() != 3) return std::nullopt;
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    if (!j[static_cast<std::size_t>(i)].is_number()) return std::nullopt;
+    v[i] = j[static_cast<std::size_t>(i)].get<double>();
+  }
+  return v;
+}
+
+std::optional<Diagnostic> readSensor(const Reader& r, const std::string& name, const json& j, const fs::path& folder,
+                                     SensorSource& out) {
+  const std::string key = "sensors." + name;
+  out.name = name;
+  if (j.is_string()) {
+    out.file = folder / j.get<std::string>();
+    return std::nullopt;
+  }
+  if (!j.is_object() || !j.contains("file") || !j["file"].is_string()) {
+    return r.error(key, "a file name, or an object with \"file\" and the CSV's columns");
+  }
+  out.file = folder / j["file"].get<std::string>();
+  if (j.value("format", std::string("csv")) != "csv") return r.error(key + ".format", "\"csv\"");
+  const auto kind = sensorKindFromName(name);
+  if (!kind || sensorQuantity(*kind) == Quantity::Pressure || sensorQuantity(*kind) == Quantity::Temperature) {
+    return r.error(key, "a MetaBase file name: generic CSV columns are read for accelerometer, gyroscope, magnetometer");
+  }
+  GenericCsvFormat format;
+  if (j.contains("delimiter")) {
+    const auto d = j["delimiter"];
+    if (!d.is_string() || d.get<std::string>().size() != 1) return r.error(key + ".delimiter", "one character");
+    format.delimiter = d.get<std::string>()[0];
+  }
+  if (j.contains("decimal_comma")) {
+    if (!j["decimal_comma"].is_boolean()) return r.error(key + ".decimal_comma", "true or false");
+    format.decimal_comma = j["decimal_comma"].get<bool>();
+  }
+  if (j.contains("header")) {
+    if (!j["header"].is_boolean()) return r.error(key + ".header", "true or false");
+    format.header = j["header"].get<bool>();
+  }
+  const auto text = [&](const char* field, std::string& target) -> std::optional<Diagnostic> {
+    if (!j.contains(field)) return std::nullopt;
+    if (j[field].is_number_integer()) {
+      target = std::to_string(j[field].get<long long>());
+    } else if (j[field].is_string()) {
+      target = j[field].get<std::string>();
+    } else {
+      return r.error(key + "." + field, "a string");
+    }
+    return std::nullopt;
+  };
+  CsvSensorColumns columns;
+  columns.kind = *kind;
+  for (const auto& [field, target] : {std::pair{"time_column", &format.time_column}, std::pair{"time_unit", &format.time_unit},
+                                      std::pair{"unit", &columns.unit}}) {
+    if (auto e = text(field, *target)) return e;
+  }
+  if (j.contains("columns")) {
+    const auto& c = j["columns"];
+    if (!c.is_array() || c.size() != 3) return r.error(key + ".columns", "three column names or numbers (x, y, z)");
+    for (const auto& col : c) {
+      if (col.is_number_integer()) {
+        columns.columns.push_back(std::to_string(col.get<long long>()));
+      } else if (col.is_string()) {
+        columns.columns.push_back(col.get<std::string>());
+      } else {
+        return r.error(key + ".columns", "three column names or numbers (x, y, z)");
+      }
+    }
+    format.sensors.push_back(columns);
+  }
+  out.csv = format;
+  return std::nullopt;
+}
+
+std::string relativeTo(const fs::path& file, const fs::path& folder) {
+  const fs::path relative = file.lexically_relative(folder);
+  return (relative.empty() ? file : relative).generic_string();
+}
+
+}  // namespace
+
+Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& location) {
+  const std::string file = location.string();
+  TrialFile trial;
+  trial.location = fs::absolute(location).lexically_normal();
+  const fs::path folder = trial.location.parent_path();
+  try {
+    trial.document = json::parse(text);
+  } catch (const json::parse_error& e) {
+    const auto line = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(e.byte, text.size())), '\n');
+    std::string what = e.what();
+    what = what.substr(what.find(']') + 2);
+    return Diagnostic{file, static_cast<std::size_t>(line) + 1, "not valid JSON: " + what};
+  }
+  const Reader r{text, file};
+  const json& doc = trial.document;
+  if (!doc.is_object()) return Diagnostic{file, 1, "expected a JSON object with \"format\": \"imutrace-trial\""};
+  if (doc.value("format", std::string()) != "imutrace-trial") return r.error("format", "\"imutrace-trial\"");
+  if (!doc.contains("version") || !doc["version"].is_number_integer() || doc["version"].get<int>() < 1) {
+    return r.error("version", "a version number (1)");
+  }
+  if (const int version = doc["version"].get<int>(); version > kTrialFileVersion) {
+    return Diagnostic{file, lineOfKey(text, "version"),
+                      "version " + std::to_string(version) + " is newer than this imutrace reads (" +
+                          std::to_string(kTrialFileVersion) + "); update imutrace to open it"};
+  }
+  if (!doc.contains("sensors") || !doc["sensors"].is_object() || doc["sensors"].empty()) {
+    return r.error("sensors", "an object naming at least the accelerometer's file");
+  }
+  for (const auto& [name, value] : doc["sensors"].items()) {
+    SensorSource source;
+    if (auto e = readSensor(r, name, value, folder, source)) return *e;
+    trial.sensors.push_back(std::move(source));
+  }
+  if (doc.contains("calibration")) {
+    if (!doc["calibration"].is_string()) return r.error("calibration", "the calibration file's name");
+    trial.calibration = folder / doc["calibration"].get<std::string>();
+  }
+  if (doc.contains("path")) {
+    const json& p = doc["path"];
+    if (!p.is_object()) return r.error("path", "an object with direction, length_m, inner_diameter_m, exit_at_end");
+    PathSpec path;
+    if (p.contains("direction")) {
+      const auto d = vector3(p["direction"]);
+      if (!d || d->norm() < 1e-9) return r.error("path.direction", "three numbers, not all zero (global frame, Z up)");
+      path.direction_global = d->normalized();
+    }
+    for (const auto& [key, target] : {std::pair{"length_m", &path.length_m}, std::pair{"inner_diameter_m", &path.inner_diameter_m}}) {
+      if (!p.contains(key)) continue;
+      if (!p[key].is_number() || p[key].get<double>() < 0) return r.error(std::string("path.") + key, "a length in metres, >= 0");
+      *target = p[key].get<double>();
+    }
+    if (p.contains("exit_at_end")) {
+      if (!p["exit_at_end"].is_boolean()) return r.error("path.exit_at_end", "true or false");
+      path.exit_at_end = p["exit_at_end"].get<bool>();
+    }
+    trial.path = path;
+  }
+  if (doc.contains("landmarks")) {
+    const json& l = doc["landmarks"];
+    if (!l.is_object() || !l.contains("distances_m") || !l["distances_m"].is_array()) {
+      return r.error("landmarks", "an object with \"distances_m\": [numbers]");
+    }
+    for (const auto& d : l["distances_m"]) {
+      if (!d.is_number()) return r.error("distances_m", "numbers (metres along the path)");
+      trial.landmark_distances_m.push_back(d.get<double>());
+    }
+  }
+  if (doc.contains("reference")) {
+    const json& ref = doc["reference"];
+    if (!ref.is_object()) return r.error("reference", "an object with \"final_position_m\"");
+    if (ref.contains("final_position_m")) {
+      const auto v = vector3(ref["final_position_m"]);
+      if (!v) return r.error("final_position_m", "three numbers (metres, global frame)");
+      trial.reference_final_position_m = *v;
+    }
+  }
+  return trial;
+}
+
+Expected<TrialFile> loadTrialFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Diagnostic{path, 0, "cannot open"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parseTrialFile(text.str(), path);
+}
+
+std::string serializeTrialFile(const TrialFile& trial, const fs::path& location) {
+  const fs::path folder = fs::absolute(location).lexically_normal().parent_path();
+  json doc = trial.document.is_object() ? trial.document : json::object();
+  doc["format"] = "imutrace-trial";
+  doc["version"] = kTrialFileVersion;
+  json sensors = json::object();
+  for (const auto& s : trial.sensors) {
+    const std::string file = relativeTo(s.file, folder);
+    if (!s.csv) {
+      sensors[s.name] = file;
+      continue;
+    }
+    json entry = doc.contains("sensors") && doc["sensors"].contains(s.name) && doc["sensors"][s.name].is_object()
+                     ? doc["sensors"][s.name]
+                     : json::object();
+    entry["file"] = file;
+    entry["format"] = "csv";
+    if (s.csv->delimiter != 0) entry["delimiter"] = std::string(1, s.csv->delimiter);
+    if (s.csv->decimal_comma) entry["decimal_comma"] = *s.csv->decimal_comma;
+    if (s.csv->header) entry["header"] = *s.csv->header;
+    if (!s.csv->time_column.empty()) entry["time_column"] = s.csv->time_column;
+    if (!s.csv->time_unit.empty()) entry["time_unit"] = s.csv->time_unit;
+    if (!s.csv->sensors.empty()) {
+      entry["columns"] = s.csv->sensors.front().columns;
+      if (!s.csv->sensors.front().unit.empty()) entry["unit"] = s.csv->sensors.front().unit;
+    }
+    sensors[s.name] = entry;
+  }
+  doc["sensors"] = sensors;
+  if (trial.calibration) doc["calibration"] = relativeTo(*trial.calibration, folder);
+  if (trial.path) {
+    json& p = doc["path"];
+    const Eigen::Vector3d& d = trial.path->direction_global;
+    p["direction"] = {d.x(), d.y(), d.z()};
+    p["length_m"] = trial.path->length_m;
+    p["inner_diameter_m"] = trial.path->inner_diameter_m;
+    p["exit_at_end"] = trial.path->exit_at_end;
+  }
+  if (!trial.landmark_distances_m.empty()) doc["landmarks"]["distances_m"] = trial.landmark_distances_m;
+  if (trial.reference_final_position_m) {
+    const Eigen::Vector3d& v = *trial.reference_final_position_m;
+    doc["reference"]["final_position_m"] = {v.x(), v.y(), v.z()};
+  }
+  return doc.dump(2) + "\n";
+}
+
+std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const fs::path& location) {
+  return writeFileAtomically(location.string(), serializeTrialFile(trial, location));
+}
+
+Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options) {
+  const std::string file = trial.location.string();
+  const auto has = [&](std::string_view name) {
+    return std::any_of(trial.sensors.begin(), trial.sensors.end(), [&](const auto& s) { return s.name == name; });
+  };
+  if (!has("accelerometer")) return Diagnostic{file, lineOfKey(trial.document.dump(), "sensors"), "sensors: no accelerometer (required)"};
+  std::vector<SensorStream> streams;
+  for (const auto& source : trial.sensors) {
+    std::error_code ec;
+    if (!fs::is_regular_file(source.file, ec)) {
+      return Diagnostic{file, 0, "sensors." + source.name + ": no such file " + source.file.string()};
+    }
+    std::string first_line(64, '\0');
+    {
+      std::ifstream in(source.file, std::ios::binary);
+      in.read(first_line.data(), static_cast<std::streamsize>(first_line.size()));
+      first_line.resize(static_cast<std::size_t>(in.gcount()));
+    }
+    if (!source.csv && isMetaBaseHeader(first_line)) {
+      auto stream = readMetaBaseCsv(source.file.string(), options);
+      if (!stream) return stream.error();
+      if (stream->name != source.name) {
+        return Diagnostic{file, 0, "sensors." + source.name + ": " + source.file.string() + " holds a " + stream->name + " stream"};
+      }
+      streams.push_back(std::move(*stream));
+      continue;
+    }
+    auto read = readGenericCsv(source.file.string(), source.csv.value_or(GenericCsvFormat{}), options);
+    if (!read) return read.error();
+    const auto it = std::find_if(read->begin(), read->end(), [&](const auto& s) { return s.name == source.name; });
+    if (it == read->end()) {
+      return Diagnostic{file, 0, "sensors." + source.name + ": no " + source.name + " columns found in " + source.file.string() +
+                                     "; map them with \"columns\" and \"unit\""};
+    }
+    streams.push_back(std::move(*it));
+  }
+  // "trial.json" says little: then the folder names the trial.
+  const std::string stem = trial.location.stem().string();
+  return assembleTrial(stem == "trial" ? trial.location.parent_path().filename().string() : stem, std::move(streams), options);
+}
+
+}  // namespace imutrace

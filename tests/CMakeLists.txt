@@ -1,0 +1,37 @@
+# Qt Test suites under CTest. Labels: core, numeric, io, cli, ui, render.
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
+set(CMAKE_AUTOMOC ON)
+set(IMUTRACE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real recordings used by tests, if present")
+
+function(imutrace_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE imutrace::core Qt6::Test ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${name} PRIVATE
+    IMUTRACE_SHARED_DATA_DIR="${IMUTRACE_SHARED_DATA_DIR}"
+    IMUTRACE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    IMUTRACE_SAMPLES_DIR="${PROJECT_SOURCE_DIR}/resources/samples")
+  imutrace_target_settings(${name})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+endfunction()
+
+if(TRUE)
+  imutrace_add_test(test_conventions SOURCES core/test_conventions.cpp LABELS "core;numeric")
+  imutrace_add_test(test_clock_model SOURCES core/test_clock_model.cpp LABELS "core;numeric")
+  imutrace_add_test(test_metabase_import SOURCES core/test_metabase_import.cpp LABELS "core;io")
+  imutrace_add_test(test_generic_csv SOURCES core/test_generic_csv.cpp LABELS "core;io")
+  imutrace_add_test(test_bad_input SOURCES core/test_bad_input.cpp LABELS "core;io")
+  imutrace_add_test(test_trial_file SOURCES core/test_trial_file.cpp LABELS "core;io")
+  imutrace_add_test(test_cli SOURCES cli/test_cli.cpp LABELS "cli")
+  target_compile_definitions(test_cli PRIVATE IMUTRACE_CLI="$<TARGET_FILE:imutrace-cli>")
+  add_dependencies(test_cli imutrace-cli)
+  if(TARGET imutrace_ui)
+    imutrace_add_test(test_main_window SOURCES ui/test_main_window.cpp LIBS imutrace::ui LABELS "ui")
+  endif()
+endif()
+
+if(IMUTRACE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

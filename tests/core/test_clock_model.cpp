@@ -1,0 +1,198 @@
+// The clock model against synthetic epochs whose truth is known.
+#include <QTest>
+#include <random>
+
+#include "imutrace/clock_model.hpp"
+#include "synthetic_epochs.hpp"
+#include "test_support.hpp"
+
+using namespace imutrace;
+using imutrace::test::EpochSpec;
+using imutrace::test::makeEpochs;
+
+namespace {
+
+ClockFit fit(const imutrace::test::SyntheticEpochs& s, double nominal_rate_hz) {
+  ClockOptions options;
+  options.nominal_rate_hz = nominal_rate_hz;
+  return fitClock(s.epochs_s, options);
+}
+
+double periodErrorPpm(const ClockFit& f, const imutrace::test::SyntheticEpochs& s) {
+  return (f.period_s / s.period_s - 1.0) * 1e6;
+}
+
+void compareDrops(const ClockFit& f, const imutrace::test::SyntheticEpochs& s) {
+  QCOMPARE(f.drops.size(), s.drops.size());
+  for (std::size_t i = 0; i < s.drops.size(); ++i) {
+    QCOMPARE(f.drops[i].before_sample, s.drops[i].before_sample);
+    QCOMPARE(f.drops[i].missing, s.drops[i].missing);
+  }
+  QVERIFY(f.sample_index == s.clock_index);
+}
+
+}  // namespace
+
+class TestClockModel : public QObject {
+  Q_OBJECT
+ private slots:
+  void roundedEpochsWithDriftGiveThePeriodWithin10ppm_data() {
+    QTest::addColumn<double>("rate_hz");
+    QTest::addColumn<double>("drift_ppm");
+    QTest::newRow("100 Hz, +150 ppm") << 100.0 << 150.0;
+    QTest::newRow("100 Hz, -420 ppm") << 100.0 << -420.0;
+    QTest::newRow("25 Hz, +80 ppm") << 25.0 << 80.0;
+    QTest::newRow("12.5 Hz, -35 ppm") << 12.5 << -35.0;
+  }
+  void roundedEpochsWithDriftGiveThePeriodWithin10ppm() {
+    QFETCH(double, rate_hz);
+    QFETCH(double, drift_ppm);
+    EpochSpec spec;
+    spec.rate_hz = rate_hz;
+    spec.drift_ppm = drift_ppm;
+    spec.samples = static_cast<std::size_t>(600 * rate_hz);  // ten minutes
+    const auto s = makeEpochs(spec);
+    const ClockFit f = fit(s, rate_hz);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
+    IMUTRACE_COMPARE_NEAR(f.drift_ppm, drift_ppm, 10.0, 0);
+    QCOMPARE(f.dropped, std::size_t{0});
+    // Rounding to 1 ms is uniform noise of RMS 1/√12 ms.
+    IMUTRACE_COMPARE_NEAR(f.jitter_rms_s * 1e3, 1.0 / std::sqrt(12.0), 0.02, 0);
+  }
+
+  void burstsAreNotMistakenForGaps() {
+    EpochSpec spec;
+    spec.drift_ppm = 210;
+    spec.burst = 4;
+    spec.latency_min_s = 0.004;
+    spec.latency_max_s = 0.025;
+    const auto s = makeEpochs(spec);
+    const ClockFit f = fit(s, 100);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
+    QCOMPARE(f.dropped, std::size_t{0});
+    QVERIFY(f.duplicate_epochs > s.epochs_s.size() / 2);
+    QVERIFY(f.sample_index == s.clock_index);
+  }
+
+  void everyDroppedRunIsFoundWithItsLength() {
+    EpochSpec spec;
+    spec.drift_ppm = -150;
+    spec.jitter_s = 0.0015;
+    spec.drop_runs = {{500, 1}, {1200, 3}, {7000, 7}, {20000, 40}, {20100, 2}, {45000, 1000}};
+    const auto s = makeEpochs(spec);
+    const ClockFit f = fit(s, 100);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
+    compareDrops(f, s);
+    QCOMPARE(f.dropped, std::size_t{1 + 3 + 7 + 40 + 2 + 1000});
+    IMUTRACE_COMPARE_NEAR(f.max_gap_s, 1001 * s.period_s, 1e-6, 0);
+  }
+
+  void lostPacketsInBurstyStreamsAreFound() {
+    EpochSpec spec;
+    spec.drift_ppm = 90;
+    spec.burst = 3;
+    spec.latency_min_s = 0.002;
+    spec.latency_max_s = 0.018;
+    spec.drop_runs = {{300, 3}, {3003, 6}, {9000, 30}, {30000, 3}};
+    const auto s = makeEpochs(spec);
+    const ClockFit f = fit(s, 100);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
+    compareDrops(f, s);
+  }
+
+  void randomDropsOverManySeedsAreAllFoundAndNoneInvented_data() {
+    QTest::addColumn<std::size_t>("burst");
+    QTest::addColumn<double>("jitter_s");
+    QTest::newRow("single samples, 1.5 ms jitter") << std::size_t{1} << 0.0015;
+    QTest::newRow("packets of 3, 2-18 ms late") << std::size_t{3} << 0.0;
+    QTest::newRow("packets of 4, 4-25 ms late") << std::size_t{4} << 0.0;
+  }
+  void randomDropsOverManySeedsAreAllFoundAndNoneInvented() {
+    QFETCH(std::size_t, burst);
+    QFETCH(double, jitter_s);
+    for (unsigned seed = 1; seed <= 20; ++seed) {
+      std::mt19937 rng(seed);
+      EpochSpec spec;
+      spec.seed = seed;
+      spec.samples = 30000;
+      spec.burst = burst;
+      spec.jitter_s = jitter_s;
+      spec.drift_ppm = std::uniform_real_distribution<double>(-500, 500)(rng);
+      if (burst > 1) spec.latency_min_s = burst == 3 ? 0.002 : 0.004, spec.latency_max_s = burst == 3 ? 0.018 : 0.025;
+      // Lost packets: whole packets, at least 300 samples apart, away from both ends.
+      for (std::size_t at = 500 + rng() % 1000; at < spec.samples - 1000; at += 300 + rng() % 3000) {
+        const std::size_t length = burst * (1 + rng() % (burst > 1 ? 5 : 40));
+        spec.drop_runs.emplace_back(at - at % burst, length);
+      }
+      const auto s = makeEpochs(spec);
+      const ClockFit f = fit(s, 100);
+      IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
+      compareDrops(f, s);
+    }
+  }
+
+  void aWrongNominalRateIsOvercomeAndReported() {
+    // The thesis says 25 Hz for the magnetometer; the MetaWear delivered 20 Hz.
+    EpochSpec spec;
+    spec.rate_hz = 20;
+    spec.samples = 6000;
+    const auto s = makeEpochs(spec);
+    const ClockFit f = fit(s, 25);
+    IMUTRACE_COMPARE_NEAR(f.rate_hz(), 20.0, 0, 1e-5);
+    IMUTRACE_COMPARE_NEAR(f.drift_ppm, 250000.0, 100, 0);
+    QCOMPARE(f.dropped, std::size_t{0});
+  }
+
+  void withoutANominalRateTheDataGiveIt() {
+    EpochSpec spec;
+    spec.drift_ppm = 500;
+    spec.round_to_ms = false;
+    spec.jitter_s = 2e-4;
+    spec.drop_runs = {{100, 2}};
+    const auto s = makeEpochs(spec);
+    const ClockFit f = fit(s, 0);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
+    QCOMPARE(f.drift_ppm, 0.0);
+    compareDrops(f, s);
+  }
+
+  void sharedClockKeepsTheRatioOfNominalRates() {
+    // BMI160: accelerometer at 12.5 Hz and gyroscope at 25 Hz on one oscillator.
+    EpochSpec a, g;
+    a.rate_hz = 12.5, g.rate_hz = 25;
+    a.drift_ppm = g.drift_ppm = 300;
+    a.samples = 7500, g.samples = 15000;
+    g.start_epoch_s = a.start_epoch_s - 0.33;
+    g.seed = 2;
+    const auto sa = makeEpochs(a), sg = makeEpochs(g);
+    const std::span<const double> epochs[] = {sa.epochs_s, sg.epochs_s};
+    ClockOptions options[2];
+    options[0].nominal_rate_hz = 12.5;
+    options[1].nominal_rate_hz = 25;
+    ClockFit fits[2];
+    fitSharedClock(epochs, options, fits);
+    IMUTRACE_COMPARE_NEAR(fits[0].period_s / fits[1].period_s, 2.0, 0, 1e-12);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(fits[1], sg), 0.0, 10.0, 0);
+    IMUTRACE_COMPARE_NEAR(fits[1].offset_epoch_s - fits[0].offset_epoch_s, -0.33, 1e-3, 0);
+  }
+
+  void tinyStreamsDoNotBreakIt() {
+    const std::vector<double> none, one{5.0}, two{5.0, 5.01};
+    QVERIFY(!fitClock(none, {}).fitted);
+    QVERIFY(!fitClock(one, {}).fitted);
+    const ClockFit f = fitClock(two, {});
+    QVERIFY(f.fitted);
+    IMUTRACE_COMPARE_NEAR(f.period_s, 0.01, 1e-12, 0);
+    const std::vector<double> same{5.0, 5.0, 5.0};
+    QCOMPARE(fitClock(same, {}).sample_index.size(), std::size_t{3});
+  }
+
+  void backwardJumpsBeyondTheToleranceAreFound() {
+    const std::vector<double> e{1.0, 1.01, 1.02, 1.015, 1.04, 0.5, 1.06};
+    QCOMPARE(firstBackwardJump(e, 0.1).value_or(0), std::size_t{5});
+    QVERIFY(!firstBackwardJump(std::vector<double>{1.0, 1.01, 1.005, 1.02}, 0.1));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestClockModel)
+#include "test_clock_model.moc"
