@@ -153,7 +153,7 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
     if (unit.empty()) return missing("no unit for the " + what + " columns: give it, e.g. --accel-unit g");
     if (!conversion) return missing("unknown unit '" + unit + "' for the " + what);
     if (conversion->quantity != sensorQuantity(kind)) {
-      return missing("unit '" + unit + "' measures " + std::string(quantityName(conversion->quantity)) + ", not what a " +
+      return missing("unit '" + unit + "' measures " + std::string(quantityName(conversion->quantity)) + ", not what the " +
                      what + " measures");
     }
     sensors.push_back({kind, cols, *conversion, unit});

@@ -132,7 +132,7 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
     }
     if (conversion->quantity != sensorQuantity(stream.kind)) {
       return Diagnostic{path, 1, "unit '" + raw_unit + "' measures " + std::string(quantityName(conversion->quantity)) +
-                                     ", not what a " + std::string(sensorKindName(stream.kind)) + " measures"};
+                                     ", not what the " + std::string(sensorKindName(stream.kind)) + " measures"};
     }
   }
   stream.name = name ? name->streamName() : std::string(sensorKindName(stream.kind));

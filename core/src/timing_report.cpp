@@ -90,7 +90,7 @@ std::string formatHealthTable(const std::vector<StreamHealth>& health) {
   for (const auto& h : health) {
     const std::string nominal = h.nominal_rate_hz > 0 ? format("%.3f", h.nominal_rate_hz) : std::string("-");
     out += format("%-14s %8zu %9.3f %9s %10.4f %9.1f %9.3f %7zu %9.3f %6zu %7zu %5zu\n", h.sensor.c_str(), h.samples,
-                  h.duration_s, nominal.c_str(), h.rate_hz, h.drift_ppm, h.jitter_ms, h.dropped, h.max_gap_s,
+                  h.duration_s, nominal.c_str(), h.rate_hz, std::abs(h.drift_ppm) < 0.05 ? 0.0 : h.drift_ppm, h.jitter_ms, h.dropped, h.max_gap_s,
                   h.duplicate_epochs, h.skipped_rows, h.saturated);
   }
   for (const auto& h : health) {

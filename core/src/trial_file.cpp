@@ -141,6 +141,10 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
   if (!doc.contains("sensors") || !doc["sensors"].is_object() || doc["sensors"].empty()) {
     return r.error("sensors", "an object naming at least the accelerometer's file");
   }
+  if (!doc["sensors"].contains("accelerometer")) {
+    // Its first row is time 0 of the trial (conventions.hpp).
+    return Diagnostic{file, lineOfKey(text, "sensors"), "sensors: no accelerometer (required)"};
+  }
   for (const auto& [name, value] : doc["sensors"].items()) {
     SensorSource source;
     if (auto e = readSensor(r, name, value, folder, source)) return *e;
@@ -252,10 +256,6 @@ std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const fs::path& 
 
 Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options) {
   const std::string file = trial.location.string();
-  const auto has = [&](std::string_view name) {
-    return std::any_of(trial.sensors.begin(), trial.sensors.end(), [&](const auto& s) { return s.name == name; });
-  };
-  if (!has("accelerometer")) return Diagnostic{file, lineOfKey(trial.document.dump(), "sensors"), "sensors: no accelerometer (required)"};
   std::vector<SensorStream> streams;
   for (const auto& source : trial.sensors) {
     std::error_code ec;

@@ -1,0 +1,80 @@
+// Generic CSV import: format detection, mapping, a real x-io recording.
+#include <QTest>
+
+#include "imutrace/conventions.hpp"
+#include "imutrace/generic_csv.hpp"
+#include "imutrace/session.hpp"
+#include "test_support.hpp"
+
+using namespace imutrace;
+namespace fs = std::filesystem;
+
+namespace {
+std::string good(const char* name) { return (imutrace::test::testDataRoot() / "good" / name).string(); }
+}  // namespace
+
+class TestGenericCsv : public QObject {
+  Q_OBJECT
+ private slots:
+  void DetectDelimiter_SemicolonWithDecimalComma() {
+    GenericCsvFormat f;
+    f.sensors = {{SensorKind::Accelerometer, {"ax", "ay", "az"}, "g"}, {SensorKind::Gyroscope, {"gx", "gy", "gz"}, "deg/s"}};
+    auto streams = readGenericCsv(good("semicolon_decimal_comma.csv"), f);
+    QVERIFY2(streams.ok(), streams.ok() ? "" : streams.error().str().c_str());
+    QCOMPARE(streams->size(), std::size_t{2});
+    const SensorStream& acc = streams->at(0);
+    QCOMPARE(acc.size(), std::size_t{4});
+    IMUTRACE_COMPARE_NEAR(acc.value(1, 2), 1.01 * kStandardGravity_mps2, 1e-12, 0);
+    IMUTRACE_COMPARE_NEAR(acc.raw_epoch_s[3], 0.03, 1e-15, 0);
+    IMUTRACE_COMPARE_NEAR(streams->at(1).value(2, 2), -0.6 * kPi / 180, 1e-15, 0);
+  }
+
+  void DetectDelimiter_TabWithoutHeaderByColumnNumber() {
+    const GenericCsvFormat f{.time_column = "1",
+                             .time_unit = "ms",
+                             .sensors = {{SensorKind::Accelerometer, {"2", "3", "4"}, "m/s^2"}}};
+    auto streams = readGenericCsv(good("tab_no_header.csv"), f);
+    QVERIFY2(streams.ok(), streams.ok() ? "" : streams.error().str().c_str());
+    const SensorStream& acc = streams->front();
+    QCOMPARE(acc.size(), std::size_t{5});
+    QCOMPARE(acc.value(3, 2), 9.9);
+    IMUTRACE_COMPARE_NEAR(acc.raw_epoch_s[1], 1.010, 1e-15, 0);
+  }
+
+  void MappingDetectedFromHeaderNamesAndUnits() {
+    auto streams = readGenericCsv(good("xio_style_header.csv"));
+    QVERIFY2(streams.ok(), streams.ok() ? "" : streams.error().str().c_str());
+    QCOMPARE(streams->size(), std::size_t{2});
+    QCOMPARE(streams->at(0).kind, SensorKind::Accelerometer);
+    IMUTRACE_COMPARE_NEAR(streams->at(0).value(0, 2), 0.9 * kStandardGravity_mps2, 1e-12, 0);
+    QCOMPARE(streams->at(1).kind, SensorKind::Gyroscope);
+    IMUTRACE_COMPARE_NEAR(streams->at(1).value(0, 0), kPi / 180, 1e-15, 0);
+  }
+
+  void WithoutMappingOrNamesTheMessageSaysWhatToGive() {
+    auto streams = readGenericCsv(good("tab_no_header.csv"));
+    QVERIFY(!streams.ok());
+    QCOMPARE(streams.error().message,
+             std::string("no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "
+                         "--accel-columns 2,3,4 --accel-unit g (columns: 4, no header row)"));
+  }
+
+  void xioRecordingHasNineChannelsAndTimesInSeconds() {
+    IMUTRACE_REQUIRE_SHARED("xio-fusion-sensor-data/sensor_data.csv", file);
+    auto trial = importSingleCsv(file.string());
+    QVERIFY2(trial.ok(), trial.ok() ? "" : trial.error().str().c_str());
+    QCOMPARE(trial->streams.size(), std::size_t{3});
+    const SensorStream* acc = trial->find(SensorKind::Accelerometer);
+    const SensorStream* mag = trial->find(SensorKind::Magnetometer);
+    QCOMPARE(acc->size(), std::size_t{13514});  // SOURCE.md
+    IMUTRACE_COMPARE_NEAR(acc->value(0, 2), 0.9970807 * kStandardGravity_mps2, 1e-12, 0);
+    IMUTRACE_COMPARE_NEAR(mag->value(0, 2), -41.06483e-6, 1e-15, 0);
+    IMUTRACE_COMPARE_NEAR(acc->raw_epoch_s[1], 0.010078907, 1e-15, 0);
+    // SOURCE.md: 135.3 s at about 100 Hz.
+    IMUTRACE_COMPARE_NEAR(acc->duration_s(), 135.3, 0.05, 0);
+    IMUTRACE_COMPARE_NEAR(acc->clock.rate_hz(), 100.0, 0.1, 0);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestGenericCsv)
+#include "test_generic_csv.moc"

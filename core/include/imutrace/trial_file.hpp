@@ -45,6 +45,7 @@ struct TrialFile {
   std::optional<Eigen::Vector3d> reference_final_position_m;
 };
 
+/// Checks the document; `sensors` must name the accelerometer, whose first row is time 0.
 [[nodiscard]] Expected<TrialFile> parseTrialFile(const std::string& json_text, const std::filesystem::path& location);
 [[nodiscard]] Expected<TrialFile> loadTrialFile(const std::string& path);
 
@@ -54,7 +55,7 @@ struct TrialFile {
 /// Writes atomically (see atomic_file.hpp).
 [[nodiscard]] std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const std::filesystem::path& location);
 
-/// Reads the sensor files a trial file names. The accelerometer is required.
+/// Reads the sensor files a trial file names.
 [[nodiscard]] Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options = {});
 
 }  // namespace imutrace
