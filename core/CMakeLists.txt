@@ -9,6 +9,7 @@ add_library(imutrace_core STATIC
   src/metabase.cpp
   src/sensor.cpp
   src/session.cpp
+  src/stream.cpp
   src/timing_report.cpp
   src/trial.cpp
   src/trial_file.cpp

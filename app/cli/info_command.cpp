@@ -34,10 +34,9 @@ std::optional<GenericCsvFormat> csvFormat(const InfoOptions& o) {
   if (o.no_header) f.header = false, given = true;
   if (!o.time_column.empty()) f.time_column = o.time_column, given = true;
   if (!o.time_unit.empty()) f.time_unit = o.time_unit, given = true;
-  for (const auto& [kind, columns, unit] :
-       {std::tuple{SensorKind::Accelerometer, &o.accel_columns, &o.accel_unit},
-        std::tuple{SensorKind::Gyroscope, &o.gyro_columns, &o.gyro_unit},
-        std::tuple{SensorKind::Magnetometer, &o.mag_columns, &o.mag_unit}}) {
+  for (const auto& [kind, columns, unit] : {std::tuple{SensorKind::Accelerometer, &o.accel_columns, &o.accel_unit},
+                                            std::tuple{SensorKind::Gyroscope, &o.gyro_columns, &o.gyro_unit},
+                                            std::tuple{SensorKind::Magnetometer, &o.mag_columns, &o.mag_unit}}) {
     if (columns->empty()) continue;
     f.sensors.push_back({kind, *columns, *unit});
     given = true;
@@ -56,8 +55,10 @@ int runInfo(const InfoOptions& o) {
   if (o.json) {
     nlohmann::json out{{"trials", nlohmann::json::array()}, {"streams", nlohmann::json::array()}};
     for (const auto& trial : *trials) {
-      nlohmann::json t{{"name", trial.name}, {"origin_epoch_ms", std::llround(trial.origin_epoch_s * 1e3)},
-                       {"streams", nlohmann::json::array()}, {"warnings", nlohmann::json::array()}};
+      nlohmann::json t{{"name", trial.name},
+                       {"origin_epoch_ms", std::llround(trial.origin_epoch_s * 1e3)},
+                       {"streams", nlohmann::json::array()},
+                       {"warnings", nlohmann::json::array()}};
       for (const auto& w : trial.warnings) t["warnings"].push_back(w.str());
       for (const auto& h : timingHealth(trial)) {
         auto s = toJson(h);
@@ -90,14 +91,21 @@ std::function<int()> addInfoCommand(CLI::App& app) {
   info->add_flag("--no-header", options->no_header, "Generic CSV: the first row is data");
   info->add_option("--time-column", options->time_column, "Generic CSV: time column, by header name or 1-based number");
   info->add_option("--time-unit", options->time_unit, "Generic CSV: s, ms, us or ns (default: header, else s)");
-  info->add_option("--accel-columns", options->accel_columns, "Generic CSV: accelerometer x,y,z columns")->delimiter(',')->expected(3);
+  info->add_option("--accel-columns", options->accel_columns, "Generic CSV: accelerometer x,y,z columns")
+      ->delimiter(',')
+      ->expected(3);
   info->add_option("--accel-unit", options->accel_unit, "Generic CSV: accelerometer unit, e.g. g or m/s^2");
-  info->add_option("--gyro-columns", options->gyro_columns, "Generic CSV: gyroscope x,y,z columns")->delimiter(',')->expected(3);
+  info->add_option("--gyro-columns", options->gyro_columns, "Generic CSV: gyroscope x,y,z columns")
+      ->delimiter(',')
+      ->expected(3);
   info->add_option("--gyro-unit", options->gyro_unit, "Generic CSV: gyroscope unit, e.g. deg/s or rad/s");
-  info->add_option("--mag-columns", options->mag_columns, "Generic CSV: magnetometer x,y,z columns")->delimiter(',')->expected(3);
+  info->add_option("--mag-columns", options->mag_columns, "Generic CSV: magnetometer x,y,z columns")
+      ->delimiter(',')
+      ->expected(3);
   info->add_option("--mag-unit", options->mag_unit, "Generic CSV: magnetometer unit, e.g. uT or T");
   info->add_option("--backwards-tolerance-ms", options->backwards_tolerance_ms,
-                   "Refuse epochs that step back by more than this")->capture_default_str();
+                   "Refuse epochs that step back by more than this")
+      ->capture_default_str();
   return [options] { return runInfo(*options); };
 }
 

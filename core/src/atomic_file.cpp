@@ -11,7 +11,8 @@ namespace imutrace {
 std::optional<Diagnostic> writeFileAtomically(const std::string& path, std::string_view content) {
   const fs::path target(path);
   std::random_device entropy;
-  const fs::path temporary = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(entropy()));
+  const fs::path temporary =
+      target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(entropy()));
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) return Diagnostic{path, 0, "cannot write beside it (" + temporary.string() + ")"};

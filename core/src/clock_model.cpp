@@ -4,10 +4,12 @@
 #include <cmath>
 #include <deque>
 #include <limits>
-#include <numeric>
 
 namespace imutrace {
 namespace {
+
+/// Values sampled where a median is only a scale or a first guess: enough, and cheap.
+constexpr std::size_t kMedianSamples = 1 << 16;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -16,20 +18,20 @@ double median(std::vector<double> v) {
   return *mid;
 }
 
+/// Samples (or packets) in a window of `window_s`, at least 16.
+std::size_t windowLength(double window_s, double spacing_s) {
+  return std::max<std::size_t>(16, static_cast<std::size_t>(std::ceil(window_s / spacing_s)));
+}
+
 /// Median of (e[i+lag] - e[i]) / lag: robust to bursts (they average out over the lag) and to
 /// drops (they inflate only the few windows that contain one).
 double robustPeriod(std::span<const double> e) {
   const std::size_t n = e.size();
   const std::size_t lag = std::clamp<std::size_t>(n / 20, 1, 200);
+  const std::size_t stride = std::max<std::size_t>(1, (n - lag) / kMedianSamples);
   std::vector<double> steps;
-  steps.reserve(n - lag);
-  for (std::size_t i = 0; i + lag < n; ++i) steps.push_back((e[i + lag] - e[i]) / static_cast<double>(lag));
+  for (std::size_t i = 0; i + lag < n; i += stride) steps.push_back((e[i + lag] - e[i]) / static_cast<double>(lag));
   return median(std::move(steps));
-}
-
-/// Samples (or packets) in a window of `window_s`, at least 16.
-std::size_t windowLength(double window_s, double spacing_s) {
-  return std::max<std::size_t>(16, static_cast<std::size_t>(std::ceil(window_s / spacing_s)));
 }
 
 /// Refines a period guess from the slope of the lower envelope: the minimum of e - j·T over
@@ -42,11 +44,14 @@ double refinePeriod(std::span<const double> e, double period, double window_s) {
     std::vector<double> minima;
     for (std::size_t start = 0; start + length <= e.size(); start += length) {
       double m = std::numeric_limits<double>::infinity();
-      for (std::size_t j = start; j < start + length; ++j) m = std::min(m, (e[j] - e[0]) - static_cast<double>(j) * period);
+      for (std::size_t j = start; j < start + length; ++j)
+        m = std::min(m, (e[j] - e[0]) - static_cast<double>(j) * period);
       minima.push_back(m);
     }
     std::vector<double> slopes;
-    for (std::size_t k = 1; k < minima.size(); ++k) slopes.push_back((minima[k] - minima[k - 1]) / static_cast<double>(length));
+    for (std::size_t k = 1; k < minima.size(); ++k) {
+      slopes.push_back((minima[k] - minima[k - 1]) / static_cast<double>(length));
+    }
     period += median(std::move(slopes));
   }
   return period;
@@ -72,7 +77,7 @@ std::size_t changePoint(std::span<const double> values, double level) {
   return best;
 }
 
-/// Clock indices for a period guess T.
+/// The drops in `e` for a period guess T.
 ///
 /// Samples that share an epoch came in one packet; each packet is represented by its last
 /// sample, whose offset o = e - j·T (j its position in the file) is the packet's latency plus
@@ -81,25 +86,39 @@ std::size_t changePoint(std::span<const double> values, double level) {
 /// mean of the last `window` (already corrected); where they differ by a quarter period, a
 /// change-point fit over the window ahead locates the step (least squares, the level before it
 /// known) and the minima of equally many packets before and after it measure it in whole
-/// periods. A step of less than one period is a false alarm and the scan moves on.
-std::vector<std::int64_t> assignIndices(std::span<const double> e, double period, double window_s) {
+/// periods (latency is one-sided, so the lowest offsets are the clock). A step of less than
+/// one period is a false alarm and the scan moves on. `offset` is a workspace.
+std::vector<ClockDrop> findDrops(std::span<const double> e, double period, double window_s,
+                                 std::vector<double>& offset) {
   const std::size_t n = e.size();
-  std::vector<std::size_t> last_of_packet;  // file position of each packet's last sample
-  for (std::size_t j = 1; j <= n; ++j)
-    if (j == n || e[j] != e[j - 1]) last_of_packet.push_back(j - 1);
-  const std::size_t packets = last_of_packet.size();
-  const double samples_per_packet = static_cast<double>(n) / static_cast<double>(packets);
-  const std::size_t window = windowLength(window_s, period * samples_per_packet);
-  std::vector<double> offset(packets);  // o, relative to e[0]
+  std::vector<std::size_t> packet_start;  // left empty when every sample has its own epoch
+  for (std::size_t j = 1; j < n; ++j) {
+    if (e[j] == e[j - 1]) {
+      packet_start.push_back(0);
+      for (std::size_t k = 1; k < n; ++k)
+        if (e[k] != e[k - 1]) packet_start.push_back(k);
+      break;
+    }
+  }
+  const std::size_t packets = packet_start.empty() ? n : packet_start.size();
+  const auto firstSample = [&](std::size_t p) { return packet_start.empty() ? p : packet_start[p]; };
+  const auto lastSample = [&](std::size_t p) { return p + 1 < packets ? firstSample(p + 1) - 1 : n - 1; };
+  const std::size_t window = windowLength(window_s, period * static_cast<double>(n) / static_cast<double>(packets));
+  offset.resize(packets);
   for (std::size_t p = 0; p < packets; ++p) {
-    const std::size_t j = last_of_packet[p];
+    const std::size_t j = lastSample(p);
     offset[p] = (e[j] - e[0]) - static_cast<double>(j) * period;
   }
-  std::vector<double> prefix(packets + 1, 0.0);  // prefix sums of the uncorrected offsets
-  for (std::size_t p = 0; p < packets; ++p) prefix[p + 1] = prefix[p] + offset[p];
 
-  std::vector<std::int64_t> missing_before(packets, 0);  // per packet
-  std::int64_t missing = 0;
+  // Running sum of the uncorrected offsets over [ahead_begin, ahead_end); both only advance.
+  std::size_t ahead_begin = 0, ahead_end = 0;
+  double ahead_sum = 0;
+  const auto aheadMean = [&](std::size_t p) {
+    const std::size_t end = std::min(packets, p + window);
+    for (; ahead_end < end; ++ahead_end) ahead_sum += offset[ahead_end];
+    for (; ahead_begin < p; ++ahead_begin) ahead_sum -= offset[ahead_begin];
+    return ahead_sum / static_cast<double>(ahead_end - ahead_begin);
+  };
   std::deque<double> behind;  // corrected offsets of the last `window` packets
   double behind_sum = 0;
   const auto pushBehind = [&](double corrected) {
@@ -107,112 +126,121 @@ std::vector<std::int64_t> assignIndices(std::span<const double> e, double period
     behind_sum += corrected;
     if (behind.size() > window) behind_sum -= behind.front(), behind.pop_front();
   };
-  std::size_t quiet_until = 0;  // after a false alarm, no new alarm before this packet
-  for (std::size_t p = 0; p < packets; ++p) {
-    if (p > 0 && p >= quiet_until) {
+
+  std::vector<ClockDrop> drops;
+  std::int64_t missing = 0;
+  std::size_t quiet_until = 1;  // after a false alarm, no new alarm before this packet
+  pushBehind(offset[0]);
+  for (std::size_t p = 1; p < packets; ++p) {
+    const double shift = static_cast<double>(missing) * period;
+    const double level = behind_sum / static_cast<double>(behind.size());
+    if (p >= quiet_until && aheadMean(p) - shift - level > 0.25 * period) {
       const std::size_t end = std::min(packets, p + window);
-      const double shift = static_cast<double>(missing) * period;
-      const double ahead_mean = (prefix[end] - prefix[p]) / static_cast<double>(end - p) - shift;
-      const double level = behind_sum / static_cast<double>(behind.size());
-      if (ahead_mean - level > 0.25 * period) {
-        const std::size_t best = changePoint(std::span(offset).subspan(p, end - p), shift + level) + p;
-        // Latency is one-sided, so the lowest offsets are the clock: the step is measured between
-        // the minima of equally many packets just before and just after the change point.
-        const std::size_t probe = window;
-        const std::size_t probe_end = std::min(packets, best + probe);
-        double post_min = std::numeric_limits<double>::infinity(), pre_min = post_min;
-        double pre_max = -post_min;
-        for (std::size_t q = best; q < probe_end; ++q) post_min = std::min(post_min, offset[q] - shift);
-        for (std::size_t q = best > probe ? best - probe : 0; q < best; ++q) {
-          const double corrected = offset[q] - static_cast<double>(q < p ? missing_before[q] : missing) * period;
-          pre_min = std::min(pre_min, corrected);
-          pre_max = std::max(pre_max, corrected);
-        }
-        // Near the end fewer packets follow: then only a step beyond what latency did before counts.
-        const bool enough_evidence =
-            probe_end - best >= probe || post_min - pre_min > (pre_max - pre_min) + 0.5 * period;
-        const std::int64_t step = enough_evidence && best > 0 ? std::llround((post_min - pre_min) / period) : 0;
-        if (step >= 1) {
-          // Packets from p up to the change point keep the current count.
-          for (; p < best; ++p) {
-            missing_before[p] = missing;
-            pushBehind(offset[p] - shift);
-          }
-          missing += step;
-        } else {
-          quiet_until = p + std::max<std::size_t>(1, window / 2);
-        }
+      const std::size_t best = p + changePoint(std::span(offset).subspan(p, end - p), shift + level);
+      // Equally many packets before and after the change point; those before p are corrected.
+      const std::size_t probe_end = std::min(packets, best + window);
+      double post_min = std::numeric_limits<double>::infinity(), pre_min = post_min, pre_max = -post_min;
+      for (std::size_t q = best; q < probe_end; ++q) post_min = std::min(post_min, offset[q] - shift);
+      for (std::size_t q = best > window ? best - window : 0; q < best; ++q) {
+        const double corrected = q < p ? behind[behind.size() - (p - q)] : offset[q] - shift;
+        pre_min = std::min(pre_min, corrected);
+        pre_max = std::max(pre_max, corrected);
+      }
+      // Near the end fewer packets follow: then only a step beyond what latency did before counts.
+      const bool enough_evidence =
+          probe_end - best >= window || post_min - pre_min > (pre_max - pre_min) + 0.5 * period;
+      const std::int64_t step = enough_evidence ? std::llround((post_min - pre_min) / period) : 0;
+      if (step >= 1) {
+        for (; p < best; ++p) pushBehind(offset[p] - shift);
+        missing += step;
+        drops.push_back({firstSample(best), step});
+      } else {
+        quiet_until = p + std::max<std::size_t>(1, window / 2);
       }
     }
-    missing_before[p] = missing;
     pushBehind(offset[p] - static_cast<double>(missing) * period);
   }
+  return drops;
+}
 
-  std::vector<std::int64_t> index(n);
-  std::size_t p = 0;
-  for (std::size_t j = 0; j < n; ++j) {
-    index[j] = static_cast<std::int64_t>(j) + missing_before[p];
-    if (j == last_of_packet[p]) ++p;
+/// Calls f(i, k) for every `stride`-th sample i with its clock index k, given the drops.
+template <typename F>
+void forEachIndex(std::size_t n, const std::vector<ClockDrop>& drops, F&& f, std::size_t stride = 1) {
+  std::int64_t missing = 0;
+  auto next = drops.begin();
+  for (std::size_t i = 0; i < n; i += stride) {
+    for (; next != drops.end() && next->before_sample <= i; ++next) missing += next->missing;
+    f(i, static_cast<std::int64_t>(i) + missing);
   }
-  return index;
+}
+
+bool sameDrops(const std::vector<ClockDrop>& a, const std::vector<ClockDrop>& b) {
+  return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const ClockDrop& x, const ClockDrop& y) {
+    return x.before_sample == y.before_sample && x.missing == y.missing;
+  });
 }
 
 struct GroupMember {
   std::span<const double> epochs;
   double unit_period = 0;  ///< regressor scale: nominal period (or the robust estimate)
   double guess_period = 0;
-  std::vector<std::int64_t> index;
-  std::vector<double> weight;
+  std::vector<ClockDrop> drops;
   double offset_rel = 0;  ///< fitted epoch of index 0, relative to epochs[0]
 };
 
-/// Robust joint line fit e - e0 = b_m + c · index · unit_period_m (Huber IRLS); returns c.
+/// Robust joint line fit e - e0 = b_m + c · index · unit_period_m; returns c. Huber IRLS: the
+/// weights follow from the residuals of the previous iteration and are recomputed on the fly,
+/// the scale from the median absolute residual of an evenly spread subsample. Sums are of
+/// values taken relative to each member's middle sample, so one pass gives the moments.
 double fitLines(std::vector<GroupMember>& members) {
   double c = 1.0;
-  for (auto& m : members) m.weight.assign(m.epochs.size(), 1.0);
-  for (int iteration = 0; iteration < 6; ++iteration) {
+  double huber = 0;  // 0: ordinary least squares in the first iteration
+  std::vector<double> sampled;
+  for (int iteration = 0; iteration < 3; ++iteration) {
+    const double previous_c = c;
     double sxy = 0, sxx = 0;
-    std::vector<double> mean_u(members.size()), mean_e(members.size());
-    for (std::size_t g = 0; g < members.size(); ++g) {
-      const auto& m = members[g];
-      double sw = 0, su = 0, se = 0;
-      for (std::size_t i = 0; i < m.epochs.size(); ++i) {
-        const double u = static_cast<double>(m.index[i]) * m.unit_period;
-        sw += m.weight[i];
-        su += m.weight[i] * u;
-        se += m.weight[i] * (m.epochs[i] - m.epochs[0]);
-      }
-      mean_u[g] = su / sw;
-      mean_e[g] = se / sw;
-      for (std::size_t i = 0; i < m.epochs.size(); ++i) {
-        const double du = static_cast<double>(m.index[i]) * m.unit_period - mean_u[g];
-        sxy += m.weight[i] * du * ((m.epochs[i] - m.epochs[0]) - mean_e[g]);
-        sxx += m.weight[i] * du * du;
-      }
+    std::vector<double> mean_u, mean_e;  // per member, relative to its middle sample
+    for (const GroupMember& m : members) {
+      const std::span<const double> e = m.epochs;
+      const std::size_t mid = e.size() / 2;
+      const double u_mid = static_cast<double>(static_cast<std::int64_t>(mid)) * m.unit_period;
+      const double e_mid = e[mid] - e[0];
+      const double previous_offset = m.offset_rel;
+      double sw = 0, su = 0, se = 0, suu = 0, sue = 0;
+      forEachIndex(e.size(), m.drops, [&](std::size_t i, std::int64_t k) {
+        const double u = static_cast<double>(k) * m.unit_period;
+        const double y = e[i] - e[0];
+        const double r = std::abs(y - (previous_offset + previous_c * u));
+        const double w = (huber <= 0 || r <= huber) ? 1.0 : huber / r;
+        const double du = u - u_mid, dy = y - e_mid;
+        sw += w, su += w * du, se += w * dy, suu += w * du * du, sue += w * du * dy;
+      });
+      mean_u.push_back(su / sw);
+      mean_e.push_back(se / sw);
+      sxx += suu - su * su / sw;
+      sxy += sue - su * se / sw;
     }
     c = sxx > 0 ? sxy / sxx : 1.0;
-    std::vector<double> abs_residuals;
+    sampled.clear();
     for (std::size_t g = 0; g < members.size(); ++g) {
-      auto& m = members[g];
-      m.offset_rel = mean_e[g] - c * mean_u[g];
-      for (std::size_t i = 0; i < m.epochs.size(); ++i) {
-        const double fitted = m.offset_rel + c * static_cast<double>(m.index[i]) * m.unit_period;
-        abs_residuals.push_back(std::abs((m.epochs[i] - m.epochs[0]) - fitted));
-      }
+      GroupMember& m = members[g];
+      const std::span<const double> e = m.epochs;
+      const std::size_t mid = e.size() / 2;
+      m.offset_rel = (e[mid] - e[0]) + mean_e[g] - c * (static_cast<double>(mid) * m.unit_period + mean_u[g]);
+      const std::size_t stride = std::max<std::size_t>(1, e.size() / kMedianSamples);
+      forEachIndex(
+          e.size(), m.drops,
+          [&](std::size_t i, std::int64_t k) {
+            sampled.push_back(std::abs((e[i] - e[0]) - (m.offset_rel + c * static_cast<double>(k) * m.unit_period)));
+          },
+          stride);
     }
-    const double sigma = 1.4826 * median(abs_residuals);
-    const double huber = 1.345 * sigma;
-    std::size_t k = 0;
-    for (auto& m : members)
-      for (double& w : m.weight) {
-        const double r = abs_residuals[k++];
-        w = (huber <= 0 || r <= huber) ? 1.0 : huber / r;
-      }
+    huber = 1.345 * 1.4826 * median(sampled);
   }
   return c;
 }
 
-ClockFit summarise(const GroupMember& m, double period, double nominal_period, bool has_nominal) {
+ClockFit summarise(GroupMember& m, double period, double nominal_period, bool has_nominal) {
   ClockFit fit;
   const std::span<const double> e = m.epochs;
   fit.fitted = true;
@@ -220,22 +248,21 @@ ClockFit summarise(const GroupMember& m, double period, double nominal_period, b
   fit.period_s = period;
   fit.offset_epoch_s = e[0] + m.offset_rel;
   fit.drift_ppm = has_nominal ? (period / nominal_period - 1.0) * 1e6 : 0.0;
-  fit.sample_index = m.index;
   double sum_sq = 0;
-  for (std::size_t i = 0; i < e.size(); ++i) {
-    const double r = (e[i] - e[0]) - (m.offset_rel + static_cast<double>(m.index[i]) * period);
+  forEachIndex(e.size(), m.drops, [&](std::size_t i, std::int64_t k) {
+    const double r = (e[i] - e[0]) - (m.offset_rel + static_cast<double>(k) * period);
     sum_sq += r * r;
-    if (i == 0) continue;
-    const std::int64_t step = m.index[i] - m.index[i - 1];
-    fit.max_gap_s = std::max(fit.max_gap_s, static_cast<double>(step) * period);
-    if (step > 1) {
-      fit.drops.push_back({i, step - 1});
-      fit.dropped += static_cast<std::size_t>(step - 1);
-    }
-    if (e[i] == e[i - 1]) ++fit.duplicate_epochs;
-    if (e[i] < e[i - 1]) ++fit.backward_steps;
-  }
+    if (i > 0 && e[i] == e[i - 1]) ++fit.duplicate_epochs;
+    if (i > 0 && e[i] < e[i - 1]) ++fit.backward_steps;
+  });
   fit.jitter_rms_s = std::sqrt(sum_sq / static_cast<double>(e.size()));
+  std::int64_t longest = 0;
+  for (const ClockDrop& d : m.drops) {
+    fit.dropped += static_cast<std::size_t>(d.missing);
+    longest = std::max(longest, d.missing);
+  }
+  fit.max_gap_s = static_cast<double>(longest + 1) * period;
+  fit.drops = std::move(m.drops);
   return fit;
 }
 
@@ -244,29 +271,36 @@ ClockFit trivialFit(std::span<const double> e, double nominal_period) {
   fit.nominal_period_s = nominal_period;
   fit.period_s = nominal_period;
   fit.offset_epoch_s = e.empty() ? 0.0 : e[0];
-  fit.sample_index.assign(e.size(), 0);
   return fit;
 }
 
-/// Alternates index assignment and the joint line fit until the indices settle.
-void fitGroup(std::vector<GroupMember>& members, double window_s, std::vector<double>& periods) {
+/// Alternates drop finding and the joint line fit until the drops settle.
+std::vector<double> fitGroup(std::vector<GroupMember>& members, double window_s) {
   double c = 1.0;
+  std::vector<double> workspace;
   for (int round = 0; round < 4; ++round) {
-    bool changed = false;
+    bool changed = round == 0;
     for (auto& m : members) {
       const double period = round == 0 ? refinePeriod(m.epochs, m.guess_period, window_s) : c * m.unit_period;
-      auto index = assignIndices(m.epochs, period, window_s);
-      changed = changed || index != m.index;
-      m.index = std::move(index);
+      auto drops = findDrops(m.epochs, period, window_s, workspace);
+      changed = changed || !sameDrops(drops, m.drops);
+      m.drops = std::move(drops);
     }
     if (!changed) break;
     c = fitLines(members);
   }
-  periods.clear();
+  std::vector<double> periods;
   for (const auto& m : members) periods.push_back(c * m.unit_period);
+  return periods;
 }
 
 }  // namespace
+
+std::vector<std::int64_t> ClockFit::sampleIndices(std::size_t samples) const {
+  std::vector<std::int64_t> index(samples);
+  forEachIndex(samples, drops, [&](std::size_t i, std::int64_t k) { index[i] = k; });
+  return index;
+}
 
 ClockFit fitClock(std::span<const double> epochs_s, const ClockOptions& options) {
   const std::span<const double> e[] = {epochs_s};
@@ -275,45 +309,38 @@ ClockFit fitClock(std::span<const double> epochs_s, const ClockOptions& options)
   return fit;
 }
 
-void fitSharedClock(std::span<const std::span<const double>> epochs_s,
-                    std::span<const ClockOptions> options, std::span<ClockFit> fits) {
-  struct Prepared {
-    double nominal_period = 0;
-    double guess = 0;
-    bool has_nominal = false;
-  };
-  std::vector<Prepared> prepared(epochs_s.size());
+void fitSharedClock(std::span<const std::span<const double>> epochs_s, std::span<const ClockOptions> options,
+                    std::span<ClockFit> fits) {
   std::vector<GroupMember> shared;
   std::vector<std::size_t> shared_ids;
+  std::vector<double> nominal_periods(epochs_s.size());
   for (std::size_t s = 0; s < epochs_s.size(); ++s) {
     const auto e = epochs_s[s];
-    Prepared& p = prepared[s];
-    p.has_nominal = options[s].nominal_rate_hz > 0;
+    const bool has_nominal = options[s].nominal_rate_hz > 0;
     const double estimate = e.size() >= 2 ? robustPeriod(e) : 0.0;
-    p.nominal_period = p.has_nominal ? 1.0 / options[s].nominal_rate_hz : estimate;
+    const double nominal = has_nominal ? 1.0 / options[s].nominal_rate_hz : estimate;
+    nominal_periods[s] = nominal;
     // A file name can state a rate the device did not deliver; then the data win as first guess.
-    p.guess = (estimate > 0 && std::abs(estimate / p.nominal_period - 1.0) > 0.02) ? estimate : p.nominal_period;
-    if (e.size() < 2 || p.guess <= 0) {
-      fits[s] = trivialFit(e, p.nominal_period);
+    const double guess = (estimate > 0 && std::abs(estimate / nominal - 1.0) > 0.02) ? estimate : nominal;
+    if (e.size() < 2 || guess <= 0) {
+      fits[s] = trivialFit(e, nominal);
       continue;
     }
-    GroupMember m{e, p.nominal_period, p.guess, {}, {}, 0};
-    if (p.has_nominal) {
+    GroupMember m{e, nominal, guess, {}, 0};
+    if (has_nominal) {
       shared.push_back(std::move(m));
       shared_ids.push_back(s);
-    } else {
-      std::vector<GroupMember> alone{std::move(m)};
-      std::vector<double> periods;
-      fitGroup(alone, options[s].envelope_window_s, periods);
-      fits[s] = summarise(alone[0], periods[0], p.nominal_period, false);
+      continue;
     }
+    std::vector<GroupMember> alone;
+    alone.push_back(std::move(m));
+    const double period = fitGroup(alone, options[s].envelope_window_s).front();
+    fits[s] = summarise(alone.front(), period, nominal, false);
   }
   if (shared.empty()) return;
-  std::vector<double> periods;
-  fitGroup(shared, options[shared_ids[0]].envelope_window_s, periods);
+  const std::vector<double> periods = fitGroup(shared, options[shared_ids.front()].envelope_window_s);
   for (std::size_t g = 0; g < shared.size(); ++g) {
-    const Prepared& p = prepared[shared_ids[g]];
-    fits[shared_ids[g]] = summarise(shared[g], periods[g], p.nominal_period, true);
+    fits[shared_ids[g]] = summarise(shared[g], periods[g], nominal_periods[shared_ids[g]], true);
   }
 }
 

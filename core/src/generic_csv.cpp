@@ -92,7 +92,8 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
   std::vector<std::size_t> sniff_numbers;
   LineReader::Line line;
   while (sniff.size() < kSniffLines && reader.next(line)) {
-    if (line.too_long) return Diagnostic{path, line.number, "line longer than 1 MiB: this is not a CSV of sensor samples"};
+    if (line.too_long)
+      return Diagnostic{path, line.number, "line longer than 1 MiB: this is not a CSV of sensor samples"};
     if (detail::trim(line.text).empty()) continue;
     sniff.emplace_back(line.text);
     sniff_numbers.push_back(line.number);
@@ -119,8 +120,9 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
   }
   const std::size_t header_line = has_header ? sniff_numbers[0] : 0;
   const auto missing = [&](const std::string& what) {
-    return Diagnostic{path, header_line, what + " (columns: " + std::to_string(columns) +
-                                             (has_header ? ", header found" : ", no header row") + ")"};
+    return Diagnostic{
+        path, header_line,
+        what + " (columns: " + std::to_string(columns) + (has_header ? ", header found" : ", no header row") + ")"};
   };
 
   // Time column and unit.
@@ -146,15 +148,16 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
 
   // Sensor columns: given, or detected from header names.
   std::vector<MappedSensor> sensors;
-  const auto addSensor = [&](SensorKind kind, std::array<std::size_t, 3> cols, std::string unit) -> std::optional<Diagnostic> {
+  const auto addSensor = [&](SensorKind kind, std::array<std::size_t, 3> cols,
+                             std::string unit) -> std::optional<Diagnostic> {
     if (unit.empty() && has_header) unit = header.units[cols[0]];
     const auto conversion = unitConversion(unit);
     const std::string what = std::string(sensorKindName(kind));
     if (unit.empty()) return missing("no unit for the " + what + " columns: give it, e.g. --accel-unit g");
     if (!conversion) return missing("unknown unit '" + unit + "' for the " + what);
     if (conversion->quantity != sensorQuantity(kind)) {
-      return missing("unit '" + unit + "' measures " + std::string(quantityName(conversion->quantity)) + ", not what the " +
-                     what + " measures");
+      return missing("unit '" + unit + "' measures " + std::string(quantityName(conversion->quantity)) +
+                     ", not what the " + what + " measures");
     }
     sensors.push_back({kind, cols, *conversion, unit});
     return std::nullopt;
@@ -176,7 +179,8 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
       for (std::size_t c = 0; c < columns; ++c) {
         const std::string l = detail::lowercase(header.names[c]);
         const int axis = axisOfLabel(l);
-        if (axis >= 0 && kindOfLabel(l) == kind && !cols[static_cast<std::size_t>(axis)]) cols[static_cast<std::size_t>(axis)] = c;
+        if (axis >= 0 && kindOfLabel(l) == kind && !cols[static_cast<std::size_t>(axis)])
+          cols[static_cast<std::size_t>(axis)] = c;
       }
       if (cols[0] && cols[1] && cols[2]) {
         if (auto error = addSensor(kind, {*cols[0], *cols[1], *cols[2]}, "")) return *error;
@@ -184,8 +188,9 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
     }
   }
   if (sensors.empty()) {
-    return missing("no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "
-                   "--accel-columns 2,3,4 --accel-unit g");
+    return missing(
+        "no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "
+        "--accel-columns 2,3,4 --accel-unit g");
   }
 
   std::vector<SensorStream> streams(sensors.size());
@@ -223,15 +228,16 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
       for (std::size_t a = 0; a < 3; ++a) {
         const std::size_t c = sensors[s].columns[a];
         if (!parse(fields[c], row[3 * s + a])) {
-          skip(number, "column " + std::to_string(c + 1) + " is not a finite number: '" + detail::excerpt(fields[c]) + "'");
+          skip(number,
+               "column " + std::to_string(c + 1) + " is not a finite number: '" + detail::excerpt(fields[c]) + "'");
           return;
         }
       }
     }
     for (std::size_t s = 0; s < sensors.size(); ++s) {
       SensorStream& stream = streams[s];
+      stream.provenance.lines.append(stream.raw_epoch_s.size(), static_cast<std::uint32_t>(number));
       stream.raw_epoch_s.push_back(t * time_conversion->scale);
-      stream.provenance.line_of_sample.push_back(static_cast<std::uint32_t>(number));
       for (std::size_t a = 0; a < 3; ++a) {
         stream.values.push_back(sensors[s].conversion.scale * row[3 * s + a] + sensors[s].conversion.offset);
       }
@@ -248,7 +254,9 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
   if (reader.readError()) return Diagnostic{path, 0, "read error"};
   if (streams.front().raw_epoch_s.empty()) {
     std::string message = "no usable rows";
-    if (!examples.empty()) message += " (first problem: line " + std::to_string(examples.front().line) + ": " + examples.front().message + ")";
+    if (!examples.empty())
+      message +=
+          " (first problem: line " + std::to_string(examples.front().line) + ": " + examples.front().message + ")";
     return Diagnostic{path, 0, message};
   }
   for (auto& stream : streams) {

@@ -15,8 +15,8 @@ bool isDigits(std::string_view s) {
 
 /// "2019-09-14T13.41.43.335": MetaBase's start time in file names.
 bool isStartTime(std::string_view s) {
-  return s.size() == 23 && s[4] == '-' && s[7] == '-' && s[10] == 'T' && s[13] == '.' && s[16] == '.' &&
-         s[19] == '.' && isDigits(s.substr(0, 4)) && isDigits(s.substr(20, 3));
+  return s.size() == 23 && s[4] == '-' && s[7] == '-' && s[10] == 'T' && s[13] == '.' && s[16] == '.' && s[19] == '.' &&
+         isDigits(s.substr(0, 4)) && isDigits(s.substr(20, 3));
 }
 
 bool isMacAddress(std::string_view s) {
@@ -127,12 +127,14 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
   }
   if (stream.kind != SensorKind::Other) {
     if (!conversion) {
-      return Diagnostic{path, 1, "unknown unit '" + raw_unit + "' for the " + std::string(sensorKindName(stream.kind)) +
-                                     " (known: g, m/s^2, deg/s, rad/s, T, uT, Pa, hPa, C, K and others)"};
+      return Diagnostic{path, 1,
+                        "unknown unit '" + raw_unit + "' for the " + std::string(sensorKindName(stream.kind)) +
+                            " (known: g, m/s^2, deg/s, rad/s, T, uT, Pa, hPa, C, K and others)"};
     }
     if (conversion->quantity != sensorQuantity(stream.kind)) {
-      return Diagnostic{path, 1, "unit '" + raw_unit + "' measures " + std::string(quantityName(conversion->quantity)) +
-                                     ", not what the " + std::string(sensorKindName(stream.kind)) + " measures"};
+      return Diagnostic{path, 1,
+                        "unit '" + raw_unit + "' measures " + std::string(quantityName(conversion->quantity)) +
+                            ", not what the " + std::string(sensorKindName(stream.kind)) + " measures"};
     }
   }
   stream.name = name ? name->streamName() : std::string(sensorKindName(stream.kind));
@@ -154,24 +156,32 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
 
   const std::size_t columns = header.size();
   const std::size_t channels = columns - 3;
+  // Reserve for the shortest plausible rows: untouched reserved pages cost no memory, while
+  // growing by copies would touch every page several times.
+  std::error_code size_error;
+  const auto file_bytes = std::filesystem::file_size(path, size_error);
+  const std::size_t max_rows = size_error ? 0 : static_cast<std::size_t>(file_bytes / (4 * columns + 8));
+  stream.raw_epoch_s.reserve(max_rows);
+  stream.values.reserve(max_rows * channels);
   std::array<std::string_view, 3 + kMaxValueColumns + 1> fields;
   const auto skip = [&](std::size_t line_number, std::string message) {
-    if (prov.skipped_rows++ < options.reported_rows) prov.skipped_examples.push_back({path, line_number, std::move(message)});
+    if (prov.skipped_rows++ < options.reported_rows)
+      prov.skipped_examples.push_back({path, line_number, std::move(message)});
   };
   while (reader.next(line)) {
     if (line.too_long) {
       skip(line.number, "line longer than " + std::to_string(detail::LineReader::kMaxLineBytes) + " bytes");
       continue;
     }
-    std::string_view rest = line.text;
-    if (detail::trim(rest).empty()) continue;  // blank lines, e.g. at the end
-    std::size_t found = 0;
-    for (;;) {
-      const std::size_t at = rest.find(',');
-      if (found < fields.size()) fields[found] = rest.substr(0, at);
+    const std::string_view text = line.text;
+    if (detail::trim(text).empty()) continue;  // blank lines, e.g. at the end
+    // One pass over the characters splits the row (faster than a search per field).
+    std::size_t found = 0, field_start = 0;
+    for (std::size_t i = 0; i <= text.size(); ++i) {
+      if (i < text.size() && text[i] != ',') continue;
+      if (found < fields.size()) fields[found] = text.substr(field_start, i - field_start);
       ++found;
-      if (at == std::string_view::npos) break;
-      rest.remove_prefix(at + 1);
+      field_start = i + 1;
     }
     if (found != columns) {
       skip(line.number, "expected " + std::to_string(columns) + " fields, found " + std::to_string(found));
@@ -198,15 +208,16 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
       stream.values.resize(before);
       continue;
     }
+    prov.lines.append(stream.raw_epoch_s.size(), static_cast<std::uint32_t>(line.number));
     stream.raw_epoch_s.push_back(epoch_ms * 1e-3);
-    prov.line_of_sample.push_back(static_cast<std::uint32_t>(line.number));
   }
   if (reader.readError()) return Diagnostic{path, 0, "read error"};
   if (stream.raw_epoch_s.empty()) {
     std::string message = "no usable rows";
     if (!prov.skipped_examples.empty()) {
       message += " (" + std::to_string(prov.skipped_rows) + " skipped; first: line " +
-                 std::to_string(prov.skipped_examples.front().line) + ": " + prov.skipped_examples.front().message + ")";
+                 std::to_string(prov.skipped_examples.front().line) + ": " + prov.skipped_examples.front().message +
+                 ")";
     }
     return Diagnostic{path, 0, message};
   }

@@ -28,12 +28,18 @@ std::optional<SensorKind> sensorKindFromName(std::string_view name) {
 
 Quantity sensorQuantity(SensorKind kind) {
   switch (kind) {
-    case SensorKind::Accelerometer: return Quantity::Acceleration;
-    case SensorKind::Gyroscope: return Quantity::AngularRate;
-    case SensorKind::Magnetometer: return Quantity::MagneticField;
-    case SensorKind::Pressure: return Quantity::Pressure;
-    case SensorKind::Temperature: return Quantity::Temperature;
-    case SensorKind::Other: break;
+    case SensorKind::Accelerometer:
+      return Quantity::Acceleration;
+    case SensorKind::Gyroscope:
+      return Quantity::AngularRate;
+    case SensorKind::Magnetometer:
+      return Quantity::MagneticField;
+    case SensorKind::Pressure:
+      return Quantity::Pressure;
+    case SensorKind::Temperature:
+      return Quantity::Temperature;
+    case SensorKind::Other:
+      break;
   }
   return Quantity::Other;
 }
@@ -41,11 +47,15 @@ Quantity sensorQuantity(SensorKind kind) {
 int clockGroup(SensorKind kind) {
   switch (kind) {
     case SensorKind::Accelerometer:
-    case SensorKind::Gyroscope: return 0;  // BMI160
-    case SensorKind::Magnetometer: return 1;  // BMM150
+    case SensorKind::Gyroscope:
+      return 0;  // BMI160
+    case SensorKind::Magnetometer:
+      return 1;  // BMM150
     case SensorKind::Pressure:
-    case SensorKind::Temperature: return 2;  // BMP280 / BME280
-    case SensorKind::Other: break;
+    case SensorKind::Temperature:
+      return 2;  // BMP280 / BME280
+    case SensorKind::Other:
+      break;
   }
   return 3;
 }

@@ -113,9 +113,9 @@ Expected<std::vector<Trial>> importInputs(const std::vector<std::string>& paths,
     trials.push_back(std::move(*trial));
   }
   if (trials.empty()) {
-    return Diagnostic{paths.empty() ? std::string() : paths.front(), 0,
-                      "no MetaBase exports or CSV files found (" + std::to_string(scan->ignored.size()) +
-                          " other files ignored)"};
+    return Diagnostic{
+        paths.empty() ? std::string() : paths.front(), 0,
+        "no MetaBase exports or CSV files found (" + std::to_string(scan->ignored.size()) + " other files ignored)"};
   }
   return trials;
 }

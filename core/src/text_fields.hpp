@@ -29,8 +29,40 @@ inline void splitFields(std::string_view line, char delimiter, std::vector<std::
   }
 }
 
+/// Plain decimals of at most 15 significant digits ("-0.715", "1568482903468"), the form sensor
+/// logs write, without from_chars: mantissa and power of ten are exact doubles, so one correctly
+/// rounded division gives the correctly rounded value (Clinger's fast path). False for anything
+/// else, which then goes the general way.
+inline bool parsePlainDecimal(std::string_view s, double& out) {
+  static constexpr double kPowersOfTen[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                            1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
+  std::size_t i = 0;
+  const bool negative = !s.empty() && s[0] == '-';
+  if (negative) i = 1;
+  std::uint64_t mantissa = 0;
+  int digits = 0, fraction_digits = 0;
+  bool point = false;
+  for (; i < s.size(); ++i) {
+    const char c = s[i];
+    if (c >= '0' && c <= '9') {
+      mantissa = mantissa * 10 + static_cast<std::uint64_t>(c - '0');
+      ++digits;
+      fraction_digits += point ? 1 : 0;
+    } else if (c == '.' && !point) {
+      point = true;
+    } else {
+      return false;
+    }
+  }
+  if (digits == 0 || digits > 15) return false;
+  const double value = static_cast<double>(mantissa) / kPowersOfTen[fraction_digits];
+  out = negative ? -value : value;
+  return true;
+}
+
 /// A finite decimal number filling the whole of `s` (leading '+' allowed); false otherwise.
 inline bool parseNumber(std::string_view s, double& out) {
+  if (parsePlainDecimal(s, out)) return true;
   if (!s.empty() && s.front() == '+') s.remove_prefix(1);
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(s.data(), end, out);

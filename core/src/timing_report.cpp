@@ -34,9 +34,10 @@ StreamHealth streamHealth(const SensorStream& s) {
   h.saturated = s.saturated;
 
   if (c.fitted && c.period_s > 0 && c.jitter_rms_s > 0.25 * c.period_s) {
-    h.warnings.push_back(format("epoch jitter %.1f ms is over a quarter of the %.1f ms sample period: only the "
-                                "corrected times are fit for integration",
-                                h.jitter_ms, c.period_s * 1e3));
+    h.warnings.push_back(
+        format("epoch jitter %.1f ms is over a quarter of the %.1f ms sample period: only the "
+               "corrected times are fit for integration",
+               h.jitter_ms, c.period_s * 1e3));
   }
   if (h.dropped > 0) {
     h.warnings.push_back(format("%zu samples dropped in %zu gaps, the longest %.3f s", h.dropped, h.gaps, h.max_gap_s));
@@ -45,14 +46,15 @@ StreamHealth streamHealth(const SensorStream& s) {
     h.warnings.push_back(format("measured rate %.3f Hz differs from the file name's %.3f Hz by %.2f %%", h.rate_hz,
                                 h.nominal_rate_hz, h.drift_ppm * 1e-4));
   }
-  if (h.saturated > 0) h.warnings.push_back(format("%zu samples at the range limit: the readings there are clipped", h.saturated));
+  if (h.saturated > 0)
+    h.warnings.push_back(format("%zu samples at the range limit: the readings there are clipped", h.saturated));
   if (h.skipped_rows > 0) {
     h.warnings.push_back(format("%zu rows skipped, the first at line %zu", h.skipped_rows,
                                 h.first_skipped_lines.empty() ? std::size_t{0} : h.first_skipped_lines.front()));
   }
   if (h.samples > 0 && h.duplicate_epochs * 100 > h.samples) {
-    h.warnings.push_back(format("%zu samples share their epoch with the previous one: they arrived in bursts",
-                                h.duplicate_epochs));
+    h.warnings.push_back(
+        format("%zu samples share their epoch with the previous one: they arrived in bursts", h.duplicate_epochs));
   }
   if (!c.fitted) h.warnings.emplace_back("too few samples to fit a clock");
   return h;
@@ -86,12 +88,13 @@ nlohmann::json toJson(const StreamHealth& h) {
 std::string formatHealthTable(const std::vector<StreamHealth>& health) {
   std::string out = format("%-14s %8s %9s %9s %10s %9s %9s %7s %9s %6s %7s %5s\n", "sensor", "samples", "duration",
                            "nominal", "rate", "drift", "jitter", "dropped", "max gap", "dup", "skipped", "sat");
-  out += format("%-14s %8s %9s %9s %10s %9s %9s %7s %9s %6s %7s %5s\n", "", "", "s", "Hz", "Hz", "ppm", "ms", "", "s", "", "", "");
+  out += format("%-14s %8s %9s %9s %10s %9s %9s %7s %9s %6s %7s %5s\n", "", "", "s", "Hz", "Hz", "ppm", "ms", "", "s",
+                "", "", "");
   for (const auto& h : health) {
     const std::string nominal = h.nominal_rate_hz > 0 ? format("%.3f", h.nominal_rate_hz) : std::string("-");
     out += format("%-14s %8zu %9.3f %9s %10.4f %9.1f %9.3f %7zu %9.3f %6zu %7zu %5zu\n", h.sensor.c_str(), h.samples,
-                  h.duration_s, nominal.c_str(), h.rate_hz, std::abs(h.drift_ppm) < 0.05 ? 0.0 : h.drift_ppm, h.jitter_ms, h.dropped, h.max_gap_s,
-                  h.duplicate_epochs, h.skipped_rows, h.saturated);
+                  h.duration_s, nominal.c_str(), h.rate_hz, std::abs(h.drift_ppm) < 0.05 ? 0.0 : h.drift_ppm,
+                  h.jitter_ms, h.dropped, h.max_gap_s, h.duplicate_epochs, h.skipped_rows, h.saturated);
   }
   for (const auto& h : health) {
     for (const auto& w : h.warnings) out += "warning: " + h.sensor + ": " + w + "\n";

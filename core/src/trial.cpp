@@ -26,10 +26,17 @@ std::size_t countAtRangeLimit(const SensorStream& stream) {
   constexpr double deg = kPi / 180.0;
   std::vector<double> ranges;  // full-scale limits in SI
   switch (stream.kind) {
-    case SensorKind::Accelerometer: ranges = {2 * g, 4 * g, 8 * g, 16 * g}; break;
-    case SensorKind::Gyroscope: ranges = {125 * deg, 250 * deg, 500 * deg, 1000 * deg, 2000 * deg}; break;
-    case SensorKind::Magnetometer: ranges = {1300e-6, 2500e-6}; break;
-    default: return 0;
+    case SensorKind::Accelerometer:
+      ranges = {2 * g, 4 * g, 8 * g, 16 * g};
+      break;
+    case SensorKind::Gyroscope:
+      ranges = {125 * deg, 250 * deg, 500 * deg, 1000 * deg, 2000 * deg};
+      break;
+    case SensorKind::Magnetometer:
+      ranges = {1300e-6, 2500e-6};
+      break;
+    default:
+      return 0;
   }
   constexpr double kMargin = 1e-3;  // 16-bit outputs stop one LSB short of the nominal range
   double largest = 0;
@@ -57,13 +64,15 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
     const SensorStream& s = streams[i];
     for (std::size_t j = 0; j < i; ++j) {
       if (streams[j].name == s.name) {
-        return Diagnostic{s.provenance.file, 0, "a second " + s.name + " stream; the first is " + streams[j].provenance.file};
+        return Diagnostic{s.provenance.file, 0,
+                          "a second " + s.name + " stream; the first is " + streams[j].provenance.file};
       }
     }
     if (const auto back = firstBackwardJump(s.raw_epoch_s, options.backwards_tolerance_s)) {
-      const double latest = *std::max_element(s.raw_epoch_s.begin(), s.raw_epoch_s.begin() + static_cast<std::ptrdiff_t>(*back));
+      const double latest =
+          *std::max_element(s.raw_epoch_s.begin(), s.raw_epoch_s.begin() + static_cast<std::ptrdiff_t>(*back));
       const double step_ms = (latest - s.raw_epoch_s[*back]) * 1e3;
-      return Diagnostic{s.provenance.file, s.provenance.line_of_sample[*back],
+      return Diagnostic{s.provenance.file, s.provenance.lines.lineOf(*back),
                         "time runs backwards by " + std::to_string(std::lround(step_ms)) +
                             " ms; expected epochs in order (tolerance " +
                             std::to_string(std::lround(options.backwards_tolerance_s * 1e3)) + " ms)"};
@@ -89,7 +98,8 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
     for (std::size_t m = 0; m < members.size(); ++m) streams[members[m]].clock = std::move(fits[m]);
   }
 
-  const auto accel = std::find_if(streams.begin(), streams.end(), [](const auto& s) { return s.kind == SensorKind::Accelerometer; });
+  const auto accel =
+      std::find_if(streams.begin(), streams.end(), [](const auto& s) { return s.kind == SensorKind::Accelerometer; });
   if (accel != streams.end()) {
     trial.origin_epoch_s = accel->raw_epoch_s.front();
   } else if (!streams.empty()) {
@@ -102,8 +112,11 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
     s.time_s.resize(s.size());
     // Subtract the origin first: epochs near 1.6e9 s leave only 0.2 µs of resolution in a double.
     const double offset_s = s.clock.offset_epoch_s - trial.origin_epoch_s;
+    std::int64_t missing = 0;
+    auto next_drop = s.clock.drops.begin();
     for (std::size_t i = 0; i < s.size(); ++i) {
-      s.time_s[i] = offset_s + static_cast<double>(s.clock.sample_index[i]) * s.clock.period_s;
+      if (next_drop != s.clock.drops.end() && next_drop->before_sample == i) missing += (next_drop++)->missing;
+      s.time_s[i] = offset_s + static_cast<double>(static_cast<std::int64_t>(i) + missing) * s.clock.period_s;
     }
     s.saturated = countAtRangeLimit(s);
   }

@@ -55,7 +55,8 @@ std::optional<Diagnostic> readSensor(const Reader& r, const std::string& name, c
   if (j.value("format", std::string("csv")) != "csv") return r.error(key + ".format", "\"csv\"");
   const auto kind = sensorKindFromName(name);
   if (!kind || sensorQuantity(*kind) == Quantity::Pressure || sensorQuantity(*kind) == Quantity::Temperature) {
-    return r.error(key, "a MetaBase file name: generic CSV columns are read for accelerometer, gyroscope, magnetometer");
+    return r.error(key,
+                   "a MetaBase file name: generic CSV columns are read for accelerometer, gyroscope, magnetometer");
   }
   GenericCsvFormat format;
   if (j.contains("delimiter")) {
@@ -84,8 +85,8 @@ std::optional<Diagnostic> readSensor(const Reader& r, const std::string& name, c
   };
   CsvSensorColumns columns;
   columns.kind = *kind;
-  for (const auto& [field, target] : {std::pair{"time_column", &format.time_column}, std::pair{"time_unit", &format.time_unit},
-                                      std::pair{"unit", &columns.unit}}) {
+  for (const auto& [field, target] : {std::pair{"time_column", &format.time_column},
+                                      std::pair{"time_unit", &format.time_unit}, std::pair{"unit", &columns.unit}}) {
     if (auto e = text(field, *target)) return e;
   }
   if (j.contains("columns")) {
@@ -121,7 +122,8 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
   try {
     trial.document = json::parse(text);
   } catch (const json::parse_error& e) {
-    const auto line = std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(e.byte, text.size())), '\n');
+    const auto line =
+        std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(e.byte, text.size())), '\n');
     std::string what = e.what();
     what = what.substr(what.find(']') + 2);
     return Diagnostic{file, static_cast<std::size_t>(line) + 1, "not valid JSON: " + what};
@@ -163,9 +165,11 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
       if (!d || d->norm() < 1e-9) return r.error("path.direction", "three numbers, not all zero (global frame, Z up)");
       path.direction_global = d->normalized();
     }
-    for (const auto& [key, target] : {std::pair{"length_m", &path.length_m}, std::pair{"inner_diameter_m", &path.inner_diameter_m}}) {
+    for (const auto& [key, target] :
+         {std::pair{"length_m", &path.length_m}, std::pair{"inner_diameter_m", &path.inner_diameter_m}}) {
       if (!p.contains(key)) continue;
-      if (!p[key].is_number() || p[key].get<double>() < 0) return r.error(std::string("path.") + key, "a length in metres, >= 0");
+      if (!p[key].is_number() || p[key].get<double>() < 0)
+        return r.error(std::string("path.") + key, "a length in metres, >= 0");
       *target = p[key].get<double>();
     }
     if (p.contains("exit_at_end")) {
@@ -272,7 +276,8 @@ Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options
       auto stream = readMetaBaseCsv(source.file.string(), options);
       if (!stream) return stream.error();
       if (stream->name != source.name) {
-        return Diagnostic{file, 0, "sensors." + source.name + ": " + source.file.string() + " holds a " + stream->name + " stream"};
+        return Diagnostic{
+            file, 0, "sensors." + source.name + ": " + source.file.string() + " holds a " + stream->name + " stream"};
       }
       streams.push_back(std::move(*stream));
       continue;
@@ -281,14 +286,16 @@ Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options
     if (!read) return read.error();
     const auto it = std::find_if(read->begin(), read->end(), [&](const auto& s) { return s.name == source.name; });
     if (it == read->end()) {
-      return Diagnostic{file, 0, "sensors." + source.name + ": no " + source.name + " columns found in " + source.file.string() +
-                                     "; map them with \"columns\" and \"unit\""};
+      return Diagnostic{file, 0,
+                        "sensors." + source.name + ": no " + source.name + " columns found in " + source.file.string() +
+                            "; map them with \"columns\" and \"unit\""};
     }
     streams.push_back(std::move(*it));
   }
   // "trial.json" says little: then the folder names the trial.
   const std::string stem = trial.location.stem().string();
-  return assembleTrial(stem == "trial" ? trial.location.parent_path().filename().string() : stem, std::move(streams), options);
+  return assembleTrial(stem == "trial" ? trial.location.parent_path().filename().string() : stem, std::move(streams),
+                       options);
 }
 
 }  // namespace imutrace

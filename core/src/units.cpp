@@ -66,13 +66,20 @@ std::optional<UnitConversion> unitConversion(std::string_view label) {
 
 std::string_view quantityName(Quantity q) {
   switch (q) {
-    case Quantity::Acceleration: return "acceleration";
-    case Quantity::AngularRate: return "angular rate";
-    case Quantity::MagneticField: return "magnetic field";
-    case Quantity::Pressure: return "pressure";
-    case Quantity::Temperature: return "temperature";
-    case Quantity::Time: return "time";
-    case Quantity::Other: break;
+    case Quantity::Acceleration:
+      return "acceleration";
+    case Quantity::AngularRate:
+      return "angular rate";
+    case Quantity::MagneticField:
+      return "magnetic field";
+    case Quantity::Pressure:
+      return "pressure";
+    case Quantity::Temperature:
+      return "temperature";
+    case Quantity::Time:
+      return "time";
+    case Quantity::Other:
+      break;
   }
   return "other";
 }

@@ -1,1 +1,11 @@
+# Benchmarks: `packaging/dev.sh bench` runs every bench_* and prints its figures. Not part of ctest.
+find_package(benchmark REQUIRED)
 
+function(imutrace_add_bench name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE imutrace::core benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+  imutrace_target_settings(${name})
+endfunction()
+
+imutrace_add_bench(bench_import bench_import.cpp)

@@ -22,11 +22,13 @@ Run runCli(const QStringList& arguments) {
   process.setProcessEnvironment(env);
   process.start(IMUTRACE_CLI, arguments);
   process.waitForFinished(60000);
-  return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1, process.readAllStandardOutput().toStdString(),
-          process.readAllStandardError().toStdString()};
+  return {process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1,
+          process.readAllStandardOutput().toStdString(), process.readAllStandardError().toStdString()};
 }
 
-QString sampleTrial() { return QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"; }
+QString sampleTrial() {
+  return QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json";
+}
 
 }  // namespace
 
@@ -45,8 +47,8 @@ class TestCli : public QObject {
     QCOMPARE(r.exit_code, 0);
     const auto doc = nlohmann::json::parse(r.out);
     QCOMPARE(doc["streams"].size(), std::size_t{4});
-    for (const char* key : {"sensor", "file", "samples", "duration_s", "nominal_rate_hz", "rate_hz", "drift_ppm", "jitter_ms",
-                            "dropped", "max_gap_s", "duplicate_epochs", "skipped_rows", "saturated"}) {
+    for (const char* key : {"sensor", "file", "samples", "duration_s", "nominal_rate_hz", "rate_hz", "drift_ppm",
+                            "jitter_ms", "dropped", "max_gap_s", "duplicate_epochs", "skipped_rows", "saturated"}) {
       QVERIFY2(doc["streams"][0].contains(key), key);
     }
     const auto& acc = doc["streams"][0];

@@ -21,7 +21,8 @@ std::string readText(const fs::path& p) {
 }
 
 void replaceAll(std::string& s, const std::string& from, const std::string& to) {
-  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size())) s.replace(at, from.size(), to);
+  for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
+    s.replace(at, from.size(), to);
 }
 
 }  // namespace
@@ -40,8 +41,8 @@ class TestBadInput : public QObject {
     for (const auto& input : inputs) {
       fs::path expected = input;
       expected.replace_extension(".expected");
-      QTest::newRow(input.filename().string().c_str()) << QString::fromStdString(input.string())
-                                                       << QString::fromStdString(expected.string());
+      QTest::newRow(input.filename().string().c_str())
+          << QString::fromStdString(input.string()) << QString::fromStdString(expected.string());
     }
     QVERIFY(inputs.size() >= 15);
   }
@@ -79,7 +80,9 @@ class TestBadInput : public QObject {
   }
 
   void aHundredMegabyteLineIsSkippedNotBuffered() {
-    const fs::path file = fs::temp_directory_path() / "imutrace-long_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Accelerometer_100.000Hz_1.4.5.csv";
+    const fs::path file =
+        fs::temp_directory_path() /
+        "imutrace-long_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Accelerometer_100.000Hz_1.4.5.csv";
     {
       std::ofstream out(file, std::ios::binary);
       out << "epoch (ms),time (-05:00),elapsed (s),x-axis (g),y-axis (g),z-axis (g)\n";
@@ -94,13 +97,14 @@ class TestBadInput : public QObject {
     QCOMPARE(s.size(), std::size_t{2});
     QCOMPARE(s.provenance.skipped_rows, std::size_t{1});
     QCOMPARE(s.provenance.skipped_examples.front().str(), file.string() + ":2: line longer than 1048576 bytes");
-    QCOMPARE(s.provenance.line_of_sample.front(), std::uint32_t{3});
+    QCOMPARE(s.provenance.lines.lineOf(0), std::uint32_t{3});
   }
 
   void missingPathsAreNamed() {
     const auto result = importInputs({"/nonexistent/imutrace/trial"});
     QVERIFY(!result.ok());
-    QCOMPARE(QString::fromStdString(result.error().str()), QString("/nonexistent/imutrace/trial: no such file or folder"));
+    QCOMPARE(QString::fromStdString(result.error().str()),
+             QString("/nonexistent/imutrace/trial: no such file or folder"));
   }
 };
 

@@ -28,7 +28,7 @@ void compareDrops(const ClockFit& f, const imutrace::test::SyntheticEpochs& s) {
     QCOMPARE(f.drops[i].before_sample, s.drops[i].before_sample);
     QCOMPARE(f.drops[i].missing, s.drops[i].missing);
   }
-  QVERIFY(f.sample_index == s.clock_index);
+  QVERIFY(f.sampleIndices(s.epochs_s.size()) == s.clock_index);
 }
 
 }  // namespace
@@ -71,7 +71,7 @@ class TestClockModel : public QObject {
     IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
     QCOMPARE(f.dropped, std::size_t{0});
     QVERIFY(f.duplicate_epochs > s.epochs_s.size() / 2);
-    QVERIFY(f.sample_index == s.clock_index);
+    QVERIFY(f.sampleIndices(s.epochs_s.size()) == s.clock_index);
   }
 
   void everyDroppedRunIsFoundWithItsLength() {
@@ -184,7 +184,7 @@ class TestClockModel : public QObject {
     QVERIFY(f.fitted);
     IMUTRACE_COMPARE_NEAR(f.period_s, 0.01, 1e-12, 0);
     const std::vector<double> same{5.0, 5.0, 5.0};
-    QCOMPARE(fitClock(same, {}).sample_index.size(), std::size_t{3});
+    QVERIFY(!fitClock(same, {}).fitted);
   }
 
   void backwardJumpsBeyondTheToleranceAreFound() {

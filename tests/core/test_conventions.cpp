@@ -91,8 +91,6 @@ class TestConventions : public QObject {
     for (int i = 0; i < 200; ++i) {
       accel.raw_epoch_s.push_back(1000.0 + 0.01 * i);
       gyro.raw_epoch_s.push_back(999.99 + 0.01 * i);  // the gyroscope file starts 10 ms earlier
-      accel.provenance.line_of_sample.push_back(static_cast<std::uint32_t>(i + 2));
-      gyro.provenance.line_of_sample.push_back(static_cast<std::uint32_t>(i + 2));
       for (int c = 0; c < 3; ++c) accel.values.push_back(0), gyro.values.push_back(0);
     }
     auto trial = assembleTrial("t", {gyro, accel});

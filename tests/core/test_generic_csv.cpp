@@ -10,7 +10,9 @@ using namespace imutrace;
 namespace fs = std::filesystem;
 
 namespace {
-std::string good(const char* name) { return (imutrace::test::testDataRoot() / "good" / name).string(); }
+std::string good(const char* name) {
+  return (imutrace::test::testDataRoot() / "good" / name).string();
+}
 }  // namespace
 
 class TestGenericCsv : public QObject {
@@ -18,7 +20,8 @@ class TestGenericCsv : public QObject {
  private slots:
   void DetectDelimiter_SemicolonWithDecimalComma() {
     GenericCsvFormat f;
-    f.sensors = {{SensorKind::Accelerometer, {"ax", "ay", "az"}, "g"}, {SensorKind::Gyroscope, {"gx", "gy", "gz"}, "deg/s"}};
+    f.sensors = {{SensorKind::Accelerometer, {"ax", "ay", "az"}, "g"},
+                 {SensorKind::Gyroscope, {"gx", "gy", "gz"}, "deg/s"}};
     auto streams = readGenericCsv(good("semicolon_decimal_comma.csv"), f);
     QVERIFY2(streams.ok(), streams.ok() ? "" : streams.error().str().c_str());
     QCOMPARE(streams->size(), std::size_t{2});
@@ -30,9 +33,8 @@ class TestGenericCsv : public QObject {
   }
 
   void DetectDelimiter_TabWithoutHeaderByColumnNumber() {
-    const GenericCsvFormat f{.time_column = "1",
-                             .time_unit = "ms",
-                             .sensors = {{SensorKind::Accelerometer, {"2", "3", "4"}, "m/s^2"}}};
+    const GenericCsvFormat f{
+        .time_column = "1", .time_unit = "ms", .sensors = {{SensorKind::Accelerometer, {"2", "3", "4"}, "m/s^2"}}};
     auto streams = readGenericCsv(good("tab_no_header.csv"), f);
     QVERIFY2(streams.ok(), streams.ok() ? "" : streams.error().str().c_str());
     const SensorStream& acc = streams->front();

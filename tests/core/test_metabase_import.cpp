@@ -33,7 +33,9 @@ FileFacts factsOf(const fs::path& file) {
   return f;
 }
 
-double rateShownBy(const FileFacts& f) { return (static_cast<double>(f.rows) - 1) / ((f.last_epoch_ms - f.first_epoch_ms) * 1e-3); }
+double rateShownBy(const FileFacts& f) {
+  return (static_cast<double>(f.rows) - 1) / ((f.last_epoch_ms - f.first_epoch_ms) * 1e-3);
+}
 
 fs::path findOne(const fs::path& folder, const std::string& prefix, const std::string& sensor) {
   for (const auto& entry : fs::directory_iterator(folder)) {
@@ -49,7 +51,8 @@ class TestMetaBaseImport : public QObject {
   Q_OBJECT
  private slots:
   void fileNamesGiveSensorRateDeviceAndSession() {
-    const auto n = parseMetaBaseFileName("NAME_MetaWear_2019-09-14T13.44.59.441_F1E55E2FE95F_Magnetometer_20.000Hz_1.4.5.csv");
+    const auto n =
+        parseMetaBaseFileName("NAME_MetaWear_2019-09-14T13.44.59.441_F1E55E2FE95F_Magnetometer_20.000Hz_1.4.5.csv");
     QVERIFY(n);
     QCOMPARE(n->label, std::string("NAME"));
     QCOMPARE(n->device_name, std::string("MetaWear"));
@@ -58,11 +61,13 @@ class TestMetaBaseImport : public QObject {
     QCOMPARE(n->kind(), SensorKind::Magnetometer);
     QCOMPARE(n->rate_hz, 20.0);
     QCOMPARE(n->firmware, std::string("1.4.5"));
-    const auto spaced = parseMetaBaseFileName("A-bench-half _MetaWear_2019-01-18T18.28.28.218_C42732BE255C_Accelerometer_12.500Hz_1.4.4.csv");
+    const auto spaced = parseMetaBaseFileName(
+        "A-bench-half _MetaWear_2019-01-18T18.28.28.218_C42732BE255C_Accelerometer_12.500Hz_1.4.4.csv");
     QVERIFY(spaced);
     QCOMPARE(spaced->label, std::string("A-bench-half"));
     QCOMPARE(spaced->rate_hz, 12.5);
-    const auto fusion = parseMetaBaseFileName("x_MetaWear_2019-01-18T18.28.28.218_C42732BE255C_LinearAcceleration_100.000Hz_1.4.4.csv");
+    const auto fusion =
+        parseMetaBaseFileName("x_MetaWear_2019-01-18T18.28.28.218_C42732BE255C_LinearAcceleration_100.000Hz_1.4.4.csv");
     QCOMPARE(fusion->streamName(), std::string("linear-acceleration"));
     QVERIFY(!parseMetaBaseFileName("Stat1.csv"));
     QVERIFY(!parseMetaBaseFileName("x_MetaWear_2019-01-18T18.28.28.218_NOTAMAC_Gyroscope_25.000Hz_1.4.4.csv"));
@@ -73,7 +78,8 @@ class TestMetaBaseImport : public QObject {
     auto scan = scanInputs({folder.string()});
     QVERIFY(scan.ok());
     QCOMPARE(scan->sessions.size(), std::size_t{11});
-    const auto session = std::find_if(scan->sessions.begin(), scan->sessions.end(), [](const auto& s) { return s.label == "1"; });
+    const auto session =
+        std::find_if(scan->sessions.begin(), scan->sessions.end(), [](const auto& s) { return s.label == "1"; });
     QVERIFY(session != scan->sessions.end());
     auto trial = importMetaBaseSession(*session);
     QVERIFY2(trial.ok(), trial.ok() ? "" : trial.error().str().c_str());
@@ -96,7 +102,7 @@ class TestMetaBaseImport : public QObject {
     IMUTRACE_COMPARE_NEAR(mag->value(0, 2), -0.000150000, 1e-15, 0);
     IMUTRACE_COMPARE_NEAR(pressure->value(0, 0), 99326.984, 1e-9, 0);
     QCOMPARE(acc->provenance.device_address, std::string("F1E55E2FE95F"));
-    QCOMPARE(acc->provenance.line_of_sample.front(), std::uint32_t{2});
+    QCOMPARE(acc->provenance.lines.lineOf(0), std::uint32_t{2});
     // Time 0 is the first accelerometer row; the other files start a few ms later.
     QCOMPARE(trial->origin_epoch_s, 1568482903.468);
     IMUTRACE_COMPARE_NEAR(gyro->time_s.front(), 0.006, 1e-6, 0);
@@ -108,12 +114,20 @@ class TestMetaBaseImport : public QObject {
     QTest::addColumn<QString>("prefix");
     QTest::addColumn<QString>("sensor");
     const QString glass = "metawear-classyglass-1A/Datasets/Dataset_1A/User1";
-    QTest::newRow("100 Hz accelerometer") << glass << "9_" << "Accelerometer";
-    QTest::newRow("100 Hz gyroscope") << glass << "10_" << "Gyroscope";
-    QTest::newRow("20 Hz magnetometer") << glass << "11_" << "Magnetometer";
-    QTest::newRow("7.33 Hz pressure") << glass << "3_" << "Pressure";
-    QTest::newRow("12.5 Hz accelerometer") << "metawear-barbell/data" << "A-rest-standing" << "Accelerometer";
-    QTest::newRow("25 Hz gyroscope") << "metawear-barbell/data" << "A-rest-standing" << "Gyroscope";
+    QTest::newRow("100 Hz accelerometer") << glass << "9_"
+                                          << "Accelerometer";
+    QTest::newRow("100 Hz gyroscope") << glass << "10_"
+                                      << "Gyroscope";
+    QTest::newRow("20 Hz magnetometer") << glass << "11_"
+                                        << "Magnetometer";
+    QTest::newRow("7.33 Hz pressure") << glass << "3_"
+                                      << "Pressure";
+    QTest::newRow("12.5 Hz accelerometer") << "metawear-barbell/data"
+                                           << "A-rest-standing"
+                                           << "Accelerometer";
+    QTest::newRow("25 Hz gyroscope") << "metawear-barbell/data"
+                                     << "A-rest-standing"
+                                     << "Gyroscope";
   }
   void ratesAreRecoveredWithinATenthOfAPercent() {
     QFETCH(QString, folder);
@@ -144,8 +158,9 @@ class TestMetaBaseImport : public QObject {
     QVERIFY(expected_s < -0.3);
     IMUTRACE_COMPARE_NEAR(t.find(SensorKind::Gyroscope)->time_s.front(), expected_s, 0.001, 0);
     // Accelerometer and gyroscope share one oscillator: their periods keep the 2:1 ratio.
-    IMUTRACE_COMPARE_NEAR(t.find(SensorKind::Accelerometer)->clock.period_s / t.find(SensorKind::Gyroscope)->clock.period_s,
-                          2.0, 0, 1e-12);
+    IMUTRACE_COMPARE_NEAR(
+        t.find(SensorKind::Accelerometer)->clock.period_s / t.find(SensorKind::Gyroscope)->clock.period_s, 2.0, 0,
+        1e-12);
   }
 
   void iosVariantWithEpocAndDottedTimeReproducesThePublishedOffsets() {
@@ -205,7 +220,7 @@ class TestMetaBaseImport : public QObject {
     QCOMPARE(e.at(2).message, std::string("column 'x-axis (deg/s)' is not a finite number: 'nan'"));
     QCOMPARE(e.at(3).line, std::size_t{9});
     QCOMPARE(e.at(3).message, std::string("epoch (ms) is not a number: ''"));
-    QCOMPARE(stream->provenance.line_of_sample.back(), std::uint32_t{10});
+    QCOMPARE(stream->provenance.lines.lineOf(stream->size() - 1), std::uint32_t{10});
   }
 };
 

@@ -52,7 +52,8 @@ class TestTrialFile : public QObject {
 
   void directionIsNormalised() {
     auto t = parseTrialFile(R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": "a.csv"},
-                                "path": {"direction": [0, 3, 4]}})", "/x/t.json");
+                                "path": {"direction": [0, 3, 4]}})",
+                            "/x/t.json");
     QVERIFY(t.ok());
     IMUTRACE_COMPARE_NEAR((t->path->direction_global - Eigen::Vector3d(0, 0.6, 0.8)).norm(), 0, 1e-15, 0);
   }

@@ -13,14 +13,14 @@
 namespace imutrace::test {
 
 struct EpochSpec {
-  double rate_hz = 100;           ///< nominal
-  double drift_ppm = 0;           ///< true period = nominal period · (1 + drift)
-  double start_epoch_s = 1.6e9;   ///< Unix-like, to exercise double precision
-  std::size_t samples = 60000;    ///< generated before drops
+  double rate_hz = 100;          ///< nominal
+  double drift_ppm = 0;          ///< true period = nominal period · (1 + drift)
+  double start_epoch_s = 1.6e9;  ///< Unix-like, to exercise double precision
+  std::size_t samples = 60000;   ///< generated before drops
   bool round_to_ms = true;
-  std::size_t burst = 1;          ///< samples per packet, all stamped at the packet's arrival
+  std::size_t burst = 1;                        ///< samples per packet, all stamped at the packet's arrival
   double latency_min_s = 0, latency_max_s = 0;  ///< arrival after the packet's last sample
-  double jitter_s = 0;            ///< Gaussian noise on each stamp (before rounding)
+  double jitter_s = 0;                          ///< Gaussian noise on each stamp (before rounding)
   std::vector<std::pair<std::size_t, std::size_t>> drop_runs;  ///< (first index, length), on the clock
   unsigned seed = 1;
 };

@@ -29,19 +29,20 @@ struct ClockDrop {
 };
 
 struct ClockFit {
-  bool fitted = false;           ///< false for streams of fewer than two samples
-  double nominal_period_s = 0;   ///< 1 / nominal rate; the robust first estimate when unknown
-  double period_s = 0;           ///< fitted sample period
-  double offset_epoch_s = 0;     ///< fitted epoch of clock index 0 (the first sample)
-  double drift_ppm = 0;          ///< (period / nominal period − 1)·1e6; 0 without a nominal rate
-  double jitter_rms_s = 0;       ///< RMS of the epoch residuals about the fitted clock
-  double max_gap_s = 0;          ///< longest interval between consecutive kept samples
-  std::size_t dropped = 0;       ///< samples missing in all gaps together
+  bool fitted = false;               ///< false for streams of fewer than two samples
+  double nominal_period_s = 0;       ///< 1 / nominal rate; the robust first estimate when unknown
+  double period_s = 0;               ///< fitted sample period
+  double offset_epoch_s = 0;         ///< fitted epoch of clock index 0 (the first sample)
+  double drift_ppm = 0;              ///< (period / nominal period − 1)·1e6; 0 without a nominal rate
+  double jitter_rms_s = 0;           ///< RMS of the epoch residuals about the fitted clock
+  double max_gap_s = 0;              ///< longest interval between consecutive kept samples
+  std::size_t dropped = 0;           ///< samples missing in all gaps together
   std::size_t duplicate_epochs = 0;  ///< samples whose epoch equals the previous one
   std::size_t backward_steps = 0;    ///< samples whose epoch is earlier than the previous one
-  std::vector<std::int64_t> sample_index;  ///< clock index of every sample (dropped ones counted)
-  std::vector<ClockDrop> drops;
+  std::vector<ClockDrop> drops;      ///< in stream order; they define every sample's clock index
 
+  /// Clock index of every one of `samples` samples: its position plus the samples dropped before it.
+  [[nodiscard]] std::vector<std::int64_t> sampleIndices(std::size_t samples) const;
   /// The fitted epoch of a clock index.
   [[nodiscard]] double epochOf(std::int64_t index) const {
     return offset_epoch_s + static_cast<double>(index) * period_s;
@@ -62,12 +63,11 @@ struct ClockOptions {
 /// Fits streams that share an oscillator (see clockGroup in sensor.hpp): each keeps its own
 /// offset and indices, their periods share one scale relative to their nominal rates. Streams
 /// without a nominal rate are fitted on their own. `fits[i]` receives the fit of `epochs_s[i]`.
-void fitSharedClock(std::span<const std::span<const double>> epochs_s,
-                    std::span<const ClockOptions> options, std::span<ClockFit> fits);
+void fitSharedClock(std::span<const std::span<const double>> epochs_s, std::span<const ClockOptions> options,
+                    std::span<ClockFit> fits);
 
 /// The first sample whose epoch is earlier than the latest epoch before it by more than
 /// `tolerance_s`; such a stream is refused rather than fitted.
-[[nodiscard]] std::optional<std::size_t> firstBackwardJump(std::span<const double> epochs_s,
-                                                           double tolerance_s);
+[[nodiscard]] std::optional<std::size_t> firstBackwardJump(std::span<const double> epochs_s, double tolerance_s);
 
 }  // namespace imutrace

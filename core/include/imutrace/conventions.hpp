@@ -37,12 +37,18 @@ inline constexpr double kPi = 3.14159265358979323846;
 using Quaternion = Eigen::Quaterniond;
 
 /// Builds a Hamilton quaternion from its components, scalar first.
-inline Quaternion quaternionFromWxyz(double w, double x, double y, double z) { return {w, x, y, z}; }
+inline Quaternion quaternionFromWxyz(double w, double x, double y, double z) {
+  return {w, x, y, z};
+}
 
 /// Components scalar first (w, x, y, z): the order used in every file imutrace writes.
-inline Eigen::Vector4d toWxyz(const Quaternion& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+inline Eigen::Vector4d toWxyz(const Quaternion& q) {
+  return {q.w(), q.x(), q.y(), q.z()};
+}
 
 /// Gravity in the global frame for a local gravity magnitude g (Z up, so it points down).
-inline Eigen::Vector3d gravity_global_mps2(double g_mps2) { return {0.0, 0.0, -g_mps2}; }
+inline Eigen::Vector3d gravity_global_mps2(double g_mps2) {
+  return {0.0, 0.0, -g_mps2};
+}
 
 }  // namespace imutrace

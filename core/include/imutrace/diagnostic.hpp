@@ -24,8 +24,8 @@ struct Diagnostic {
 template <typename T>
 class Expected {
  public:
-  Expected(T value) : state_(std::move(value)) {}                 // NOLINT(google-explicit-constructor)
-  Expected(Diagnostic error) : state_(std::move(error)) {}        // NOLINT(google-explicit-constructor)
+  Expected(T value) : state_(std::move(value)) {}           // NOLINT(google-explicit-constructor)
+  Expected(Diagnostic error) : state_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
   [[nodiscard]] bool ok() const { return std::holds_alternative<T>(state_); }
   explicit operator bool() const { return ok(); }

@@ -23,11 +23,11 @@ struct CsvSensorColumns {
 };
 
 struct GenericCsvFormat {
-  char delimiter = 0;                 ///< ',', ';' or '\t'; 0 = detect
-  std::optional<bool> decimal_comma;  ///< unset = detect (a ',' inside fields of a ';' or tab file)
-  std::optional<bool> header;         ///< unset = detect (a first row that is not all numbers)
-  std::string time_column;            ///< header name or 1-based number; empty = detect
-  std::string time_unit;              ///< s, ms, us, ns; empty = from the header label, else s
+  char delimiter = 0;                     ///< ',', ';' or '\t'; 0 = detect
+  std::optional<bool> decimal_comma;      ///< unset = detect (a ',' inside fields of a ';' or tab file)
+  std::optional<bool> header;             ///< unset = detect (a first row that is not all numbers)
+  std::string time_column;                ///< header name or 1-based number; empty = detect
+  std::string time_unit;                  ///< s, ms, us, ns; empty = from the header label, else s
   std::vector<CsvSensorColumns> sensors;  ///< empty = detect from the header names
 };
 

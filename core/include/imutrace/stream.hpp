@@ -14,19 +14,34 @@
 
 namespace imutrace {
 
+/// The file line of every sample, stored as runs of consecutive lines (a new run starts after
+/// each skipped or blank line), so it costs almost nothing for clean files.
+class LineMap {
+ public:
+  void append(std::size_t sample, std::uint32_t line);
+  [[nodiscard]] std::uint32_t lineOf(std::size_t sample) const;
+
+ private:
+  struct Run {
+    std::size_t first_sample;
+    std::uint32_t first_line;
+  };
+  std::vector<Run> runs_;
+};
+
 /// Where a stream came from. Line numbers are 1-based lines of `file`.
 struct StreamProvenance {
-  std::string file;            ///< path as given to the importer
-  std::string format;          ///< "metabase" or "csv"
-  std::string device_address;  ///< MAC from the MetaBase file name, e.g. "F1E55E2FE95F"
-  std::string firmware;        ///< e.g. "1.4.5"
-  std::string session;         ///< the file name's leading label, e.g. "1" or "A-bench-heavy2"
-  std::string session_start;   ///< local start time from the file name, e.g. "2019-09-14T13.41.43.335"
-  double nominal_rate_hz = 0;  ///< from the file name; 0 when unknown
-  std::string raw_unit;        ///< unit label of the value columns as written in the file
-  std::vector<std::uint32_t> line_of_sample;  ///< file line of every kept sample
-  std::size_t skipped_rows = 0;               ///< rows that could not be used
-  std::vector<Diagnostic> skipped_examples;   ///< the first few of them, with their reasons
+  std::string file;                          ///< path as given to the importer
+  std::string format;                        ///< "metabase" or "csv"
+  std::string device_address;                ///< MAC from the MetaBase file name, e.g. "F1E55E2FE95F"
+  std::string firmware;                      ///< e.g. "1.4.5"
+  std::string session;                       ///< the file name's leading label, e.g. "1" or "A-bench-heavy2"
+  std::string session_start;                 ///< local start time from the file name, e.g. "2019-09-14T13.41.43.335"
+  double nominal_rate_hz = 0;                ///< from the file name; 0 when unknown
+  std::string raw_unit;                      ///< unit label of the value columns as written in the file
+  LineMap lines;                             ///< file line of every kept sample
+  std::size_t skipped_rows = 0;              ///< rows that could not be used
+  std::vector<Diagnostic> skipped_examples;  ///< the first few of them, with their reasons
 };
 
 struct SensorStream {
@@ -47,12 +62,8 @@ struct SensorStream {
     return values[sample * channels() + channel];
   }
   /// The three channels of sample i; only for three-axis streams.
-  [[nodiscard]] Eigen::Vector3d vector3(std::size_t i) const {
-    return Eigen::Vector3d::Map(&values[i * 3]);
-  }
-  [[nodiscard]] double duration_s() const {
-    return size() < 2 ? 0.0 : time_s.back() - time_s.front();
-  }
+  [[nodiscard]] Eigen::Vector3d vector3(std::size_t i) const { return Eigen::Vector3d::Map(&values[i * 3]); }
+  [[nodiscard]] double duration_s() const { return size() < 2 ? 0.0 : time_s.back() - time_s.front(); }
 };
 
 }  // namespace imutrace

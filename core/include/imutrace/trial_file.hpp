@@ -30,9 +30,9 @@ struct PathSpec {
 
 /// One sensor's file: MetaBase (detected from its header) or generic CSV with a format.
 struct SensorSource {
-  std::string name;  ///< "accelerometer", "gyroscope", "magnetometer", or another stream's name
-  std::filesystem::path file;            ///< absolute, resolved against the trial file
-  std::optional<GenericCsvFormat> csv;   ///< set for generic CSV
+  std::string name;                     ///< "accelerometer", "gyroscope", "magnetometer", or another stream's name
+  std::filesystem::path file;           ///< absolute, resolved against the trial file
+  std::optional<GenericCsvFormat> csv;  ///< set for generic CSV
 };
 
 struct TrialFile {

@@ -1,0 +1,62 @@
+// imutrace: the workbench.
+//   imutrace [INPUTS...] [--screenshot OUT.png [--size WxH]]
+// INPUTS are what File > Open takes: a trial file, MetaBase files or folders, CSV files.
+// --screenshot opens the inputs, renders the whole window to OUT.png and exits (docs, tests).
+#include <QApplication>
+#include <QCommandLineParser>
+#include <QScreen>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <cstdio>
+
+#include "imutrace/ui/main_window.hpp"
+
+int main(int argc, char** argv) {
+  // VTK's OpenGL2 backend needs a 3.2 core profile; it must be the default before QApplication.
+  QSurfaceFormat format;
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  format.setStencilBufferSize(8);
+  format.setSamples(0);
+  QSurfaceFormat::setDefaultFormat(format);
+
+  QApplication app(argc, argv);
+  QApplication::setOrganizationName("imutrace");
+  QApplication::setApplicationName("imutrace");
+  QApplication::setApplicationVersion(IMUTRACE_VERSION);
+
+  QCommandLineParser parser;
+  parser.setApplicationDescription("imutrace: IMU logs to trustworthy 3D trajectories");
+  parser.addHelpOption();
+  parser.addVersionOption();
+  parser.addPositionalArgument("inputs", "A trial file, MetaBase files or folders, or CSV files");
+  const QCommandLineOption screenshot("screenshot", "Render the window to this PNG and exit.", "png");
+  const QCommandLineOption size("size", "Window size for --screenshot, WxH.", "WxH", "1400x900");
+  parser.addOptions({screenshot, size});
+  parser.process(app);
+
+  imutrace::ui::MainWindow window;
+  const QStringList inputs = parser.positionalArguments();
+  QString error;
+  if (!inputs.isEmpty()) error = window.openInputs(inputs);
+  if (!error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(error));
+
+  if (parser.isSet(screenshot)) {
+    const QStringList wh = parser.value(size).split('x');
+    if (wh.size() != 2 || wh[0].toInt() <= 0 || wh[1].toInt() <= 0) {
+      std::fprintf(stderr, "--size: expected WxH, e.g. 1400x900\n");
+      return 2;
+    }
+    window.resize(wh[0].toInt(), wh[1].toInt());
+    window.show();
+    QTimer::singleShot(200, &window, [&] {
+      const bool saved = window.grab().save(parser.value(screenshot));
+      if (!saved) std::fprintf(stderr, "%s: cannot write the screenshot\n", qPrintable(parser.value(screenshot)));
+      QApplication::exit(saved && error.isEmpty() ? 0 : 2);
+    });
+    return QApplication::exec();
+  }
+  window.show();
+  return QApplication::exec();
+}
