@@ -1,4 +1,4 @@
-# Qt Test suites under CTest. Labels: core, numeric, io, cli, ui, render.
+# Qt Test suites under CTest. Labels: core, numeric, io, cli, ui.
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Test)
 set(CMAKE_AUTOMOC ON)
 set(IMUTRACE_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Real recordings used by tests, if present")
@@ -17,20 +17,30 @@ function(imutrace_add_test name)
   set_tests_properties(${name} PROPERTIES LABELS "${T_LABELS}" ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 endfunction()
 
-if(TRUE)
-  imutrace_add_test(test_conventions SOURCES core/test_conventions.cpp LABELS "core;numeric")
-  imutrace_add_test(test_clock_model SOURCES core/test_clock_model.cpp LABELS "core;numeric")
-  imutrace_add_test(test_metabase_import SOURCES core/test_metabase_import.cpp LABELS "core;io")
-  imutrace_add_test(test_generic_csv SOURCES core/test_generic_csv.cpp LABELS "core;io")
-  imutrace_add_test(test_bad_input SOURCES core/test_bad_input.cpp LABELS "core;io")
-  imutrace_add_test(test_trial_file SOURCES core/test_trial_file.cpp LABELS "core;io")
-  imutrace_add_test(test_cli SOURCES cli/test_cli.cpp LABELS "cli")
-  target_compile_definitions(test_cli PRIVATE IMUTRACE_CLI="$<TARGET_FILE:imutrace-cli>")
-  add_dependencies(test_cli imutrace-cli)
-  if(TARGET imutrace_ui)
-    imutrace_add_test(test_main_window SOURCES ui/test_main_window.cpp LIBS imutrace::ui LABELS "ui")
-  endif()
+imutrace_add_test(test_conventions SOURCES core/test_conventions.cpp LABELS "core;numeric")
+imutrace_add_test(test_clock_model SOURCES core/test_clock_model.cpp LABELS "core;numeric")
+imutrace_add_test(test_metabase_import SOURCES core/test_metabase_import.cpp LABELS "core;io")
+imutrace_add_test(test_generic_csv SOURCES core/test_generic_csv.cpp LABELS "core;io")
+imutrace_add_test(test_bad_input SOURCES core/test_bad_input.cpp LABELS "core;io")
+imutrace_add_test(test_trial_file SOURCES core/test_trial_file.cpp LABELS "core;io")
+imutrace_add_test(test_cli SOURCES cli/test_cli.cpp LABELS "cli")
+target_compile_definitions(test_cli PRIVATE IMUTRACE_CLI="$<TARGET_FILE:imutrace-cli>")
+add_dependencies(test_cli imutrace-cli)
+if(TARGET imutrace_ui)
+  imutrace_add_test(test_main_window SOURCES ui/test_main_window.cpp LIBS imutrace::ui LABELS "ui")
+  # The real window on the platform of the session (xcb under xvfb-run in CI).
+  add_test(NAME gui_starts_renders_and_exits COMMAND ${CMAKE_COMMAND}
+           -DGUI=$<TARGET_FILE:imutrace> -DTRIAL=${PROJECT_SOURCE_DIR}/resources/samples/classyglass-sit-to-stand/trial.json
+           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png -P ${CMAKE_CURRENT_SOURCE_DIR}/build/gui_screenshot.cmake)
+  set_tests_properties(gui_starts_renders_and_exits PROPERTIES LABELS "ui")
 endif()
+
+# The layering is enforced by the build: a Qt include in core's context must not compile.
+add_library(core_qt_probe OBJECT EXCLUDE_FROM_ALL build/qt_include_in_core.cpp)
+target_link_libraries(core_qt_probe PRIVATE imutrace::core)
+add_test(NAME core_cannot_include_qt COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/build/qt_include_in_core.cmake)
+set_tests_properties(core_cannot_include_qt PROPERTIES LABELS "core")
 
 if(IMUTRACE_BUILD_BENCH)
   add_subdirectory(bench)

@@ -74,6 +74,20 @@ void BM_ImportMetaBaseWithClockModel(benchmark::State& state) {
 }
 BENCHMARK(BM_ImportMetaBaseWithClockModel)->Unit(benchmark::kMillisecond)->Iterations(3);
 
+// The floor this machine sets: allocating and writing, once, the memory an imported stream
+// keeps (raw epoch, three values and corrected time: 40 bytes a sample). On the VMs here first
+// touches of fresh pages are slow, so this is a large share of the import's time.
+void BM_FirstTouchOfTheImportedData(benchmark::State& state) {
+  const std::size_t doubles_per_sample = 5;
+  for (auto _ : state) {
+    std::vector<double> kept(kRows * doubles_per_sample);
+    for (std::size_t i = 0; i < kept.size(); i += 512) kept[i] = 1.0;
+    benchmark::DoNotOptimize(kept.data());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(fs::file_size(generatedFile())) * state.iterations());
+}
+BENCHMARK(BM_FirstTouchOfTheImportedData)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 void BM_ClockModelOnly(benchmark::State& state) {
   imutrace::test::EpochSpec spec;
   spec.samples = static_cast<std::size_t>(state.range(0));
