@@ -79,6 +79,130 @@ struct MappedSensor {
   std::string raw_unit;
 };
 
+/// What the first lines and the given format say about the file.
+struct CsvLayout {
+  std::string path;
+  char delimiter = ',';
+  bool decimal_comma = false;
+  bool has_header = false;
+  std::size_t columns = 0;
+  std::size_t header_line = 0;  ///< 0 without a header row
+  Header header;                ///< empty without a header row
+
+  /// A mapping problem, said with what the file looks like.
+  [[nodiscard]] Diagnostic problem(const std::string& what) const {
+    return {path, header_line,
+            what + " (columns: " + std::to_string(columns) + (has_header ? ", header found" : ", no header row") + ")"};
+  }
+};
+
+CsvLayout detectLayout(const std::string& path, const std::vector<std::string>& lines,
+                       const std::vector<std::size_t>& line_numbers, const GenericCsvFormat& format) {
+  CsvLayout layout;
+  layout.path = path;
+  layout.delimiter = format.delimiter != 0 ? format.delimiter : detectDelimiter(lines);
+  const std::string& first_data = lines[lines.size() > 1 ? 1 : 0];
+  layout.decimal_comma =
+      format.decimal_comma.value_or(layout.delimiter != ',' && first_data.find(',') != std::string::npos);
+  std::vector<std::string_view> fields;
+  detail::splitFields(lines[0], layout.delimiter, fields);
+  layout.columns = fields.size();
+  layout.has_header = format.header.value_or(!allNumbers(fields, layout.decimal_comma));
+  if (layout.has_header) {
+    layout.header_line = line_numbers[0];
+    for (const auto f : fields) {
+      std::string_view name, unit;
+      detail::splitLabelUnit(f, name, unit);
+      layout.header.names.emplace_back(name);
+      layout.header.units.emplace_back(unit);
+    }
+  }
+  return layout;
+}
+
+struct TimeColumn {
+  std::size_t column = 0;
+  UnitConversion conversion;
+};
+
+Expected<TimeColumn> mapTime(const CsvLayout& layout, const GenericCsvFormat& format) {
+  TimeColumn time;
+  const Header& header = layout.header;
+  if (!format.time_column.empty()) {
+    const auto found = findColumn(header, layout.columns, format.time_column);
+    if (!found) return layout.problem("no time column '" + format.time_column + "'");
+    time.column = *found;
+  } else if (layout.has_header) {
+    const auto it = std::find_if(header.names.begin(), header.names.end(), [](const std::string& n) {
+      const std::string l = detail::lowercase(n);
+      return l.starts_with("time") || l == "t" || l.starts_with("epoch");
+    });
+    if (it == header.names.end()) return layout.problem("no time column found: name it, e.g. --time-column 1");
+    time.column = static_cast<std::size_t>(it - header.names.begin());
+  }
+  std::string unit = format.time_unit;
+  if (unit.empty()) unit = layout.has_header && !header.units[time.column].empty() ? header.units[time.column] : "s";
+  const auto conversion = unitConversion(unit);
+  if (!conversion || conversion->quantity != Quantity::Time) {
+    return Diagnostic{layout.path, layout.header_line, "unknown time unit '" + unit + "' (expected s, ms, us or ns)"};
+  }
+  time.conversion = *conversion;
+  return time;
+}
+
+/// Sensor columns: as given, or found by their header names.
+Expected<std::vector<MappedSensor>> mapSensors(const CsvLayout& layout, const GenericCsvFormat& format) {
+  std::vector<MappedSensor> sensors;
+  const Header& header = layout.header;
+  const auto add = [&](SensorKind kind, std::array<std::size_t, 3> cols,
+                       std::string unit) -> std::optional<Diagnostic> {
+    if (unit.empty() && layout.has_header) unit = header.units[cols[0]];
+    const auto conversion = unitConversion(unit);
+    const std::string what = std::string(sensorKindName(kind));
+    if (unit.empty()) return layout.problem("no unit for the " + what + " columns: give it, e.g. --accel-unit g");
+    if (!conversion) return layout.problem("unknown unit '" + unit + "' for the " + what);
+    if (conversion->quantity != sensorQuantity(kind)) {
+      return layout.problem("unit '" + unit + "' measures " + std::string(quantityName(conversion->quantity)) +
+                            ", not what the " + what + " measures");
+    }
+    sensors.push_back({kind, cols, *conversion, unit});
+    return std::nullopt;
+  };
+  if (!format.sensors.empty()) {
+    for (const auto& s : format.sensors) {
+      const std::string what = std::string(sensorKindName(s.kind));
+      if (s.columns.size() != 3) return layout.problem(what + ": expected three columns");
+      std::array<std::size_t, 3> cols{};
+      for (std::size_t a = 0; a < 3; ++a) {
+        const auto found = findColumn(header, layout.columns, s.columns[a]);
+        if (!found) return layout.problem("no column '" + s.columns[a] + "' for the " + what);
+        cols[a] = *found;
+      }
+      if (auto error = add(s.kind, cols, s.unit)) return *error;
+    }
+  } else if (layout.has_header) {
+    for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope, SensorKind::Magnetometer}) {
+      std::array<std::optional<std::size_t>, 3> cols;
+      for (std::size_t c = 0; c < layout.columns; ++c) {
+        const std::string l = detail::lowercase(header.names[c]);
+        const int axis = axisOfLabel(l);
+        if (axis >= 0 && kindOfLabel(l) == kind && !cols[static_cast<std::size_t>(axis)]) {
+          cols[static_cast<std::size_t>(axis)] = c;
+        }
+      }
+      if (cols[0] && cols[1] && cols[2]) {
+        if (auto error = add(kind, {*cols[0], *cols[1], *cols[2]}, "")) return *error;
+      }
+    }
+  }
+  if (sensors.empty()) {
+    return layout.problem(
+        "no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "
+        "--accel-columns 2,3,4 --accel-unit g");
+  }
+  return sensors;
+}
+
 }  // namespace
 
 Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, const GenericCsvFormat& format,
@@ -100,98 +224,14 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
   }
   if (sniff.empty()) return Diagnostic{path, 0, "empty file: expected CSV rows of a time and sensor columns"};
 
-  const char delimiter = format.delimiter != 0 ? format.delimiter : detectDelimiter(sniff);
-  std::vector<std::string_view> fields;
-  const std::size_t first_data = sniff.size() > 1 ? 1 : 0;
-  detail::splitFields(sniff[first_data], delimiter, fields);
-  const bool decimal_comma =
-      format.decimal_comma.value_or(delimiter != ',' && sniff[first_data].find(',') != std::string::npos);
-  detail::splitFields(sniff[0], delimiter, fields);
-  const std::size_t columns = fields.size();
-  const bool has_header = format.header.value_or(!allNumbers(fields, decimal_comma));
-  Header header;
-  if (has_header) {
-    for (const auto f : fields) {
-      std::string_view name, unit;
-      detail::splitLabelUnit(f, name, unit);
-      header.names.emplace_back(name);
-      header.units.emplace_back(unit);
-    }
-  }
-  const std::size_t header_line = has_header ? sniff_numbers[0] : 0;
-  const auto missing = [&](const std::string& what) {
-    return Diagnostic{
-        path, header_line,
-        what + " (columns: " + std::to_string(columns) + (has_header ? ", header found" : ", no header row") + ")"};
-  };
-
-  // Time column and unit.
-  std::size_t time_column = 0;
-  if (!format.time_column.empty()) {
-    const auto found = findColumn(header, columns, format.time_column);
-    if (!found) return missing("no time column '" + format.time_column + "'");
-    time_column = *found;
-  } else if (has_header) {
-    const auto it = std::find_if(header.names.begin(), header.names.end(), [](const std::string& n) {
-      const std::string l = detail::lowercase(n);
-      return l.starts_with("time") || l == "t" || l.starts_with("epoch");
-    });
-    if (it == header.names.end()) return missing("no time column found: name it, e.g. --time-column 1");
-    time_column = static_cast<std::size_t>(it - header.names.begin());
-  }
-  std::string time_unit = format.time_unit;
-  if (time_unit.empty()) time_unit = has_header && !header.units[time_column].empty() ? header.units[time_column] : "s";
-  const auto time_conversion = unitConversion(time_unit);
-  if (!time_conversion || time_conversion->quantity != Quantity::Time) {
-    return Diagnostic{path, header_line, "unknown time unit '" + time_unit + "' (expected s, ms, us or ns)"};
-  }
-
-  // Sensor columns: given, or detected from header names.
-  std::vector<MappedSensor> sensors;
-  const auto addSensor = [&](SensorKind kind, std::array<std::size_t, 3> cols,
-                             std::string unit) -> std::optional<Diagnostic> {
-    if (unit.empty() && has_header) unit = header.units[cols[0]];
-    const auto conversion = unitConversion(unit);
-    const std::string what = std::string(sensorKindName(kind));
-    if (unit.empty()) return missing("no unit for the " + what + " columns: give it, e.g. --accel-unit g");
-    if (!conversion) return missing("unknown unit '" + unit + "' for the " + what);
-    if (conversion->quantity != sensorQuantity(kind)) {
-      return missing("unit '" + unit + "' measures " + std::string(quantityName(conversion->quantity)) +
-                     ", not what the " + what + " measures");
-    }
-    sensors.push_back({kind, cols, *conversion, unit});
-    return std::nullopt;
-  };
-  if (!format.sensors.empty()) {
-    for (const auto& s : format.sensors) {
-      if (s.columns.size() != 3) return missing(std::string(sensorKindName(s.kind)) + ": expected three columns");
-      std::array<std::size_t, 3> cols{};
-      for (std::size_t a = 0; a < 3; ++a) {
-        const auto found = findColumn(header, columns, s.columns[a]);
-        if (!found) return missing("no column '" + s.columns[a] + "' for the " + std::string(sensorKindName(s.kind)));
-        cols[a] = *found;
-      }
-      if (auto error = addSensor(s.kind, cols, s.unit)) return *error;
-    }
-  } else if (has_header) {
-    for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope, SensorKind::Magnetometer}) {
-      std::array<std::optional<std::size_t>, 3> cols;
-      for (std::size_t c = 0; c < columns; ++c) {
-        const std::string l = detail::lowercase(header.names[c]);
-        const int axis = axisOfLabel(l);
-        if (axis >= 0 && kindOfLabel(l) == kind && !cols[static_cast<std::size_t>(axis)])
-          cols[static_cast<std::size_t>(axis)] = c;
-      }
-      if (cols[0] && cols[1] && cols[2]) {
-        if (auto error = addSensor(kind, {*cols[0], *cols[1], *cols[2]}, "")) return *error;
-      }
-    }
-  }
-  if (sensors.empty()) {
-    return missing(
-        "no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "
-        "--accel-columns 2,3,4 --accel-unit g");
-  }
+  const CsvLayout layout = detectLayout(path, sniff, sniff_numbers, format);
+  const auto time = mapTime(layout, format);
+  if (!time) return time.error();
+  const auto mapped = mapSensors(layout, format);
+  if (!mapped) return mapped.error();
+  const std::vector<MappedSensor>& sensors = *mapped;
+  const std::size_t time_column = time->column;
+  const double time_scale = time->conversion.scale;
 
   std::vector<SensorStream> streams(sensors.size());
   for (std::size_t s = 0; s < sensors.size(); ++s) {
@@ -210,13 +250,14 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
     if (skipped++ < options.reported_rows) examples.push_back({path, number, std::move(message)});
   };
   const auto parse = [&](std::string_view f, double& v) {
-    return decimal_comma ? detail::parseNumberDecimalComma(f, v) : detail::parseNumber(f, v);
+    return layout.decimal_comma ? detail::parseNumberDecimalComma(f, v) : detail::parseNumber(f, v);
   };
+  std::vector<std::string_view> fields;
   std::vector<double> row(3 * sensors.size());
   const auto processRow = [&](std::string_view text, std::size_t number) {
-    detail::splitFields(text, delimiter, fields);
-    if (fields.size() != columns) {
-      skip(number, "expected " + std::to_string(columns) + " fields, found " + std::to_string(fields.size()));
+    detail::splitFields(text, layout.delimiter, fields);
+    if (fields.size() != layout.columns) {
+      skip(number, "expected " + std::to_string(layout.columns) + " fields, found " + std::to_string(fields.size()));
       return;
     }
     double t = 0;
@@ -237,13 +278,13 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
     for (std::size_t s = 0; s < sensors.size(); ++s) {
       SensorStream& stream = streams[s];
       stream.provenance.lines.append(stream.raw_epoch_s.size(), static_cast<std::uint32_t>(number));
-      stream.raw_epoch_s.push_back(t * time_conversion->scale);
+      stream.raw_epoch_s.push_back(t * time_scale);
       for (std::size_t a = 0; a < 3; ++a) {
         stream.values.push_back(sensors[s].conversion.scale * row[3 * s + a] + sensors[s].conversion.offset);
       }
     }
   };
-  for (std::size_t i = has_header ? 1 : 0; i < sniff.size(); ++i) processRow(sniff[i], sniff_numbers[i]);
+  for (std::size_t i = layout.has_header ? 1 : 0; i < sniff.size(); ++i) processRow(sniff[i], sniff_numbers[i]);
   while (reader.next(line)) {
     if (line.too_long) {
       skip(line.number, "line longer than 1 MiB");

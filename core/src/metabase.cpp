@@ -2,6 +2,7 @@
 
 #include <array>
 #include <filesystem>
+#include <fstream>
 
 #include "line_reader.hpp"
 #include "text_fields.hpp"
@@ -84,26 +85,29 @@ bool isMetaBaseHeader(std::string_view first_line) {
   return first_line.starts_with("epoch (ms),") || first_line.starts_with("epoc (ms),");
 }
 
-Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOptions& options) {
-  auto opened = detail::LineReader::open(path);
-  if (!opened) return opened.error();
-  detail::LineReader& reader = *opened;
-  detail::LineReader::Line line;
-  if (!reader.next(line)) return Diagnostic{path, 0, "empty file: expected a MetaBase CSV header"};
+namespace {
+
+/// A stream described by a MetaBase header and file name, before its rows are read.
+struct HeaderLayout {
+  SensorStream stream;  ///< kind, name, channels, unit and provenance filled; no samples
+  std::vector<std::string> column_labels;
+  double scale = 1.0, offset = 0.0;  ///< file unit to SI
+};
+
+Expected<HeaderLayout> readHeader(const std::string& path, std::string_view header_line) {
   constexpr const char* kExpected =
       "expected a MetaBase header 'epoch (ms),time (...),elapsed (s),<columns with units>'";
-  if (line.too_long || !isMetaBaseHeader(line.text)) {
-    return Diagnostic{path, 1, std::string(kExpected) + ", found '" + detail::excerpt(line.text) + "'"};
+  if (!isMetaBaseHeader(header_line)) {
+    return Diagnostic{path, 1, std::string(kExpected) + ", found '" + detail::excerpt(header_line) + "'"};
   }
-
   std::vector<std::string_view> header;
-  detail::splitFields(line.text, ',', header);
+  detail::splitFields(header_line, ',', header);
   if (header.size() < 4 || header.size() > 3 + kMaxValueColumns) {
     return Diagnostic{path, 1, std::string(kExpected) + ", found " + std::to_string(header.size()) + " columns"};
   }
-  SensorStream stream;
-  const std::string file_name = std::filesystem::path(path).filename().string();
-  const auto name = parseMetaBaseFileName(file_name);
+  HeaderLayout layout;
+  SensorStream& stream = layout.stream;
+  for (const auto label : header) layout.column_labels.emplace_back(label);
   std::string raw_unit;
   for (std::size_t c = 3; c < header.size(); ++c) {
     std::string_view channel, unit;
@@ -116,6 +120,7 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
     stream.channel_names.emplace_back(channel);
   }
 
+  const auto name = parseMetaBaseFileName(std::filesystem::path(path).filename().string());
   const auto conversion = unitConversion(raw_unit);
   stream.kind = name ? name->kind() : SensorKind::Other;
   if (!name && conversion) {
@@ -125,6 +130,8 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
       if (sensorQuantity(k) == conversion->quantity) stream.kind = k;
     }
   }
+  stream.name = name ? name->streamName() : std::string(sensorKindName(stream.kind));
+  stream.unit = raw_unit;  // kept as written for other kinds of stream
   if (stream.kind != SensorKind::Other) {
     if (!conversion) {
       return Diagnostic{path, 1,
@@ -136,11 +143,10 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
                         "unit '" + raw_unit + "' measures " + std::string(quantityName(conversion->quantity)) +
                             ", not what the " + std::string(sensorKindName(stream.kind)) + " measures"};
     }
+    layout.scale = conversion->scale;
+    layout.offset = conversion->offset;
+    stream.unit = conversion->si_unit;
   }
-  stream.name = name ? name->streamName() : std::string(sensorKindName(stream.kind));
-  const double scale = stream.kind != SensorKind::Other && conversion ? conversion->scale : 1.0;
-  const double offset = stream.kind != SensorKind::Other && conversion ? conversion->offset : 0.0;
-  stream.unit = stream.kind != SensorKind::Other && conversion ? conversion->si_unit : raw_unit;
 
   StreamProvenance& prov = stream.provenance;
   prov.file = path;
@@ -153,8 +159,32 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
     prov.session_start = name->start_local;
     prov.nominal_rate_hz = name->rate_hz;
   }
+  return layout;
+}
 
-  const std::size_t columns = header.size();
+}  // namespace
+
+bool fileHasMetaBaseHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string start(64, '\0');
+  in.read(start.data(), static_cast<std::streamsize>(start.size()));
+  start.resize(static_cast<std::size_t>(in.gcount()));
+  return isMetaBaseHeader(start);
+}
+
+Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOptions& options) {
+  auto opened = detail::LineReader::open(path);
+  if (!opened) return opened.error();
+  detail::LineReader& reader = *opened;
+  detail::LineReader::Line line;
+  if (!reader.next(line)) return Diagnostic{path, 0, "empty file: expected a MetaBase CSV header"};
+  auto layout = readHeader(path, line.too_long ? std::string_view("(a line over 1 MiB)") : line.text);
+  if (!layout) return layout.error();
+  SensorStream stream = std::move(layout->stream);
+  StreamProvenance& prov = stream.provenance;
+  const double scale = layout->scale, offset = layout->offset;
+
+  const std::size_t columns = layout->column_labels.size();
   const std::size_t channels = columns - 3;
   // Reserve for the shortest plausible rows: untouched reserved pages cost no memory, while
   // growing by copies would touch every page several times.
@@ -200,7 +230,7 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
       if (good) {
         stream.values.push_back(scale * v + offset);
       } else {
-        skip(line.number, "column '" + std::string(header[3 + c]) + "' is not a finite number: '" +
+        skip(line.number, "column '" + layout->column_labels[3 + c] + "' is not a finite number: '" +
                               detail::excerpt(fields[3 + c]) + "'");
       }
     }

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 #include <map>
 
 #include "imutrace/generic_csv.hpp"
@@ -68,16 +67,8 @@ Expected<Trial> importMetaBaseSession(const MetaBaseSession& session, const Impo
 
 Expected<Trial> importSingleCsv(const std::string& path, const std::optional<GenericCsvFormat>& csv,
                                 const ImportOptions& options) {
-  std::string first_line;
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) return Diagnostic{path, 0, "cannot open"};
-    char buffer[64] = {};
-    in.read(buffer, sizeof buffer);
-    first_line.assign(buffer, static_cast<std::size_t>(in.gcount()));
-  }
   const std::string stem = fs::path(path).stem().string();
-  if (!csv && isMetaBaseHeader(first_line)) {
+  if (!csv && fileHasMetaBaseHeader(path)) {
     auto stream = readMetaBaseCsv(path, options);
     if (!stream) return stream.error();
     std::vector<SensorStream> streams;

@@ -266,13 +266,7 @@ Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options
     if (!fs::is_regular_file(source.file, ec)) {
       return Diagnostic{file, 0, "sensors." + source.name + ": no such file " + source.file.string()};
     }
-    std::string first_line(64, '\0');
-    {
-      std::ifstream in(source.file, std::ios::binary);
-      in.read(first_line.data(), static_cast<std::streamsize>(first_line.size()));
-      first_line.resize(static_cast<std::size_t>(in.gcount()));
-    }
-    if (!source.csv && isMetaBaseHeader(first_line)) {
+    if (!source.csv && fileHasMetaBaseHeader(source.file.string())) {
       auto stream = readMetaBaseCsv(source.file.string(), options);
       if (!stream) return stream.error();
       if (stream->name != source.name) {

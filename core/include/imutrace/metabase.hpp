@@ -39,6 +39,8 @@ struct MetaBaseFileName {
 
 /// True for a first line that starts like a MetaBase header ("epoch (ms)," or "epoc (ms),").
 [[nodiscard]] bool isMetaBaseHeader(std::string_view first_line);
+/// True when the file at `path` starts with a MetaBase header (false when it cannot be read).
+[[nodiscard]] bool fileHasMetaBaseHeader(const std::string& path);
 
 /// Reads one MetaBase CSV: values converted to SI, raw epochs in seconds, provenance filled.
 /// The clock is not fitted here (assembleTrial does it for all streams of a trial together).
