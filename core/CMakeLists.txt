@@ -8,6 +8,9 @@ add_library(imutrace_core STATIC
   src/line_reader.cpp
   src/metabase.cpp
   src/sensor.cpp
+  src/sim/epoch_stamping.cpp
+  src/sim/motion.cpp
+  src/sim/simulator.cpp
   src/session.cpp
   src/stream.cpp
   src/timing_report.cpp

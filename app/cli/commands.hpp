@@ -12,5 +12,7 @@ inline constexpr int kExitBadInput = 2;
 
 /// Registers `info`; the returned function runs it and gives the exit code.
 std::function<int()> addInfoCommand(CLI::App& app);
+/// Registers `simulate`.
+std::function<int()> addSimulateCommand(CLI::App& app);
 
 }  // namespace imutrace::cli

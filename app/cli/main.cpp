@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("imutrace-cli ") + IMUTRACE_VERSION);
   app.require_subcommand(1);
   const auto run_info = imutrace::cli::addInfoCommand(app);
+  const auto run_simulate = imutrace::cli::addSimulateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -20,5 +21,6 @@ int main(int argc, char** argv) {
     return imutrace::cli::kExitBadInput;
   }
   if (app.got_subcommand("info")) return run_info();
+  if (app.got_subcommand("simulate")) return run_simulate();
   return imutrace::cli::kExitBadInput;
 }

@@ -256,6 +256,21 @@ ClockFit summarise(GroupMember& m, double period, double nominal_period, bool ha
     if (i > 0 && e[i] < e[i - 1]) ++fit.backward_steps;
   });
   fit.jitter_rms_s = std::sqrt(sum_sq / static_cast<double>(e.size()));
+  if (fit.duplicate_epochs * 100 > e.size()) {
+    // Packets arrive late, never early: the clock runs along the lower envelope of the epochs,
+    // not through their middle (the least-squares line is late by the mean latency).
+    std::vector<double> residuals;
+    const std::size_t stride = std::max<std::size_t>(1, e.size() / kMedianSamples);
+    forEachIndex(
+        e.size(), m.drops,
+        [&](std::size_t i, std::int64_t k) {
+          residuals.push_back((e[i] - e[0]) - (m.offset_rel + static_cast<double>(k) * period));
+        },
+        stride);
+    const auto low = residuals.begin() + static_cast<std::ptrdiff_t>(residuals.size() / 50);
+    std::nth_element(residuals.begin(), low, residuals.end());
+    fit.offset_epoch_s += *low;
+  }
   std::int64_t longest = 0;
   for (const ClockDrop& d : m.drops) {
     fit.dropped += static_cast<std::size_t>(d.missing);

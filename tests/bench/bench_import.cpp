@@ -9,8 +9,8 @@
 #include <random>
 
 #include "imutrace/metabase.hpp"
+#include "imutrace/sim/epoch_stamping.hpp"
 #include "imutrace/trial.hpp"
-#include "synthetic_epochs.hpp"
 
 namespace fs = std::filesystem;
 
@@ -25,11 +25,11 @@ const fs::path& generatedFile() {
         "imutrace-bench_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Accelerometer_100.000Hz_1.4.5.csv";
     std::FILE* out = std::fopen(path.c_str(), "wb");
     std::fputs("epoch (ms),time (-05:00),elapsed (s),x-axis (g),y-axis (g),z-axis (g)\n", out);
-    imutrace::test::EpochSpec spec;
+    imutrace::sim::StampingSpec spec;
     spec.samples = kRows;
     spec.drift_ppm = 120;
     spec.drop_runs = {{1'000'000, 5}, {3'000'000, 40}};
-    const auto epochs = imutrace::test::makeEpochs(spec);
+    const auto epochs = imutrace::sim::stampEpochs(spec);
     std::mt19937 rng(7);
     std::normal_distribution<double> noise(0.0, 0.02);
     for (std::size_t i = 0; i < epochs.epochs_s.size(); ++i) {
@@ -89,12 +89,12 @@ void BM_FirstTouchOfTheImportedData(benchmark::State& state) {
 BENCHMARK(BM_FirstTouchOfTheImportedData)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 void BM_ClockModelOnly(benchmark::State& state) {
-  imutrace::test::EpochSpec spec;
+  imutrace::sim::StampingSpec spec;
   spec.samples = static_cast<std::size_t>(state.range(0));
   spec.burst = 4;
   spec.latency_min_s = 0.004;
   spec.latency_max_s = 0.025;
-  const auto epochs = imutrace::test::makeEpochs(spec);
+  const auto epochs = imutrace::sim::stampEpochs(spec);
   imutrace::ClockOptions options;
   options.nominal_rate_hz = 100;
   for (auto _ : state) benchmark::DoNotOptimize(imutrace::fitClock(epochs.epochs_s, options));

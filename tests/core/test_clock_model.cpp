@@ -3,26 +3,26 @@
 #include <random>
 
 #include "imutrace/clock_model.hpp"
-#include "synthetic_epochs.hpp"
+#include "imutrace/sim/epoch_stamping.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;
-using imutrace::test::EpochSpec;
-using imutrace::test::makeEpochs;
+using imutrace::sim::stampEpochs;
+using imutrace::sim::StampingSpec;
 
 namespace {
 
-ClockFit fit(const imutrace::test::SyntheticEpochs& s, double nominal_rate_hz) {
+ClockFit fit(const imutrace::sim::StampedEpochs& s, double nominal_rate_hz) {
   ClockOptions options;
   options.nominal_rate_hz = nominal_rate_hz;
   return fitClock(s.epochs_s, options);
 }
 
-double periodErrorPpm(const ClockFit& f, const imutrace::test::SyntheticEpochs& s) {
+double periodErrorPpm(const ClockFit& f, const imutrace::sim::StampedEpochs& s) {
   return (f.period_s / s.period_s - 1.0) * 1e6;
 }
 
-void compareDrops(const ClockFit& f, const imutrace::test::SyntheticEpochs& s) {
+void compareDrops(const ClockFit& f, const imutrace::sim::StampedEpochs& s) {
   QCOMPARE(f.drops.size(), s.drops.size());
   for (std::size_t i = 0; i < s.drops.size(); ++i) {
     QCOMPARE(f.drops[i].before_sample, s.drops[i].before_sample);
@@ -47,11 +47,11 @@ class TestClockModel : public QObject {
   void roundedEpochsWithDriftGiveThePeriodWithin10ppm() {
     QFETCH(double, rate_hz);
     QFETCH(double, drift_ppm);
-    EpochSpec spec;
+    StampingSpec spec;
     spec.rate_hz = rate_hz;
     spec.drift_ppm = drift_ppm;
     spec.samples = static_cast<std::size_t>(600 * rate_hz);  // ten minutes
-    const auto s = makeEpochs(spec);
+    const auto s = stampEpochs(spec);
     const ClockFit f = fit(s, rate_hz);
     IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
     IMUTRACE_COMPARE_NEAR(f.drift_ppm, drift_ppm, 10.0, 0);
@@ -61,12 +61,12 @@ class TestClockModel : public QObject {
   }
 
   void burstsAreNotMistakenForGaps() {
-    EpochSpec spec;
+    StampingSpec spec;
     spec.drift_ppm = 210;
     spec.burst = 4;
     spec.latency_min_s = 0.004;
     spec.latency_max_s = 0.025;
-    const auto s = makeEpochs(spec);
+    const auto s = stampEpochs(spec);
     const ClockFit f = fit(s, 100);
     IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
     QCOMPARE(f.dropped, std::size_t{0});
@@ -75,11 +75,11 @@ class TestClockModel : public QObject {
   }
 
   void everyDroppedRunIsFoundWithItsLength() {
-    EpochSpec spec;
+    StampingSpec spec;
     spec.drift_ppm = -150;
     spec.jitter_s = 0.0015;
     spec.drop_runs = {{500, 1}, {1200, 3}, {7000, 7}, {20000, 40}, {20100, 2}, {45000, 1000}};
-    const auto s = makeEpochs(spec);
+    const auto s = stampEpochs(spec);
     const ClockFit f = fit(s, 100);
     IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
     compareDrops(f, s);
@@ -88,13 +88,13 @@ class TestClockModel : public QObject {
   }
 
   void lostPacketsInBurstyStreamsAreFound() {
-    EpochSpec spec;
+    StampingSpec spec;
     spec.drift_ppm = 90;
     spec.burst = 3;
     spec.latency_min_s = 0.002;
     spec.latency_max_s = 0.018;
     spec.drop_runs = {{300, 3}, {3003, 6}, {9000, 30}, {30000, 3}};
-    const auto s = makeEpochs(spec);
+    const auto s = stampEpochs(spec);
     const ClockFit f = fit(s, 100);
     IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
     compareDrops(f, s);
@@ -112,7 +112,7 @@ class TestClockModel : public QObject {
     QFETCH(double, jitter_s);
     for (unsigned seed = 1; seed <= 20; ++seed) {
       std::mt19937 rng(seed);
-      EpochSpec spec;
+      StampingSpec spec;
       spec.seed = seed;
       spec.samples = 30000;
       spec.burst = burst;
@@ -124,7 +124,7 @@ class TestClockModel : public QObject {
         const std::size_t length = burst * (1 + rng() % (burst > 1 ? 5 : 40));
         spec.drop_runs.emplace_back(at - at % burst, length);
       }
-      const auto s = makeEpochs(spec);
+      const auto s = stampEpochs(spec);
       const ClockFit f = fit(s, 100);
       IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
       compareDrops(f, s);
@@ -133,10 +133,10 @@ class TestClockModel : public QObject {
 
   void aWrongNominalRateIsOvercomeAndReported() {
     // The thesis says 25 Hz for the magnetometer; the MetaWear delivered 20 Hz.
-    EpochSpec spec;
+    StampingSpec spec;
     spec.rate_hz = 20;
     spec.samples = 6000;
-    const auto s = makeEpochs(spec);
+    const auto s = stampEpochs(spec);
     const ClockFit f = fit(s, 25);
     IMUTRACE_COMPARE_NEAR(f.rate_hz(), 20.0, 0, 1e-5);
     IMUTRACE_COMPARE_NEAR(f.drift_ppm, 250000.0, 100, 0);
@@ -144,12 +144,12 @@ class TestClockModel : public QObject {
   }
 
   void withoutANominalRateTheDataGiveIt() {
-    EpochSpec spec;
+    StampingSpec spec;
     spec.drift_ppm = 500;
     spec.round_to_ms = false;
     spec.jitter_s = 2e-4;
     spec.drop_runs = {{100, 2}};
-    const auto s = makeEpochs(spec);
+    const auto s = stampEpochs(spec);
     const ClockFit f = fit(s, 0);
     IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 10.0, 0);
     QCOMPARE(f.drift_ppm, 0.0);
@@ -158,13 +158,13 @@ class TestClockModel : public QObject {
 
   void sharedClockKeepsTheRatioOfNominalRates() {
     // BMI160: accelerometer at 12.5 Hz and gyroscope at 25 Hz on one oscillator.
-    EpochSpec a, g;
+    StampingSpec a, g;
     a.rate_hz = 12.5, g.rate_hz = 25;
     a.drift_ppm = g.drift_ppm = 300;
     a.samples = 7500, g.samples = 15000;
     g.start_epoch_s = a.start_epoch_s - 0.33;
     g.seed = 2;
-    const auto sa = makeEpochs(a), sg = makeEpochs(g);
+    const auto sa = stampEpochs(a), sg = stampEpochs(g);
     const std::span<const double> epochs[] = {sa.epochs_s, sg.epochs_s};
     ClockOptions options[2];
     options[0].nominal_rate_hz = 12.5;

@@ -1,0 +1,71 @@
+#pragma once
+/// \file simulator.hpp
+/// An IMU simulator of the thesis rigs: a scenario's true motion seen through a MetaWear C
+/// (BMI160 accelerometer and gyroscope, BMM150 magnetometer) as MetaBase would log it.
+///
+/// Per sensor, the thesis's model raw = M · (true + bias) + noise, with: the true value averaged
+/// over each sample interval (centred on the sample's time), a bias drawn at start that then
+/// walks, a scale/misalignment matrix M drawn near identity, white noise from the noise density,
+/// quantisation to the sensor's resolution and saturation at its range. Specific force uses the
+/// local gravity (a parameter, not 9.81); the magnetometer sees the Earth's field plus dipole
+/// magnets along the path. Accelerometer and gyroscope share one clock, the magnetometer has its
+/// own; epochs are stamped as MetaBase does (epoch_stamping.hpp). The Earth's rotation is left
+/// out (7e-5 rad/s, far below the gyroscope's noise over a trial).
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/sensor.hpp"
+#include "imutrace/sim/motion.hpp"
+
+namespace imutrace::sim {
+
+/// The errors drawn for one sensor (SI units), as written to truth.json.
+struct DrawnErrors {
+  Eigen::Vector3d initial_bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d final_bias = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();
+  double drift_ppm = 0;  ///< of the sensor's clock
+};
+
+struct SimulatedStream {
+  SensorKind kind = SensorKind::Accelerometer;
+  double nominal_rate_hz = 0;
+  std::vector<double> epochs_s;           ///< as MetaBase stamps them
+  std::vector<double> true_time_s;        ///< simulation time of each kept sample
+  std::vector<Eigen::Vector3d> values;    ///< SI, after quantisation and saturation
+  DrawnErrors errors;
+};
+
+/// The truth at one accelerometer sample.
+struct TruthSample {
+  double time_s = 0;  ///< trial time: seconds since the epoch of the first accelerometer row
+  MotionState state;
+};
+
+struct Simulation {
+  std::string scenario;
+  unsigned seed = 0;
+  Parameters parameters;  ///< every parameter used, defaults filled in
+  std::vector<SimulatedStream> streams;  ///< accelerometer, gyroscope, magnetometer
+  std::vector<TruthSample> truth;
+  std::vector<MotionEvent> events;  ///< in trial time
+  std::vector<double> magnet_distances_m;
+  double sim_time_of_trial_origin_s = 0;  ///< simulation time at trial time 0
+};
+
+/// Every parameter a scenario takes (motion, environment and sensors) with its default.
+[[nodiscard]] Expected<Parameters> simulationParameters(const std::string& scenario);
+
+/// Runs a scenario. Same scenario, seed and overrides give the same result.
+[[nodiscard]] Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const Parameters& overrides = {});
+
+/// Writes the simulation as a MetaBase export (one CSV per sensor, real names and headers, values
+/// rounded as MetaBase writes them), trial.json, truth.csv (100 Hz on the trial's time base) and
+/// truth.json (events, drawn errors, parameters) into `folder`, which is created.
+[[nodiscard]] std::optional<Diagnostic> writeSimulation(const Simulation& simulation, const std::string& folder);
+
+}  // namespace imutrace::sim

@@ -1,0 +1,40 @@
+#include "imutrace/sim/epoch_stamping.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+namespace imutrace::sim {
+
+StampedEpochs stampEpochs(const StampingSpec& spec) {
+  StampedEpochs out;
+  out.period_s = (1.0 / spec.rate_hz) * (1.0 + spec.drift_ppm * 1e-6);
+  std::set<std::size_t> dropped;
+  for (const auto& [first, length] : spec.drop_runs)
+    for (std::size_t i = first; i < first + length; ++i) dropped.insert(i);
+  std::mt19937_64 rng(spec.seed);
+  std::uniform_real_distribution<double> latency(spec.latency_min_s, spec.latency_max_s);
+  std::normal_distribution<double> jitter(0.0, spec.jitter_s);
+  const std::size_t burst = std::max<std::size_t>(1, spec.burst);
+  for (std::size_t packet = 0; packet * burst < spec.samples; ++packet) {
+    const std::size_t first = packet * burst;
+    const std::size_t last = std::min(first + burst, spec.samples) - 1;
+    const double arrival = static_cast<double>(last) * out.period_s + latency(rng);
+    for (std::size_t i = first; i <= last; ++i) {
+      if (dropped.count(i) != 0) continue;
+      double t = burst > 1 ? arrival : static_cast<double>(i) * out.period_s + (spec.latency_max_s > 0 ? latency(rng) : 0.0);
+      if (spec.jitter_s > 0) t += jitter(rng);
+      double e = spec.start_epoch_s + t;
+      if (spec.round_to_ms) e = std::round(e * 1e3) * 1e-3;
+      if (!out.clock_index.empty() && out.clock_index.back() + 1 != static_cast<std::int64_t>(i)) {
+        out.drops.push_back({out.epochs_s.size(), static_cast<std::int64_t>(i) - out.clock_index.back() - 1});
+      }
+      out.epochs_s.push_back(e);
+      out.clock_index.push_back(static_cast<std::int64_t>(i));
+    }
+  }
+  return out;
+}
+
+}  // namespace imutrace::sim

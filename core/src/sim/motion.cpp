@@ -1,0 +1,253 @@
+#include "imutrace/sim/motion.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+
+namespace imutrace::sim {
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+
+/// Minimum-jerk step from 0 to 1 over x in [0, 1]: C², zero rate and curvature at both ends.
+double step01(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * x * (10 - 15 * x + 6 * x * x);
+}
+
+/// Distance covered by a move of `duration` whose speed rises to `peak` in `ramp` seconds
+/// (minimum-jerk speed), holds, and falls the same way. Total: peak · (duration − ramp).
+double rampedMove(double t, double duration, double peak, double ramp) {
+  const auto ramp_distance = [&](double u) {  // ∫ step01, for u in [0, ramp]
+    const double x = u / ramp;
+    return peak * ramp * x * x * x * x * (2.5 - 3 * x + x * x);
+  };
+  if (t <= 0) return 0;
+  if (t >= duration) return peak * (duration - ramp);
+  if (t < ramp) return ramp_distance(t);
+  if (t > duration - ramp) return peak * (duration - ramp) - ramp_distance(duration - t);
+  return ramp_distance(ramp) + peak * (t - ramp);
+}
+
+Quaternion fromRollPitchYaw(double roll, double pitch, double yaw) {
+  return Quaternion(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+}
+
+Eigen::Vector3d unitOr(const Eigen::Vector3d& v, const Eigen::Vector3d& fallback) {
+  return v.norm() > 1e-12 ? Eigen::Vector3d(v.normalized()) : fallback;
+}
+
+double get(const Parameters& p, const char* name) { return p.at(name); }
+
+/// The rigs of thesis chapter 6: a plate on a rail moved by a stepper (A to B, dwell, back),
+/// the rail optionally rolling 0 → roll_max → 0 about its own axis during the forward move, the
+/// IMU optionally spinning about a body axis, slightly off the spin centre.
+class RailMotion final : public Motion {
+ public:
+  explicit RailMotion(const Parameters& p)
+      : prior_(get(p, "prior_static_s")),
+        length_(get(p, "length_m")),
+        speed_(get(p, "speed_mps")),
+        ramp_(get(p, "ramp_s")),
+        dwell_(get(p, "dwell_s")),
+        round_trip_(get(p, "round_trip") != 0),
+        posterior_(get(p, "posterior_static_s")),
+        direction_(unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitX())),
+        mount_(fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
+                                get(p, "mount_yaw_deg") * kDeg)),
+        roll_max_(get(p, "roll_max_deg") * kDeg),
+        spin_rate_(get(p, "spin_rate_radps")),
+        spin_axis_imu_(unitOr({get(p, "spin_axis_x"), get(p, "spin_axis_y"), get(p, "spin_axis_z")}, Eigen::Vector3d::UnitZ())),
+        lever_imu_m_(get(p, "spin_offset_m"), 0, 0) {
+    move_ = length_ / speed_ + ramp_;
+    const Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ().dot(direction_) * direction_;
+    roll_arm_m_ = get(p, "roll_arm_m") * unitOr(up, Eigen::Vector3d::UnitY());
+  }
+
+  void pose(double t, Eigen::Vector3d& p, Quaternion& q) const override {
+    const double forward_start = prior_, back_start = prior_ + move_ + dwell_;
+    double s = rampedMove(t - forward_start, move_, speed_, ramp_);
+    if (round_trip_) s -= rampedMove(t - back_start, move_, speed_, ramp_);
+    const double x = (t - forward_start) / move_;
+    const double roll = roll_max_ * (x < 0.5 ? step01(2 * x) : step01(2 - 2 * x));
+    const double spin = rampedMove(t - forward_start, move_, spin_rate_, std::min(ramp_, move_ / 2));
+    const Quaternion q_rail(Eigen::AngleAxisd(roll, direction_));
+    const Quaternion q_spin(Eigen::AngleAxisd(spin, spin_axis_imu_));
+    q = q_rail * mount_ * q_spin;
+    // The spin centre rides on the rolled rail; the sensor sits off the centre by the lever arm.
+    p = s * direction_ + q_rail * roll_arm_m_ - roll_arm_m_ + q * lever_imu_m_ - mount_ * lever_imu_m_;
+  }
+
+  [[nodiscard]] double duration_s() const override {
+    return prior_ + move_ + dwell_ + (round_trip_ ? move_ : 0) + posterior_;
+  }
+
+  [[nodiscard]] std::vector<MotionEvent> events() const override {
+    std::vector<MotionEvent> e{{"motion_start", prior_}, {"arrival_b", prior_ + move_}};
+    if (round_trip_) {
+      e.push_back({"departure_b", prior_ + move_ + dwell_});
+      e.push_back({"arrival_a", prior_ + 2 * move_ + dwell_});
+    }
+    e.push_back({"motion_end", e.back().time_s});
+    return e;
+  }
+
+ private:
+  double prior_, length_, speed_, ramp_, dwell_;
+  bool round_trip_;
+  double posterior_;
+  Eigen::Vector3d direction_;
+  Quaternion mount_;
+  double roll_max_, spin_rate_;
+  Eigen::Vector3d spin_axis_imu_, lever_imu_m_, roll_arm_m_;
+  double move_ = 0;
+};
+
+/// A motionless IMU, for Allan deviation.
+class StaticMotion final : public Motion {
+ public:
+  explicit StaticMotion(const Parameters& p)
+      : duration_(get(p, "duration_s")),
+        q_(fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
+                            get(p, "mount_yaw_deg") * kDeg)) {}
+  void pose(double, Eigen::Vector3d& p, Quaternion& q) const override {
+    p.setZero();
+    q = q_;
+  }
+  [[nodiscard]] double duration_s() const override { return duration_; }
+  [[nodiscard]] std::vector<MotionEvent> events() const override { return {}; }
+
+ private:
+  double duration_;
+  Quaternion q_;
+};
+
+/// Static poses for the ellipsoid fits, joined by hand-like turns (minimum-jerk slerp with a
+/// small wobble of the hand): the six faces up, then the eight corners, then more on request.
+class CalibrationMotion final : public Motion {
+ public:
+  explicit CalibrationMotion(const Parameters& p)
+      : hold_(get(p, "pose_s")), turn_(get(p, "turn_s")), wobble_(get(p, "hand_wobble_m")) {
+    const std::size_t count = static_cast<std::size_t>(std::max(2.0, get(p, "poses")));
+    // Which IMU axis points up in each pose: faces, then corners, then a golden-angle spiral.
+    std::vector<Eigen::Vector3d> up_imu = {{0, 0, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, -1}, {-1, 0, 0}, {0, -1, 0}};
+    for (int sx : {1, -1})
+      for (int sy : {1, -1})
+        for (int sz : {1, -1}) up_imu.emplace_back(Eigen::Vector3d(sx, sy, sz).normalized());
+    for (std::size_t k = up_imu.size(); k < count; ++k) {
+      const double z = 1 - 2 * (static_cast<double>(k) + 0.5) / static_cast<double>(count);
+      const double phi = static_cast<double>(k) * kPi * (3 - std::sqrt(5.0));
+      up_imu.emplace_back(std::sqrt(1 - z * z) * std::cos(phi), std::sqrt(1 - z * z) * std::sin(phi), z);
+    }
+    up_imu.resize(count);
+    for (std::size_t k = 0; k < count; ++k) {
+      // q_global_imu turning up_imu onto global Z, with a yaw that changes from pose to pose.
+      const Quaternion level = Quaternion::FromTwoVectors(up_imu[k], Eigen::Vector3d::UnitZ());
+      poses_.push_back(Quaternion(Eigen::AngleAxisd(0.7 * static_cast<double>(k), Eigen::Vector3d::UnitZ())) * level);
+    }
+  }
+
+  void pose(double t, Eigen::Vector3d& p, Quaternion& q) const override {
+    const double cycle = hold_ + turn_;
+    const double k = std::floor(t / cycle);
+    const std::size_t i = static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(poses_.size() - 1)));
+    const double in_turn = t - k * cycle - hold_;
+    p.setZero();
+    if (i + 1 >= poses_.size() || in_turn <= 0) {
+      q = poses_[i];
+      return;
+    }
+    const double x = in_turn / turn_;
+    q = poses_[i].slerp(step01(x), poses_[i + 1]);
+    const double bump = std::sin(kPi * step01(x));
+    p = wobble_ * bump * Eigen::Vector3d(0.6, -0.3, 1.0);
+  }
+
+  [[nodiscard]] double duration_s() const override { return static_cast<double>(poses_.size()) * (hold_ + turn_) - turn_; }
+  [[nodiscard]] std::vector<MotionEvent> events() const override {
+    std::vector<MotionEvent> e;
+    for (std::size_t i = 0; i < poses_.size(); ++i) e.push_back({"pose_" + std::to_string(i + 1), static_cast<double>(i) * (hold_ + turn_)});
+    return e;
+  }
+
+ private:
+  double hold_, turn_, wobble_;
+  std::vector<Quaternion> poses_;
+};
+
+const std::map<std::string, Parameters>& defaults() {
+  static const Parameters rail{{"prior_static_s", 8},      {"length_m", 1.25},      {"speed_mps", 0.125},
+                               {"ramp_s", 0.3},            {"dwell_s", 2},          {"round_trip", 1},
+                               {"posterior_static_s", 8},  {"direction_x", 1},      {"direction_y", 0},
+                               {"direction_z", 0},         {"mount_roll_deg", 0},   {"mount_pitch_deg", 0},
+                               {"mount_yaw_deg", 0},       {"roll_max_deg", 0},     {"roll_arm_m", 0.18},
+                               {"spin_rate_radps", 0},     {"spin_axis_x", 0},      {"spin_axis_y", 0},
+                               {"spin_axis_z", 1},         {"spin_offset_m", 0.005}};
+  static const std::map<std::string, Parameters> all = [] {
+    std::map<std::string, Parameters> m;
+    m["rail-straight"] = rail;
+    m["rail-roll"] = rail;
+    m["rail-roll"]["roll_max_deg"] = 30;
+    m["rail-spin"] = m["rail-roll"];
+    m["rail-spin"]["spin_rate_radps"] = 2;
+    m["static"] = {{"duration_s", 1200}, {"mount_roll_deg", 0}, {"mount_pitch_deg", 0}, {"mount_yaw_deg", 0}};
+    m["calibration"] = {{"poses", 14}, {"pose_s", 4}, {"turn_s", 2}, {"hand_wobble_m", 0.01}};
+    return m;
+  }();
+  return all;
+}
+
+}  // namespace
+
+MotionState Motion::state(double t) const {
+  constexpr double h = 1e-4;  // s; central differences of the exact pose
+  MotionState s;
+  Eigen::Vector3d p_before, p_after;
+  Quaternion q_before, q_after;
+  pose(t, s.p_global_m, s.q_global_imu);
+  pose(t - h, p_before, q_before);
+  pose(t + h, p_after, q_after);
+  s.v_global_mps = (p_after - p_before) / (2 * h);
+  s.a_global_mps2 = (p_after - 2 * s.p_global_m + p_before) / (h * h);
+  // ω_imu from q̇ = ½ q ⊗ (0, ω): the rotation from q(t−h) to q(t+h) in the body frame.
+  const Quaternion delta = q_before.conjugate() * q_after;
+  const Eigen::AngleAxisd turn(delta.normalized());
+  s.omega_imu_radps = turn.axis() * turn.angle() / (2 * h);
+  return s;
+}
+
+std::vector<std::string> scenarioNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, parameters] : defaults()) names.push_back(name);
+  return names;
+}
+
+Expected<Parameters> scenarioParameters(const std::string& scenario) {
+  const auto it = defaults().find(scenario);
+  if (it == defaults().end()) {
+    std::string known;
+    for (const auto& n : scenarioNames()) known += (known.empty() ? "" : ", ") + n;
+    return Diagnostic{"", 0, "unknown scenario '" + scenario + "' (known: " + known + ")"};
+  }
+  return it->second;
+}
+
+Expected<std::shared_ptr<const Motion>> makeMotion(const std::string& scenario, const Parameters& overrides) {
+  auto parameters = scenarioParameters(scenario);
+  if (!parameters) return parameters.error();
+  for (const auto& [name, value] : overrides) {
+    if (!parameters->contains(name)) return Diagnostic{"", 0, "scenario '" + scenario + "' has no parameter '" + name + "'"};
+    (*parameters)[name] = value;
+  }
+  if (scenario == "static") return std::shared_ptr<const Motion>(std::make_shared<StaticMotion>(*parameters));
+  if (scenario == "calibration") return std::shared_ptr<const Motion>(std::make_shared<CalibrationMotion>(*parameters));
+  const Parameters& p = *parameters;
+  if (p.at("speed_mps") <= 0 || p.at("length_m") <= 0 || p.at("ramp_s") <= 0 ||
+      p.at("ramp_s") > p.at("length_m") / p.at("speed_mps")) {
+    return Diagnostic{"", 0, "rail: expected speed_mps > 0, length_m > 0 and 0 < ramp_s <= length_m / speed_mps"};
+  }
+  return std::shared_ptr<const Motion>(std::make_shared<RailMotion>(p));
+}
+
+}  // namespace imutrace::sim

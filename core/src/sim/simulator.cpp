@@ -1,0 +1,356 @@
+#include "imutrace/sim/simulator.hpp"
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "imutrace/atomic_file.hpp"
+#include "imutrace/sim/epoch_stamping.hpp"
+#include "imutrace/trial_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace imutrace::sim {
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+constexpr double kMu0Over4Pi = 1e-7;              // T·m/A
+constexpr double kStartEpoch_s = 1767225600.0;    // 2026-01-01T00:00:00Z: simulation time 0
+constexpr const char* kDeviceAddress = "D5A1A2B3C4E5";
+constexpr const char* kFileStart = "2026-01-01T00.00.00.000";
+
+const Parameters& environmentDefaults() {
+  static const Parameters p{
+      {"perfect", 0},  // 1: no sensor errors, exact time stamps
+      {"gravity_mps2", 9.8017},
+      {"field_x_uT", 20.5}, {"field_y_uT", 0.0}, {"field_z_uT", -46.5},
+      {"magnet_count", 0}, {"magnet_first_m", 0.08}, {"magnet_spacing_m", 0.16},
+      {"magnet_depth_m", 0.03}, {"magnet_moment_Am2", 0.02},
+      {"imu_rate_hz", 100}, {"mag_rate_hz", 25},
+      {"imu_drift_ppm", 150}, {"mag_drift_ppm", -250},
+      {"packet_samples", 4}, {"latency_min_ms", 2}, {"latency_max_ms", 18},
+      {"lost_packets_per_min", 0},
+      {"accel_noise_ug_per_rthz", 180}, {"accel_bias_sigma_mg", 30}, {"accel_bias_walk_ug_per_rts", 30},
+      {"accel_scale_sigma", 0.005}, {"accel_misalignment_sigma", 0.003},
+      {"accel_range_g", 4}, {"accel_lsb_per_g", 8192},
+      {"gyro_noise_dps_per_rthz", 0.008}, {"gyro_bias_sigma_dps", 1.0}, {"gyro_bias_walk_dps_per_rts", 0.002},
+      {"gyro_scale_sigma", 0.003}, {"gyro_misalignment_sigma", 0.002},
+      {"gyro_range_dps", 1000}, {"gyro_lsb_per_dps", 32.8},
+      {"mag_noise_uT_per_rthz", 0.12}, {"mag_hard_iron_sigma_uT", 40}, {"mag_bias_walk_uT_per_rts", 0},
+      {"mag_soft_scale_sigma", 0.05}, {"mag_soft_misalignment_sigma", 0.03},
+      {"mag_range_uT", 1300}, {"mag_lsb_uT", 0.3},
+  };
+  return p;
+}
+
+/// One sensor's error model in SI units.
+struct ErrorModel {
+  double noise_density = 0;  ///< per √Hz
+  double bias_sigma = 0;
+  double bias_walk = 0;  ///< per √s
+  double scale_sigma = 0, misalignment_sigma = 0;
+  double range = 0, lsb = 0;
+};
+
+ErrorModel errorModel(const Parameters& p, SensorKind kind) {
+  const double g = kStandardGravity_mps2;
+  switch (kind) {
+    case SensorKind::Accelerometer:
+      return {p.at("accel_noise_ug_per_rthz") * 1e-6 * g, p.at("accel_bias_sigma_mg") * 1e-3 * g,
+              p.at("accel_bias_walk_ug_per_rts") * 1e-6 * g, p.at("accel_scale_sigma"), p.at("accel_misalignment_sigma"),
+              p.at("accel_range_g") * g, g / p.at("accel_lsb_per_g")};
+    case SensorKind::Gyroscope:
+      return {p.at("gyro_noise_dps_per_rthz") * kDeg, p.at("gyro_bias_sigma_dps") * kDeg,
+              p.at("gyro_bias_walk_dps_per_rts") * kDeg, p.at("gyro_scale_sigma"), p.at("gyro_misalignment_sigma"),
+              p.at("gyro_range_dps") * kDeg, kDeg / p.at("gyro_lsb_per_dps")};
+    default:
+      return {p.at("mag_noise_uT_per_rthz") * 1e-6, p.at("mag_hard_iron_sigma_uT") * 1e-6,
+              p.at("mag_bias_walk_uT_per_rts") * 1e-6, p.at("mag_soft_scale_sigma"), p.at("mag_soft_misalignment_sigma"),
+              p.at("mag_range_uT") * 1e-6, p.at("mag_lsb_uT") * 1e-6};
+  }
+}
+
+Eigen::Vector3d normal3(std::mt19937_64& rng, double sigma) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double x = n(rng), y = n(rng), z = n(rng);
+  return sigma * Eigen::Vector3d(x, y, z);
+}
+
+/// The magnetic field at p: the Earth's plus dipoles pointing up below the path's magnets.
+struct Field {
+  Eigen::Vector3d earth_T;
+  std::vector<Eigen::Vector3d> magnets_m;
+  double moment_Am2 = 0;
+
+  [[nodiscard]] Eigen::Vector3d at(const Eigen::Vector3d& p) const {
+    Eigen::Vector3d b = earth_T;
+    const Eigen::Vector3d m = moment_Am2 * Eigen::Vector3d::UnitZ();
+    for (const auto& magnet : magnets_m) {
+      const Eigen::Vector3d r = p - magnet;
+      const double d = r.norm();
+      const Eigen::Vector3d u = r / d;
+      b += kMu0Over4Pi * (3 * u * u.dot(m) - m) / (d * d * d);
+    }
+    return b;
+  }
+};
+
+/// The value a sensor would average over [t - T/2, t + T/2] (4-point Gauss–Legendre).
+template <typename F>
+Eigen::Vector3d intervalMean(double t, double period, F&& truth) {
+  static constexpr double nodes[] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+  static constexpr double weights[] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 4; ++i) sum += weights[i] * truth(t + 0.5 * period * nodes[i]);
+  return 0.5 * sum;
+}
+
+/// "2026-01-01T00:00:08.123" for an epoch in ms (UTC; MetaBase writes local time).
+std::string localTime(long long epoch_ms) {
+  using namespace std::chrono;
+  const sys_time<milliseconds> t{milliseconds(epoch_ms)};
+  const auto day = floor<days>(t);
+  const year_month_day ymd{day};
+  const hh_mm_ss hms{t - day};
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%04d-%02u-%02uT%02lld:%02lld:%02lld.%03lld", static_cast<int>(ymd.year()),
+                static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()),
+                static_cast<long long>(hms.hours().count()), static_cast<long long>(hms.minutes().count()),
+                static_cast<long long>(hms.seconds().count()), static_cast<long long>(hms.subseconds().count()));
+  return buffer;
+}
+
+}  // namespace
+
+Expected<Parameters> simulationParameters(const std::string& scenario) {
+  auto p = scenarioParameters(scenario);
+  if (!p) return p.error();
+  for (const auto& [name, value] : environmentDefaults()) p->emplace(name, value);
+  if (scenario.starts_with("rail")) (*p)["magnet_count"] = 8;  // every 0.16 m below the rail (thesis ch. 7)
+  return p;
+}
+
+Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const Parameters& overrides) {
+  auto all = simulationParameters(scenario);
+  if (!all) return all.error();
+  const auto motion_defaults = scenarioParameters(scenario);
+  Parameters motion_parameters;
+  for (const auto& [name, value] : overrides) {
+    if (!all->contains(name)) return Diagnostic{"", 0, "scenario '" + scenario + "' has no parameter '" + name + "'"};
+    (*all)[name] = value;
+    if (motion_defaults->contains(name)) motion_parameters[name] = value;
+  }
+  auto motion = makeMotion(scenario, motion_parameters);
+  if (!motion) return motion.error();
+  const Parameters& p = *all;
+  const bool perfect = p.at("perfect") != 0;
+
+  Simulation sim;
+  sim.scenario = scenario;
+  sim.seed = seed;
+  sim.parameters = p;
+  Field field{1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")), {}, p.at("magnet_moment_Am2")};
+  const Eigen::Vector3d direction = p.contains("direction_x")
+                                        ? Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized()
+                                        : Eigen::Vector3d::UnitX();
+  for (int i = 0; i < static_cast<int>(p.at("magnet_count")); ++i) {
+    const double d = p.at("magnet_first_m") + i * p.at("magnet_spacing_m");
+    sim.magnet_distances_m.push_back(d);
+    field.magnets_m.push_back(d * direction - p.at("magnet_depth_m") * Eigen::Vector3d::UnitZ());
+  }
+  const Eigen::Vector3d gravity_global = gravity_global_mps2(p.at("gravity_mps2"));
+  const Motion& m = **motion;
+
+  std::mt19937_64 rng(seed);
+  struct StreamPlan {
+    SensorKind kind;
+    double rate_hz, drift_ppm, first_sample_s;
+    std::size_t burst;
+  };
+  const std::size_t burst = perfect ? 1 : static_cast<std::size_t>(std::max(1.0, p.at("packet_samples")));
+  const StreamPlan plans[] = {
+      {SensorKind::Accelerometer, p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst},
+      {SensorKind::Gyroscope, p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst},
+      {SensorKind::Magnetometer, p.at("mag_rate_hz"), perfect ? 0 : p.at("mag_drift_ppm"), 0.0037, 1}};
+  for (const StreamPlan& plan : plans) {
+    const ErrorModel model = errorModel(p, plan.kind);
+    SimulatedStream stream;
+    stream.kind = plan.kind;
+    stream.nominal_rate_hz = plan.rate_hz;
+    DrawnErrors& errors = stream.errors;
+    errors.drift_ppm = plan.drift_ppm;
+    if (!perfect) {
+      errors.initial_bias = normal3(rng, model.bias_sigma);
+      const Eigen::Vector3d scale = normal3(rng, model.scale_sigma);
+      const Eigen::Vector3d skew_a = normal3(rng, model.misalignment_sigma), skew_b = normal3(rng, model.misalignment_sigma);
+      errors.matrix << 1 + scale.x(), skew_a.x(), skew_a.y(), skew_a.z(), 1 + scale.y(), skew_b.x(), skew_b.y(),
+          skew_b.z(), 1 + scale.z();
+    }
+    StampingSpec stamping;
+    stamping.rate_hz = plan.rate_hz;
+    stamping.drift_ppm = plan.drift_ppm;
+    stamping.start_epoch_s = kStartEpoch_s + plan.first_sample_s;
+    stamping.round_to_ms = !perfect;
+    stamping.burst = plan.burst;
+    stamping.latency_min_s = perfect ? 0 : p.at("latency_min_ms") * 1e-3;
+    stamping.latency_max_s = perfect ? 0 : p.at("latency_max_ms") * 1e-3;
+    stamping.seed = static_cast<unsigned>(rng());
+    const double period = (1.0 / plan.rate_hz) * (1.0 + plan.drift_ppm * 1e-6);
+    stamping.samples = static_cast<std::size_t>(std::floor((m.duration_s() - plan.first_sample_s) / period)) + 1;
+    const double lost_per_sample = perfect ? 0 : p.at("lost_packets_per_min") / 60.0 / plan.rate_hz;
+    std::bernoulli_distribution lost(std::clamp(lost_per_sample * static_cast<double>(plan.burst), 0.0, 1.0));
+    for (std::size_t k = 1; k + plan.burst < stamping.samples; k += plan.burst) {
+      if (lost(rng)) stamping.drop_runs.emplace_back(k - k % plan.burst, plan.burst);
+    }
+    const StampedEpochs stamps = stampEpochs(stamping);
+    stream.epochs_s = stamps.epochs_s;
+
+    std::normal_distribution<double> unit(0.0, 1.0);
+    const double noise_sigma = perfect ? 0 : model.noise_density * std::sqrt(plan.rate_hz);
+    const double walk_step = perfect ? 0 : model.bias_walk * std::sqrt(period);
+    Eigen::Vector3d bias = errors.initial_bias;
+    std::int64_t previous_index = -1;
+    for (const std::int64_t index : stamps.clock_index) {
+      const double t = plan.first_sample_s + static_cast<double>(index) * period;
+      for (std::int64_t step = previous_index; step < index; ++step) {
+        if (walk_step > 0) bias += walk_step * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      }
+      previous_index = index;
+      const auto truth = [&](double tau) -> Eigen::Vector3d {
+        const MotionState s = m.state(tau);
+        const Quaternion q_imu_global = s.q_global_imu.conjugate();
+        switch (plan.kind) {
+          case SensorKind::Accelerometer: return q_imu_global * (s.a_global_mps2 - gravity_global);
+          case SensorKind::Gyroscope: return s.omega_imu_radps;
+          default: return q_imu_global * field.at(s.p_global_m);
+        }
+      };
+      Eigen::Vector3d value = errors.matrix * (intervalMean(t, period, truth) + bias);
+      if (!perfect) {
+        value += noise_sigma * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+        for (int a = 0; a < 3; ++a) {
+          value[a] = std::clamp(std::round(value[a] / model.lsb) * model.lsb, -model.range, model.range);
+        }
+      }
+      stream.true_time_s.push_back(t);
+      stream.values.push_back(value);
+    }
+    errors.final_bias = bias;
+    sim.streams.push_back(std::move(stream));
+  }
+
+  sim.sim_time_of_trial_origin_s = sim.streams.front().epochs_s.front() - kStartEpoch_s;
+  for (const double t : sim.streams.front().true_time_s) sim.truth.push_back({t - sim.sim_time_of_trial_origin_s, m.state(t)});
+  for (MotionEvent e : m.events()) {
+    e.time_s -= sim.sim_time_of_trial_origin_s;
+    sim.events.push_back(e);
+  }
+  return sim;
+}
+
+namespace {
+
+std::string metabaseCsv(const SimulatedStream& s) {
+  const bool gyro = s.kind == SensorKind::Gyroscope, mag = s.kind == SensorKind::Magnetometer;
+  const char* unit = gyro ? "deg/s" : mag ? "T" : "g";
+  const double scale = gyro ? 1 / kDeg : mag ? 1.0 : 1 / kStandardGravity_mps2;
+  const char* format = mag ? ",%.9f,%.9f,%.9f\n" : ",%.3f,%.3f,%.3f\n";
+  std::string out = std::string("epoch (ms),time (+00:00),elapsed (s),x-axis (") + unit + "),y-axis (" + unit +
+                    "),z-axis (" + unit + ")\n";
+  char row[160];
+  const long long first = std::llround(s.epochs_s.front() * 1e3);
+  for (std::size_t i = 0; i < s.values.size(); ++i) {
+    const long long epoch = std::llround(s.epochs_s[i] * 1e3);
+    const Eigen::Vector3d v = scale * s.values[i];
+    int n = std::snprintf(row, sizeof row, "%lld,%s,%.3f", epoch, localTime(epoch).c_str(), static_cast<double>(epoch - first) * 1e-3);
+    n += std::snprintf(row + n, sizeof row - static_cast<std::size_t>(n), format, v.x(), v.y(), v.z());
+    out.append(row, static_cast<std::size_t>(n));
+  }
+  return out;
+}
+
+std::string fileName(const SimulatedStream& s) {
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.3fHz", s.nominal_rate_hz);
+  std::string sensor(sensorKindName(s.kind));
+  sensor[0] = static_cast<char>(sensor[0] - 'a' + 'A');
+  return std::string("sim_MetaWear_") + kFileStart + "_" + kDeviceAddress + "_" + sensor + "_" + rate + "_1.4.5.csv";
+}
+
+std::string truthCsv(const Simulation& sim) {
+  std::string out = "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz\n";
+  char row[400];
+  for (const TruthSample& t : sim.truth) {
+    const MotionState& s = t.state;
+    const Eigen::Vector4d q = toWxyz(s.q_global_imu);
+    const int n = std::snprintf(row, sizeof row, "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n",
+                                t.time_s, s.p_global_m.x(), s.p_global_m.y(), s.p_global_m.z(), s.v_global_mps.x(),
+                                s.v_global_mps.y(), s.v_global_mps.z(), s.a_global_mps2.x(), s.a_global_mps2.y(),
+                                s.a_global_mps2.z(), q[0], q[1], q[2], q[3]);
+    out.append(row, static_cast<std::size_t>(n));
+  }
+  return out;
+}
+
+nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+std::string truthJson(const Simulation& sim) {
+  nlohmann::json j;
+  j["format"] = "imutrace-truth";
+  j["version"] = 1;
+  j["scenario"] = sim.scenario;
+  j["seed"] = sim.seed;
+  j["parameters"] = sim.parameters;
+  j["time_base"] = "trial time: seconds since the epoch of the first accelerometer row";
+  j["events"] = nlohmann::json::array();
+  for (const auto& e : sim.events) j["events"].push_back({{"name", e.name}, {"time_s", e.time_s}});
+  j["gravity_mps2"] = sim.parameters.at("gravity_mps2");
+  j["magnet_distances_m"] = sim.magnet_distances_m;
+  for (const auto& s : sim.streams) {
+    nlohmann::json e;
+    e["initial_bias"] = vectorJson(s.errors.initial_bias);
+    e["final_bias"] = vectorJson(s.errors.final_bias);
+    e["matrix"] = std::vector<double>{s.errors.matrix(0, 0), s.errors.matrix(0, 1), s.errors.matrix(0, 2),
+                                      s.errors.matrix(1, 0), s.errors.matrix(1, 1), s.errors.matrix(1, 2),
+                                      s.errors.matrix(2, 0), s.errors.matrix(2, 1), s.errors.matrix(2, 2)};
+    e["clock_drift_ppm"] = s.errors.drift_ppm;
+    e["model"] = "raw = matrix * (true + bias) + noise; bias in SI units (m/s^2, rad/s, T)";
+    j["sensors"][std::string(sensorKindName(s.kind))] = e;
+  }
+  return j.dump(2) + "\n";
+}
+
+}  // namespace
+
+std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::string& folder) {
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) return Diagnostic{folder, 0, "cannot create the folder: " + ec.message()};
+  TrialFile trial;
+  trial.location = fs::absolute(fs::path(folder) / "trial.json");
+  trial.document = nlohmann::json::object();
+  for (const auto& s : sim.streams) {
+    const fs::path file = fs::path(folder) / fileName(s);
+    if (auto error = writeFileAtomically(file.string(), metabaseCsv(s))) return error;
+    trial.sensors.push_back({std::string(sensorKindName(s.kind)), fs::absolute(file), std::nullopt});
+  }
+  if (sim.scenario.starts_with("rail")) {
+    const Parameters& p = sim.parameters;
+    PathSpec path;
+    path.direction_global = Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized();
+    path.length_m = p.at("length_m");
+    trial.path = path;
+  }
+  trial.landmark_distances_m = sim.magnet_distances_m;
+  if (!sim.truth.empty()) trial.reference_final_position_m = sim.truth.back().state.p_global_m;
+  trial.document["simulated"] = {{"scenario", sim.scenario}, {"seed", sim.seed}, {"truth", "truth.csv"}};
+  if (auto error = saveTrialFile(trial, trial.location)) return error;
+  if (auto error = writeFileAtomically((fs::path(folder) / "truth.csv").string(), truthCsv(sim))) return error;
+  return writeFileAtomically((fs::path(folder) / "truth.json").string(), truthJson(sim));
+}
+
+}  // namespace imutrace::sim
