@@ -2,6 +2,7 @@
 # Qt or VTK is reachable from here, so an include of theirs fails to compile.
 add_library(imutrace_core STATIC
   src/atomic_file.cpp
+  src/calib/allan.cpp
   src/clock_model.cpp
   src/diagnostic.cpp
   src/generic_csv.cpp

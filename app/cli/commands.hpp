@@ -14,5 +14,7 @@ inline constexpr int kExitBadInput = 2;
 std::function<int()> addInfoCommand(CLI::App& app);
 /// Registers `simulate`.
 std::function<int()> addSimulateCommand(CLI::App& app);
+/// Registers `allan`.
+std::function<int()> addAllanCommand(CLI::App& app);
 
 }  // namespace imutrace::cli

@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const auto run_info = imutrace::cli::addInfoCommand(app);
   const auto run_simulate = imutrace::cli::addSimulateCommand(app);
+  const auto run_allan = imutrace::cli::addAllanCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -22,5 +23,6 @@ int main(int argc, char** argv) {
   }
   if (app.got_subcommand("info")) return run_info();
   if (app.got_subcommand("simulate")) return run_simulate();
+  if (app.got_subcommand("allan")) return run_allan();
   return imutrace::cli::kExitBadInput;
 }

@@ -59,10 +59,9 @@ int runSimulate(const SimulateOptions& o) {
     return kExitBadInput;
   }
   const auto& final_position = simulation->truth.back().state.p_global_m;
-  std::cout << "wrote " << o.scenario << " (seed " << o.seed << ") to " << o.out << ": "
-            << simulation->truth.size() << " accelerometer samples, " << simulation->truth.back().time_s
-            << " s; final position [" << final_position.x() << ", " << final_position.y() << ", " << final_position.z()
-            << "] m\n";
+  std::cout << "wrote " << o.scenario << " (seed " << o.seed << ") to " << o.out << ": " << simulation->truth.size()
+            << " accelerometer samples, " << simulation->truth.back().time_s << " s; final position ["
+            << final_position.x() << ", " << final_position.y() << ", " << final_position.z() << "] m\n";
   return kExitOk;
 }
 

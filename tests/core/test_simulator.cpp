@@ -41,9 +41,10 @@ double integrateAndCompare(const Simulation& s) {
   for (std::size_t k = 0; k + 1 < acc.values.size(); ++k) {
     const double dt = acc.true_time_s[k + 1] - acc.true_time_s[k];
     const Eigen::Vector3d rotation = 0.5 * (gyro.values[k] + gyro.values[k + 1]) * dt;
-    const Quaternion q_next = (q * Quaternion(Eigen::AngleAxisd(rotation.norm(), rotation.norm() > 0 ? rotation.normalized()
-                                                                                                   : Eigen::Vector3d::UnitX())))
-                                  .normalized();
+    const Quaternion q_next =
+        (q * Quaternion(Eigen::AngleAxisd(rotation.norm(),
+                                          rotation.norm() > 0 ? rotation.normalized() : Eigen::Vector3d::UnitX())))
+            .normalized();
     const Eigen::Vector3d a0 = q * acc.values[k] + g, a1 = q_next * acc.values[k + 1] + g;
     const Eigen::Vector3d v_next = v + 0.5 * (a0 + a1) * dt;
     p += 0.5 * (v + v_next) * dt + (a0 - a1) * dt * dt / 12.0;
@@ -98,7 +99,8 @@ class TestSimulator : public QObject {
   }
 
   void aStaticImuFeelsTheLocalGravity() {
-    const Simulation s = run("static", 1, {{"perfect", 1}, {"duration_s", 10}, {"mount_roll_deg", 25}, {"gravity_mps2", 9.8017}});
+    const Simulation s =
+        run("static", 1, {{"perfect", 1}, {"duration_s", 10}, {"mount_roll_deg", 25}, {"gravity_mps2", 9.8017}});
     for (const auto& f : stream(s, SensorKind::Accelerometer).values) IMUTRACE_COMPARE_NEAR(f.norm(), 9.8017, 1e-9, 0);
     // Roll of 25° about x: f_imu = (0, g sin 25°, g cos 25°).
     const Eigen::Vector3d f = stream(s, SensorKind::Accelerometer).values.front();
@@ -107,7 +109,8 @@ class TestSimulator : public QObject {
 
   void noiseHasTheDensityAskedFor() {
     // Static, no bias walk: the sample standard deviation is density · √rate.
-    const Simulation s = run("static", 4, {{"duration_s", 300}, {"gyro_bias_walk_dps_per_rts", 0}, {"accel_bias_walk_ug_per_rts", 0}});
+    const Simulation s =
+        run("static", 4, {{"duration_s", 300}, {"gyro_bias_walk_dps_per_rts", 0}, {"accel_bias_walk_ug_per_rts", 0}});
     for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope}) {
       const auto& values = stream(s, kind).values;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
@@ -115,7 +118,8 @@ class TestSimulator : public QObject {
       mean /= static_cast<double>(values.size());
       for (const auto& v : values) sq += (v - mean).cwiseAbs2();
       const double sigma = std::sqrt(sq.x() / static_cast<double>(values.size()));
-      const double expected = kind == SensorKind::Accelerometer ? 180e-6 * kStandardGravity_mps2 * 10 : 0.008 * kPi / 180 * 10;
+      const double expected =
+          kind == SensorKind::Accelerometer ? 180e-6 * kStandardGravity_mps2 * 10 : 0.008 * kPi / 180 * 10;
       IMUTRACE_COMPARE_NEAR(sigma, expected, 0, 0.05);
     }
   }
@@ -157,7 +161,8 @@ class TestSimulator : public QObject {
     // Lost packets are found with their length (the truth: gaps in the true sample times).
     std::size_t lost = 0;
     for (std::size_t k = 1; k < truth_acc.true_time_s.size(); ++k) {
-      lost += static_cast<std::size_t>(std::llround((truth_acc.true_time_s[k] - truth_acc.true_time_s[k - 1]) * 100 * (1 - 180e-6)) - 1);
+      lost += static_cast<std::size_t>(
+          std::llround((truth_acc.true_time_s[k] - truth_acc.true_time_s[k - 1]) * 100 * (1 - 180e-6)) - 1);
     }
     QVERIFY(lost > 0);
     QCOMPARE(acc->clock.dropped, lost);
@@ -187,7 +192,8 @@ class TestSimulator : public QObject {
         Quaternion q;
         (void)q;
         const auto at = std::min_element(s.truth.begin(), s.truth.end(), [&](const auto& x, const auto& y) {
-          return std::abs(x.time_s + s.sim_time_of_trial_origin_s - t) < std::abs(y.time_s + s.sim_time_of_trial_origin_s - t);
+          return std::abs(x.time_s + s.sim_time_of_trial_origin_s - t) <
+                 std::abs(y.time_s + s.sim_time_of_trial_origin_s - t);
         });
         p = at->state.p_global_m;
         double nearest = 1;
@@ -214,8 +220,9 @@ class TestSimulator : public QObject {
   }
 
   void unknownScenarioOrParameterIsRefused() {
-    QCOMPARE(QString::fromStdString(simulate("pipe-organ", 1).error().message),
-             QString("unknown scenario 'pipe-organ' (known: calibration, rail-roll, rail-spin, rail-straight, static)"));
+    QCOMPARE(
+        QString::fromStdString(simulate("pipe-organ", 1).error().message),
+        QString("unknown scenario 'pipe-organ' (known: calibration, rail-roll, rail-spin, rail-straight, static)"));
     QCOMPARE(QString::fromStdString(simulate("static", 1, {{"length_m", 2}}).error().message),
              QString("scenario 'static' has no parameter 'length_m'"));
   }

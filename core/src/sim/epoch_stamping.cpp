@@ -23,7 +23,8 @@ StampedEpochs stampEpochs(const StampingSpec& spec) {
     const double arrival = static_cast<double>(last) * out.period_s + latency(rng);
     for (std::size_t i = first; i <= last; ++i) {
       if (dropped.count(i) != 0) continue;
-      double t = burst > 1 ? arrival : static_cast<double>(i) * out.period_s + (spec.latency_max_s > 0 ? latency(rng) : 0.0);
+      double t =
+          burst > 1 ? arrival : static_cast<double>(i) * out.period_s + (spec.latency_max_s > 0 ? latency(rng) : 0.0);
       if (spec.jitter_s > 0) t += jitter(rng);
       double e = spec.start_epoch_s + t;
       if (spec.round_to_ms) e = std::round(e * 1e3) * 1e-3;

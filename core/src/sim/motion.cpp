@@ -30,7 +30,8 @@ double rampedMove(double t, double duration, double peak, double ramp) {
 }
 
 Quaternion fromRollPitchYaw(double roll, double pitch, double yaw) {
-  return Quaternion(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+  return Quaternion(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
                     Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
 }
 
@@ -38,7 +39,9 @@ Eigen::Vector3d unitOr(const Eigen::Vector3d& v, const Eigen::Vector3d& fallback
   return v.norm() > 1e-12 ? Eigen::Vector3d(v.normalized()) : fallback;
 }
 
-double get(const Parameters& p, const char* name) { return p.at(name); }
+double get(const Parameters& p, const char* name) {
+  return p.at(name);
+}
 
 /// The rigs of thesis chapter 6: a plate on a rail moved by a stepper (A to B, dwell, back),
 /// the rail optionally rolling 0 → roll_max → 0 about its own axis during the forward move, the
@@ -53,12 +56,14 @@ class RailMotion final : public Motion {
         dwell_(get(p, "dwell_s")),
         round_trip_(get(p, "round_trip") != 0),
         posterior_(get(p, "posterior_static_s")),
-        direction_(unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitX())),
+        direction_(
+            unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitX())),
         mount_(fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
                                 get(p, "mount_yaw_deg") * kDeg)),
         roll_max_(get(p, "roll_max_deg") * kDeg),
         spin_rate_(get(p, "spin_rate_radps")),
-        spin_axis_imu_(unitOr({get(p, "spin_axis_x"), get(p, "spin_axis_y"), get(p, "spin_axis_z")}, Eigen::Vector3d::UnitZ())),
+        spin_axis_imu_(
+            unitOr({get(p, "spin_axis_x"), get(p, "spin_axis_y"), get(p, "spin_axis_z")}, Eigen::Vector3d::UnitZ())),
         lever_imu_m_(get(p, "spin_offset_m"), 0, 0) {
     move_ = length_ / speed_ + ramp_;
     const Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ().dot(direction_) * direction_;
@@ -164,10 +169,13 @@ class CalibrationMotion final : public Motion {
     p = wobble_ * bump * Eigen::Vector3d(0.6, -0.3, 1.0);
   }
 
-  [[nodiscard]] double duration_s() const override { return static_cast<double>(poses_.size()) * (hold_ + turn_) - turn_; }
+  [[nodiscard]] double duration_s() const override {
+    return static_cast<double>(poses_.size()) * (hold_ + turn_) - turn_;
+  }
   [[nodiscard]] std::vector<MotionEvent> events() const override {
     std::vector<MotionEvent> e;
-    for (std::size_t i = 0; i < poses_.size(); ++i) e.push_back({"pose_" + std::to_string(i + 1), static_cast<double>(i) * (hold_ + turn_)});
+    for (std::size_t i = 0; i < poses_.size(); ++i)
+      e.push_back({"pose_" + std::to_string(i + 1), static_cast<double>(i) * (hold_ + turn_)});
     return e;
   }
 
@@ -177,13 +185,12 @@ class CalibrationMotion final : public Motion {
 };
 
 const std::map<std::string, Parameters>& defaults() {
-  static const Parameters rail{{"prior_static_s", 8},      {"length_m", 1.25},      {"speed_mps", 0.125},
-                               {"ramp_s", 0.3},            {"dwell_s", 2},          {"round_trip", 1},
-                               {"posterior_static_s", 8},  {"direction_x", 1},      {"direction_y", 0},
-                               {"direction_z", 0},         {"mount_roll_deg", 0},   {"mount_pitch_deg", 0},
-                               {"mount_yaw_deg", 0},       {"roll_max_deg", 0},     {"roll_arm_m", 0.18},
-                               {"spin_rate_radps", 0},     {"spin_axis_x", 0},      {"spin_axis_y", 0},
-                               {"spin_axis_z", 1},         {"spin_offset_m", 0.005}};
+  static const Parameters rail{
+      {"prior_static_s", 8}, {"length_m", 1.25},  {"speed_mps", 0.125},      {"ramp_s", 0.3},
+      {"dwell_s", 2},        {"round_trip", 1},   {"posterior_static_s", 8}, {"direction_x", 1},
+      {"direction_y", 0},    {"direction_z", 0},  {"mount_roll_deg", 0},     {"mount_pitch_deg", 0},
+      {"mount_yaw_deg", 0},  {"roll_max_deg", 0}, {"roll_arm_m", 0.18},      {"spin_rate_radps", 0},
+      {"spin_axis_x", 0},    {"spin_axis_y", 0},  {"spin_axis_z", 1},        {"spin_offset_m", 0.005}};
   static const std::map<std::string, Parameters> all = [] {
     std::map<std::string, Parameters> m;
     m["rail-straight"] = rail;
@@ -237,7 +244,8 @@ Expected<std::shared_ptr<const Motion>> makeMotion(const std::string& scenario, 
   auto parameters = scenarioParameters(scenario);
   if (!parameters) return parameters.error();
   for (const auto& [name, value] : overrides) {
-    if (!parameters->contains(name)) return Diagnostic{"", 0, "scenario '" + scenario + "' has no parameter '" + name + "'"};
+    if (!parameters->contains(name))
+      return Diagnostic{"", 0, "scenario '" + scenario + "' has no parameter '" + name + "'"};
     (*parameters)[name] = value;
   }
   if (scenario == "static") return std::shared_ptr<const Motion>(std::make_shared<StaticMotion>(*parameters));

@@ -18,8 +18,8 @@ namespace imutrace::sim {
 namespace {
 
 constexpr double kDeg = kPi / 180.0;
-constexpr double kMu0Over4Pi = 1e-7;              // T·m/A
-constexpr double kStartEpoch_s = 1767225600.0;    // 2026-01-01T00:00:00Z: simulation time 0
+constexpr double kMu0Over4Pi = 1e-7;            // T·m/A
+constexpr double kStartEpoch_s = 1767225600.0;  // 2026-01-01T00:00:00Z: simulation time 0
 constexpr const char* kDeviceAddress = "D5A1A2B3C4E5";
 constexpr const char* kFileStart = "2026-01-01T00.00.00.000";
 
@@ -27,22 +27,43 @@ const Parameters& environmentDefaults() {
   static const Parameters p{
       {"perfect", 0},  // 1: no sensor errors, exact time stamps
       {"gravity_mps2", 9.8017},
-      {"field_x_uT", 20.5}, {"field_y_uT", 0.0}, {"field_z_uT", -46.5},
-      {"magnet_count", 0}, {"magnet_first_m", 0.08}, {"magnet_spacing_m", 0.16},
-      {"magnet_depth_m", 0.03}, {"magnet_moment_Am2", 0.02},
-      {"imu_rate_hz", 100}, {"mag_rate_hz", 25},
-      {"imu_drift_ppm", 150}, {"mag_drift_ppm", -250},
-      {"packet_samples", 4}, {"latency_min_ms", 2}, {"latency_max_ms", 18},
+      {"field_x_uT", 20.5},
+      {"field_y_uT", 0.0},
+      {"field_z_uT", -46.5},
+      {"magnet_count", 0},
+      {"magnet_first_m", 0.08},
+      {"magnet_spacing_m", 0.16},
+      {"magnet_depth_m", 0.03},
+      {"magnet_moment_Am2", 0.02},
+      {"imu_rate_hz", 100},
+      {"mag_rate_hz", 25},
+      {"imu_drift_ppm", 150},
+      {"mag_drift_ppm", -250},
+      {"packet_samples", 4},
+      {"latency_min_ms", 2},
+      {"latency_max_ms", 18},
       {"lost_packets_per_min", 0},
-      {"accel_noise_ug_per_rthz", 180}, {"accel_bias_sigma_mg", 30}, {"accel_bias_walk_ug_per_rts", 30},
-      {"accel_scale_sigma", 0.005}, {"accel_misalignment_sigma", 0.003},
-      {"accel_range_g", 4}, {"accel_lsb_per_g", 8192},
-      {"gyro_noise_dps_per_rthz", 0.008}, {"gyro_bias_sigma_dps", 1.0}, {"gyro_bias_walk_dps_per_rts", 0.002},
-      {"gyro_scale_sigma", 0.003}, {"gyro_misalignment_sigma", 0.002},
-      {"gyro_range_dps", 1000}, {"gyro_lsb_per_dps", 32.8},
-      {"mag_noise_uT_per_rthz", 0.12}, {"mag_hard_iron_sigma_uT", 40}, {"mag_bias_walk_uT_per_rts", 0},
-      {"mag_soft_scale_sigma", 0.05}, {"mag_soft_misalignment_sigma", 0.03},
-      {"mag_range_uT", 1300}, {"mag_lsb_uT", 0.3},
+      {"accel_noise_ug_per_rthz", 180},
+      {"accel_bias_sigma_mg", 30},
+      {"accel_bias_walk_ug_per_rts", 30},
+      {"accel_scale_sigma", 0.005},
+      {"accel_misalignment_sigma", 0.003},
+      {"accel_range_g", 4},
+      {"accel_lsb_per_g", 8192},
+      {"gyro_noise_dps_per_rthz", 0.008},
+      {"gyro_bias_sigma_dps", 1.0},
+      {"gyro_bias_walk_dps_per_rts", 0.002},
+      {"gyro_scale_sigma", 0.003},
+      {"gyro_misalignment_sigma", 0.002},
+      {"gyro_range_dps", 1000},
+      {"gyro_lsb_per_dps", 32.8},
+      {"mag_noise_uT_per_rthz", 0.12},
+      {"mag_hard_iron_sigma_uT", 40},
+      {"mag_bias_walk_uT_per_rts", 0},
+      {"mag_soft_scale_sigma", 0.05},
+      {"mag_soft_misalignment_sigma", 0.03},
+      {"mag_range_uT", 1300},
+      {"mag_lsb_uT", 0.3},
   };
   return p;
 }
@@ -60,17 +81,29 @@ ErrorModel errorModel(const Parameters& p, SensorKind kind) {
   const double g = kStandardGravity_mps2;
   switch (kind) {
     case SensorKind::Accelerometer:
-      return {p.at("accel_noise_ug_per_rthz") * 1e-6 * g, p.at("accel_bias_sigma_mg") * 1e-3 * g,
-              p.at("accel_bias_walk_ug_per_rts") * 1e-6 * g, p.at("accel_scale_sigma"), p.at("accel_misalignment_sigma"),
-              p.at("accel_range_g") * g, g / p.at("accel_lsb_per_g")};
+      return {p.at("accel_noise_ug_per_rthz") * 1e-6 * g,
+              p.at("accel_bias_sigma_mg") * 1e-3 * g,
+              p.at("accel_bias_walk_ug_per_rts") * 1e-6 * g,
+              p.at("accel_scale_sigma"),
+              p.at("accel_misalignment_sigma"),
+              p.at("accel_range_g") * g,
+              g / p.at("accel_lsb_per_g")};
     case SensorKind::Gyroscope:
-      return {p.at("gyro_noise_dps_per_rthz") * kDeg, p.at("gyro_bias_sigma_dps") * kDeg,
-              p.at("gyro_bias_walk_dps_per_rts") * kDeg, p.at("gyro_scale_sigma"), p.at("gyro_misalignment_sigma"),
-              p.at("gyro_range_dps") * kDeg, kDeg / p.at("gyro_lsb_per_dps")};
+      return {p.at("gyro_noise_dps_per_rthz") * kDeg,
+              p.at("gyro_bias_sigma_dps") * kDeg,
+              p.at("gyro_bias_walk_dps_per_rts") * kDeg,
+              p.at("gyro_scale_sigma"),
+              p.at("gyro_misalignment_sigma"),
+              p.at("gyro_range_dps") * kDeg,
+              kDeg / p.at("gyro_lsb_per_dps")};
     default:
-      return {p.at("mag_noise_uT_per_rthz") * 1e-6, p.at("mag_hard_iron_sigma_uT") * 1e-6,
-              p.at("mag_bias_walk_uT_per_rts") * 1e-6, p.at("mag_soft_scale_sigma"), p.at("mag_soft_misalignment_sigma"),
-              p.at("mag_range_uT") * 1e-6, p.at("mag_lsb_uT") * 1e-6};
+      return {p.at("mag_noise_uT_per_rthz") * 1e-6,
+              p.at("mag_hard_iron_sigma_uT") * 1e-6,
+              p.at("mag_bias_walk_uT_per_rts") * 1e-6,
+              p.at("mag_soft_scale_sigma"),
+              p.at("mag_soft_misalignment_sigma"),
+              p.at("mag_range_uT") * 1e-6,
+              p.at("mag_lsb_uT") * 1e-6};
   }
 }
 
@@ -153,10 +186,13 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
   sim.scenario = scenario;
   sim.seed = seed;
   sim.parameters = p;
-  Field field{1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")), {}, p.at("magnet_moment_Am2")};
-  const Eigen::Vector3d direction = p.contains("direction_x")
-                                        ? Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized()
-                                        : Eigen::Vector3d::UnitX();
+  Field field{1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")),
+              {},
+              p.at("magnet_moment_Am2")};
+  const Eigen::Vector3d direction =
+      p.contains("direction_x")
+          ? Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized()
+          : Eigen::Vector3d::UnitX();
   for (int i = 0; i < static_cast<int>(p.at("magnet_count")); ++i) {
     const double d = p.at("magnet_first_m") + i * p.at("magnet_spacing_m");
     sim.magnet_distances_m.push_back(d);
@@ -186,7 +222,8 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
     if (!perfect) {
       errors.initial_bias = normal3(rng, model.bias_sigma);
       const Eigen::Vector3d scale = normal3(rng, model.scale_sigma);
-      const Eigen::Vector3d skew_a = normal3(rng, model.misalignment_sigma), skew_b = normal3(rng, model.misalignment_sigma);
+      const Eigen::Vector3d skew_a = normal3(rng, model.misalignment_sigma),
+                            skew_b = normal3(rng, model.misalignment_sigma);
       errors.matrix << 1 + scale.x(), skew_a.x(), skew_a.y(), skew_a.z(), 1 + scale.y(), skew_b.x(), skew_b.y(),
           skew_b.z(), 1 + scale.z();
     }
@@ -224,9 +261,12 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
         const MotionState s = m.state(tau);
         const Quaternion q_imu_global = s.q_global_imu.conjugate();
         switch (plan.kind) {
-          case SensorKind::Accelerometer: return q_imu_global * (s.a_global_mps2 - gravity_global);
-          case SensorKind::Gyroscope: return s.omega_imu_radps;
-          default: return q_imu_global * field.at(s.p_global_m);
+          case SensorKind::Accelerometer:
+            return q_imu_global * (s.a_global_mps2 - gravity_global);
+          case SensorKind::Gyroscope:
+            return s.omega_imu_radps;
+          default:
+            return q_imu_global * field.at(s.p_global_m);
         }
       };
       Eigen::Vector3d value = errors.matrix * (intervalMean(t, period, truth) + bias);
@@ -244,7 +284,8 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
   }
 
   sim.sim_time_of_trial_origin_s = sim.streams.front().epochs_s.front() - kStartEpoch_s;
-  for (const double t : sim.streams.front().true_time_s) sim.truth.push_back({t - sim.sim_time_of_trial_origin_s, m.state(t)});
+  for (const double t : sim.streams.front().true_time_s)
+    sim.truth.push_back({t - sim.sim_time_of_trial_origin_s, m.state(t)});
   for (MotionEvent e : m.events()) {
     e.time_s -= sim.sim_time_of_trial_origin_s;
     sim.events.push_back(e);
@@ -266,7 +307,8 @@ std::string metabaseCsv(const SimulatedStream& s) {
   for (std::size_t i = 0; i < s.values.size(); ++i) {
     const long long epoch = std::llround(s.epochs_s[i] * 1e3);
     const Eigen::Vector3d v = scale * s.values[i];
-    int n = std::snprintf(row, sizeof row, "%lld,%s,%.3f", epoch, localTime(epoch).c_str(), static_cast<double>(epoch - first) * 1e-3);
+    int n = std::snprintf(row, sizeof row, "%lld,%s,%.3f", epoch, localTime(epoch).c_str(),
+                          static_cast<double>(epoch - first) * 1e-3);
     n += std::snprintf(row + n, sizeof row - static_cast<std::size_t>(n), format, v.x(), v.y(), v.z());
     out.append(row, static_cast<std::size_t>(n));
   }
@@ -287,16 +329,18 @@ std::string truthCsv(const Simulation& sim) {
   for (const TruthSample& t : sim.truth) {
     const MotionState& s = t.state;
     const Eigen::Vector4d q = toWxyz(s.q_global_imu);
-    const int n = std::snprintf(row, sizeof row, "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n",
-                                t.time_s, s.p_global_m.x(), s.p_global_m.y(), s.p_global_m.z(), s.v_global_mps.x(),
-                                s.v_global_mps.y(), s.v_global_mps.z(), s.a_global_mps2.x(), s.a_global_mps2.y(),
-                                s.a_global_mps2.z(), q[0], q[1], q[2], q[3]);
+    const int n = std::snprintf(
+        row, sizeof row, "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n", t.time_s,
+        s.p_global_m.x(), s.p_global_m.y(), s.p_global_m.z(), s.v_global_mps.x(), s.v_global_mps.y(),
+        s.v_global_mps.z(), s.a_global_mps2.x(), s.a_global_mps2.y(), s.a_global_mps2.z(), q[0], q[1], q[2], q[3]);
     out.append(row, static_cast<std::size_t>(n));
   }
   return out;
 }
 
-nlohmann::json vectorJson(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json vectorJson(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
 
 std::string truthJson(const Simulation& sim) {
   nlohmann::json j;

@@ -51,6 +51,7 @@ using Parameters = std::map<std::string, double>;
 /// The parameters of a scenario with their defaults (and the units in their names).
 [[nodiscard]] Expected<Parameters> scenarioParameters(const std::string& scenario);
 /// The motion of a scenario; `overrides` must name known parameters.
-[[nodiscard]] Expected<std::shared_ptr<const Motion>> makeMotion(const std::string& scenario, const Parameters& overrides);
+[[nodiscard]] Expected<std::shared_ptr<const Motion>> makeMotion(const std::string& scenario,
+                                                                 const Parameters& overrides);
 
 }  // namespace imutrace::sim

@@ -34,9 +34,9 @@ struct DrawnErrors {
 struct SimulatedStream {
   SensorKind kind = SensorKind::Accelerometer;
   double nominal_rate_hz = 0;
-  std::vector<double> epochs_s;           ///< as MetaBase stamps them
-  std::vector<double> true_time_s;        ///< simulation time of each kept sample
-  std::vector<Eigen::Vector3d> values;    ///< SI, after quantisation and saturation
+  std::vector<double> epochs_s;         ///< as MetaBase stamps them
+  std::vector<double> true_time_s;      ///< simulation time of each kept sample
+  std::vector<Eigen::Vector3d> values;  ///< SI, after quantisation and saturation
   DrawnErrors errors;
 };
 
@@ -49,7 +49,7 @@ struct TruthSample {
 struct Simulation {
   std::string scenario;
   unsigned seed = 0;
-  Parameters parameters;  ///< every parameter used, defaults filled in
+  Parameters parameters;                 ///< every parameter used, defaults filled in
   std::vector<SimulatedStream> streams;  ///< accelerometer, gyroscope, magnetometer
   std::vector<TruthSample> truth;
   std::vector<MotionEvent> events;  ///< in trial time
@@ -61,7 +61,8 @@ struct Simulation {
 [[nodiscard]] Expected<Parameters> simulationParameters(const std::string& scenario);
 
 /// Runs a scenario. Same scenario, seed and overrides give the same result.
-[[nodiscard]] Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const Parameters& overrides = {});
+[[nodiscard]] Expected<Simulation> simulate(const std::string& scenario, unsigned seed,
+                                            const Parameters& overrides = {});
 
 /// Writes the simulation as a MetaBase export (one CSV per sensor, real names and headers, values
 /// rounded as MetaBase writes them), trial.json, truth.csv (100 Hz on the trial's time base) and
