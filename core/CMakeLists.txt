@@ -3,6 +3,9 @@
 add_library(imutrace_core STATIC
   src/atomic_file.cpp
   src/calib/allan.cpp
+  src/calib/calibration.cpp
+  src/calib/ellipsoid_fit.cpp
+  src/calib/static_poses.cpp
   src/clock_model.cpp
   src/diagnostic.cpp
   src/generic_csv.cpp

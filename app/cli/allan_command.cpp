@@ -40,13 +40,15 @@ int runAllan(const AllanOptions& o) {
     }
     std::printf("%-14s      units: %s, %s, s, %s/s/rtHz\n", "", per.c_str(), s.unit.c_str(), s.unit.c_str());
     for (int a = 0; a < 3; ++a)
-      for (const auto& w : s.terms[a].warnings) std::printf("warning: %s %c: %s\n", s.name.c_str(), "xyz"[a], w.c_str());
+      for (const auto& w : s.terms[a].warnings)
+        std::printf("warning: %s %c: %s\n", s.name.c_str(), "xyz"[a], w.c_str());
   }
   const auto json = toJson(*report);
   std::cout << "filter settings: " << json["filter_settings"].dump() << "\n";
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
-    for (const auto& [name, text] : {std::pair{"allan.csv", curvesCsv(*report)}, std::pair{"noise.json", json.dump(2) + "\n"}}) {
+    for (const auto& [name, text] :
+         {std::pair{"allan.csv", curvesCsv(*report)}, std::pair{"noise.json", json.dump(2) + "\n"}}) {
       const std::string path = (std::filesystem::path(o.out) / name).string();
       if (const auto error = writeFileAtomically(path, text)) {
         std::cerr << error->str() << "\n";

@@ -16,5 +16,7 @@ std::function<int()> addInfoCommand(CLI::App& app);
 std::function<int()> addSimulateCommand(CLI::App& app);
 /// Registers `allan`.
 std::function<int()> addAllanCommand(CLI::App& app);
+/// Registers `calibrate`.
+std::function<int()> addCalibrateCommand(CLI::App& app);
 
 }  // namespace imutrace::cli

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   const auto run_info = imutrace::cli::addInfoCommand(app);
   const auto run_simulate = imutrace::cli::addSimulateCommand(app);
   const auto run_allan = imutrace::cli::addAllanCommand(app);
+  const auto run_calibrate = imutrace::cli::addCalibrateCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -24,5 +25,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("info")) return run_info();
   if (app.got_subcommand("simulate")) return run_simulate();
   if (app.got_subcommand("allan")) return run_allan();
+  if (app.got_subcommand("calibrate")) return run_calibrate();
   return imutrace::cli::kExitBadInput;
 }

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "imutrace/atomic_file.hpp"
+#include "imutrace/calib/calibration.hpp"
 #include "imutrace/metabase.hpp"
 
 namespace fs = std::filesystem;
@@ -288,8 +289,14 @@ Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options
   }
   // "trial.json" says little: then the folder names the trial.
   const std::string stem = trial.location.stem().string();
-  return assembleTrial(stem == "trial" ? trial.location.parent_path().filename().string() : stem, std::move(streams),
-                       options);
+  auto assembled = assembleTrial(stem == "trial" ? trial.location.parent_path().filename().string() : stem,
+                                 std::move(streams), options);
+  if (!assembled || !trial.calibration) return assembled;
+  const auto calibration = loadCalibration(trial.calibration->string());
+  if (!calibration) return calibration.error();
+  applyCalibration(*calibration, *assembled);
+  assembled->calibration = trial.calibration->string();
+  return assembled;
 }
 
 }  // namespace imutrace

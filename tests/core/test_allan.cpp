@@ -84,7 +84,8 @@ class TestAllan : public QObject {
     for (double& v : x) v = noise(rng);
     const AllanTerms t = fitAllanTerms(allanDeviation(x, 0.01), 30);
     QCOMPARE(t.rate_random_walk, 0.0);
-    QVERIFY(std::any_of(t.warnings.begin(), t.warnings.end(), [](const auto& w) { return w.find("rate random walk") != std::string::npos; }));
+    QVERIFY(std::any_of(t.warnings.begin(), t.warnings.end(),
+                        [](const auto& w) { return w.find("rate random walk") != std::string::npos; }));
   }
 };
 

@@ -17,6 +17,7 @@ struct Trial {
   double origin_epoch_s = 0;  ///< raw epoch of time 0: the first accelerometer row
   std::vector<SensorStream> streams;
   std::vector<Diagnostic> warnings;  ///< things a user should know, none of them fatal
+  std::string calibration;           ///< the calibration file applied to the values; empty if none
 
   [[nodiscard]] const SensorStream* find(SensorKind kind) const;
   [[nodiscard]] const SensorStream* find(std::string_view name) const;

@@ -55,7 +55,7 @@ struct TrialFile {
 /// Writes atomically (see atomic_file.hpp).
 [[nodiscard]] std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const std::filesystem::path& location);
 
-/// Reads the sensor files a trial file names.
+/// Reads the sensor files a trial file names and applies the calibration it names.
 [[nodiscard]] Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options = {});
 
 }  // namespace imutrace

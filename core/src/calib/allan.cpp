@@ -58,7 +58,8 @@ AllanTerms fitAllanTerms(const AllanCurve& c, double record_s) {
     t.warnings.emplace_back("record too short for an Allan deviation (fewer than 30 samples)");
     return t;
   }
-  const std::size_t lowest = static_cast<std::size_t>(std::min_element(c.deviation.begin(), c.deviation.end()) - c.deviation.begin());
+  const std::size_t lowest =
+      static_cast<std::size_t>(std::min_element(c.deviation.begin(), c.deviation.end()) - c.deviation.begin());
   // White noise: the −½ slope before the minimum, read at τ = 1 s.
   std::vector<std::size_t> white = onSlope(c, 0, std::max<std::size_t>(lowest, 1), -0.75, -0.25);
   if (white.empty()) {
@@ -109,7 +110,8 @@ Expected<NoiseReport> identifyNoise(const Trial& trial) {
     }
     report.sensors.push_back(std::move(sensor));
   }
-  if (report.sensors.empty()) return Diagnostic{trial.name, 0, "no accelerometer or gyroscope with at least 30 samples"};
+  if (report.sensors.empty())
+    return Diagnostic{trial.name, 0, "no accelerometer or gyroscope with at least 30 samples"};
   return report;
 }
 

@@ -32,7 +32,7 @@ struct AllanTerms {
   double white_noise_density = 0;  ///< N, unit/√Hz (σ on the −½ slope, read at τ = 1 s)
   double bias_instability = 0;     ///< B, unit (σ_min / 0.664); 0 when no minimum was reached
   double bias_instability_tau_s = 0;
-  double rate_random_walk = 0;     ///< K, unit/s/√Hz (σ on the +½ slope, read at τ = 3 s); 0 when not seen
+  double rate_random_walk = 0;        ///< K, unit/s/√Hz (σ on the +½ slope, read at τ = 3 s); 0 when not seen
   std::vector<std::string> warnings;  ///< e.g. a record too short for a term
 };
 

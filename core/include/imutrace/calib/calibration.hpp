@@ -1,0 +1,65 @@
+#pragma once
+/// \file calibration.hpp
+/// Sensor calibration from a calibration recording, and the calibration file.
+///
+/// Model (thesis appendix A): raw = M · (true + bias) + noise, so true = M⁻¹ · raw − bias, per
+/// sensor, with bias in SI units (m/s², rad/s, T) and M a 3×3 scale-and-misalignment matrix.
+/// - accelerometer: static poses found in the recording; bias and M fitted so that every pose's
+///   specific force has the local gravity's magnitude (ellipsoid_fit.hpp, M⁻¹ upper triangular);
+/// - gyroscope: bias from the mean rate over the static poses; M stays identity (estimating it
+///   from the rotations between poses is not implemented yet, and the file says so);
+/// - magnetometer: hard iron (M·bias) and soft iron (M) by the same fit on every sample, with
+///   the local field's magnitude, and MotionCal-style coverage of the sphere.
+/// A sensor whose data cannot determine the model keeps identity and zero bias, and its
+/// verdict says why.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imutrace/calib/static_poses.hpp"
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/trial.hpp"
+
+namespace imutrace {
+
+inline constexpr int kCalibrationFileVersion = 1;
+
+struct SensorCalibration {
+  Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< M
+  Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< SI
+  bool fitted = false;   ///< false: identity and zero bias
+  std::string verdict;   ///< "ok", or why the data do not determine the model
+  nlohmann::json quality = nlohmann::json::object();  ///< fit figures (residuals, coverage, ...)
+
+  /// true = M⁻¹ · raw − bias.
+  [[nodiscard]] Eigen::Vector3d apply(const Eigen::Vector3d& raw) const { return matrix.inverse() * raw - bias; }
+};
+
+struct CalibrationOptions {
+  double gravity_mps2 = 9.80665;  ///< local gravity; set it for the lab (e.g. 9.8017)
+  double field_T = 50e-6;         ///< local magnetic field magnitude (e.g. from NOAA's WMM)
+  double min_pose_s = 1.0;        ///< shortest static stretch that counts as a pose
+};
+
+struct Calibration {
+  std::string source;  ///< the recording it came from
+  CalibrationOptions inputs;
+  SensorCalibration accelerometer, gyroscope, magnetometer;
+  std::vector<StaticPose> poses;
+};
+
+/// Fits what the recording allows; an error only when it has no accelerometer.
+[[nodiscard]] Expected<Calibration> calibrate(const Trial& recording, const CalibrationOptions& options = {});
+
+/// `imutrace-calibration` version 1 (documented in the README).
+[[nodiscard]] nlohmann::json toJson(const Calibration& calibration);
+[[nodiscard]] Expected<Calibration> loadCalibration(const std::string& path);
+[[nodiscard]] std::optional<Diagnostic> saveCalibration(const Calibration& calibration, const std::string& path);
+
+/// Replaces the accelerometer, gyroscope and magnetometer values of `trial` by calibrated ones.
+void applyCalibration(const Calibration& calibration, Trial& trial);
+
+}  // namespace imutrace

@@ -1,0 +1,237 @@
+#include "imutrace/calib/calibration.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "imutrace/atomic_file.hpp"
+#include "imutrace/calib/ellipsoid_fit.hpp"
+
+namespace imutrace {
+namespace {
+
+/// Above this the normal equations cannot separate the nine parameters.
+constexpr double kMaxCondition = 1e4;
+/// Below this share of the sphere a magnetometer fit is not to be trusted, however low its error.
+constexpr double kMinMagCoverage = 0.5;
+
+std::string describe(const char* pattern, auto... values) {
+  char text[256];
+  std::snprintf(text, sizeof text, pattern, values...);
+  return text;
+}
+
+/// Smallest eigenvalue of the scatter of unit directions: 1/3 when spread evenly, 0 when they
+/// all lie in a plane.
+double directionSpread(const std::vector<Eigen::Vector3d>& vectors) {
+  Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+  for (const auto& v : vectors) scatter += v.normalized() * v.normalized().transpose();
+  scatter /= static_cast<double>(vectors.size());
+  return Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(scatter).eigenvalues().minCoeff();
+}
+
+SensorCalibration fromFit(const EllipsoidFit& fit, double magnitude) {
+  SensorCalibration c;
+  c.matrix = fit.matrix;
+  c.bias = fit.bias;
+  c.fitted = true;
+  c.verdict = "ok";
+  c.quality["rms_residual"] = fit.rms_residual;
+  c.quality["rms_residual_percent"] = 100 * fit.rms_residual / magnitude;
+  c.quality["condition"] = fit.condition;
+  c.quality["iterations"] = fit.iterations;
+  return c;
+}
+
+SensorCalibration calibrateAccelerometer(const std::vector<StaticPose>& poses, double gravity) {
+  SensorCalibration c;
+  std::vector<Eigen::Vector3d> means;
+  for (const auto& p : poses) means.push_back(p.accel_mean);
+  if (poses.size() < 9) {
+    c.verdict = describe("%zu static poses: at least 9, well spread, are needed for a bias and a 3x3 matrix", poses.size());
+    return c;
+  }
+  const double spread = directionSpread(means);
+  const EllipsoidFit fit = fitEllipsoid(means, gravity);
+  if (!fit.converged || fit.condition > kMaxCondition || spread < 0.05) {
+    c.verdict = describe("the poses do not determine the model (direction spread %.3f of 0.333, condition %.3g)",
+                         spread, fit.condition);
+    return c;
+  }
+  c = fromFit(fit, gravity);
+  c.quality["poses"] = poses.size();
+  c.quality["direction_spread"] = spread;
+  c.quality["pose_residuals_mps2"] = fit.residuals;
+  return c;
+}
+
+SensorCalibration calibrateGyroscope(const std::vector<StaticPose>& poses) {
+  SensorCalibration c;
+  if (poses.empty()) {
+    c.verdict = "no static pose: the bias cannot be measured";
+    return c;
+  }
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  std::size_t samples = 0;
+  for (const auto& p : poses) sum += p.gyro_mean * static_cast<double>(p.samples), samples += p.samples;
+  c.bias = sum / static_cast<double>(samples);
+  Eigen::Vector3d wander = Eigen::Vector3d::Zero();
+  for (const auto& p : poses) wander = wander.cwiseMax((p.gyro_mean - c.bias).cwiseAbs());
+  c.fitted = true;
+  c.verdict = "ok: bias only; scale and misalignment stay identity (not estimated from rotations yet)";
+  c.quality["poses"] = poses.size();
+  c.quality["largest_pose_deviation_radps"] = {wander.x(), wander.y(), wander.z()};
+  return c;
+}
+
+SensorCalibration calibrateMagnetometer(const SensorStream& mag, double field) {
+  SensorCalibration c;
+  std::vector<Eigen::Vector3d> samples;
+  const std::size_t stride = std::max<std::size_t>(1, mag.size() / 5000);
+  for (std::size_t i = 0; i < mag.size(); i += stride) samples.push_back(mag.vector3(i));
+  const EllipsoidFit fit = fitEllipsoid(samples, field);
+  if (!fit.converged) {
+    c.verdict = describe("the ellipsoid fit did not converge on %zu samples", samples.size());
+    return c;
+  }
+  std::vector<Eigen::Vector3d> calibrated;
+  for (const auto& s : samples) calibrated.push_back(fit.matrix.inverse() * s - fit.bias);
+  const double coverage = sphereCoverage(calibrated);
+  SensorCalibration fitted = fromFit(fit, field);
+  fitted.quality["samples"] = samples.size();
+  fitted.quality["coverage"] = coverage;
+  fitted.quality["hard_iron_T"] = {fit.centre_raw.x(), fit.centre_raw.y(), fit.centre_raw.z()};
+  if (fit.condition > kMaxCondition || coverage < kMinMagCoverage) {
+    c.verdict = describe("poor coverage (%.0f %% of the sphere, condition %.3g): the fit is not trustworthy, however "
+                         "low its error (%.2f %%); turn the sensor through every direction",
+                         100 * coverage, fit.condition, 100 * fit.rms_residual / field);
+    c.quality = fitted.quality;  // kept for the record, not applied
+    return c;
+  }
+  return fitted;
+}
+
+nlohmann::json sensorJson(const SensorCalibration& s) {
+  const Eigen::Matrix3d& m = s.matrix;
+  return {{"bias", {s.bias.x(), s.bias.y(), s.bias.z()}},
+          {"matrix", {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)}},
+          {"fitted", s.fitted},
+          {"verdict", s.verdict},
+          {"quality", s.quality}};
+}
+
+std::optional<Diagnostic> sensorFromJson(const nlohmann::json& j, const std::string& name, const std::string& file,
+                                         SensorCalibration& out) {
+  if (!j.contains(name)) return std::nullopt;  // identity
+  const auto& s = j[name];
+  const auto bad = [&](const std::string& what) { return Diagnostic{file, 0, name + "." + what}; };
+  if (!s.contains("bias") || !s["bias"].is_array() || s["bias"].size() != 3) return bad("bias: expected three numbers (SI)");
+  if (!s.contains("matrix") || !s["matrix"].is_array() || s["matrix"].size() != 9) {
+    return bad("matrix: expected nine numbers (3x3, row-major)");
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!s["bias"][static_cast<std::size_t>(i)].is_number()) return bad("bias: expected three numbers (SI)");
+    out.bias[i] = s["bias"][static_cast<std::size_t>(i)].get<double>();
+  }
+  for (int i = 0; i < 9; ++i) {
+    if (!s["matrix"][static_cast<std::size_t>(i)].is_number()) return bad("matrix: expected nine numbers");
+    out.matrix(i / 3, i % 3) = s["matrix"][static_cast<std::size_t>(i)].get<double>();
+  }
+  if (std::abs(out.matrix.determinant()) < 1e-9) return bad("matrix: singular");
+  out.fitted = s.value("fitted", true);
+  out.verdict = s.value("verdict", std::string());
+  out.quality = s.value("quality", nlohmann::json::object());
+  return std::nullopt;
+}
+
+}  // namespace
+
+Expected<Calibration> calibrate(const Trial& recording, const CalibrationOptions& options) {
+  const SensorStream* accel = recording.find(SensorKind::Accelerometer);
+  if (accel == nullptr) return Diagnostic{recording.name, 0, "no accelerometer: nothing to find static poses in"};
+  const SensorStream* gyro = recording.find(SensorKind::Gyroscope);
+  const SensorStream* mag = recording.find(SensorKind::Magnetometer);
+  Calibration c;
+  c.source = recording.name;
+  c.inputs = options;
+  const StaticDetection detection = detectStaticPoses(*accel, gyro, options.min_pose_s);
+  c.poses = detection.poses;
+  c.accelerometer = calibrateAccelerometer(c.poses, options.gravity_mps2);
+  if (gyro) {
+    c.gyroscope = calibrateGyroscope(c.poses);
+  } else {
+    c.gyroscope.verdict = "no gyroscope in the recording";
+  }
+  if (mag) {
+    c.magnetometer = calibrateMagnetometer(*mag, options.field_T);
+  } else {
+    c.magnetometer.verdict = "no magnetometer in the recording";
+  }
+  return c;
+}
+
+nlohmann::json toJson(const Calibration& c) {
+  nlohmann::json poses = nlohmann::json::array();
+  for (const auto& p : c.poses) poses.push_back({{"start_s", p.start_s}, {"end_s", p.end_s}, {"samples", p.samples}});
+  return {{"format", "imutrace-calibration"},
+          {"version", kCalibrationFileVersion},
+          {"model", "raw = matrix * (true + bias) + noise; bias in SI (m/s^2, rad/s, T); matrix row-major"},
+          {"source", c.source},
+          {"inputs", {{"gravity_mps2", c.inputs.gravity_mps2}, {"field_T", c.inputs.field_T}}},
+          {"accelerometer", sensorJson(c.accelerometer)},
+          {"gyroscope", sensorJson(c.gyroscope)},
+          {"magnetometer", sensorJson(c.magnetometer)},
+          {"static_poses", poses}};
+}
+
+Expected<Calibration> loadCalibration(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Diagnostic{path, 0, "cannot open"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    return Diagnostic{path, 0, std::string("not valid JSON: ") + e.what()};
+  }
+  if (!j.is_object() || j.value("format", std::string()) != "imutrace-calibration") {
+    return Diagnostic{path, 0, "expected \"format\": \"imutrace-calibration\""};
+  }
+  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() > kCalibrationFileVersion) {
+    return Diagnostic{path, 0, "version: expected 1 (a newer file needs a newer imutrace)"};
+  }
+  Calibration c;
+  c.source = j.value("source", std::string());
+  if (j.contains("inputs")) {
+    c.inputs.gravity_mps2 = j["inputs"].value("gravity_mps2", c.inputs.gravity_mps2);
+    c.inputs.field_T = j["inputs"].value("field_T", c.inputs.field_T);
+  }
+  for (const auto& [name, target] : {std::pair{"accelerometer", &c.accelerometer}, std::pair{"gyroscope", &c.gyroscope},
+                                     std::pair{"magnetometer", &c.magnetometer}}) {
+    if (auto error = sensorFromJson(j, name, path, *target)) return *error;
+  }
+  return c;
+}
+
+std::optional<Diagnostic> saveCalibration(const Calibration& calibration, const std::string& path) {
+  return writeFileAtomically(path, toJson(calibration).dump(2) + "\n");
+}
+
+void applyCalibration(const Calibration& calibration, Trial& trial) {
+  for (SensorStream& s : trial.streams) {
+    const SensorCalibration* c = s.kind == SensorKind::Accelerometer ? &calibration.accelerometer
+                                 : s.kind == SensorKind::Gyroscope   ? &calibration.gyroscope
+                                 : s.kind == SensorKind::Magnetometer ? &calibration.magnetometer
+                                                                      : nullptr;
+    if (c == nullptr || s.channels() != 3) continue;
+    const Eigen::Matrix3d m_inverse = c->matrix.inverse();
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      Eigen::Vector3d::Map(&s.values[i * 3]) = m_inverse * s.vector3(i) - c->bias;
+    }
+  }
+}
+
+}  // namespace imutrace

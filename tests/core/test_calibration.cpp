@@ -1,0 +1,186 @@
+// Calibration against the simulator's drawn errors (10 recordings), a published Magneto solution,
+// and data that must be refused.
+#include <QTest>
+#include <fstream>
+
+#include "imutrace/calib/calibration.hpp"
+#include "imutrace/calib/ellipsoid_fit.hpp"
+#include "imutrace/conventions.hpp"
+#include "imutrace/generic_csv.hpp"
+#include "imutrace/sim/simulator.hpp"
+#include "imutrace/trial_file.hpp"
+#include "test_support.hpp"
+
+using namespace imutrace;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Recording {
+  sim::Simulation truth;
+  Trial trial;
+};
+
+Recording simulatedRecording(unsigned seed, const sim::Parameters& overrides = {}) {
+  auto s = sim::simulate("calibration", seed, overrides);
+  if (!s) qFatal("%s", s.error().str().c_str());
+  const fs::path dir = fs::temp_directory_path() / ("imutrace-test-calibration-" + std::to_string(seed));
+  fs::remove_all(dir);
+  if (sim::writeSimulation(*s, dir.string())) qFatal("cannot write");
+  auto trial = importTrial(*loadTrialFile((dir / "trial.json").string()));
+  if (!trial) qFatal("%s", trial.error().str().c_str());
+  fs::remove_all(dir);
+  return {std::move(*s), std::move(*trial)};
+}
+
+const sim::DrawnErrors& drawn(const sim::Simulation& s, SensorKind kind) {
+  for (const auto& st : s.streams)
+    if (st.kind == kind) return st.errors;
+  qFatal("no stream");
+}
+
+double largestDifference(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return (a - b).cwiseAbs().maxCoeff(); }
+
+/// The shape of an ellipsoid, A ᵀA scaled to determinant 1.
+Eigen::Matrix3d shape(const Eigen::Matrix3d& a) {
+  const Eigen::Matrix3d s = a.transpose() * a;
+  return s / std::cbrt(s.determinant());
+}
+
+std::vector<Eigen::Vector3d> readVectors(const fs::path& file, char delimiter) {
+  std::ifstream in(file);
+  std::vector<Eigen::Vector3d> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::replace(line.begin(), line.end(), delimiter, ' ');
+    std::istringstream fields(line);
+    Eigen::Vector3d v;
+    if (fields >> v.x() >> v.y() >> v.z()) out.push_back(v);
+  }
+  return out;
+}
+
+}  // namespace
+
+class TestCalibration : public QObject {
+  Q_OBJECT
+ private slots:
+  void tenSimulatedRecordingsGiveTheDrawnErrors() {
+    double worst_accel_bias = 0, worst_accel_shape = 0, worst_gyro_bias = 0, worst_hard_iron = 0, worst_soft_iron = 0;
+    for (unsigned seed = 1; seed <= 10; ++seed) {
+      const Recording r = simulatedRecording(seed);
+      const auto& p = r.truth.parameters;
+      CalibrationOptions options;
+      options.gravity_mps2 = p.at("gravity_mps2");
+      options.field_T = 1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")).norm();
+      const auto c = calibrate(r.trial, options);
+      QVERIFY(c.ok());
+      QCOMPARE(c->poses.size(), std::size_t{14});
+      QVERIFY2(c->accelerometer.fitted, c->accelerometer.verdict.c_str());
+      QVERIFY2(c->magnetometer.fitted, c->magnetometer.verdict.c_str());
+
+      // The data fix M·Mᵀ; the fitted frame may differ from the truth's by a small rotation R,
+      // with M⁻¹_fit = R · M⁻¹_true and bias_fit = R · bias_true.
+      const sim::DrawnErrors& acc = drawn(r.truth, SensorKind::Accelerometer);
+      const Eigen::Matrix3d m = c->accelerometer.matrix;
+      const Eigen::Matrix3d rotation = m.inverse() * acc.matrix;
+      const Eigen::Vector3d mean_bias = 0.5 * (acc.initial_bias + acc.final_bias);  // it walks during the recording
+      worst_accel_bias = std::max(worst_accel_bias, (c->accelerometer.bias - rotation * mean_bias).norm());
+      worst_accel_shape = std::max(worst_accel_shape, largestDifference(m * m.transpose(), acc.matrix * acc.matrix.transpose()));
+
+      const sim::DrawnErrors& gyro = drawn(r.truth, SensorKind::Gyroscope);
+      const Eigen::Vector3d gyro_truth = gyro.matrix * 0.5 * (gyro.initial_bias + gyro.final_bias);
+      worst_gyro_bias = std::max(worst_gyro_bias, (c->gyroscope.bias - gyro_truth).cwiseAbs().maxCoeff());
+
+      const sim::DrawnErrors& mag = drawn(r.truth, SensorKind::Magnetometer);
+      const Eigen::Matrix3d mm = c->magnetometer.matrix;
+      worst_hard_iron = std::max(worst_hard_iron, (mm * c->magnetometer.bias - mag.matrix * mag.initial_bias).cwiseAbs().maxCoeff());
+      worst_soft_iron = std::max(worst_soft_iron, largestDifference(mm * mm.transpose(), mag.matrix * mag.matrix.transpose()));
+    }
+    qInfo("worst of 10: accel bias %.5f m/s^2, accel M·Mt %.5f, gyro bias %.4f deg/s, hard iron %.3f uT, soft iron %.4f",
+          worst_accel_bias, worst_accel_shape, worst_gyro_bias * 180 / kPi, worst_hard_iron * 1e6, worst_soft_iron);
+    IMUTRACE_COMPARE_NEAR(worst_accel_bias, 0, 0.005, 0);
+    IMUTRACE_COMPARE_NEAR(worst_accel_shape, 0, 2e-3, 0);
+    // The gyroscope applies its own M to the bias (raw = M (ω + b)); identity is kept, so the
+    // fitted bias is M·b, which it is compared with.
+    IMUTRACE_COMPARE_NEAR(worst_gyro_bias * 180 / kPi, 0, 0.03, 0);
+    IMUTRACE_COMPARE_NEAR(worst_hard_iron * 1e6, 0, 0.5, 0);
+    IMUTRACE_COMPARE_NEAR(worst_soft_iron, 0, 1e-2, 0);
+  }
+
+  void aCalibratedRecordingCalibratesToIdentity() {
+    const Recording r = simulatedRecording(21);
+    const auto c = calibrate(r.trial, {.gravity_mps2 = r.truth.parameters.at("gravity_mps2"), .field_T = 50.82e-6});
+    QVERIFY(c.ok());
+    const fs::path file = fs::temp_directory_path() / "imutrace-test-calibration.json";
+    QVERIFY(!saveCalibration(*c, file.string()));
+    const auto loaded = loadCalibration(file.string());
+    QVERIFY(loaded.ok());
+    QCOMPARE(largestDifference(loaded->accelerometer.matrix, c->accelerometer.matrix), 0.0);
+    Trial calibrated = r.trial;
+    applyCalibration(*loaded, calibrated);
+    const auto again = calibrate(calibrated, c->inputs);
+    IMUTRACE_COMPARE_NEAR(largestDifference(again->accelerometer.matrix, Eigen::Matrix3d::Identity()), 0, 1e-9, 0);
+    IMUTRACE_COMPARE_NEAR(again->accelerometer.bias.norm(), 0, 1e-9, 0);
+    fs::remove(file);
+  }
+
+  void tooFewPosesAreRefusedWithAReason() {
+    const Recording r = simulatedRecording(3, {{"poses", 6}});
+    const auto c = calibrate(r.trial);
+    QVERIFY(c.ok());
+    QVERIFY(!c->accelerometer.fitted);
+    QCOMPARE(QString::fromStdString(c->accelerometer.verdict),
+             QString("6 static poses: at least 9, well spread, are needed for a bias and a 3x3 matrix"));
+    QCOMPARE(c->accelerometer.matrix, Eigen::Matrix3d::Identity());
+  }
+
+  void magnetoSolutionIsReproduced() {
+    // SOURCE.md: Magneto's h_calib = A (h_meas − b), b = [28.557458, −39.981060, −27.428035] µT.
+    IMUTRACE_REQUIRE_SHARED("mag-magneto-fxos8700/mag-readings.txt", file);
+    const auto points = readVectors(file, '\t');
+    QCOMPARE(points.size(), std::size_t{324});
+    const EllipsoidFit fit = fitEllipsoid(points, 53.29);
+    QVERIFY(fit.converged);
+    const Eigen::Vector3d magneto_b(28.557458, -39.981060, -27.428035);
+    Eigen::Matrix3d magneto_a;
+    magneto_a << 0.989575, -0.022220, 0.005152, -0.022220, 0.989327, 0.022216, 0.005152, 0.022216, 1.045404;
+    qInfo("hard iron %.3f %.3f %.3f uT, shape difference %.4f", fit.centre_raw.x(), fit.centre_raw.y(), fit.centre_raw.z(),
+          largestDifference(shape(fit.matrix.inverse()), shape(magneto_a)));
+    IMUTRACE_COMPARE_NEAR((fit.centre_raw - magneto_b).cwiseAbs().maxCoeff(), 0, 0.5, 0);
+    IMUTRACE_COMPARE_NEAR(largestDifference(shape(fit.matrix.inverse()), shape(magneto_a)), 0, 1e-2, 0);
+  }
+
+  void aPlanarRotationShowsPoorCoverage() {
+    // SOURCE.md: mostly a rotation about z; its golden file gives a coverage ratio of 0.19.
+    IMUTRACE_REQUIRE_SHARED("mag-nliaudat-hmc5883l-planar/mag_out.txt", file);
+    const auto points = readVectors(file, ',');
+    const EllipsoidFit fit = fitEllipsoid(points, 515.0);
+    std::vector<Eigen::Vector3d> calibrated;
+    for (const auto& p : points) calibrated.push_back(fit.matrix.inverse() * p - fit.bias);
+    const double coverage = sphereCoverage(calibrated);
+    qInfo("planar: coverage %.2f, condition %.3g, rms %.2f %%", coverage, fit.condition, 100 * fit.rms_residual / 515.0);
+    QVERIFY(coverage < 0.5);
+  }
+
+  void aFullSphereRecordingFitsWell() {
+    IMUTRACE_REQUIRE_SHARED("mpu6050-hmc5883l-rotations-sunsided/full-sphere/hmc5883l_compass.csv", file);
+    GenericCsvFormat format;
+    format.sensors = {{SensorKind::Magnetometer, {"x", "y", "z"}, ""}};
+    auto streams = readGenericCsv(file.string(), format);
+    QVERIFY2(streams.ok(), streams.ok() ? "" : streams.error().str().c_str());
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = 0; i < streams->front().size(); ++i) points.push_back(streams->front().vector3(i));
+    const EllipsoidFit fit = fitEllipsoid(points, 50e-6);
+    std::vector<Eigen::Vector3d> calibrated;
+    for (const auto& p : points) calibrated.push_back(fit.matrix.inverse() * p - fit.bias);
+    qInfo("full sphere: coverage %.2f, rms %.2f %%, condition %.3g", sphereCoverage(calibrated), 100 * fit.rms_residual / 50e-6,
+          fit.condition);
+    QVERIFY(fit.converged);
+    QVERIFY(sphereCoverage(calibrated) > 0.7);
+    QVERIFY(fit.rms_residual < 0.03 * 50e-6);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestCalibration)
+#include "test_calibration.moc"
