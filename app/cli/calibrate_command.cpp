@@ -22,7 +22,8 @@ void printSensor(const char* name, const SensorCalibration& c, const char* unit)
   if (!c.fitted) return;
   std::printf("  bias   [% .6g % .6g % .6g] %s\n", c.bias.x(), c.bias.y(), c.bias.z(), unit);
   for (int r = 0; r < 3; ++r) {
-    std::printf("  %s [% .6f % .6f % .6f]\n", r == 0 ? "matrix" : "      ", c.matrix(r, 0), c.matrix(r, 1), c.matrix(r, 2));
+    std::printf("  %s [% .6f % .6f % .6f]\n", r == 0 ? "matrix" : "      ", c.matrix(r, 0), c.matrix(r, 1),
+                c.matrix(r, 2));
   }
   for (const char* key : {"rms_residual", "rms_residual_percent", "coverage", "condition"}) {
     if (c.quality.contains(key)) std::printf("  %-22s %.4g\n", key, c.quality[key].get<double>());
@@ -47,7 +48,8 @@ int runCalibrate(const CalibrateOptions& o) {
               options.gravity_mps2, o.field_uT);
   const auto& residuals = c->accelerometer.quality.value("pose_residuals_mps2", std::vector<double>{});
   for (std::size_t i = 0; i < c->poses.size(); ++i) {
-    std::printf("  pose %2zu  %8.2f-%8.2f s  %6zu samples", i + 1, c->poses[i].start_s, c->poses[i].end_s, c->poses[i].samples);
+    std::printf("  pose %2zu  %8.2f-%8.2f s  %6zu samples", i + 1, c->poses[i].start_s, c->poses[i].end_s,
+                c->poses[i].samples);
     if (i < residuals.size()) std::printf("  residual % .5f m/s^2", residuals[i]);
     std::printf("\n");
   }
@@ -68,8 +70,10 @@ int runCalibrate(const CalibrateOptions& o) {
 
 std::function<int()> addCalibrateCommand(CLI::App& app) {
   auto options = std::make_shared<CalibrateOptions>();
-  CLI::App* cmd = app.add_subcommand("calibrate", "Calibrate accelerometer, gyroscope and magnetometer from a recording");
-  cmd->add_option("inputs", options->inputs, "A calibration recording: trial file, MetaBase files or folder")->required();
+  CLI::App* cmd =
+      app.add_subcommand("calibrate", "Calibrate accelerometer, gyroscope and magnetometer from a recording");
+  cmd->add_option("inputs", options->inputs, "A calibration recording: trial file, MetaBase files or folder")
+      ->required();
   cmd->add_option("--out", options->out, "The calibration file to write (imutrace-calibration JSON)");
   cmd->add_option("--gravity", options->gravity_mps2, "Local gravity, m/s^2")->capture_default_str();
   cmd->add_option("--field-uT", options->field_uT, "Local magnetic field magnitude, uT")->capture_default_str();

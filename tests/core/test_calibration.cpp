@@ -39,7 +39,9 @@ const sim::DrawnErrors& drawn(const sim::Simulation& s, SensorKind kind) {
   qFatal("no stream");
 }
 
-double largestDifference(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) { return (a - b).cwiseAbs().maxCoeff(); }
+double largestDifference(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return (a - b).cwiseAbs().maxCoeff();
+}
 
 /// The shape of an ellipsoid, A ᵀA scaled to determinant 1.
 Eigen::Matrix3d shape(const Eigen::Matrix3d& a) {
@@ -66,7 +68,8 @@ class TestCalibration : public QObject {
   Q_OBJECT
  private slots:
   void tenSimulatedRecordingsGiveTheDrawnErrors() {
-    double worst_accel_bias = 0, worst_accel_shape = 0, worst_gyro_bias = 0, worst_hard_iron = 0, worst_soft_iron = 0;
+    double worst_accel_bias = 0, worst_accel_shape = 0, worst_gyro_bias = 0, worst_gyro_matrix = 0, worst_hard_iron = 0,
+           worst_soft_iron = 0;
     for (unsigned seed = 1; seed <= 10; ++seed) {
       const Recording r = simulatedRecording(seed);
       const auto& p = r.truth.parameters;
@@ -86,24 +89,33 @@ class TestCalibration : public QObject {
       const Eigen::Matrix3d rotation = m.inverse() * acc.matrix;
       const Eigen::Vector3d mean_bias = 0.5 * (acc.initial_bias + acc.final_bias);  // it walks during the recording
       worst_accel_bias = std::max(worst_accel_bias, (c->accelerometer.bias - rotation * mean_bias).norm());
-      worst_accel_shape = std::max(worst_accel_shape, largestDifference(m * m.transpose(), acc.matrix * acc.matrix.transpose()));
+      worst_accel_shape =
+          std::max(worst_accel_shape, largestDifference(m * m.transpose(), acc.matrix * acc.matrix.transpose()));
 
+      // The gyroscope is calibrated into the accelerometer's calibrated frame: M_fit = M_true · Rᵀ.
       const sim::DrawnErrors& gyro = drawn(r.truth, SensorKind::Gyroscope);
-      const Eigen::Vector3d gyro_truth = gyro.matrix * 0.5 * (gyro.initial_bias + gyro.final_bias);
+      QVERIFY2(c->gyroscope.verdict == "ok", c->gyroscope.verdict.c_str());
+      const Eigen::Vector3d gyro_truth = rotation * 0.5 * (gyro.initial_bias + gyro.final_bias);
       worst_gyro_bias = std::max(worst_gyro_bias, (c->gyroscope.bias - gyro_truth).cwiseAbs().maxCoeff());
+      worst_gyro_matrix =
+          std::max(worst_gyro_matrix, largestDifference(c->gyroscope.matrix, gyro.matrix * rotation.transpose()));
 
       const sim::DrawnErrors& mag = drawn(r.truth, SensorKind::Magnetometer);
       const Eigen::Matrix3d mm = c->magnetometer.matrix;
-      worst_hard_iron = std::max(worst_hard_iron, (mm * c->magnetometer.bias - mag.matrix * mag.initial_bias).cwiseAbs().maxCoeff());
-      worst_soft_iron = std::max(worst_soft_iron, largestDifference(mm * mm.transpose(), mag.matrix * mag.matrix.transpose()));
+      worst_hard_iron =
+          std::max(worst_hard_iron, (mm * c->magnetometer.bias - mag.matrix * mag.initial_bias).cwiseAbs().maxCoeff());
+      worst_soft_iron =
+          std::max(worst_soft_iron, largestDifference(mm * mm.transpose(), mag.matrix * mag.matrix.transpose()));
     }
-    qInfo("worst of 10: accel bias %.5f m/s^2, accel M·Mt %.5f, gyro bias %.4f deg/s, hard iron %.3f uT, soft iron %.4f",
-          worst_accel_bias, worst_accel_shape, worst_gyro_bias * 180 / kPi, worst_hard_iron * 1e6, worst_soft_iron);
+    qInfo(
+        "worst of 10: accel bias %.5f m/s^2, accel M·Mt %.5f, gyro bias %.4f deg/s, gyro M %.5f, hard iron %.3f uT, "
+        "soft iron %.4f",
+        worst_accel_bias, worst_accel_shape, worst_gyro_bias * 180 / kPi, worst_gyro_matrix, worst_hard_iron * 1e6,
+        worst_soft_iron);
     IMUTRACE_COMPARE_NEAR(worst_accel_bias, 0, 0.005, 0);
     IMUTRACE_COMPARE_NEAR(worst_accel_shape, 0, 2e-3, 0);
-    // The gyroscope applies its own M to the bias (raw = M (ω + b)); identity is kept, so the
-    // fitted bias is M·b, which it is compared with.
     IMUTRACE_COMPARE_NEAR(worst_gyro_bias * 180 / kPi, 0, 0.03, 0);
+    IMUTRACE_COMPARE_NEAR(worst_gyro_matrix, 0, 2e-3, 0);
     IMUTRACE_COMPARE_NEAR(worst_hard_iron * 1e6, 0, 0.5, 0);
     IMUTRACE_COMPARE_NEAR(worst_soft_iron, 0, 1e-2, 0);
   }
@@ -135,6 +147,51 @@ class TestCalibration : public QObject {
     QCOMPARE(c->accelerometer.matrix, Eigen::Matrix3d::Identity());
   }
 
+  void xsensRecordingAgreesWithItsDatasheet() {
+    // SOURCE.md: raw counts; datasheet offsets (33123, 33276, 32360) counts, scales 415/413/415
+    // counts per m/s² and 4778/4758/4766 counts per rad/s; gravity there 9.81744 m/s².
+    IMUTRACE_REQUIRE_SHARED("imutk-xsens-calib/xsens_acc.mat", acc_file);
+    const fs::path gyro_file = acc_file.parent_path() / "xsens_gyro.mat";
+    Trial trial;
+    trial.name = "xsens";
+    for (const auto& [kind, file] :
+         {std::pair{SensorKind::Accelerometer, acc_file}, std::pair{SensorKind::Gyroscope, gyro_file}}) {
+      std::ifstream in(file);
+      SensorStream s;
+      s.kind = kind;
+      s.name = std::string(sensorKindName(kind));
+      s.channel_names = {"x", "y", "z"};
+      double t, x, y, z;
+      while (in >> t >> x >> y >> z) s.raw_epoch_s.push_back(t), s.values.insert(s.values.end(), {x, y, z});
+      trial.streams.push_back(std::move(s));
+    }
+    auto assembled = assembleTrial("xsens", std::move(trial.streams));
+    QVERIFY(assembled.ok());
+    const auto c = calibrate(*assembled, {.gravity_mps2 = 9.81744});
+    QVERIFY(c.ok());
+    qInfo(
+        "xsens: %zu poses; accel centre %.1f %.1f %.1f counts, scale %.2f %.2f %.2f counts/(m/s^2); gyro %.0f %.0f "
+        "%.0f "
+        "counts/(rad/s); verdicts: %s / %s",
+        c->poses.size(), (c->accelerometer.matrix * c->accelerometer.bias).x(),
+        (c->accelerometer.matrix * c->accelerometer.bias).y(), (c->accelerometer.matrix * c->accelerometer.bias).z(),
+        c->accelerometer.matrix(0, 0), c->accelerometer.matrix(1, 1), c->accelerometer.matrix(2, 2),
+        c->gyroscope.matrix(0, 0), c->gyroscope.matrix(1, 1), c->gyroscope.matrix(2, 2),
+        c->accelerometer.verdict.c_str(), c->gyroscope.verdict.c_str());
+    QVERIFY(c->accelerometer.fitted);
+    const Eigen::Vector3d centre = c->accelerometer.matrix * c->accelerometer.bias;
+    IMUTRACE_COMPARE_NEAR(centre.x(), 33123, 10, 0);
+    IMUTRACE_COMPARE_NEAR(centre.y(), 33276, 10, 0);
+    IMUTRACE_COMPARE_NEAR(centre.z(), 32360, 10, 0);
+    IMUTRACE_COMPARE_NEAR(c->accelerometer.matrix(0, 0), 415, 0, 0.005);
+    IMUTRACE_COMPARE_NEAR(c->accelerometer.matrix(1, 1), 413, 0, 0.005);
+    IMUTRACE_COMPARE_NEAR(c->accelerometer.matrix(2, 2), 415, 0, 0.005);
+    QVERIFY2(c->gyroscope.verdict == "ok", c->gyroscope.verdict.c_str());
+    IMUTRACE_COMPARE_NEAR(c->gyroscope.matrix(0, 0), 4778, 0, 0.005);
+    IMUTRACE_COMPARE_NEAR(c->gyroscope.matrix(1, 1), 4758, 0, 0.005);
+    IMUTRACE_COMPARE_NEAR(c->gyroscope.matrix(2, 2), 4766, 0, 0.005);
+  }
+
   void magnetoSolutionIsReproduced() {
     // SOURCE.md: Magneto's h_calib = A (h_meas − b), b = [28.557458, −39.981060, −27.428035] µT.
     IMUTRACE_REQUIRE_SHARED("mag-magneto-fxos8700/mag-readings.txt", file);
@@ -145,8 +202,8 @@ class TestCalibration : public QObject {
     const Eigen::Vector3d magneto_b(28.557458, -39.981060, -27.428035);
     Eigen::Matrix3d magneto_a;
     magneto_a << 0.989575, -0.022220, 0.005152, -0.022220, 0.989327, 0.022216, 0.005152, 0.022216, 1.045404;
-    qInfo("hard iron %.3f %.3f %.3f uT, shape difference %.4f", fit.centre_raw.x(), fit.centre_raw.y(), fit.centre_raw.z(),
-          largestDifference(shape(fit.matrix.inverse()), shape(magneto_a)));
+    qInfo("hard iron %.3f %.3f %.3f uT, shape difference %.4f", fit.centre_raw.x(), fit.centre_raw.y(),
+          fit.centre_raw.z(), largestDifference(shape(fit.matrix.inverse()), shape(magneto_a)));
     IMUTRACE_COMPARE_NEAR((fit.centre_raw - magneto_b).cwiseAbs().maxCoeff(), 0, 0.5, 0);
     IMUTRACE_COMPARE_NEAR(largestDifference(shape(fit.matrix.inverse()), shape(magneto_a)), 0, 1e-2, 0);
   }
@@ -159,7 +216,8 @@ class TestCalibration : public QObject {
     std::vector<Eigen::Vector3d> calibrated;
     for (const auto& p : points) calibrated.push_back(fit.matrix.inverse() * p - fit.bias);
     const double coverage = sphereCoverage(calibrated);
-    qInfo("planar: coverage %.2f, condition %.3g, rms %.2f %%", coverage, fit.condition, 100 * fit.rms_residual / 515.0);
+    qInfo("planar: coverage %.2f, condition %.3g, rms %.2f %%", coverage, fit.condition,
+          100 * fit.rms_residual / 515.0);
     QVERIFY(coverage < 0.5);
   }
 
@@ -174,8 +232,8 @@ class TestCalibration : public QObject {
     const EllipsoidFit fit = fitEllipsoid(points, 50e-6);
     std::vector<Eigen::Vector3d> calibrated;
     for (const auto& p : points) calibrated.push_back(fit.matrix.inverse() * p - fit.bias);
-    qInfo("full sphere: coverage %.2f, rms %.2f %%, condition %.3g", sphereCoverage(calibrated), 100 * fit.rms_residual / 50e-6,
-          fit.condition);
+    qInfo("full sphere: coverage %.2f, rms %.2f %%, condition %.3g", sphereCoverage(calibrated),
+          100 * fit.rms_residual / 50e-6, fit.condition);
     QVERIFY(fit.converged);
     QVERIFY(sphereCoverage(calibrated) > 0.7);
     QVERIFY(fit.rms_residual < 0.03 * 50e-6);

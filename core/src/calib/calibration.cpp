@@ -1,6 +1,8 @@
 #include "imutrace/calib/calibration.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -8,6 +10,7 @@
 
 #include "imutrace/atomic_file.hpp"
 #include "imutrace/calib/ellipsoid_fit.hpp"
+#include "imutrace/conventions.hpp"
 
 namespace imutrace {
 namespace {
@@ -50,11 +53,14 @@ SensorCalibration calibrateAccelerometer(const std::vector<StaticPose>& poses, d
   std::vector<Eigen::Vector3d> means;
   for (const auto& p : poses) means.push_back(p.accel_mean);
   if (poses.size() < 9) {
-    c.verdict = describe("%zu static poses: at least 9, well spread, are needed for a bias and a 3x3 matrix", poses.size());
+    c.verdict =
+        describe("%zu static poses: at least 9, well spread, are needed for a bias and a 3x3 matrix", poses.size());
     return c;
   }
-  const double spread = directionSpread(means);
   const EllipsoidFit fit = fitEllipsoid(means, gravity);
+  std::vector<Eigen::Vector3d> centred;  // the offset removed: raw counts may sit far from zero
+  for (const auto& m : means) centred.push_back(m - fit.centre_raw);
+  const double spread = directionSpread(centred);
   if (!fit.converged || fit.condition > kMaxCondition || spread < 0.05) {
     c.verdict = describe("the poses do not determine the model (direction spread %.3f of 0.333, condition %.3g)",
                          spread, fit.condition);
@@ -67,7 +73,97 @@ SensorCalibration calibrateAccelerometer(const std::vector<StaticPose>& poses, d
   return c;
 }
 
-SensorCalibration calibrateGyroscope(const std::vector<StaticPose>& poses) {
+/// The rotation the gyroscope reports from time t_from to t_to, for ω = G · (raw − raw_at_rest):
+/// q_from_to, mapping vectors of the body at t_to into the body at t_from.
+Quaternion integrateRotation(const SensorStream& gyro, double t_from, double t_to, const Eigen::Matrix3d& g,
+                             const Eigen::Vector3d& raw_at_rest) {
+  Quaternion q = Quaternion::Identity();
+  const auto first = std::lower_bound(gyro.time_s.begin(), gyro.time_s.end(), t_from);
+  for (auto it = first; it != gyro.time_s.end() && *it <= t_to; ++it) {
+    const auto j = static_cast<std::size_t>(it - gyro.time_s.begin());
+    if (j == 0) continue;
+    const Eigen::Vector3d angle = g * (gyro.vector3(j) - raw_at_rest) * (gyro.time_s[j] - gyro.time_s[j - 1]);
+    if (angle.norm() > 0) q = q * Quaternion(Eigen::AngleAxisd(angle.norm(), angle.normalized()));
+  }
+  return q.normalized();
+}
+
+/// Scale and misalignment from the turns between static poses (Tedaldi, Pretto and Menegatti,
+/// ICRA 2014, as imu_tk does): the rotation the calibrated gyroscope reports between two poses
+/// must carry the gravity direction measured in the first pose onto the one measured in the
+/// next. Levenberg–Marquardt over G = M⁻¹ (9 entries) with the rest rate fixed.
+bool fitGyroscopeMatrix(const std::vector<StaticPose>& poses, const SensorCalibration& accel, const SensorStream& gyro,
+                        const Eigen::Vector3d& raw_at_rest, SensorCalibration& out) {
+  if (poses.size() < 6) return false;
+  std::vector<Eigen::Vector3d> up;  // calibrated gravity direction per pose, body frame
+  for (const auto& p : poses) up.push_back(accel.apply(p.accel_mean).normalized());
+  using Vector9 = Eigen::Matrix<double, 9, 1>;
+  const auto residuals = [&](const Vector9& x) {
+    const Eigen::Matrix3d g = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(x.data());
+    Eigen::VectorXd r(static_cast<Eigen::Index>(3 * (poses.size() - 1)));
+    for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+      const Quaternion q = integrateRotation(gyro, poses[k].end_s, poses[k + 1].start_s, g, raw_at_rest);
+      r.segment<3>(static_cast<Eigen::Index>(3 * k)) = q.conjugate() * up[k] - up[k + 1];
+    }
+    return r;
+  };
+  // A first, isotropic scale: each turn is at least the angle between the two gravity directions.
+  std::vector<double> ratios;
+  for (std::size_t k = 0; k + 1 < poses.size(); ++k) {
+    const double angle = std::acos(std::clamp(up[k].dot(up[k + 1]), -1.0, 1.0));
+    // The summed rate vector: for a turn about one axis its length is the turn in raw units.
+    Eigen::Vector3d raw_sum = Eigen::Vector3d::Zero();
+    const auto first = std::lower_bound(gyro.time_s.begin(), gyro.time_s.end(), poses[k].end_s);
+    for (auto it = first; it != gyro.time_s.end() && *it <= poses[k + 1].start_s; ++it) {
+      const auto j = static_cast<std::size_t>(it - gyro.time_s.begin());
+      if (j > 0) raw_sum += (gyro.vector3(j) - raw_at_rest) * (gyro.time_s[j] - gyro.time_s[j - 1]);
+    }
+    const double raw_angle = raw_sum.norm();
+    if (angle > 0.3 && raw_angle > 0) ratios.push_back(angle / raw_angle);
+  }
+  if (ratios.size() < 3) return false;
+  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
+  const double scale = ratios[ratios.size() / 2];
+  Vector9 x;
+  x << scale, 0, 0, 0, scale, 0, 0, 0, scale;
+  Eigen::VectorXd r = residuals(x);
+  double lambda = 1e-3;
+  Eigen::MatrixXd j(r.size(), 9);
+  for (int iteration = 0; iteration < 50; ++iteration) {
+    for (int c = 0; c < 9; ++c) {  // forward differences: the residuals are smooth in G
+      Vector9 step = x;
+      step[c] += 1e-6 * scale;
+      j.col(c) = (residuals(step) - r) / (1e-6 * scale);
+    }
+    const Eigen::Matrix<double, 9, 9> h = j.transpose() * j;
+    Eigen::Matrix<double, 9, 9> damped = h;
+    damped.diagonal() *= 1 + lambda;
+    const Vector9 delta = damped.ldlt().solve(-j.transpose() * r);
+    const Eigen::VectorXd r_new = residuals(x + delta);
+    if (r_new.squaredNorm() < r.squaredNorm()) {
+      x += delta;
+      const bool done = r.squaredNorm() - r_new.squaredNorm() < 1e-14 * r.squaredNorm();
+      r = r_new;
+      lambda /= 10;
+      if (done) break;
+    } else {
+      lambda *= 10;
+      if (lambda > 1e10) break;
+    }
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eigen(j.transpose() * j);
+  const double condition = std::sqrt(eigen.eigenvalues().maxCoeff() / std::max(eigen.eigenvalues().minCoeff(), 1e-300));
+  const Eigen::Matrix3d g = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(x.data());
+  out.quality["rotation_condition"] = condition;
+  out.quality["rotation_rms_residual"] = std::sqrt(r.squaredNorm() / static_cast<double>(r.size()));
+  if (condition > kMaxCondition || !g.allFinite()) return false;
+  out.matrix = g.inverse();
+  out.bias = g * raw_at_rest;
+  return true;
+}
+
+SensorCalibration calibrateGyroscope(const std::vector<StaticPose>& poses, const SensorCalibration& accel,
+                                     const SensorStream& gyro) {
   SensorCalibration c;
   if (poses.empty()) {
     c.verdict = "no static pose: the bias cannot be measured";
@@ -76,13 +172,23 @@ SensorCalibration calibrateGyroscope(const std::vector<StaticPose>& poses) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   std::size_t samples = 0;
   for (const auto& p : poses) sum += p.gyro_mean * static_cast<double>(p.samples), samples += p.samples;
-  c.bias = sum / static_cast<double>(samples);
+  const Eigen::Vector3d raw_at_rest = sum / static_cast<double>(samples);
   Eigen::Vector3d wander = Eigen::Vector3d::Zero();
-  for (const auto& p : poses) wander = wander.cwiseMax((p.gyro_mean - c.bias).cwiseAbs());
+  for (const auto& p : poses) wander = wander.cwiseMax((p.gyro_mean - raw_at_rest).cwiseAbs());
   c.fitted = true;
-  c.verdict = "ok: bias only; scale and misalignment stay identity (not estimated from rotations yet)";
+  c.bias = raw_at_rest;
   c.quality["poses"] = poses.size();
   c.quality["largest_pose_deviation_radps"] = {wander.x(), wander.y(), wander.z()};
+  if (!accel.fitted) {
+    c.verdict = "ok: bias only; scale and misalignment need a calibrated accelerometer, identity kept";
+  } else if (fitGyroscopeMatrix(poses, accel, gyro, raw_at_rest, c)) {
+    c.verdict = "ok";
+  } else {
+    c.verdict = describe(
+        "ok: bias only; the %zu turns between poses do not determine scale and misalignment, "
+        "identity kept",
+        poses.size() - 1);
+  }
   return c;
 }
 
@@ -104,9 +210,10 @@ SensorCalibration calibrateMagnetometer(const SensorStream& mag, double field) {
   fitted.quality["coverage"] = coverage;
   fitted.quality["hard_iron_T"] = {fit.centre_raw.x(), fit.centre_raw.y(), fit.centre_raw.z()};
   if (fit.condition > kMaxCondition || coverage < kMinMagCoverage) {
-    c.verdict = describe("poor coverage (%.0f %% of the sphere, condition %.3g): the fit is not trustworthy, however "
-                         "low its error (%.2f %%); turn the sensor through every direction",
-                         100 * coverage, fit.condition, 100 * fit.rms_residual / field);
+    c.verdict = describe(
+        "poor coverage (%.0f %% of the sphere, condition %.3g): the fit is not trustworthy, however "
+        "low its error (%.2f %%); turn the sensor through every direction",
+        100 * coverage, fit.condition, 100 * fit.rms_residual / field);
     c.quality = fitted.quality;  // kept for the record, not applied
     return c;
   }
@@ -127,7 +234,8 @@ std::optional<Diagnostic> sensorFromJson(const nlohmann::json& j, const std::str
   if (!j.contains(name)) return std::nullopt;  // identity
   const auto& s = j[name];
   const auto bad = [&](const std::string& what) { return Diagnostic{file, 0, name + "." + what}; };
-  if (!s.contains("bias") || !s["bias"].is_array() || s["bias"].size() != 3) return bad("bias: expected three numbers (SI)");
+  if (!s.contains("bias") || !s["bias"].is_array() || s["bias"].size() != 3)
+    return bad("bias: expected three numbers (SI)");
   if (!s.contains("matrix") || !s["matrix"].is_array() || s["matrix"].size() != 9) {
     return bad("matrix: expected nine numbers (3x3, row-major)");
   }
@@ -160,7 +268,7 @@ Expected<Calibration> calibrate(const Trial& recording, const CalibrationOptions
   c.poses = detection.poses;
   c.accelerometer = calibrateAccelerometer(c.poses, options.gravity_mps2);
   if (gyro) {
-    c.gyroscope = calibrateGyroscope(c.poses);
+    c.gyroscope = calibrateGyroscope(c.poses, c.accelerometer, *gyro);
   } else {
     c.gyroscope.verdict = "no gyroscope in the recording";
   }
@@ -200,7 +308,8 @@ Expected<Calibration> loadCalibration(const std::string& path) {
   if (!j.is_object() || j.value("format", std::string()) != "imutrace-calibration") {
     return Diagnostic{path, 0, "expected \"format\": \"imutrace-calibration\""};
   }
-  if (!j.contains("version") || !j["version"].is_number_integer() || j["version"].get<int>() > kCalibrationFileVersion) {
+  if (!j.contains("version") || !j["version"].is_number_integer() ||
+      j["version"].get<int>() > kCalibrationFileVersion) {
     return Diagnostic{path, 0, "version: expected 1 (a newer file needs a newer imutrace)"};
   }
   Calibration c;
@@ -222,8 +331,8 @@ std::optional<Diagnostic> saveCalibration(const Calibration& calibration, const 
 
 void applyCalibration(const Calibration& calibration, Trial& trial) {
   for (SensorStream& s : trial.streams) {
-    const SensorCalibration* c = s.kind == SensorKind::Accelerometer ? &calibration.accelerometer
-                                 : s.kind == SensorKind::Gyroscope   ? &calibration.gyroscope
+    const SensorCalibration* c = s.kind == SensorKind::Accelerometer  ? &calibration.accelerometer
+                                 : s.kind == SensorKind::Gyroscope    ? &calibration.gyroscope
                                  : s.kind == SensorKind::Magnetometer ? &calibration.magnetometer
                                                                       : nullptr;
     if (c == nullptr || s.channels() != 3) continue;

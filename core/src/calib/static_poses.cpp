@@ -62,7 +62,8 @@ StaticDetection detectStaticPoses(const SensorStream& accel, const SensorStream*
                                       (w.gyro_mean - quiet_rate).norm() <= 3 * out.gyro_window_noise);
     return accel_still && gyro_still;
   };
-  const std::size_t min_windows = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(min_pose_s / (period * static_cast<double>(width)))));
+  const std::size_t min_windows =
+      std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(min_pose_s / (period * static_cast<double>(width)))));
   for (std::size_t k = 0; k < windows.size();) {
     if (!isStatic(windows[k])) {
       ++k;

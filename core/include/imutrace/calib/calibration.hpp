@@ -6,8 +6,8 @@
 /// sensor, with bias in SI units (m/s², rad/s, T) and M a 3×3 scale-and-misalignment matrix.
 /// - accelerometer: static poses found in the recording; bias and M fitted so that every pose's
 ///   specific force has the local gravity's magnitude (ellipsoid_fit.hpp, M⁻¹ upper triangular);
-/// - gyroscope: bias from the mean rate over the static poses; M stays identity (estimating it
-///   from the rotations between poses is not implemented yet, and the file says so);
+/// - gyroscope: the rate at rest from the static poses; scale and misalignment from the turns
+///   between them, which must carry each pose's gravity direction onto the next (imu_tk's method);
 /// - magnetometer: hard iron (M·bias) and soft iron (M) by the same fit on every sample, with
 ///   the local field's magnitude, and MotionCal-style coverage of the sphere.
 /// A sensor whose data cannot determine the model keeps identity and zero bias, and its
@@ -30,9 +30,9 @@ inline constexpr int kCalibrationFileVersion = 1;
 struct SensorCalibration {
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< M
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< SI
-  bool fitted = false;   ///< false: identity and zero bias
-  std::string verdict;   ///< "ok", or why the data do not determine the model
-  nlohmann::json quality = nlohmann::json::object();  ///< fit figures (residuals, coverage, ...)
+  bool fitted = false;                                   ///< false: identity and zero bias
+  std::string verdict;                                   ///< "ok", or why the data do not determine the model
+  nlohmann::json quality = nlohmann::json::object();     ///< fit figures (residuals, coverage, ...)
 
   /// true = M⁻¹ · raw − bias.
   [[nodiscard]] Eigen::Vector3d apply(const Eigen::Vector3d& raw) const { return matrix.inverse() * raw - bias; }

@@ -20,7 +20,7 @@ struct EllipsoidFit {
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< M
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< in the units of `true`
   Eigen::Vector3d centre_raw = Eigen::Vector3d::Zero();  ///< M · bias: the offset in raw units (hard iron)
-  std::vector<double> residuals;  ///< |true_i| − magnitude, per sample
+  std::vector<double> residuals;                         ///< |true_i| − magnitude, per sample
   double rms_residual = 0;
   double condition = 0;  ///< of the normal equations' Jacobian, in the scaled parameters
   int iterations = 0;
