@@ -30,15 +30,15 @@ const SimulatedStream& stream(const Simulation& s, SensorKind kind) {
 
 /// Strapdown over the perfect outputs: trapezoidal in rate (each sample is the mean over its
 /// interval, centred on it) with the exact rotation vector, trapezoidal in specific force.
-/// Returns the largest position error against the truth, metres.
-double integrateAndCompare(const Simulation& s) {
+/// Returns the largest position error against the truth up to trial time `until_s`, metres.
+double integrateAndCompare(const Simulation& s, double until_s) {
   const SimulatedStream& acc = stream(s, SensorKind::Accelerometer);
   const SimulatedStream& gyro = stream(s, SensorKind::Gyroscope);
   const Eigen::Vector3d g = gravity_global_mps2(s.parameters.at("gravity_mps2"));
   Quaternion q = s.truth.front().state.q_global_imu;
   Eigen::Vector3d v = s.truth.front().state.v_global_mps, p = s.truth.front().state.p_global_m;
   double worst = 0;
-  for (std::size_t k = 0; k + 1 < acc.values.size(); ++k) {
+  for (std::size_t k = 0; k + 1 < acc.values.size() && s.truth[k + 1].time_s <= until_s; ++k) {
     const double dt = acc.true_time_s[k + 1] - acc.true_time_s[k];
     const Eigen::Vector3d rotation = 0.5 * (gyro.values[k] + gyro.values[k + 1]) * dt;
     const Quaternion q_next =
@@ -75,12 +75,16 @@ class TestSimulator : public QObject {
     // Spinning at 2 rad/s on a rolling rail, the interval means need coning and sculling
     // corrections at 100 Hz (the trajectory engine's job); at 1 kHz this integrator suffices.
     QTest::newRow("rail-spin at 1 kHz") << "rail-spin" << 1000.0;
+    QTest::newRow("pipe at 1 kHz") << "pipe" << 1000.0;
   }
   void perfectSensorsIntegrateBackToTheTruth() {
     QFETCH(QString, scenario);
     QFETCH(double, rate_hz);
     const Simulation s = run(scenario.toStdString(), 1, {{"perfect", 1}, {"imu_rate_hz", rate_hz}});
-    IMUTRACE_COMPARE_NEAR(integrateAndCompare(s), 0.0, 0.002, 0);
+    // The pipe's exit and landing are jumps in acceleration: the sample across each carries a
+    // velocity error of about jump · T / 10 into the rest, so the comparison ends at rest.
+    const double until = scenario == "pipe" ? s.events.back().time_s : s.truth.back().time_s;
+    IMUTRACE_COMPARE_NEAR(integrateAndCompare(s, until), 0.0, 0.002, 0);
   }
 
   void railRollMovesTheImuAsTheThesisSays() {
@@ -96,6 +100,34 @@ class TestSimulator : public QObject {
     IMUTRACE_COMPARE_NEAR(min_z, -0.0241, 2e-4, 0);
     IMUTRACE_COMPARE_NEAR(max_x, 1.25, 1e-6, 0);
     IMUTRACE_COMPARE_NEAR(s.truth.back().state.p_global_m.norm(), 0.0, 1e-9, 0);  // round trip
+  }
+
+  void thePipeRideStaysInThePipeExitsAndFalls() {
+    const Simulation s = run("pipe", 1, {{"perfect", 1}});
+    const auto event = [&](const char* name) {
+      return std::find_if(s.events.begin(), s.events.end(), [&](const auto& e) { return e.name == name; })->time_s;
+    };
+    const double exit = event("pipe_exit"), landing = event("landing");
+    const Eigen::Vector3d d = Eigen::Vector3d::UnitY();  // the thesis's pipe runs along global Y
+    const auto& acc = stream(s, SensorKind::Accelerometer);
+    double peak_speed = 0;
+    for (std::size_t k = 0; k < s.truth.size(); ++k) {
+      const auto& t = s.truth[k];
+      const Eigen::Vector3d p = t.state.p_global_m;
+      if (t.time_s <= exit) {
+        QVERIFY2((p - p.dot(d) * d).norm() < 0.01, "outside the 20 mm pipe");
+        peak_speed = std::max(peak_speed, t.state.v_global_mps.norm());
+      }
+      // In free fall the accelerometer feels nothing (0 g), away from the exit's and the landing's edges.
+      if (t.time_s > exit + 0.02 && t.time_s < landing - 0.02) IMUTRACE_COMPARE_NEAR(acc.values[k].norm(), 0, 1e-6, 0);
+    }
+    IMUTRACE_COMPARE_NEAR(peak_speed, 3.4, 0.1, 0);
+    const auto at_exit = std::find_if(s.truth.begin(), s.truth.end(), [&](const auto& t) { return t.time_s >= exit; });
+    IMUTRACE_COMPARE_NEAR(at_exit->state.p_global_m.dot(d), 3.0, 0.04, 0);
+    // The fall: 0.45 m below the exit, then the landing's own travel.
+    const Eigen::Vector3d end = s.truth.back().state.p_global_m;
+    QVERIFY(end.z() < -0.45 && end.z() > -0.6);
+    QVERIFY(end.dot(d) > 3.5);
   }
 
   void aStaticImuFeelsTheLocalGravity() {
@@ -222,7 +254,8 @@ class TestSimulator : public QObject {
   void unknownScenarioOrParameterIsRefused() {
     QCOMPARE(
         QString::fromStdString(simulate("pipe-organ", 1).error().message),
-        QString("unknown scenario 'pipe-organ' (known: calibration, rail-roll, rail-spin, rail-straight, static)"));
+        QString(
+            "unknown scenario 'pipe-organ' (known: calibration, pipe, rail-roll, rail-spin, rail-straight, static)"));
     QCOMPARE(QString::fromStdString(simulate("static", 1, {{"length_m", 2}}).error().message),
              QString("scenario 'static' has no parameter 'length_m'"));
   }

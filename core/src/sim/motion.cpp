@@ -15,18 +15,21 @@ double step01(double x) {
   return x * x * x * (10 - 15 * x + 6 * x * x);
 }
 
-/// Distance covered by a move of `duration` whose speed rises to `peak` in `ramp` seconds
-/// (minimum-jerk speed), holds, and falls the same way. Total: peak · (duration − ramp).
-double rampedMove(double t, double duration, double peak, double ramp) {
-  const auto ramp_distance = [&](double u) {  // ∫ step01, for u in [0, ramp]
-    const double x = u / ramp;
-    return peak * ramp * x * x * x * x * (2.5 - 3 * x + x * x);
-  };
+/// Distance covered from rest by a speed that rises to `peak` in `ramp` seconds (minimum-jerk
+/// speed, so acceleration is continuous) and then holds.
+double rampedStart(double t, double peak, double ramp) {
   if (t <= 0) return 0;
+  if (t >= ramp) return 0.5 * peak * ramp + peak * (t - ramp);
+  const double x = t / ramp;  // ∫ step01
+  return peak * ramp * x * x * x * x * (2.5 - 3 * x + x * x);
+}
+
+/// A move of `duration`: rampedStart, then the same ramp down to rest at its end.
+/// Total: peak · (duration − ramp).
+double rampedMove(double t, double duration, double peak, double ramp) {
   if (t >= duration) return peak * (duration - ramp);
-  if (t < ramp) return ramp_distance(t);
-  if (t > duration - ramp) return peak * (duration - ramp) - ramp_distance(duration - t);
-  return ramp_distance(ramp) + peak * (t - ramp);
+  if (t > duration - ramp) return peak * (duration - ramp) - rampedStart(duration - t, peak, ramp);
+  return rampedStart(t, peak, ramp);
 }
 
 Quaternion fromRollPitchYaw(double roll, double pitch, double yaw) {
@@ -184,6 +187,118 @@ class CalibrationMotion final : public Motion {
   std::vector<Quaternion> poses_;
 };
 
+/// The pneumatic rig of thesis chapters 3 and 5: the IMU at rest in the pipe, pushed by the
+/// particle plug to its conveying speed while tumbling, surging and wandering sideways within
+/// the pipe, leaving it at its end, falling into the bucket, landing (hard: the impact exceeds
+/// the accelerometer's range) and lying still.
+class PipeMotion final : public Motion {
+ public:
+  explicit PipeMotion(const Parameters& p)
+      : prior_(get(p, "prior_static_s")),
+        length_(get(p, "length_m")),
+        speed_(get(p, "speed_mps")),
+        push_(get(p, "push_s")),
+        surge_(get(p, "surge_mps")),
+        surge_hz_(get(p, "surge_hz")),
+        lateral_(get(p, "lateral_m")),
+        lateral_hz_(get(p, "lateral_hz")),
+        tumble_(get(p, "tumble_radps")),
+        tumble_s_(get(p, "tumble_s")),
+        roll_(get(p, "ride_roll_radps")),
+        fall_tumble_(get(p, "fall_tumble_radps")),
+        drop_(get(p, "fall_height_m")),
+        landing_(get(p, "landing_s")),
+        posterior_(get(p, "posterior_static_s")),
+        gravity_(get(p, "gravity_mps2")),
+        direction_(
+            unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitY())),
+        mount_(fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
+                                get(p, "mount_yaw_deg") * kDeg)) {
+    side_ = unitOr(Eigen::Vector3d::UnitZ().cross(direction_), Eigen::Vector3d::UnitX());
+    up_ = direction_.cross(side_);
+    // The exit: where the path coordinate reaches the pipe's length (it only grows).
+    double lo = prior_, hi = prior_ + 100 * length_ / speed_ + push_;
+    for (int i = 0; i < 200; ++i) ((along(0.5 * (lo + hi)) < length_) ? lo : hi) = 0.5 * (lo + hi);
+    exit_ = hi;
+    Quaternion q;
+    pipePose(exit_, exit_position_, q);
+    Eigen::Vector3d before, after;
+    pipePose(exit_ - 1e-5, before, q);
+    pipePose(exit_ + 1e-5, after, q);
+    exit_velocity_ = (after - before) / 2e-5;
+    // Ballistic until the exit height less the drop: ½ g τ² − v_z τ − drop = 0.
+    const double vz = exit_velocity_.z();
+    fall_ = (vz + std::sqrt(vz * vz + 2 * gravity_ * drop_)) / gravity_;
+    landing_position_ = ballistic(fall_);
+    landing_velocity_ = exit_velocity_ - gravity_ * fall_ * Eigen::Vector3d::UnitZ();
+  }
+
+  void pose(double t, Eigen::Vector3d& p, Quaternion& q) const override {
+    if (t <= exit_) {
+      pipePose(t, p, q);
+    } else if (t <= exit_ + fall_) {
+      p = ballistic(t - exit_);
+    } else {
+      // Landing: the velocity falls smoothly to zero within landing_s (φ' = 1 − 3x² + 2x³).
+      const double x = std::min(1.0, (t - exit_ - fall_) / landing_);
+      p = landing_position_ + landing_velocity_ * landing_ * (x - x * x * x + 0.5 * x * x * x * x);
+    }
+    q = attitude(t);
+  }
+
+  [[nodiscard]] double duration_s() const override { return exit_ + fall_ + landing_ + posterior_; }
+  [[nodiscard]] std::vector<MotionEvent> events() const override {
+    return {
+        {"motion_start", prior_}, {"pipe_exit", exit_}, {"landing", exit_ + fall_}, {"rest", exit_ + fall_ + landing_}};
+  }
+
+ private:
+  /// Distance along the pipe: a minimum-jerk push to the speed, then surges that only add speed.
+  [[nodiscard]] double along(double t) const {
+    const double push = rampedStart(t - prior_, speed_, push_);
+    const double tau = t - prior_ - push_;
+    if (tau <= 0) return push;
+    const double w = 2 * kPi * surge_hz_;
+    return push + 0.5 * surge_ * (tau - std::sin(w * tau) / w);
+  }
+
+  /// Sideways wander inside the pipe, from nothing at the start of the motion.
+  [[nodiscard]] Eigen::Vector3d lateral(double t) const {
+    const double tau = t - prior_;
+    if (tau <= 0) return Eigen::Vector3d::Zero();
+    const double envelope = step01(tau / 0.3);
+    const double w = 2 * kPi * lateral_hz_;
+    return lateral_ * envelope * (std::sin(w * tau) * side_ + std::sin(1.37 * w * tau + 0.5) * up_);
+  }
+
+  void pipePose(double t, Eigen::Vector3d& p, Quaternion& q) const {
+    p = along(t) * direction_ + lateral(t);
+    q = attitude(t);
+  }
+
+  [[nodiscard]] Eigen::Vector3d ballistic(double tau) const {
+    return exit_position_ + exit_velocity_ * tau - 0.5 * gravity_ * tau * tau * Eigen::Vector3d::UnitZ();
+  }
+
+  [[nodiscard]] Quaternion attitude(double t) const {
+    const double tumble = rampedMove(t - prior_, tumble_s_, tumble_, 0.5 * tumble_s_);
+    const double ride = rampedMove(t - prior_ - push_, std::max(exit_ - prior_ - push_, 0.2), roll_, 0.1);
+    const double settle = fall_ + landing_;
+    const double fall = rampedMove(t - exit_, settle, fall_tumble_, std::min(0.1, 0.5 * settle));
+    return Quaternion(Eigen::AngleAxisd(ride, direction_)) * mount_ *
+           Quaternion(Eigen::AngleAxisd(tumble, Eigen::Vector3d(1, 1, 0).normalized())) *
+           Quaternion(Eigen::AngleAxisd(fall, Eigen::Vector3d(0, 1, 1).normalized()));
+  }
+
+  double prior_, length_, speed_, push_, surge_, surge_hz_, lateral_, lateral_hz_, tumble_, tumble_s_, roll_,
+      fall_tumble_;
+  double drop_, landing_, posterior_, gravity_;
+  Eigen::Vector3d direction_, side_, up_;
+  Quaternion mount_;
+  double exit_ = 0, fall_ = 0;
+  Eigen::Vector3d exit_position_, exit_velocity_, landing_position_, landing_velocity_;
+};
+
 const std::map<std::string, Parameters>& defaults() {
   static const Parameters rail{
       {"prior_static_s", 8}, {"length_m", 1.25},  {"speed_mps", 0.125},      {"ramp_s", 0.3},
@@ -198,6 +313,12 @@ const std::map<std::string, Parameters>& defaults() {
     m["rail-roll"]["roll_max_deg"] = 30;
     m["rail-spin"] = m["rail-roll"];
     m["rail-spin"]["spin_rate_radps"] = 2;
+    m["pipe"] = {{"prior_static_s", 8},   {"length_m", 3},      {"speed_mps", 3},          {"push_s", 0.3},
+                 {"surge_mps", 0.4},      {"surge_hz", 2},      {"lateral_m", 0.004},      {"lateral_hz", 1.5},
+                 {"tumble_radps", 15},    {"tumble_s", 0.35},   {"ride_roll_radps", 1},    {"fall_tumble_radps", 6},
+                 {"fall_height_m", 0.45}, {"landing_s", 0.05},  {"posterior_static_s", 8}, {"gravity_mps2", 9.8017},
+                 {"direction_x", 0},      {"direction_y", 1},   {"direction_z", 0},        {"mount_roll_deg", 0},
+                 {"mount_pitch_deg", 0},  {"mount_yaw_deg", 0}, {"inner_diameter_m", 0.02}};
     m["static"] = {{"duration_s", 1200}, {"mount_roll_deg", 0}, {"mount_pitch_deg", 0}, {"mount_yaw_deg", 0}};
     m["calibration"] = {{"poses", 14}, {"pose_s", 4}, {"turn_s", 2}, {"hand_wobble_m", 0.01}};
     return m;
@@ -250,6 +371,16 @@ Expected<std::shared_ptr<const Motion>> makeMotion(const std::string& scenario, 
   }
   if (scenario == "static") return std::shared_ptr<const Motion>(std::make_shared<StaticMotion>(*parameters));
   if (scenario == "calibration") return std::shared_ptr<const Motion>(std::make_shared<CalibrationMotion>(*parameters));
+  if (scenario == "pipe") {
+    const Parameters& p = *parameters;
+    if (p.at("speed_mps") <= 0 || p.at("length_m") <= 0 || p.at("push_s") <= 0 || p.at("landing_s") <= 0 ||
+        p.at("fall_height_m") < 0 || p.at("lateral_m") * std::sqrt(2.0) >= 0.5 * p.at("inner_diameter_m")) {
+      return Diagnostic{"", 0,
+                        "pipe: expected positive speed_mps, length_m, push_s, landing_s, fall_height_m >= 0, and the "
+                        "sideways wander (lateral_m · √2) inside the pipe's radius"};
+    }
+    return std::shared_ptr<const Motion>(std::make_shared<PipeMotion>(p));
+  }
   const Parameters& p = *parameters;
   if (p.at("speed_mps") <= 0 || p.at("length_m") <= 0 || p.at("ramp_s") <= 0 ||
       p.at("ramp_s") > p.at("length_m") / p.at("speed_mps")) {

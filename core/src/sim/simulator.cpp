@@ -382,11 +382,13 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
     if (auto error = writeFileAtomically(file.string(), metabaseCsv(s))) return error;
     trial.sensors.push_back({std::string(sensorKindName(s.kind)), fs::absolute(file), std::nullopt});
   }
-  if (sim.scenario.starts_with("rail")) {
+  if (sim.scenario.starts_with("rail") || sim.scenario == "pipe") {
     const Parameters& p = sim.parameters;
     PathSpec path;
     path.direction_global = Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized();
     path.length_m = p.at("length_m");
+    path.inner_diameter_m = sim.scenario == "pipe" ? p.at("inner_diameter_m") : 0.0;
+    path.exit_at_end = sim.scenario == "pipe";
     trial.path = path;
   }
   trial.landmark_distances_m = sim.magnet_distances_m;
