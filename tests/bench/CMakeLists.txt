@@ -9,3 +9,4 @@ function(imutrace_add_bench name)
 endfunction()
 
 imutrace_add_bench(bench_import bench_import.cpp)
+imutrace_add_bench(bench_calibration bench_calibration.cpp)
