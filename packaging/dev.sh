@@ -21,7 +21,7 @@ build() {
 
 have_display() { [ -n "${DISPLAY:-}" ] || [ -n "${WAYLAND_DISPLAY:-}" ]; }
 
-sources() { git ls-files '*.cpp' '*.hpp' 2>/dev/null || find app core ui tests -name '*.[ch]pp'; }
+sources() { git ls-files --cached --others --exclude-standard '*.cpp' '*.hpp' 2>/dev/null || find app core ui tests -name '*.[ch]pp'; }
 
 case "${1:-}" in
   run)
