@@ -1,0 +1,10 @@
+# Starts the real workbench on the sample trial, renders it to a PNG and exits; checks both.
+file(REMOVE ${OUT})
+execute_process(COMMAND ${GUI} ${TRIAL} --screenshot ${OUT} --size 1000x600 RESULT_VARIABLE result TIMEOUT 120)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "imutrace --screenshot exited with ${result}")
+endif()
+file(SIZE ${OUT} bytes)
+if(bytes LESS 10000)
+  message(FATAL_ERROR "${OUT} is ${bytes} bytes: not a rendered window")
+endif()
