@@ -4,4 +4,6 @@
 
 #include "imutrace/trial.hpp"
 
-QString probe() { return QString(); }
+QString probe() {
+  return QString();
+}
