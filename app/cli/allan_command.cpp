@@ -29,6 +29,7 @@ int runAllan(const AllanOptions& o) {
     return kExitBadInput;
   }
   std::printf("static record of %.1f s (%s)\n", report->record_s, report->source.c_str());
+  for (const auto& w : report->warnings) std::printf("warning: %s\n", w.c_str());
   std::printf("%-14s %4s %16s %16s %10s %16s\n", "sensor", "axis", "noise density", "bias instab.", "at tau s",
               "rate rand. walk");
   for (const auto& s : report->sensors) {

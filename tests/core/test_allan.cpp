@@ -63,6 +63,7 @@ class TestAllan : public QObject {
     const double accel_k = p.at("accel_bias_walk_ug_per_rts") * 1e-6 * kStandardGravity_mps2;
     const double gyro_k = p.at("gyro_bias_walk_dps_per_rts") * kPi / 180;
     QCOMPARE(report->sensors.size(), std::size_t{2});
+    QVERIFY(report->warnings.empty());
     for (const auto& s : report->sensors) {
       const bool accel = s.name == "accelerometer";
       for (int a = 0; a < 3; ++a) {
@@ -75,6 +76,17 @@ class TestAllan : public QObject {
     IMUTRACE_COMPARE_NEAR(json["filter_settings"]["gyro_noise_density_radps_per_rthz"].get<double>(), gyro_n, 0, 0.10);
     QVERIFY(curvesCsv(*report).starts_with("tau_s,accelerometer_x_mps2,"));
     fs::remove_all(dir);
+  }
+
+  void aRecordingWithMotionIsFlagged() {
+    const auto sim = sim::simulate("rail-straight", 2);
+    const fs::path dir = fs::temp_directory_path() / "imutrace-test-allan-motion";
+    fs::remove_all(dir);
+    QVERIFY(!sim::writeSimulation(*sim, dir.string()));
+    const auto report = identifyNoise(*importTrial(*loadTrialFile((dir / "trial.json").string())));
+    fs::remove_all(dir);
+    QCOMPARE(report->warnings.size(), std::size_t{1});
+    QVERIFY(report->warnings.front().find("looks motionless") != std::string::npos);
   }
 
   void aShortRecordSaysWhatItCannotTell() {

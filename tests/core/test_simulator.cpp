@@ -220,14 +220,11 @@ class TestSimulator : public QObject {
       if (b > mag.values[k - 1].norm() && b >= mag.values[k + 1].norm() && b > earth.norm() + 50e-6) {
         // Where was the IMU then? The nearest magnet must be within a centimetre.
         const double t = mag.true_time_s[k];
-        Eigen::Vector3d p;
-        Quaternion q;
-        (void)q;
         const auto at = std::min_element(s.truth.begin(), s.truth.end(), [&](const auto& x, const auto& y) {
           return std::abs(x.time_s + s.sim_time_of_trial_origin_s - t) <
                  std::abs(y.time_s + s.sim_time_of_trial_origin_s - t);
         });
-        p = at->state.p_global_m;
+        const Eigen::Vector3d p = at->state.p_global_m;
         double nearest = 1;
         for (const double d : s.magnet_distances_m) nearest = std::min(nearest, std::abs(p.x() - d));
         QVERIFY2(nearest < 0.01, qPrintable(QString("peak at x = %1").arg(p.x())));

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "imutrace/calib/static_poses.hpp"
+
 namespace imutrace {
 namespace {
 
@@ -95,6 +97,19 @@ AllanTerms fitAllanTerms(const AllanCurve& c, double record_s) {
 Expected<NoiseReport> identifyNoise(const Trial& trial) {
   NoiseReport report;
   report.source = trial.name;
+  // The whole record is used: it must be motionless, or the curves describe the motion.
+  if (const SensorStream* accel = trial.find(SensorKind::Accelerometer)) {
+    const StaticDetection still = detectStaticPoses(*accel, trial.find(SensorKind::Gyroscope));
+    double static_s = 0;
+    for (const auto& pose : still.poses) static_s += pose.end_s - pose.start_s;
+    if (static_s < 0.9 * accel->duration_s()) {
+      char text[200];
+      std::snprintf(text, sizeof text,
+                    "only %.0f %% of the record looks motionless: the curves may describe motion, not noise",
+                    100 * static_s / std::max(accel->duration_s(), 1e-9));
+      report.warnings.emplace_back(text);
+    }
+  }
   for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope}) {
     const SensorStream* s = trial.find(kind);
     if (s == nullptr || s->size() < 30) continue;
@@ -116,7 +131,11 @@ Expected<NoiseReport> identifyNoise(const Trial& trial) {
 }
 
 nlohmann::json toJson(const NoiseReport& r) {
-  nlohmann::json j{{"format", "imutrace-noise"}, {"version", 1}, {"source", r.source}, {"record_s", r.record_s}};
+  nlohmann::json j{{"format", "imutrace-noise"},
+                   {"version", 1},
+                   {"source", r.source},
+                   {"record_s", r.record_s},
+                   {"warnings", r.warnings}};
   nlohmann::json settings;
   for (const auto& s : r.sensors) {
     nlohmann::json sensor{{"unit", s.unit}};

@@ -209,6 +209,7 @@ SensorCalibration calibrateMagnetometer(const SensorStream& mag, double field) {
   fitted.quality["samples"] = samples.size();
   fitted.quality["coverage"] = coverage;
   fitted.quality["hard_iron_T"] = {fit.centre_raw.x(), fit.centre_raw.y(), fit.centre_raw.z()};
+  fitted.quality["raw_field_radius_T"] = fit.sphere_radius_raw;
   if (fit.condition > kMaxCondition || coverage < kMinMagCoverage) {
     c.verdict = describe(
         "poor coverage (%.0f %% of the sphere, condition %.3g): the fit is not trustworthy, however "

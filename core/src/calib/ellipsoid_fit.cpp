@@ -105,6 +105,7 @@ EllipsoidFit fitEllipsoid(const std::vector<Eigen::Vector3d>& raw, double magnit
   const Eigen::Matrix3d a = upperTriangular(t);
   const Eigen::Matrix3d m_inverse = (magnitude / radius) * a;
   const Eigen::Vector3d offset = magnitude * (a * centre / radius + t.tail<3>());
+  fit.sphere_radius_raw = radius;
   fit.matrix = m_inverse.inverse();
   fit.bias = offset;  // true = M⁻¹ raw − bias
   fit.centre_raw = fit.matrix * fit.bias;

@@ -157,6 +157,96 @@ std::string localTime(long long epoch_ms) {
   return buffer;
 }
 
+struct StreamPlan {
+  SensorKind kind;
+  double rate_hz, drift_ppm, first_sample_s;
+  std::size_t burst;  ///< samples per Bluetooth packet
+};
+
+/// What every stream of one simulation sees.
+struct Environment {
+  const Motion& motion;
+  const Field& field;
+  Eigen::Vector3d gravity_global;
+  const Parameters& parameters;
+  bool perfect;
+};
+
+/// One sensor's stream: drawn errors, stamped epochs, and the values it reports.
+SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, std::mt19937_64& rng) {
+  const Parameters& p = env.parameters;
+  const bool perfect = env.perfect;
+  const Motion& m = env.motion;
+  const ErrorModel model = errorModel(p, plan.kind);
+  SimulatedStream stream;
+  stream.kind = plan.kind;
+  stream.nominal_rate_hz = plan.rate_hz;
+  DrawnErrors& errors = stream.errors;
+  errors.drift_ppm = plan.drift_ppm;
+  if (!perfect) {
+    errors.initial_bias = normal3(rng, model.bias_sigma);
+    const Eigen::Vector3d scale = normal3(rng, model.scale_sigma);
+    const Eigen::Vector3d skew_a = normal3(rng, model.misalignment_sigma),
+                          skew_b = normal3(rng, model.misalignment_sigma);
+    errors.matrix << 1 + scale.x(), skew_a.x(), skew_a.y(), skew_a.z(), 1 + scale.y(), skew_b.x(), skew_b.y(),
+        skew_b.z(), 1 + scale.z();
+  }
+  StampingSpec stamping;
+  stamping.rate_hz = plan.rate_hz;
+  stamping.drift_ppm = plan.drift_ppm;
+  stamping.start_epoch_s = kStartEpoch_s + plan.first_sample_s;
+  stamping.round_to_ms = !perfect;
+  stamping.burst = plan.burst;
+  stamping.latency_min_s = perfect ? 0 : p.at("latency_min_ms") * 1e-3;
+  stamping.latency_max_s = perfect ? 0 : p.at("latency_max_ms") * 1e-3;
+  stamping.seed = static_cast<unsigned>(rng());
+  const double period = (1.0 / plan.rate_hz) * (1.0 + plan.drift_ppm * 1e-6);
+  stamping.samples = static_cast<std::size_t>(std::floor((m.duration_s() - plan.first_sample_s) / period)) + 1;
+  const double lost_per_sample = perfect ? 0 : p.at("lost_packets_per_min") / 60.0 / plan.rate_hz;
+  std::bernoulli_distribution lost(std::clamp(lost_per_sample * static_cast<double>(plan.burst), 0.0, 1.0));
+  for (std::size_t k = 1; k + plan.burst < stamping.samples; k += plan.burst) {
+    if (lost(rng)) stamping.drop_runs.emplace_back(k - k % plan.burst, plan.burst);
+  }
+  const StampedEpochs stamps = stampEpochs(stamping);
+  stream.epochs_s = stamps.epochs_s;
+
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double noise_sigma = perfect ? 0 : model.noise_density * std::sqrt(plan.rate_hz);
+  const double walk_step = perfect ? 0 : model.bias_walk * std::sqrt(period);
+  Eigen::Vector3d bias = errors.initial_bias;
+  std::int64_t previous_index = -1;
+  for (const std::int64_t index : stamps.clock_index) {
+    const double t = plan.first_sample_s + static_cast<double>(index) * period;
+    for (std::int64_t step = previous_index; step < index; ++step) {
+      if (walk_step > 0) bias += walk_step * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    }
+    previous_index = index;
+    const auto truth = [&](double tau) -> Eigen::Vector3d {
+      const MotionState s = m.state(tau);
+      const Quaternion q_imu_global = s.q_global_imu.conjugate();
+      switch (plan.kind) {
+        case SensorKind::Accelerometer:
+          return q_imu_global * (s.a_global_mps2 - env.gravity_global);
+        case SensorKind::Gyroscope:
+          return s.omega_imu_radps;
+        default:
+          return q_imu_global * env.field.at(s.p_global_m);
+      }
+    };
+    Eigen::Vector3d value = errors.matrix * (intervalMean(t, period, truth) + bias);
+    if (!perfect) {
+      value += noise_sigma * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+      for (int a = 0; a < 3; ++a) {
+        value[a] = std::clamp(std::round(value[a] / model.lsb) * model.lsb, -model.range, model.range);
+      }
+    }
+    stream.true_time_s.push_back(t);
+    stream.values.push_back(value);
+  }
+  errors.final_bias = bias;
+  return stream;
+}
+
 }  // namespace
 
 Expected<Parameters> simulationParameters(const std::string& scenario) {
@@ -202,86 +292,13 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
   const Motion& m = **motion;
 
   std::mt19937_64 rng(seed);
-  struct StreamPlan {
-    SensorKind kind;
-    double rate_hz, drift_ppm, first_sample_s;
-    std::size_t burst;
-  };
   const std::size_t burst = perfect ? 1 : static_cast<std::size_t>(std::max(1.0, p.at("packet_samples")));
   const StreamPlan plans[] = {
       {SensorKind::Accelerometer, p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst},
       {SensorKind::Gyroscope, p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst},
       {SensorKind::Magnetometer, p.at("mag_rate_hz"), perfect ? 0 : p.at("mag_drift_ppm"), 0.0037, 1}};
-  for (const StreamPlan& plan : plans) {
-    const ErrorModel model = errorModel(p, plan.kind);
-    SimulatedStream stream;
-    stream.kind = plan.kind;
-    stream.nominal_rate_hz = plan.rate_hz;
-    DrawnErrors& errors = stream.errors;
-    errors.drift_ppm = plan.drift_ppm;
-    if (!perfect) {
-      errors.initial_bias = normal3(rng, model.bias_sigma);
-      const Eigen::Vector3d scale = normal3(rng, model.scale_sigma);
-      const Eigen::Vector3d skew_a = normal3(rng, model.misalignment_sigma),
-                            skew_b = normal3(rng, model.misalignment_sigma);
-      errors.matrix << 1 + scale.x(), skew_a.x(), skew_a.y(), skew_a.z(), 1 + scale.y(), skew_b.x(), skew_b.y(),
-          skew_b.z(), 1 + scale.z();
-    }
-    StampingSpec stamping;
-    stamping.rate_hz = plan.rate_hz;
-    stamping.drift_ppm = plan.drift_ppm;
-    stamping.start_epoch_s = kStartEpoch_s + plan.first_sample_s;
-    stamping.round_to_ms = !perfect;
-    stamping.burst = plan.burst;
-    stamping.latency_min_s = perfect ? 0 : p.at("latency_min_ms") * 1e-3;
-    stamping.latency_max_s = perfect ? 0 : p.at("latency_max_ms") * 1e-3;
-    stamping.seed = static_cast<unsigned>(rng());
-    const double period = (1.0 / plan.rate_hz) * (1.0 + plan.drift_ppm * 1e-6);
-    stamping.samples = static_cast<std::size_t>(std::floor((m.duration_s() - plan.first_sample_s) / period)) + 1;
-    const double lost_per_sample = perfect ? 0 : p.at("lost_packets_per_min") / 60.0 / plan.rate_hz;
-    std::bernoulli_distribution lost(std::clamp(lost_per_sample * static_cast<double>(plan.burst), 0.0, 1.0));
-    for (std::size_t k = 1; k + plan.burst < stamping.samples; k += plan.burst) {
-      if (lost(rng)) stamping.drop_runs.emplace_back(k - k % plan.burst, plan.burst);
-    }
-    const StampedEpochs stamps = stampEpochs(stamping);
-    stream.epochs_s = stamps.epochs_s;
-
-    std::normal_distribution<double> unit(0.0, 1.0);
-    const double noise_sigma = perfect ? 0 : model.noise_density * std::sqrt(plan.rate_hz);
-    const double walk_step = perfect ? 0 : model.bias_walk * std::sqrt(period);
-    Eigen::Vector3d bias = errors.initial_bias;
-    std::int64_t previous_index = -1;
-    for (const std::int64_t index : stamps.clock_index) {
-      const double t = plan.first_sample_s + static_cast<double>(index) * period;
-      for (std::int64_t step = previous_index; step < index; ++step) {
-        if (walk_step > 0) bias += walk_step * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-      }
-      previous_index = index;
-      const auto truth = [&](double tau) -> Eigen::Vector3d {
-        const MotionState s = m.state(tau);
-        const Quaternion q_imu_global = s.q_global_imu.conjugate();
-        switch (plan.kind) {
-          case SensorKind::Accelerometer:
-            return q_imu_global * (s.a_global_mps2 - gravity_global);
-          case SensorKind::Gyroscope:
-            return s.omega_imu_radps;
-          default:
-            return q_imu_global * field.at(s.p_global_m);
-        }
-      };
-      Eigen::Vector3d value = errors.matrix * (intervalMean(t, period, truth) + bias);
-      if (!perfect) {
-        value += noise_sigma * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
-        for (int a = 0; a < 3; ++a) {
-          value[a] = std::clamp(std::round(value[a] / model.lsb) * model.lsb, -model.range, model.range);
-        }
-      }
-      stream.true_time_s.push_back(t);
-      stream.values.push_back(value);
-    }
-    errors.final_bias = bias;
-    sim.streams.push_back(std::move(stream));
-  }
+  const Environment environment{m, field, gravity_global, p, perfect};
+  for (const StreamPlan& plan : plans) sim.streams.push_back(simulateStream(plan, environment, rng));
 
   sim.sim_time_of_trial_origin_s = sim.streams.front().epochs_s.front() - kStartEpoch_s;
   for (const double t : sim.streams.front().true_time_s)

@@ -42,6 +42,7 @@ struct AllanTerms {
 struct NoiseReport {
   std::string source;
   double record_s = 0;
+  std::vector<std::string> warnings;  ///< about the record as a whole
   struct Sensor {
     std::string name;  ///< "accelerometer", "gyroscope"
     std::string unit;  ///< of the signal, "m/s^2" or "rad/s"
@@ -51,7 +52,8 @@ struct NoiseReport {
   std::vector<Sensor> sensors;
 };
 
-/// Needs a trial with a motionless accelerometer and/or gyroscope (the whole recording is used).
+/// Needs a trial with a motionless accelerometer and/or gyroscope: the whole recording is used,
+/// and a warning says so when much of it is not motionless.
 [[nodiscard]] Expected<NoiseReport> identifyNoise(const Trial& trial);
 
 /// `imutrace-noise` version 1: per axis terms and the filter's noise settings (the RMS over

@@ -20,7 +20,8 @@ struct EllipsoidFit {
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< M
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< in the units of `true`
   Eigen::Vector3d centre_raw = Eigen::Vector3d::Zero();  ///< M · bias: the offset in raw units (hard iron)
-  std::vector<double> residuals;                         ///< |true_i| − magnitude, per sample
+  double sphere_radius_raw = 0;   ///< radius of the best sphere through the raw data: the field the sensor sees
+  std::vector<double> residuals;  ///< |true_i| − magnitude, per sample
   double rms_residual = 0;
   double condition = 0;  ///< of the normal equations' Jacobian, in the scaled parameters
   int iterations = 0;
