@@ -195,6 +195,21 @@ Expected<std::vector<MappedSensor>> mapSensors(const CsvLayout& layout, const Ge
       }
     }
   }
+  if (sensors.empty() && format.sensors.empty() && layout.has_header) {
+    // No sensor named: columns called just x, y, z (or "x-axis") tell their kind by their unit.
+    std::array<std::optional<std::size_t>, 3> cols;
+    for (std::size_t c = 0; c < layout.columns; ++c) {
+      std::string l = detail::lowercase(header.names[c]);
+      if (l.ends_with("-axis")) l.resize(l.size() - 5);
+      if (l.size() == 1 && axisOfLabel(l) >= 0) cols[static_cast<std::size_t>(axisOfLabel(l))] = c;
+    }
+    const auto conversion = cols[0] ? unitConversion(header.units[*cols[0]]) : std::nullopt;
+    for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope, SensorKind::Magnetometer}) {
+      if (cols[0] && cols[1] && cols[2] && conversion && conversion->quantity == sensorQuantity(kind)) {
+        if (auto error = add(kind, {*cols[0], *cols[1], *cols[2]}, "")) return *error;
+      }
+    }
+  }
   if (sensors.empty()) {
     return layout.problem(
         "no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "

@@ -18,7 +18,9 @@ Expected<InputScan> scanInputs(const std::vector<std::string>& paths) {
   const auto addFile = [&](const fs::path& file, bool named_by_user) {
     const auto name = parseMetaBaseFileName(file.filename().string());
     if (!name) {
-      (named_by_user ? scan.other_files : scan.ignored).push_back(file.string());
+      // In a folder, renamed MetaBase exports count too (their header says what they are).
+      const bool take = named_by_user || fileHasMetaBaseHeader(file.string());
+      (take ? scan.other_files : scan.ignored).push_back(file.string());
       return;
     }
     MetaBaseSession& s = sessions[name->sessionKey()];

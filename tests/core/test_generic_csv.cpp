@@ -61,6 +61,19 @@ class TestGenericCsv : public QObject {
                          "--accel-columns 2,3,4 --accel-unit g (columns: 4, no header row)"));
   }
 
+  void plainAxisColumnsTakeTheirKindFromTheUnit() {
+    // sunsided's files: `time (s),x (g),y (g),z (g)` and `time (s),x (Gauss),y (Gauss),z (Gauss)`.
+    IMUTRACE_REQUIRE_SHARED("mpu6050-hmc5883l-rotations-sunsided/full-sphere", dir);
+    auto acc = readGenericCsv((dir / "mpu6050_accelerometer.csv").string());
+    auto mag = readGenericCsv((dir / "hmc5883l_compass.csv").string());
+    QVERIFY(acc.ok() && mag.ok());
+    QCOMPARE(acc->front().kind, SensorKind::Accelerometer);
+    QCOMPARE(acc->front().size(), std::size_t{10528});  // SOURCE.md
+    QCOMPARE(mag->front().kind, SensorKind::Magnetometer);
+    QCOMPARE(mag->front().size(), std::size_t{8190});
+    QCOMPARE(mag->front().provenance.raw_unit, std::string("Gauss"));
+  }
+
   void xioRecordingHasNineChannelsAndTimesInSeconds() {
     IMUTRACE_REQUIRE_SHARED("xio-fusion-sensor-data/sensor_data.csv", file);
     auto trial = importSingleCsv(file.string());

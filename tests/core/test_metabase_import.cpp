@@ -180,6 +180,15 @@ class TestMetaBaseImport : public QObject {
     IMUTRACE_COMPARE_NEAR(sy / static_cast<double>(n) / kStandardGravity_mps2, 0.1268228360957643, 2e-4, 0);
   }
 
+  void aFolderOfRenamedExportsIsReadFileByFile() {
+    // The ASU files lost their MetaBase names; their headers still say what they are.
+    IMUTRACE_REQUIRE_SHARED("metawear-metamotionr-accel-asu/April 1 2019 Data", dir);
+    auto trials = importInputs({dir.string()});
+    QVERIFY2(trials.ok(), trials.ok() ? "" : trials.error().str().c_str());
+    QCOMPARE(trials->size(), std::size_t{14});  // Stat1-10, Square1-3, Palmwalksouth1
+    for (const auto& t : *trials) QCOMPARE(t.streams.front().kind, SensorKind::Accelerometer);
+  }
+
   void aNinetySecondLoggingGapIsReportedAsDroppedSamples() {
     IMUTRACE_REQUIRE_SHARED("metawear-metamotionr-accel-asu/April 8 2019 Data/Bigfieldsquare.csv", file);
     auto trial = importSingleCsv(file.string());

@@ -3,7 +3,8 @@
 /// Generic CSV files: one time column and any number of three-axis sensors, from loggers other
 /// than MetaBase. The format can be given in full or detected: delimiter (comma, semicolon,
 /// tab), decimal comma, header row, and the column mapping from header names such as
-/// `Time (s)`, `Accelerometer X (g)`, `gyro_y [deg/s]`.
+/// `Time (s)`, `Accelerometer X (g)`, `gyro_y [deg/s]`, or, for a file of one sensor, plain
+/// `x (g)`, `y (g)`, `z (g)` whose unit says which sensor it is.
 
 #include <optional>
 #include <string>

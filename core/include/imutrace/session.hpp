@@ -24,7 +24,7 @@ struct MetaBaseSession {
 
 struct InputScan {
   std::vector<MetaBaseSession> sessions;  ///< in order of start time
-  std::vector<std::string> other_files;   ///< files given by name that are not MetaBase-named
+  std::vector<std::string> other_files;   ///< given by name, or in a folder with a MetaBase header, not MetaBase-named
   std::vector<std::string> ignored;       ///< files in folders that are not MetaBase exports
 };
 
