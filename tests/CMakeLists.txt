@@ -36,6 +36,10 @@ if(TARGET imutrace_ui)
            -DGUI=$<TARGET_FILE:imutrace> -DTRIAL=${PROJECT_SOURCE_DIR}/resources/samples/classyglass-sit-to-stand/trial.json
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png -P ${CMAKE_CURRENT_SOURCE_DIR}/build/gui_screenshot.cmake)
   set_tests_properties(gui_starts_renders_and_exits PROPERTIES LABELS "ui")
+  if(IMUTRACE_SANITIZE)
+    set_tests_properties(gui_starts_renders_and_exits PROPERTIES
+                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  endif()
 endif()
 
 # The layering is enforced by the build: a Qt include in core's context must not compile.

@@ -218,7 +218,14 @@ class PipeMotion final : public Motion {
     up_ = direction_.cross(side_);
     // The exit: where the path coordinate reaches the pipe's length (it only grows).
     double lo = prior_, hi = prior_ + 100 * length_ / speed_ + push_;
-    for (int i = 0; i < 200; ++i) ((along(0.5 * (lo + hi)) < length_) ? lo : hi) = 0.5 * (lo + hi);
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      if (along(mid) < length_) {
+        lo = mid;
+      } else {
+        hi = mid;
+      }
+    }
     exit_ = hi;
     Quaternion q;
     pipePose(exit_, exit_position_, q);
