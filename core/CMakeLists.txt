@@ -15,6 +15,7 @@ add_library(imutrace_core STATIC
   src/sim/epoch_stamping.cpp
   src/sim/motion.cpp
   src/sim/simulator.cpp
+  src/phases.cpp
   src/session.cpp
   src/stream.cpp
   src/timing_report.cpp

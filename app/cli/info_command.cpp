@@ -1,5 +1,6 @@
 // `imutrace-cli info`: the streams of a trial and their timing health.
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -7,8 +8,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "imutrace/phases.hpp"
 #include "imutrace/session.hpp"
 #include "imutrace/timing_report.hpp"
+#include "imutrace/trial_file.hpp"
 
 namespace imutrace::cli {
 namespace {
@@ -44,6 +47,13 @@ std::optional<GenericCsvFormat> csvFormat(const InfoOptions& o) {
   return given ? std::optional(f) : std::nullopt;
 }
 
+/// Phases set by hand in a trial file, when the input is one.
+std::vector<Phase> manualPhases(const InfoOptions& o) {
+  if (o.inputs.size() != 1 || !o.inputs.front().ends_with(".json")) return {};
+  const auto file = loadTrialFile(o.inputs.front());
+  return file ? file->phases : std::vector<Phase>{};
+}
+
 int runInfo(const InfoOptions& o) {
   ImportOptions import;
   import.backwards_tolerance_s = o.backwards_tolerance_ms * 1e-3;
@@ -60,6 +70,17 @@ int runInfo(const InfoOptions& o) {
                        {"streams", nlohmann::json::array()},
                        {"warnings", nlohmann::json::array()}};
       for (const auto& w : trial.warnings) t["warnings"].push_back(w.str());
+      t["phases"] = nlohmann::json::array();
+      if (const auto phases = trialPhases(trial, manualPhases(o))) {
+        for (const auto& p : *phases) {
+          t["phases"].push_back({{"kind", std::string(phaseKindName(p.kind))},
+                                 {"start_s", p.start_s},
+                                 {"end_s", p.end_s},
+                                 {"manual", p.manual},
+                                 {"accel_mean_mps2", p.accel_mean_mps2},
+                                 {"gyro_peak_radps", p.gyro_peak_radps}});
+        }
+      }
       for (const auto& h : timingHealth(trial)) {
         auto s = toJson(h);
         s["trial"] = trial.name;
@@ -74,7 +95,18 @@ int runInfo(const InfoOptions& o) {
   for (const auto& trial : *trials) {
     std::cout << "trial " << trial.name << " (time 0 = epoch " << std::llround(trial.origin_epoch_s * 1e3) << " ms)\n";
     for (const auto& w : trial.warnings) std::cout << "warning: " << w.str() << "\n";
-    std::cout << formatHealthTable(timingHealth(trial)) << "\n";
+    std::cout << formatHealthTable(timingHealth(trial));
+    if (const auto phases = trialPhases(trial, manualPhases(o))) {
+      std::cout << "phases:";
+      for (const auto& p : *phases) {
+        std::printf(" %s %.2f-%.2f s%s;", std::string(phaseKindName(p.kind)).c_str(), p.start_s, p.end_s,
+                    p.manual ? " (set by hand)" : "");
+      }
+      std::cout << "\n";
+    } else if (trial.find(SensorKind::Accelerometer) && trial.find(SensorKind::Gyroscope)) {
+      std::cout << "phases: " << phases.error().message << "\n";
+    }
+    std::cout << "\n";
   }
   return kExitOk;
 }

@@ -198,6 +198,29 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
       trial.reference_final_position_m = *v;
     }
   }
+  if (doc.contains("phases")) {
+    const json& phases = doc["phases"];
+    constexpr const char* kExpected =
+        "[{\"kind\": \"prior_static\" | \"dynamic\" | \"free_fall\" | \"impact\" | \"posterior_static\" | "
+        "\"handling\", \"start_s\", \"end_s\"}, ...] in time order";
+    if (!phases.is_array()) return r.error("phases", kExpected);
+    for (const auto& entry : phases) {
+      if (!entry.is_object() || !entry.contains("kind") || !entry["kind"].is_string() || !entry.contains("start_s") ||
+          !entry["start_s"].is_number() || !entry.contains("end_s") || !entry["end_s"].is_number()) {
+        return r.error("phases", kExpected);
+      }
+      const auto kind = phaseKindFromName(entry["kind"].get<std::string>());
+      Phase p;
+      p.start_s = entry["start_s"].get<double>();
+      p.end_s = entry["end_s"].get<double>();
+      if (!kind || p.end_s <= p.start_s || (!trial.phases.empty() && p.start_s < trial.phases.back().end_s)) {
+        return r.error("phases", kExpected);
+      }
+      p.kind = *kind;
+      p.manual = true;
+      trial.phases.push_back(p);
+    }
+  }
   return trial;
 }
 
@@ -251,6 +274,13 @@ std::string serializeTrialFile(const TrialFile& trial, const fs::path& location)
   if (trial.reference_final_position_m) {
     const Eigen::Vector3d& v = *trial.reference_final_position_m;
     doc["reference"]["final_position_m"] = {v.x(), v.y(), v.z()};
+  }
+  if (!trial.phases.empty()) {
+    json phases = json::array();
+    for (const Phase& p : trial.phases) {
+      phases.push_back({{"kind", std::string(phaseKindName(p.kind))}, {"start_s", p.start_s}, {"end_s", p.end_s}});
+    }
+    doc["phases"] = phases;
   }
   return doc.dump(2) + "\n";
 }

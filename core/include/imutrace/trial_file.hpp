@@ -14,6 +14,7 @@
 #include "imutrace/diagnostic.hpp"
 #include "imutrace/generic_csv.hpp"
 #include "imutrace/import_options.hpp"
+#include "imutrace/phases.hpp"
 #include "imutrace/trial.hpp"
 
 namespace imutrace {
@@ -43,6 +44,7 @@ struct TrialFile {
   std::optional<PathSpec> path;
   std::vector<double> landmark_distances_m;  ///< magnets, distances along the path
   std::optional<Eigen::Vector3d> reference_final_position_m;
+  std::vector<Phase> phases;  ///< set by hand (statistics not stored); they win over detection
 };
 
 /// Checks the document; `sensors` must name the accelerometer, whose first row is time 0.

@@ -158,9 +158,9 @@ class CalibrationMotion final : public Motion {
 
   void pose(double t, Eigen::Vector3d& p, Quaternion& q) const override {
     const double cycle = hold_ + turn_;
-    const double k = std::floor(t / cycle);
+    const double k = std::floor(std::max(t, 0.0) / cycle);  // before the start: the first pose
     const std::size_t i = static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(poses_.size() - 1)));
-    const double in_turn = t - k * cycle - hold_;
+    const double in_turn = std::max(t, 0.0) - k * cycle - hold_;
     p.setZero();
     if (i + 1 >= poses_.size() || in_turn <= 0) {
       q = poses_[i];
@@ -209,6 +209,7 @@ class PipeMotion final : public Motion {
         drop_(get(p, "fall_height_m")),
         landing_(get(p, "landing_s")),
         posterior_(get(p, "posterior_static_s")),
+        handling_(get(p, "handling_s")),
         gravity_(get(p, "gravity_mps2")),
         direction_(
             unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitY())),
@@ -251,12 +252,18 @@ class PipeMotion final : public Motion {
       p = landing_position_ + landing_velocity_ * landing_ * (x - x * x * x + 0.5 * x * x * x * x);
     }
     q = attitude(t);
+    // Handling (thesis C–D): the IMU found, lifted out of the bucket and turned over.
+    const double lift = handling_ > 0 ? step01((t - handlingStart()) / handling_) : 0.0;
+    p += lift * Eigen::Vector3d(0.1, 0.2, 0.4);
+    q = q * Quaternion(Eigen::AngleAxisd(2.0 * lift, Eigen::Vector3d::UnitX()));
   }
 
-  [[nodiscard]] double duration_s() const override { return exit_ + fall_ + landing_ + posterior_; }
+  [[nodiscard]] double duration_s() const override { return handlingStart() + handling_; }
   [[nodiscard]] std::vector<MotionEvent> events() const override {
-    return {
+    std::vector<MotionEvent> e{
         {"motion_start", prior_}, {"pipe_exit", exit_}, {"landing", exit_ + fall_}, {"rest", exit_ + fall_ + landing_}};
+    if (handling_ > 0) e.push_back({"handling_start", handlingStart()});
+    return e;
   }
 
  private:
@@ -283,6 +290,8 @@ class PipeMotion final : public Motion {
     q = attitude(t);
   }
 
+  [[nodiscard]] double handlingStart() const { return exit_ + fall_ + landing_ + posterior_; }
+
   [[nodiscard]] Eigen::Vector3d ballistic(double tau) const {
     return exit_position_ + exit_velocity_ * tau - 0.5 * gravity_ * tau * tau * Eigen::Vector3d::UnitZ();
   }
@@ -299,7 +308,7 @@ class PipeMotion final : public Motion {
 
   double prior_, length_, speed_, push_, surge_, surge_hz_, lateral_, lateral_hz_, tumble_, tumble_s_, roll_,
       fall_tumble_;
-  double drop_, landing_, posterior_, gravity_;
+  double drop_, landing_, posterior_, handling_, gravity_;
   Eigen::Vector3d direction_, side_, up_;
   Quaternion mount_;
   double exit_ = 0, fall_ = 0;
@@ -320,12 +329,13 @@ const std::map<std::string, Parameters>& defaults() {
     m["rail-roll"]["roll_max_deg"] = 30;
     m["rail-spin"] = m["rail-roll"];
     m["rail-spin"]["spin_rate_radps"] = 2;
-    m["pipe"] = {{"prior_static_s", 8},   {"length_m", 3},      {"speed_mps", 3},          {"push_s", 0.3},
-                 {"surge_mps", 0.4},      {"surge_hz", 2},      {"lateral_m", 0.004},      {"lateral_hz", 1.5},
-                 {"tumble_radps", 15},    {"tumble_s", 0.35},   {"ride_roll_radps", 1},    {"fall_tumble_radps", 6},
-                 {"fall_height_m", 0.45}, {"landing_s", 0.05},  {"posterior_static_s", 8}, {"gravity_mps2", 9.8017},
-                 {"direction_x", 0},      {"direction_y", 1},   {"direction_z", 0},        {"mount_roll_deg", 0},
-                 {"mount_pitch_deg", 0},  {"mount_yaw_deg", 0}, {"inner_diameter_m", 0.02}};
+    m["pipe"] = {
+        {"prior_static_s", 8},   {"length_m", 3},        {"speed_mps", 3},          {"push_s", 0.3},
+        {"surge_mps", 0.4},      {"surge_hz", 2},        {"lateral_m", 0.004},      {"lateral_hz", 1.5},
+        {"tumble_radps", 15},    {"tumble_s", 0.35},     {"ride_roll_radps", 1},    {"fall_tumble_radps", 6},
+        {"fall_height_m", 0.45}, {"landing_s", 0.05},    {"posterior_static_s", 8}, {"gravity_mps2", 9.8017},
+        {"handling_s", 0},       {"direction_x", 0},     {"direction_y", 1},        {"direction_z", 0},
+        {"mount_roll_deg", 0},   {"mount_pitch_deg", 0}, {"mount_yaw_deg", 0},      {"inner_diameter_m", 0.02}};
     m["static"] = {{"duration_s", 1200}, {"mount_roll_deg", 0}, {"mount_pitch_deg", 0}, {"mount_yaw_deg", 0}};
     m["calibration"] = {{"poses", 14}, {"pose_s", 4}, {"turn_s", 2}, {"hand_wobble_m", 0.01}};
     return m;

@@ -1,0 +1,57 @@
+#pragma once
+/// \file phases.hpp
+/// The phases of a trial (thesis ch. 5): prior static, dynamic (in the pipe), free fall,
+/// impact, posterior static (in the bucket) and handling (taking the IMU out, C–D).
+///
+/// Detection works on 0.2 s windows of the accelerometer and gyroscope. A window is still when
+/// its spread is within four times that of the quietest tenth of the windows (the sensor's own
+/// noise, measured) and its mean rate is the quiet windows' rate; free fall is a mean specific
+/// force below a quarter of the gravity measured while still. Prior static runs from the start
+/// to the first motion; free fall is the longest free-falling run, followed by the impact;
+/// posterior static is the first still stretch after a free fall, or else the one that reaches
+/// the end of the recording, or else the longest (so a dwell during a round trip stays
+/// dynamic); what moves after the posterior static is handling. An IMU at constant velocity
+/// feels nothing: such stretches look still, and the trial file's phases correct them.
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/trial.hpp"
+
+namespace imutrace {
+
+enum class PhaseKind { PriorStatic, Dynamic, FreeFall, Impact, PosteriorStatic, Handling };
+
+/// "prior_static", "dynamic", "free_fall", "impact", "posterior_static", "handling".
+[[nodiscard]] std::string_view phaseKindName(PhaseKind kind);
+[[nodiscard]] std::optional<PhaseKind> phaseKindFromName(std::string_view name);
+
+struct Phase {
+  PhaseKind kind = PhaseKind::Dynamic;
+  double start_s = 0, end_s = 0;  ///< trial time
+  bool manual = false;            ///< given in the trial file
+  // Statistics over the phase (accelerometer and gyroscope as stored, i.e. calibrated if a
+  // calibration was applied).
+  double accel_mean_mps2 = 0, accel_std_mps2 = 0, accel_peak_mps2 = 0;  ///< of |specific force|
+  double gyro_mean_radps = 0, gyro_peak_radps = 0;                      ///< of |rate|
+};
+
+struct PhaseOptions {
+  double min_static_s = 1.0;  ///< shortest stretch that counts as static
+  double window_s = 0.2;      ///< detection window
+};
+
+/// Detected phases, in time order, covering the trial. Needs accelerometer and gyroscope.
+[[nodiscard]] Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions& options = {});
+
+/// Fills the statistics of `phase` from the trial's streams.
+void measurePhase(const Trial& trial, Phase& phase);
+
+/// The phases to use: those set by hand (measured), or else the detected ones.
+[[nodiscard]] Expected<std::vector<Phase>> trialPhases(const Trial& trial, const std::vector<Phase>& manual,
+                                                       const PhaseOptions& options = {});
+
+}  // namespace imutrace

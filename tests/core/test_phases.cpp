@@ -1,0 +1,148 @@
+// Phase detection against the simulator's events and on real recordings.
+#include <QTest>
+
+#include "imutrace/phases.hpp"
+#include "imutrace/session.hpp"
+#include "imutrace/sim/simulator.hpp"
+#include "imutrace/trial_file.hpp"
+#include "test_support.hpp"
+
+using namespace imutrace;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Simulated {
+  sim::Simulation truth;
+  Trial trial;
+};
+
+Simulated simulated(const std::string& scenario, unsigned seed, const sim::Parameters& overrides = {}) {
+  auto s = sim::simulate(scenario, seed, overrides);
+  if (!s) qFatal("%s", s.error().str().c_str());
+  const fs::path dir = fs::temp_directory_path() / ("imutrace-test-phases-" + scenario);
+  fs::remove_all(dir);
+  if (sim::writeSimulation(*s, dir.string())) qFatal("cannot write");
+  auto trial = importTrial(*loadTrialFile((dir / "trial.json").string()));
+  fs::remove_all(dir);
+  if (!trial) qFatal("%s", trial.error().str().c_str());
+  return {std::move(*s), std::move(*trial)};
+}
+
+double eventTime(const sim::Simulation& s, const char* name) {
+  for (const auto& e : s.events)
+    if (e.name == name) return e.time_s;
+  qFatal("no event %s", name);
+}
+
+const Phase& phase(const std::vector<Phase>& phases, PhaseKind kind) {
+  for (const auto& p : phases)
+    if (p.kind == kind) return p;
+  qFatal("no %s phase", std::string(phaseKindName(kind)).c_str());
+}
+
+std::string describe(const std::vector<Phase>& phases) {
+  std::string out;
+  for (const auto& p : phases) {
+    char line[120];
+    std::snprintf(line, sizeof line, "%s %.3f-%.3f; ", std::string(phaseKindName(p.kind)).c_str(), p.start_s, p.end_s);
+    out += line;
+  }
+  return out;
+}
+
+}  // namespace
+
+class TestPhases : public QObject {
+  Q_OBJECT
+ private slots:
+  void thePipeTrialsPhasesAreWhereTheSimulatorPutThem_data() {
+    QTest::addColumn<unsigned>("seed");
+    for (unsigned seed = 1; seed <= 5; ++seed) QTest::newRow(qPrintable(QString("seed %1").arg(seed))) << seed;
+  }
+  void thePipeTrialsPhasesAreWhereTheSimulatorPutThem() {
+    QFETCH(unsigned, seed);
+    const Simulated s = simulated("pipe", seed);
+    const auto phases = detectPhases(s.trial);
+    QVERIFY2(phases.ok(), phases.ok() ? "" : phases.error().str().c_str());
+    qInfo("%s", describe(*phases).c_str());
+    QCOMPARE(phases->size(), std::size_t{5});
+    // 0.2 s windows: a boundary is found within one window of the truth.
+    IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::Dynamic).start_s, eventTime(s.truth, "motion_start"), 0.2, 0);
+    IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::FreeFall).start_s, eventTime(s.truth, "pipe_exit"), 0.2, 0);
+    IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::FreeFall).end_s, eventTime(s.truth, "landing"), 0.2, 0);
+    IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::PosteriorStatic).start_s, eventTime(s.truth, "rest"), 0.4, 0);
+    // In free fall the accelerometer reads nearly nothing; at rest, gravity (uncalibrated: to
+    // within the drawn bias and scale errors).
+    QVERIFY(phase(*phases, PhaseKind::FreeFall).accel_mean_mps2 < 2.0);
+    IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::PriorStatic).accel_mean_mps2, 9.8017, 0.8, 0);
+  }
+
+  void aDwellDuringARoundTripStaysDynamic() {
+    const Simulated s = simulated("rail-roll", 2);
+    const auto phases = detectPhases(s.trial);
+    QVERIFY(phases.ok());
+    qInfo("%s", describe(*phases).c_str());
+    QCOMPARE(phases->size(), std::size_t{3});
+    IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::Dynamic).start_s, eventTime(s.truth, "motion_start"), 0.3, 0);
+    IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::PosteriorStatic).start_s, eventTime(s.truth, "arrival_a"), 0.5, 0);
+  }
+
+  void handlingAfterTheRestIsItsOwnPhase() {
+    // Thesis C–D: the IMU taken out of the bucket after its rest there.
+    const Simulated s = simulated("pipe", 6, {{"handling_s", 3}});
+    const auto phases = detectPhases(s.trial);
+    QVERIFY2(phases.ok(), phases.ok() ? "" : phases.error().str().c_str());
+    qInfo("%s", describe(*phases).c_str());
+    QCOMPARE(phases->size(), std::size_t{6});
+    QCOMPARE(phases->back().kind, PhaseKind::Handling);
+    IMUTRACE_COMPARE_NEAR(phases->back().start_s, eventTime(s.truth, "handling_start"), 0.4, 0);
+  }
+
+  void aRecordingThatStartsMovingIsRefused() {
+    const Simulated s = simulated("rail-straight", 4, {{"prior_static_s", 0.1}});
+    const auto phases = detectPhases(s.trial);
+    QVERIFY(!phases.ok());
+    QVERIFY(phases.error().message.find("no prior static phase") != std::string::npos);
+  }
+
+  void phasesSetByHandWinAndSurviveASave() {
+    // A rail round trip at constant speed looks still on the way back; the user says otherwise.
+    const Simulated s = simulated("rail-straight", 7);
+    const std::string text = R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": "a.csv"},
+        "phases": [{"kind": "prior_static", "start_s": 0, "end_s": 7.9},
+                   {"kind": "dynamic", "start_s": 7.9, "end_s": 30.7},
+                   {"kind": "posterior_static", "start_s": 30.7, "end_s": 38.5}]})";
+    const auto file = parseTrialFile(text, "/x/trial.json");
+    QVERIFY2(file.ok(), file.ok() ? "" : file.error().str().c_str());
+    const auto phases = trialPhases(s.trial, file->phases);
+    QVERIFY(phases.ok());
+    QCOMPARE(phases->size(), std::size_t{3});
+    QVERIFY(phases->at(1).manual);
+    QVERIFY(phases->at(1).accel_peak_mps2 > 0);  // measured, not copied
+    const auto again = parseTrialFile(serializeTrialFile(*file, "/x/trial.json"), "/x/trial.json");
+    QCOMPARE(again->phases.size(), std::size_t{3});
+    QCOMPARE(again->phases[1].end_s, 30.7);
+    const auto overlapping =
+        parseTrialFile(R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": "a"},
+        "phases": [{"kind": "dynamic", "start_s": 2, "end_s": 5}, {"kind": "free_fall", "start_s": 4, "end_s": 6}]})",
+                       "/x/trial.json");
+    QVERIFY(!overlapping.ok());
+    QVERIFY(overlapping.error().message.starts_with("phases: expected"));
+  }
+
+  void theXioRecordingStartsAtRest() {
+    IMUTRACE_REQUIRE_SHARED("xio-fusion-sensor-data/sensor_data.csv", file);
+    const auto trial = importSingleCsv(file.string());
+    QVERIFY(trial.ok());
+    const auto phases = detectPhases(*trial);
+    QVERIFY2(phases.ok(), phases.ok() ? "" : phases.error().str().c_str());
+    qInfo("%s", describe(*phases).c_str());
+    QCOMPARE(phases->front().kind, PhaseKind::PriorStatic);
+    QVERIFY(phases->front().end_s - phases->front().start_s > 1.0);
+    QVERIFY(phases->size() >= 2);
+  }
+};
+
+QTEST_GUILESS_MAIN(TestPhases)
+#include "test_phases.moc"
