@@ -47,7 +47,7 @@ case "${1:-}" in
   bench)
     build
     for b in "$build_dir"/tests/bench/bench_*; do
-      [ -x "$b" ] && "$b" --benchmark_counters_tabular=true
+      if [ -f "$b" ] && [ -x "$b" ]; then "$b" --benchmark_counters_tabular=true; fi
     done
     ;;
   format)

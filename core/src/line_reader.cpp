@@ -24,7 +24,6 @@ bool LineReader::refill() {
     read_error_ = std::ferror(file_.get()) != 0;
     return false;
   }
-  bytes_read_ += got;
   end_ += got;
   return true;
 }

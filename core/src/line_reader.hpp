@@ -27,8 +27,6 @@ class LineReader {
 
   /// The next line, or false at the end of the file.
   bool next(Line& line);
-  /// Bytes consumed so far (for progress).
-  [[nodiscard]] std::size_t bytesRead() const { return bytes_read_; }
   [[nodiscard]] bool readError() const { return read_error_; }
 
  private:
@@ -42,7 +40,6 @@ class LineReader {
   std::vector<char> buffer_;
   std::size_t begin_ = 0, end_ = 0;
   std::size_t line_number_ = 0;
-  std::size_t bytes_read_ = 0;
   bool eof_ = false;
   bool read_error_ = false;
 };

@@ -29,6 +29,7 @@ StreamHealth streamHealth(const SensorStream& s) {
   h.gaps = c.drops.size();
   h.max_gap_s = c.max_gap_s;
   h.duplicate_epochs = c.duplicate_epochs;
+  h.backward_steps = c.backward_steps;
   h.skipped_rows = s.provenance.skipped_rows;
   for (const auto& d : s.provenance.skipped_examples) h.first_skipped_lines.push_back(d.line);
   h.saturated = s.saturated;
@@ -79,6 +80,7 @@ nlohmann::json toJson(const StreamHealth& h) {
           {"gaps", h.gaps},
           {"max_gap_s", h.max_gap_s},
           {"duplicate_epochs", h.duplicate_epochs},
+          {"backward_steps", h.backward_steps},
           {"skipped_rows", h.skipped_rows},
           {"first_skipped_lines", h.first_skipped_lines},
           {"saturated", h.saturated},

@@ -191,6 +191,15 @@ class TestClockModel : public QObject {
     const std::vector<double> e{1.0, 1.01, 1.02, 1.015, 1.04, 0.5, 1.06};
     QCOMPARE(firstBackwardJump(e, 0.1).value_or(0), std::size_t{5});
     QVERIFY(!firstBackwardJump(std::vector<double>{1.0, 1.01, 1.005, 1.02}, 0.1));
+    // Small steps back (reordered stamps) are counted, and the clock is fitted through them.
+    std::vector<double> reordered;
+    for (int i = 0; i < 400; ++i) reordered.push_back(100.0 + 0.01 * i);
+    std::swap(reordered[100], reordered[101]);
+    std::swap(reordered[300], reordered[301]);
+    const ClockFit f = fitClock(reordered, {.nominal_rate_hz = 100});
+    QCOMPARE(f.backward_steps, std::size_t{2});
+    QCOMPARE(f.dropped, std::size_t{0});
+    IMUTRACE_COMPARE_NEAR(f.period_s, 0.01, 1e-7, 0);
   }
 };
 

@@ -24,6 +24,7 @@ struct StreamHealth {
   std::size_t gaps = 0;
   double max_gap_s = 0;
   std::size_t duplicate_epochs = 0;
+  std::size_t backward_steps = 0;  ///< epochs earlier than the one before (within the tolerance)
   std::size_t skipped_rows = 0;
   std::vector<std::size_t> first_skipped_lines;
   std::size_t saturated = 0;
