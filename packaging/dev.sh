@@ -11,7 +11,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 build_dir=${BUILD_DIR:-build/release}
-sample=resources/samples/classyglass-sit-to-stand/trial.json
+sample=resources/samples/simulated-pipe/trial.json
 
 build() {
   bash packaging/install-deps.sh
