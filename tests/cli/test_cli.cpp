@@ -59,6 +59,16 @@ class TestCli : public QObject {
     IMUTRACE_COMPARE_NEAR(acc["duration_s"].get<double>(), 129.57, 1e-9, 0);
   }
 
+  void theDefaultSampleShowsItsPhases() {
+    const Run r = runCli({"info", "--json", QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"});
+    QCOMPARE(r.exit_code, 0);
+    const auto phases = nlohmann::json::parse(r.out)["trials"][0]["phases"];
+    std::vector<std::string> kinds;
+    for (const auto& p : phases) kinds.push_back(p["kind"].get<std::string>());
+    QCOMPARE(kinds, (std::vector<std::string>{"prior_static", "dynamic", "free_fall", "impact", "posterior_static",
+                                              "handling"}));
+  }
+
   void badInputExitsTwoWithFileLineMessage() {
     const QString bad = QString(IMUTRACE_TEST_DATA_DIR) +
                         "/bad/unknown-unit_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Gyroscope_100.000Hz_1.4.5.csv";
