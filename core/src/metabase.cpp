@@ -1,6 +1,7 @@
 #include "imutrace/metabase.hpp"
 
 #include <array>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -164,6 +165,39 @@ Expected<HeaderLayout> readHeader(const std::string& path, std::string_view head
 
 }  // namespace
 
+namespace {
+
+/// The common row, read without splitting it: a plain-decimal epoch, two fields skipped (local
+/// time, elapsed), then `channels` plain decimals and nothing more. False for anything else,
+/// which the general path then reads or reports.
+bool parseRowFast(std::string_view text, std::size_t channels, double& epoch_ms, double* values) {
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  const auto fieldEnd = [&]() {
+    const auto* comma = static_cast<const char*>(std::memchr(p, ',', static_cast<std::size_t>(end - p)));
+    return comma != nullptr ? comma : end;
+  };
+  const auto number = [&](double& out) {
+    const char* stop = fieldEnd();
+    if (!detail::parsePlainDecimal(std::string_view(p, static_cast<std::size_t>(stop - p)), out)) return false;
+    p = stop == end ? end : stop + 1;
+    return stop != end;  // more fields follow
+  };
+  if (!number(epoch_ms)) return false;
+  for (int skipped = 0; skipped < 2; ++skipped) {
+    const char* stop = fieldEnd();
+    if (stop == end) return false;
+    p = stop + 1;
+  }
+  for (std::size_t c = 0; c + 1 < channels; ++c)
+    if (!number(values[c])) return false;
+  const char* stop = fieldEnd();
+  return stop == end &&
+         detail::parsePlainDecimal(std::string_view(p, static_cast<std::size_t>(end - p)), values[channels - 1]);
+}
+
+}  // namespace
+
 bool fileHasMetaBaseHeader(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string start(64, '\0');
@@ -194,6 +228,7 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
   stream.raw_epoch_s.reserve(max_rows);
   stream.values.reserve(max_rows * channels);
   std::array<std::string_view, 3 + kMaxValueColumns + 1> fields;
+  double fast_values[kMaxValueColumns];
   const auto skip = [&](std::size_t line_number, std::string message) {
     if (prov.skipped_rows++ < options.reported_rows)
       prov.skipped_examples.push_back({path, line_number, std::move(message)});
@@ -205,7 +240,14 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
     }
     const std::string_view text = line.text;
     if (detail::trim(text).empty()) continue;  // blank lines, e.g. at the end
-    // One pass over the characters splits the row (faster than a search per field).
+    double fast_epoch_ms = 0;
+    if (parseRowFast(text, channels, fast_epoch_ms, fast_values)) {
+      prov.lines.append(stream.raw_epoch_s.size(), static_cast<std::uint32_t>(line.number));
+      stream.raw_epoch_s.push_back(fast_epoch_ms * 1e-3);
+      for (std::size_t c = 0; c < channels; ++c) stream.values.push_back(scale * fast_values[c] + offset);
+      continue;
+    }
+    // Anything else: split the row and say what is wrong with it.
     std::size_t found = 0, field_start = 0;
     for (std::size_t i = 0; i <= text.size(); ++i) {
       if (i < text.size() && text[i] != ',') continue;

@@ -36,25 +36,21 @@ inline void splitFields(std::string_view line, char delimiter, std::vector<std::
 inline bool parsePlainDecimal(std::string_view s, double& out) {
   static constexpr double kPowersOfTen[] = {1e0, 1e1, 1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
                                             1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15};
-  std::size_t i = 0;
-  const bool negative = !s.empty() && s[0] == '-';
-  if (negative) i = 1;
+  const char* p = s.data();
+  const char* const end = p + s.size();
+  const bool negative = p != end && *p == '-';
+  p += negative ? 1 : 0;
   std::uint64_t mantissa = 0;
-  int digits = 0, fraction_digits = 0;
-  bool point = false;
-  for (; i < s.size(); ++i) {
-    const char c = s[i];
-    if (c >= '0' && c <= '9') {
-      mantissa = mantissa * 10 + static_cast<std::uint64_t>(c - '0');
-      ++digits;
-      fraction_digits += point ? 1 : 0;
-    } else if (c == '.' && !point) {
-      point = true;
-    } else {
-      return false;
-    }
-  }
-  if (digits == 0 || digits > 15) return false;
+  const auto digitsFrom = [&](const char* start) {  // accumulates digits, returns how many
+    for (; p != end && static_cast<unsigned>(*p - '0') < 10; ++p)
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p - '0');
+    return p - start;
+  };
+  const auto integer_digits = digitsFrom(p);
+  std::ptrdiff_t fraction_digits = 0;
+  if (p != end && *p == '.') fraction_digits = digitsFrom(++p);
+  const auto digits = integer_digits + fraction_digits;
+  if (p != end || digits == 0 || digits > 15) return false;
   const double value = static_cast<double>(mantissa) / kPowersOfTen[fraction_digits];
   out = negative ? -value : value;
   return true;
