@@ -213,6 +213,24 @@ class TestMetaBaseImport : public QObject {
     QCOMPARE(stream->raw_epoch_s.front(), 1547918739.908);
   }
 
+  void numbersInEveryFormAreRead() {
+    // The fast path takes plain decimals; a sign, an exponent or many digits go the general way.
+    const fs::path file =
+        imutrace::test::testDataRoot() /
+        "good/number-forms_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Accelerometer_100.000Hz_1.4.5.csv";
+    auto stream = readMetaBaseCsv(file.string());
+    QVERIFY2(stream.ok(), stream.ok() ? "" : stream.error().str().c_str());
+    QCOMPARE(stream->size(), std::size_t{3});
+    const double g = kStandardGravity_mps2;
+    QCOMPARE(stream->value(0, 0), 0.5 * g);
+    QCOMPARE(stream->value(0, 1), 1e-3 * g);
+    QCOMPARE(stream->value(0, 2), 0.5 * g);
+    QCOMPARE(stream->value(1, 0), 5.0 * g);
+    QCOMPARE(stream->value(1, 2), -12.25 * g);
+    QCOMPARE(stream->value(2, 0), 0.1234567890123456789 * g);
+    QCOMPARE(stream->raw_epoch_s[2], 1568482903.494);
+  }
+
   void badRowsAreSkippedWithTheirLineNumbers() {
     const fs::path file = imutrace::test::testDataRoot() /
                           "good/skips_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Gyroscope_100.000Hz_1.4.5.csv";
