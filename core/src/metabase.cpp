@@ -228,10 +228,16 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
   stream.raw_epoch_s.reserve(max_rows);
   stream.values.reserve(max_rows * channels);
   std::array<std::string_view, 3 + kMaxValueColumns + 1> fields;
-  double fast_values[kMaxValueColumns];
+  double epoch_ms = 0;
+  double row[kMaxValueColumns];  // the values of the row being read, in file units
   const auto skip = [&](std::size_t line_number, std::string message) {
     if (prov.skipped_rows++ < options.reported_rows)
       prov.skipped_examples.push_back({path, line_number, std::move(message)});
+  };
+  const auto keep = [&](std::size_t line_number) {
+    prov.lines.append(stream.raw_epoch_s.size(), static_cast<std::uint32_t>(line_number));
+    stream.raw_epoch_s.push_back(epoch_ms * 1e-3);
+    for (std::size_t c = 0; c < channels; ++c) stream.values.push_back(scale * row[c] + offset);
   };
   while (reader.next(line)) {
     if (line.too_long) {
@@ -240,11 +246,8 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
     }
     const std::string_view text = line.text;
     if (detail::trim(text).empty()) continue;  // blank lines, e.g. at the end
-    double fast_epoch_ms = 0;
-    if (parseRowFast(text, channels, fast_epoch_ms, fast_values)) {
-      prov.lines.append(stream.raw_epoch_s.size(), static_cast<std::uint32_t>(line.number));
-      stream.raw_epoch_s.push_back(fast_epoch_ms * 1e-3);
-      for (std::size_t c = 0; c < channels; ++c) stream.values.push_back(scale * fast_values[c] + offset);
+    if (parseRowFast(text, channels, epoch_ms, row)) {
+      keep(line.number);
       continue;
     }
     // Anything else: split the row and say what is wrong with it.
@@ -259,29 +262,19 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
       skip(line.number, "expected " + std::to_string(columns) + " fields, found " + std::to_string(found));
       continue;
     }
-    double epoch_ms = 0;
     if (!detail::parseNumber(fields[0], epoch_ms)) {
       skip(line.number, "epoch (ms) is not a number: '" + detail::excerpt(fields[0]) + "'");
       continue;
     }
-    const std::size_t before = stream.values.size();
     bool good = true;
     for (std::size_t c = 0; c < channels && good; ++c) {
-      double v = 0;
-      good = detail::parseNumber(fields[3 + c], v);
-      if (good) {
-        stream.values.push_back(scale * v + offset);
-      } else {
+      good = detail::parseNumber(fields[3 + c], row[c]);
+      if (!good) {
         skip(line.number, "column '" + layout->column_labels[3 + c] + "' is not a finite number: '" +
                               detail::excerpt(fields[3 + c]) + "'");
       }
     }
-    if (!good) {
-      stream.values.resize(before);
-      continue;
-    }
-    prov.lines.append(stream.raw_epoch_s.size(), static_cast<std::uint32_t>(line.number));
-    stream.raw_epoch_s.push_back(epoch_ms * 1e-3);
+    if (good) keep(line.number);
   }
   if (reader.readError()) return Diagnostic{path, 0, "read error"};
   if (stream.raw_epoch_s.empty()) {
