@@ -5,18 +5,13 @@
 #include <deque>
 #include <limits>
 
+#include "statistics.hpp"
+
 namespace imutrace {
 namespace {
 
 /// Values sampled where a median is only a scale or a first guess: enough, and cheap.
 constexpr std::size_t kMedianSamples = 1 << 16;
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
 
 /// Samples (or packets) in a window of `window_s`, at least 16.
 std::size_t windowLength(double window_s, double spacing_s) {
@@ -31,7 +26,7 @@ double robustPeriod(std::span<const double> e) {
   const std::size_t stride = std::max<std::size_t>(1, (n - lag) / kMedianSamples);
   std::vector<double> steps;
   for (std::size_t i = 0; i + lag < n; i += stride) steps.push_back((e[i + lag] - e[i]) / static_cast<double>(lag));
-  return median(std::move(steps));
+  return detail::median(std::move(steps));
 }
 
 /// Refines a period guess from the slope of the lower envelope: the minimum of e - j·T over
@@ -52,7 +47,7 @@ double refinePeriod(std::span<const double> e, double period, double window_s) {
     for (std::size_t k = 1; k < minima.size(); ++k) {
       slopes.push_back((minima[k] - minima[k - 1]) / static_cast<double>(length));
     }
-    period += median(std::move(slopes));
+    period += detail::median(std::move(slopes));
   }
   return period;
 }
@@ -235,7 +230,7 @@ double fitLines(std::vector<GroupMember>& members) {
           },
           stride);
     }
-    huber = 1.345 * 1.4826 * median(sampled);
+    huber = 1.345 * 1.4826 * detail::median(sampled);
   }
   return c;
 }

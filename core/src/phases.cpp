@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "statistics.hpp"
+
 namespace imutrace {
 namespace {
 
@@ -20,12 +22,6 @@ struct Window {
   double accel_spread = 0, gyro_spread = 0, accel_norm = 0;
   Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
 };
-
-double quantile(std::vector<double> v, double q) {
-  const auto at = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), at, v.end());
-  return *at;
-}
 
 /// Runs of consecutive windows for which `test` holds: [first, last] window indices.
 template <typename Test>
@@ -120,7 +116,7 @@ Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions
 
   std::vector<double> a_spread, g_spread;
   for (const auto& w : windows) a_spread.push_back(w.accel_spread), g_spread.push_back(w.gyro_spread);
-  const double a_noise = quantile(a_spread, 0.1), g_noise = quantile(g_spread, 0.1);
+  const double a_noise = detail::quantile(a_spread, 0.1), g_noise = detail::quantile(g_spread, 0.1);
   Eigen::Vector3d rest_rate = Eigen::Vector3d::Zero();
   std::vector<double> still_norms;
   for (const auto& w : windows) {
@@ -129,7 +125,7 @@ Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions
   }
   if (still_norms.empty()) return Diagnostic{trial.name, 0, "no still window: no static phase to start from"};
   rest_rate /= static_cast<double>(still_norms.size());
-  const double gravity = quantile(still_norms, 0.5);
+  const double gravity = detail::quantile(still_norms, 0.5);
   const auto isStill = [&](const Window& w) {
     return w.accel_spread <= 4 * a_noise && w.gyro_spread <= 4 * g_noise &&
            (w.gyro_mean - rest_rate).norm() <= 4 * g_noise;

@@ -15,12 +15,6 @@ const SensorStream* Trial::find(SensorKind kind) const {
   return nullptr;
 }
 
-const SensorStream* Trial::find(std::string_view stream_name) const {
-  for (const auto& s : streams)
-    if (s.name == stream_name) return &s;
-  return nullptr;
-}
-
 std::size_t countAtRangeLimit(const SensorStream& stream) {
   constexpr double g = kStandardGravity_mps2;
   constexpr double deg = kPi / 180.0;

@@ -4,33 +4,24 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 
 #include "imutrace/calib/allan.hpp"
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/conventions.hpp"
 #include "imutrace/sim/simulator.hpp"
-#include "imutrace/trial_file.hpp"
+#include "simulated_trial.hpp"
 
-namespace fs = std::filesystem;
 using namespace imutrace;
 
 namespace {
 
 Trial exported(const sim::Simulation& s, const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / name;
-  fs::remove_all(dir);
-  if (sim::writeSimulation(s, dir.string())) std::exit(1);
-  auto trial = importTrial(*loadTrialFile((dir / "trial.json").string()));
-  fs::remove_all(dir);
-  if (!trial) std::exit(1);
+  auto trial = imutrace::test::throughExport(s, name);
+  if (!trial) {
+    std::fprintf(stderr, "%s\n", trial.error().str().c_str());
+    std::exit(1);
+  }
   return std::move(*trial);
-}
-
-const sim::DrawnErrors& drawn(const sim::Simulation& s, SensorKind kind) {
-  for (const auto& st : s.streams)
-    if (st.kind == kind) return st.errors;
-  std::exit(1);
 }
 
 struct Figure {
@@ -57,17 +48,17 @@ int main() {
     const auto start = std::chrono::steady_clock::now();
     const auto c = *calibrate(trial, options);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const auto& acc = drawn(s, SensorKind::Accelerometer);
+    const auto& acc = s.stream(SensorKind::Accelerometer).errors;
     const Eigen::Matrix3d rotation = c.accelerometer.matrix.inverse() * acc.matrix;  // fitted frame vs true frame
     figures[0].add((c.accelerometer.bias - rotation * 0.5 * (acc.initial_bias + acc.final_bias)).norm());
     figures[1].add((c.accelerometer.matrix * c.accelerometer.matrix.transpose() - acc.matrix * acc.matrix.transpose())
                        .cwiseAbs()
                        .maxCoeff());
-    const auto& gyro = drawn(s, SensorKind::Gyroscope);
+    const auto& gyro = s.stream(SensorKind::Gyroscope).errors;
     figures[2].add((c.gyroscope.bias - rotation * 0.5 * (gyro.initial_bias + gyro.final_bias)).cwiseAbs().maxCoeff() *
                    180 / kPi);
     figures[3].add((c.gyroscope.matrix - gyro.matrix * rotation.transpose()).cwiseAbs().maxCoeff());
-    const auto& mag = drawn(s, SensorKind::Magnetometer);
+    const auto& mag = s.stream(SensorKind::Magnetometer).errors;
     figures[4].add((c.magnetometer.matrix * c.magnetometer.bias - mag.matrix * mag.initial_bias).cwiseAbs().maxCoeff() *
                    1e6);
     figures[5].add((c.magnetometer.matrix * c.magnetometer.matrix.transpose() - mag.matrix * mag.matrix.transpose())

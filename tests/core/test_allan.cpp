@@ -6,11 +6,10 @@
 #include "imutrace/calib/allan.hpp"
 #include "imutrace/conventions.hpp"
 #include "imutrace/sim/simulator.hpp"
-#include "imutrace/trial_file.hpp"
+#include "simulated_trial.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;
-namespace fs = std::filesystem;
 
 class TestAllan : public QObject {
   Q_OBJECT
@@ -49,11 +48,7 @@ class TestAllan : public QObject {
   void aSimulatedStaticRecordingGivesItsNoiseDensities() {
     const auto sim = sim::simulate("static", 11, {{"duration_s", 1200}});
     QVERIFY(sim.ok());
-    const fs::path dir = fs::temp_directory_path() / "imutrace-test-allan";
-    fs::remove_all(dir);
-    QVERIFY(!sim::writeSimulation(*sim, dir.string()));
-    auto file = loadTrialFile((dir / "trial.json").string());
-    auto trial = importTrial(*file);
+    const auto trial = imutrace::test::throughExport(*sim, "imutrace-test-allan");
     QVERIFY(trial.ok());
     const auto report = identifyNoise(*trial);
     QVERIFY(report.ok());
@@ -75,16 +70,13 @@ class TestAllan : public QObject {
     const auto json = toJson(*report);
     IMUTRACE_COMPARE_NEAR(json["filter_settings"]["gyro_noise_density_radps_per_rthz"].get<double>(), gyro_n, 0, 0.10);
     QVERIFY(curvesCsv(*report).starts_with("tau_s,accelerometer_x_mps2,"));
-    fs::remove_all(dir);
   }
 
   void aRecordingWithMotionIsFlagged() {
     const auto sim = sim::simulate("rail-straight", 2);
-    const fs::path dir = fs::temp_directory_path() / "imutrace-test-allan-motion";
-    fs::remove_all(dir);
-    QVERIFY(!sim::writeSimulation(*sim, dir.string()));
-    const auto report = identifyNoise(*importTrial(*loadTrialFile((dir / "trial.json").string())));
-    fs::remove_all(dir);
+    const auto trial = imutrace::test::throughExport(*sim, "imutrace-test-allan-motion");
+    QVERIFY(trial.ok());
+    const auto report = identifyNoise(*trial);
     QCOMPARE(report->warnings.size(), std::size_t{1});
     QVERIFY(report->warnings.front().find("looks motionless") != std::string::npos);
   }

@@ -9,6 +9,7 @@
 #include "imutrace/generic_csv.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "imutrace/trial_file.hpp"
+#include "simulated_trial.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;
@@ -24,19 +25,9 @@ struct Recording {
 Recording simulatedRecording(unsigned seed, const sim::Parameters& overrides = {}) {
   auto s = sim::simulate("calibration", seed, overrides);
   if (!s) qFatal("%s", s.error().str().c_str());
-  const fs::path dir = fs::temp_directory_path() / ("imutrace-test-calibration-" + std::to_string(seed));
-  fs::remove_all(dir);
-  if (sim::writeSimulation(*s, dir.string())) qFatal("cannot write");
-  auto trial = importTrial(*loadTrialFile((dir / "trial.json").string()));
+  auto trial = imutrace::test::throughExport(*s, "imutrace-test-calibration");
   if (!trial) qFatal("%s", trial.error().str().c_str());
-  fs::remove_all(dir);
   return {std::move(*s), std::move(*trial)};
-}
-
-const sim::DrawnErrors& drawn(const sim::Simulation& s, SensorKind kind) {
-  for (const auto& st : s.streams)
-    if (st.kind == kind) return st.errors;
-  qFatal("no stream");
 }
 
 double largestDifference(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
@@ -84,7 +75,7 @@ class TestCalibration : public QObject {
 
       // The data fix M·Mᵀ; the fitted frame may differ from the truth's by a small rotation R,
       // with M⁻¹_fit = R · M⁻¹_true and bias_fit = R · bias_true.
-      const sim::DrawnErrors& acc = drawn(r.truth, SensorKind::Accelerometer);
+      const sim::DrawnErrors& acc = r.truth.stream(SensorKind::Accelerometer).errors;
       const Eigen::Matrix3d m = c->accelerometer.matrix;
       const Eigen::Matrix3d rotation = m.inverse() * acc.matrix;
       const Eigen::Vector3d mean_bias = 0.5 * (acc.initial_bias + acc.final_bias);  // it walks during the recording
@@ -93,14 +84,14 @@ class TestCalibration : public QObject {
           std::max(worst_accel_shape, largestDifference(m * m.transpose(), acc.matrix * acc.matrix.transpose()));
 
       // The gyroscope is calibrated into the accelerometer's calibrated frame: M_fit = M_true · Rᵀ.
-      const sim::DrawnErrors& gyro = drawn(r.truth, SensorKind::Gyroscope);
+      const sim::DrawnErrors& gyro = r.truth.stream(SensorKind::Gyroscope).errors;
       QVERIFY2(c->gyroscope.verdict == "ok", c->gyroscope.verdict.c_str());
       const Eigen::Vector3d gyro_truth = rotation * 0.5 * (gyro.initial_bias + gyro.final_bias);
       worst_gyro_bias = std::max(worst_gyro_bias, (c->gyroscope.bias - gyro_truth).cwiseAbs().maxCoeff());
       worst_gyro_matrix =
           std::max(worst_gyro_matrix, largestDifference(c->gyroscope.matrix, gyro.matrix * rotation.transpose()));
 
-      const sim::DrawnErrors& mag = drawn(r.truth, SensorKind::Magnetometer);
+      const sim::DrawnErrors& mag = r.truth.stream(SensorKind::Magnetometer).errors;
       const Eigen::Matrix3d mm = c->magnetometer.matrix;
       worst_hard_iron =
           std::max(worst_hard_iron, (mm * c->magnetometer.bias - mag.matrix * mag.initial_bias).cwiseAbs().maxCoeff());

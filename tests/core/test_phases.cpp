@@ -5,10 +5,10 @@
 #include "imutrace/session.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "imutrace/trial_file.hpp"
+#include "simulated_trial.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;
-namespace fs = std::filesystem;
 
 namespace {
 
@@ -20,11 +20,7 @@ struct Simulated {
 Simulated simulated(const std::string& scenario, unsigned seed, const sim::Parameters& overrides = {}) {
   auto s = sim::simulate(scenario, seed, overrides);
   if (!s) qFatal("%s", s.error().str().c_str());
-  const fs::path dir = fs::temp_directory_path() / ("imutrace-test-phases-" + scenario);
-  fs::remove_all(dir);
-  if (sim::writeSimulation(*s, dir.string())) qFatal("cannot write");
-  auto trial = importTrial(*loadTrialFile((dir / "trial.json").string()));
-  fs::remove_all(dir);
+  auto trial = imutrace::test::throughExport(*s, "imutrace-test-phases-" + scenario);
   if (!trial) qFatal("%s", trial.error().str().c_str());
   return {std::move(*s), std::move(*trial)};
 }

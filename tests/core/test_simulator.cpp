@@ -22,18 +22,12 @@ Simulation run(const std::string& scenario, unsigned seed, const Parameters& ove
   return std::move(*s);
 }
 
-const SimulatedStream& stream(const Simulation& s, SensorKind kind) {
-  for (const auto& st : s.streams)
-    if (st.kind == kind) return st;
-  qFatal("no stream");
-}
-
 /// Strapdown over the perfect outputs: trapezoidal in rate (each sample is the mean over its
 /// interval, centred on it) with the exact rotation vector, trapezoidal in specific force.
 /// Returns the largest position error against the truth up to trial time `until_s`, metres.
 double integrateAndCompare(const Simulation& s, double until_s) {
-  const SimulatedStream& acc = stream(s, SensorKind::Accelerometer);
-  const SimulatedStream& gyro = stream(s, SensorKind::Gyroscope);
+  const SimulatedStream& acc = s.stream(SensorKind::Accelerometer);
+  const SimulatedStream& gyro = s.stream(SensorKind::Gyroscope);
   const Eigen::Vector3d g = gravity_global_mps2(s.parameters.at("gravity_mps2"));
   Quaternion q = s.truth.front().state.q_global_imu;
   Eigen::Vector3d v = s.truth.front().state.v_global_mps, p = s.truth.front().state.p_global_m;
@@ -109,7 +103,7 @@ class TestSimulator : public QObject {
     };
     const double exit = event("pipe_exit"), landing = event("landing");
     const Eigen::Vector3d d = Eigen::Vector3d::UnitY();  // the thesis's pipe runs along global Y
-    const auto& acc = stream(s, SensorKind::Accelerometer);
+    const auto& acc = s.stream(SensorKind::Accelerometer);
     double peak_speed = 0;
     for (std::size_t k = 0; k < s.truth.size(); ++k) {
       const auto& t = s.truth[k];
@@ -133,9 +127,9 @@ class TestSimulator : public QObject {
   void aStaticImuFeelsTheLocalGravity() {
     const Simulation s =
         run("static", 1, {{"perfect", 1}, {"duration_s", 10}, {"mount_roll_deg", 25}, {"gravity_mps2", 9.8017}});
-    for (const auto& f : stream(s, SensorKind::Accelerometer).values) IMUTRACE_COMPARE_NEAR(f.norm(), 9.8017, 1e-9, 0);
+    for (const auto& f : s.stream(SensorKind::Accelerometer).values) IMUTRACE_COMPARE_NEAR(f.norm(), 9.8017, 1e-9, 0);
     // Roll of 25° about x: f_imu = (0, g sin 25°, g cos 25°).
-    const Eigen::Vector3d f = stream(s, SensorKind::Accelerometer).values.front();
+    const Eigen::Vector3d f = s.stream(SensorKind::Accelerometer).values.front();
     IMUTRACE_COMPARE_NEAR(std::atan2(f.y(), f.z()), 25 * kPi / 180, 1e-9, 0);
   }
 
@@ -144,7 +138,7 @@ class TestSimulator : public QObject {
     const Simulation s =
         run("static", 4, {{"duration_s", 300}, {"gyro_bias_walk_dps_per_rts", 0}, {"accel_bias_walk_ug_per_rts", 0}});
     for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope}) {
-      const auto& values = stream(s, kind).values;
+      const auto& values = s.stream(kind).values;
       Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
       for (const auto& v : values) mean += v;
       mean /= static_cast<double>(values.size());
@@ -186,7 +180,7 @@ class TestSimulator : public QObject {
     auto trial = importTrial(*file);
     QVERIFY2(trial.ok(), trial.ok() ? "" : trial.error().str().c_str());
     const SensorStream* acc = trial->find(SensorKind::Accelerometer);
-    const SimulatedStream& truth_acc = stream(s, SensorKind::Accelerometer);
+    const SimulatedStream& truth_acc = s.stream(SensorKind::Accelerometer);
     QCOMPARE(acc->size(), truth_acc.values.size());
     // 38 s of stamps late by 2-18 ms in packets of 4: the slope is known to about 7 ppm (1σ).
     IMUTRACE_COMPARE_NEAR(acc->clock.drift_ppm, 180.0, 25.0, 0);
@@ -212,7 +206,7 @@ class TestSimulator : public QObject {
 
   void magnetsShowAsPeaksWhereTheyAre() {
     const Simulation s = run("rail-straight", 3, {{"perfect", 1}, {"round_trip", 0}});
-    const SimulatedStream& mag = stream(s, SensorKind::Magnetometer);
+    const SimulatedStream& mag = s.stream(SensorKind::Magnetometer);
     const Eigen::Vector3d earth(20.5e-6, 0, -46.5e-6);
     std::size_t found = 0;
     for (std::size_t k = 1; k + 1 < mag.values.size(); ++k) {
@@ -236,10 +230,10 @@ class TestSimulator : public QObject {
 
   void calibrationHoldsEveryPoseStill() {
     const Simulation s = run("calibration", 5, {{"perfect", 1}});
-    const auto& acc = stream(s, SensorKind::Accelerometer);
+    const auto& acc = s.stream(SensorKind::Accelerometer);
     std::size_t still = 0;
     for (std::size_t k = 0; k < acc.values.size(); ++k) {
-      if (stream(s, SensorKind::Gyroscope).values[k].norm() < 1e-9) {
+      if (s.stream(SensorKind::Gyroscope).values[k].norm() < 1e-9) {
         IMUTRACE_COMPARE_NEAR(acc.values[k].norm(), 9.8017, 1e-6, 0);
         ++still;
       }

@@ -46,10 +46,6 @@ struct ClockFit {
 
   /// Clock index of every one of `samples` samples: its position plus the samples dropped before it.
   [[nodiscard]] std::vector<std::int64_t> sampleIndices(std::size_t samples) const;
-  /// The fitted epoch of a clock index.
-  [[nodiscard]] double epochOf(std::int64_t index) const {
-    return offset_epoch_s + static_cast<double>(index) * period_s;
-  }
   [[nodiscard]] double rate_hz() const { return period_s > 0 ? 1.0 / period_s : 0.0; }
 };
 

@@ -20,7 +20,6 @@ struct Trial {
   std::string calibration;           ///< the calibration file applied to the values; empty if none
 
   [[nodiscard]] const SensorStream* find(SensorKind kind) const;
-  [[nodiscard]] const SensorStream* find(std::string_view name) const;
 };
 
 /// Checks the streams, fits their clocks (one oscillator per clock group, see sensor.hpp), sets

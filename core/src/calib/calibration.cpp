@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../statistics.hpp"
 #include "imutrace/atomic_file.hpp"
 #include "imutrace/calib/ellipsoid_fit.hpp"
 #include "imutrace/conventions.hpp"
@@ -122,8 +123,7 @@ bool fitGyroscopeMatrix(const std::vector<StaticPose>& poses, const SensorCalibr
     if (angle > 0.3 && raw_angle > 0) ratios.push_back(angle / raw_angle);
   }
   if (ratios.size() < 3) return false;
-  std::nth_element(ratios.begin(), ratios.begin() + static_cast<std::ptrdiff_t>(ratios.size() / 2), ratios.end());
-  const double scale = ratios[ratios.size() / 2];
+  const double scale = detail::median(ratios);
   Vector9 x;
   x << scale, 0, 0, 0, scale, 0, 0, 0, scale;
   Eigen::VectorXd r = residuals(x);

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "../statistics.hpp"
+
 namespace imutrace {
 namespace {
 
@@ -20,12 +22,6 @@ double spread(const SensorStream& s, std::size_t begin, std::size_t end, Eigen::
   Eigen::Vector3d sq = Eigen::Vector3d::Zero();
   for (std::size_t i = begin; i < end; ++i) sq += (s.vector3(i) - mean).cwiseAbs2();
   return std::sqrt(sq.maxCoeff() / static_cast<double>(end - begin));
-}
-
-double quantile(std::vector<double> v, double q) {
-  const auto at = v.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), at, v.end());
-  return *at;
 }
 
 }  // namespace
@@ -46,8 +42,8 @@ StaticDetection detectStaticPoses(const SensorStream& accel, const SensorStream*
   if (windows.size() < 4) return out;
   std::vector<double> a, g;
   for (const auto& w : windows) a.push_back(w.accel_spread), g.push_back(w.gyro_spread);
-  out.accel_window_noise = quantile(a, 0.1);
-  out.gyro_window_noise = quantile(g, 0.1);
+  out.accel_window_noise = detail::quantile(a, 0.1);
+  out.gyro_window_noise = detail::quantile(g, 0.1);
   // The rate of the quiet windows (the gyroscope's bias): a slow steady turn has little spread
   // but another mean.
   Eigen::Vector3d quiet_rate = Eigen::Vector3d::Zero();

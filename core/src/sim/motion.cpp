@@ -46,6 +46,12 @@ double get(const Parameters& p, const char* name) {
   return p.at(name);
 }
 
+/// q_global_imu of the IMU as mounted: the mount_roll/pitch/yaw_deg parameters (Z-Y-X order).
+Quaternion mounting(const Parameters& p) {
+  return fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
+                          get(p, "mount_yaw_deg") * kDeg);
+}
+
 /// The rigs of thesis chapter 6: a plate on a rail moved by a stepper (A to B, dwell, back),
 /// the rail optionally rolling 0 → roll_max → 0 about its own axis during the forward move, the
 /// IMU optionally spinning about a body axis, slightly off the spin centre.
@@ -61,8 +67,7 @@ class RailMotion final : public Motion {
         posterior_(get(p, "posterior_static_s")),
         direction_(
             unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitX())),
-        mount_(fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
-                                get(p, "mount_yaw_deg") * kDeg)),
+        mount_(mounting(p)),
         roll_max_(get(p, "roll_max_deg") * kDeg),
         spin_rate_(get(p, "spin_rate_radps")),
         spin_axis_imu_(
@@ -115,10 +120,7 @@ class RailMotion final : public Motion {
 /// A motionless IMU, for Allan deviation.
 class StaticMotion final : public Motion {
  public:
-  explicit StaticMotion(const Parameters& p)
-      : duration_(get(p, "duration_s")),
-        q_(fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
-                            get(p, "mount_yaw_deg") * kDeg)) {}
+  explicit StaticMotion(const Parameters& p) : duration_(get(p, "duration_s")), q_(mounting(p)) {}
   void pose(double, Eigen::Vector3d& p, Quaternion& q) const override {
     p.setZero();
     q = q_;
@@ -213,8 +215,7 @@ class PipeMotion final : public Motion {
         gravity_(get(p, "gravity_mps2")),
         direction_(
             unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitY())),
-        mount_(fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
-                                get(p, "mount_yaw_deg") * kDeg)) {
+        mount_(mounting(p)) {
     side_ = unitOr(Eigen::Vector3d::UnitZ().cross(direction_), Eigen::Vector3d::UnitX());
     up_ = direction_.cross(side_);
     // The exit: where the path coordinate reaches the pipe's length (it only grows).

@@ -1,12 +1,14 @@
 #include "imutrace/sim/simulator.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <random>
+#include <stdexcept>
 
 #include "imutrace/atomic_file.hpp"
 #include "imutrace/sim/epoch_stamping.hpp"
@@ -249,6 +251,12 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
 
 }  // namespace
 
+const SimulatedStream& Simulation::stream(SensorKind kind) const {
+  const auto it = std::find_if(streams.begin(), streams.end(), [&](const auto& s) { return s.kind == kind; });
+  if (it == streams.end()) throw std::out_of_range("simulation without a " + std::string(sensorKindName(kind)));
+  return *it;
+}
+
 Expected<Parameters> simulationParameters(const std::string& scenario) {
   auto p = scenarioParameters(scenario);
   if (!p) return p.error();
@@ -300,9 +308,9 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
   const Environment environment{m, field, gravity_global, p, perfect};
   for (const StreamPlan& plan : plans) sim.streams.push_back(simulateStream(plan, environment, rng));
 
-  sim.sim_time_of_trial_origin_s = sim.streams.front().epochs_s.front() - kStartEpoch_s;
-  for (const double t : sim.streams.front().true_time_s)
-    sim.truth.push_back({t - sim.sim_time_of_trial_origin_s, m.state(t)});
+  const SimulatedStream& accel = sim.stream(SensorKind::Accelerometer);
+  sim.sim_time_of_trial_origin_s = accel.epochs_s.front() - kStartEpoch_s;
+  for (const double t : accel.true_time_s) sim.truth.push_back({t - sim.sim_time_of_trial_origin_s, m.state(t)});
   for (MotionEvent e : m.events()) {
     e.time_s -= sim.sim_time_of_trial_origin_s;
     sim.events.push_back(e);

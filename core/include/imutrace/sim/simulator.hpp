@@ -55,6 +55,9 @@ struct Simulation {
   std::vector<MotionEvent> events;  ///< in trial time
   std::vector<double> magnet_distances_m;
   double sim_time_of_trial_origin_s = 0;  ///< simulation time at trial time 0
+
+  /// The stream of a sensor (every simulation has the three).
+  [[nodiscard]] const SimulatedStream& stream(SensorKind kind) const;
 };
 
 /// Every parameter a scenario takes (motion, environment and sensors) with its default.
