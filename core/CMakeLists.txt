@@ -11,6 +11,15 @@ add_library(imutrace_core STATIC
   src/generic_csv.cpp
   src/line_reader.cpp
   src/metabase.cpp
+  src/nav/baseline.cpp
+  src/nav/error_state.cpp
+  src/nav/filter.cpp
+  src/nav/filter_settings.cpp
+  src/nav/magnet_peaks.cpp
+  src/nav/measurements.cpp
+  src/nav/process.cpp
+  src/nav/process_outputs.cpp
+  src/nav/strapdown.cpp
   src/sensor.cpp
   src/sim/epoch_stamping.cpp
   src/sim/motion.cpp

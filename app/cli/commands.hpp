@@ -18,5 +18,7 @@ std::function<int()> addSimulateCommand(CLI::App& app);
 std::function<int()> addAllanCommand(CLI::App& app);
 /// Registers `calibrate`.
 std::function<int()> addCalibrateCommand(CLI::App& app);
+/// Registers `process`.
+std::function<int()> addProcessCommand(CLI::App& app);
 
 }  // namespace imutrace::cli

@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   const auto run_simulate = imutrace::cli::addSimulateCommand(app);
   const auto run_allan = imutrace::cli::addAllanCommand(app);
   const auto run_calibrate = imutrace::cli::addCalibrateCommand(app);
+  const auto run_process = imutrace::cli::addProcessCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -26,5 +27,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("simulate")) return run_simulate();
   if (app.got_subcommand("allan")) return run_allan();
   if (app.got_subcommand("calibrate")) return run_calibrate();
+  if (app.got_subcommand("process")) return run_process();
   return imutrace::cli::kExitBadInput;
 }

@@ -32,7 +32,7 @@ StreamHealth streamHealth(const SensorStream& s) {
   h.backward_steps = c.backward_steps;
   h.skipped_rows = s.provenance.skipped_rows;
   for (const auto& d : s.provenance.skipped_examples) h.first_skipped_lines.push_back(d.line);
-  h.saturated = s.saturated;
+  h.saturated = s.saturated.size();
 
   if (c.fitted && c.period_s > 0 && c.jitter_rms_s > 0.25 * c.period_s) {
     h.warnings.push_back(

@@ -15,7 +15,7 @@ const SensorStream* Trial::find(SensorKind kind) const {
   return nullptr;
 }
 
-std::size_t countAtRangeLimit(const SensorStream& stream) {
+std::vector<std::size_t> samplesAtRangeLimit(const SensorStream& stream) {
   constexpr double g = kStandardGravity_mps2;
   constexpr double deg = kPi / 180.0;
   std::vector<double> ranges;  // full-scale limits in SI
@@ -30,25 +30,25 @@ std::size_t countAtRangeLimit(const SensorStream& stream) {
       ranges = {1300e-6, 2500e-6};
       break;
     default:
-      return 0;
+      return {};
   }
   constexpr double kMargin = 1e-3;  // 16-bit outputs stop one LSB short of the nominal range
   double largest = 0;
   for (const double v : stream.values) largest = std::max(largest, std::abs(v));
   const auto range = std::find_if(ranges.begin(), ranges.end(), [&](double r) { return largest <= r * (1 + kMargin); });
-  if (range == ranges.end()) return 0;
+  if (range == ranges.end()) return {};
   const double limit = *range * (1 - kMargin);
-  std::size_t count = 0;
+  std::vector<std::size_t> at_limit;
   const std::size_t channels = stream.channels();
   for (std::size_t i = 0; i < stream.size(); ++i) {
     for (std::size_t c = 0; c < channels; ++c) {
       if (std::abs(stream.values[i * channels + c]) >= limit) {
-        ++count;
+        at_limit.push_back(i);
         break;
       }
     }
   }
-  return count;
+  return at_limit;
 }
 
 Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> streams, const ImportOptions& options) {
@@ -112,7 +112,7 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
       if (next_drop != s.clock.drops.end() && next_drop->before_sample == i) missing += (next_drop++)->missing;
       s.time_s[i] = offset_s + static_cast<double>(static_cast<std::int64_t>(i) + missing) * s.clock.period_s;
     }
-    s.saturated = countAtRangeLimit(s);
+    s.saturated = samplesAtRangeLimit(s);
   }
   trial.streams = std::move(streams);
   return trial;

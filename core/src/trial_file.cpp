@@ -157,6 +157,15 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
     if (!doc["calibration"].is_string()) return r.error("calibration", "the calibration file's name");
     trial.calibration = folder / doc["calibration"].get<std::string>();
   }
+  if (doc.contains("noise")) {
+    if (!doc["noise"].is_string()) return r.error("noise", "the noise file's name (from imutrace-cli allan)");
+    trial.noise = folder / doc["noise"].get<std::string>();
+  }
+  if (doc.contains("imu_mass_kg")) {
+    if (!doc["imu_mass_kg"].is_number() || doc["imu_mass_kg"].get<double>() <= 0)
+      return r.error("imu_mass_kg", "the IMU's mass in kilograms, > 0");
+    trial.imu_mass_kg = doc["imu_mass_kg"].get<double>();
+  }
   if (doc.contains("path")) {
     const json& p = doc["path"];
     if (!p.is_object()) return r.error("path", "an object with direction, length_m, inner_diameter_m, exit_at_end");
@@ -167,7 +176,8 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
       path.direction_global = d->normalized();
     }
     for (const auto& [key, target] :
-         {std::pair{"length_m", &path.length_m}, std::pair{"inner_diameter_m", &path.inner_diameter_m}}) {
+         {std::pair{"length_m", &path.length_m}, std::pair{"inner_diameter_m", &path.inner_diameter_m},
+          std::pair{"axis_tolerance_m", &path.axis_tolerance_m}}) {
       if (!p.contains(key)) continue;
       if (!p[key].is_number() || p[key].get<double>() < 0)
         return r.error(std::string("path.") + key, "a length in metres, >= 0");
@@ -262,12 +272,15 @@ std::string serializeTrialFile(const TrialFile& trial, const fs::path& location)
   }
   doc["sensors"] = sensors;
   if (trial.calibration) doc["calibration"] = relativeTo(*trial.calibration, folder);
+  if (trial.noise) doc["noise"] = relativeTo(*trial.noise, folder);
+  if (trial.imu_mass_kg) doc["imu_mass_kg"] = *trial.imu_mass_kg;
   if (trial.path) {
     json& p = doc["path"];
     const Eigen::Vector3d& d = trial.path->direction_global;
     p["direction"] = {d.x(), d.y(), d.z()};
     p["length_m"] = trial.path->length_m;
     p["inner_diameter_m"] = trial.path->inner_diameter_m;
+    if (trial.path->axis_tolerance_m > 0) p["axis_tolerance_m"] = trial.path->axis_tolerance_m;
     p["exit_at_end"] = trial.path->exit_at_end;
   }
   if (!trial.landmark_distances_m.empty()) doc["landmarks"]["distances_m"] = trial.landmark_distances_m;

@@ -10,3 +10,4 @@ endfunction()
 
 imutrace_add_bench(bench_import bench_import.cpp)
 imutrace_add_bench(bench_calibration bench_calibration.cpp)
+imutrace_add_bench(bench_accuracy bench_accuracy.cpp)

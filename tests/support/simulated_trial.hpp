@@ -22,3 +22,46 @@ inline Expected<Trial> throughExport(const sim::Simulation& simulation, const st
 }
 
 }  // namespace imutrace::test
+
+#include "imutrace/calib/calibration.hpp"
+
+namespace imutrace::test {
+
+/// A simulated trial as a lab records it: the device (its fixed errors drawn from `seed`) is
+/// first calibrated from a simulated calibration recording, then records the trial, which is
+/// exported, read back through its trial file and calibrated.
+struct CalibratedRun {
+  sim::Simulation truth;
+  TrialFile file;
+  Trial trial;
+};
+
+inline Expected<CalibratedRun> calibratedRun(const std::string& scenario, unsigned seed, sim::Parameters overrides,
+                                             const std::string& name) {
+  overrides["sensor_seed"] = seed;
+  const auto recording = sim::simulate("calibration", seed + 1000, {{"sensor_seed", seed}});
+  if (!recording) return recording.error();
+  const auto calibration_trial = throughExport(*recording, name + "-calibration");
+  if (!calibration_trial) return calibration_trial.error();
+  const sim::Parameters& p = recording->parameters;
+  CalibrationOptions options;
+  options.gravity_mps2 = p.at("gravity_mps2");
+  options.field_T = 1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")).norm();
+  const auto calibration = calibrate(*calibration_trial, options);
+  if (!calibration) return calibration.error();
+
+  auto simulation = sim::simulate(scenario, seed, overrides);
+  if (!simulation) return simulation.error();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  if (auto error = sim::writeSimulation(*simulation, dir.string())) return *error;
+  auto file = loadTrialFile((dir / "trial.json").string());
+  if (!file) return file.error();
+  auto trial = importTrial(*file);
+  std::filesystem::remove_all(dir);
+  if (!trial) return trial.error();
+  applyCalibration(*calibration, *trial);
+  return CalibratedRun{std::move(*simulation), std::move(*file), std::move(*trial)};
+}
+
+}  // namespace imutrace::test

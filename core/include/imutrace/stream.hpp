@@ -53,7 +53,7 @@ struct SensorStream {
   std::vector<double> time_s;              ///< clock-corrected, seconds since the trial origin
   std::vector<double> values;              ///< row-major, channels() values per sample, SI
   ClockFit clock;                          ///< fit of raw_epoch_s, see clock_model.hpp
-  std::size_t saturated = 0;               ///< samples with a channel at the sensor's range limit
+  std::vector<std::size_t> saturated;      ///< samples with a channel at the sensor's range limit (as read)
   StreamProvenance provenance;
 
   [[nodiscard]] std::size_t size() const { return raw_epoch_s.size(); }

@@ -23,14 +23,15 @@ struct Trial {
 };
 
 /// Checks the streams, fits their clocks (one oscillator per clock group, see sensor.hpp), sets
-/// the origin and every sample's corrected time, and counts samples at the range limit.
+/// the origin and every sample's corrected time, and finds the samples at the range limit.
 /// Refuses epochs that run backwards by more than options.backwards_tolerance_s and two streams
 /// of the same sensor.
 [[nodiscard]] Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> streams,
                                             const ImportOptions& options = {});
 
-/// Samples with a channel at the full-scale limit of the sensor's range (the smallest standard
-/// BMI160/BMM150 range that holds the stream's largest value); 0 for other kinds.
-[[nodiscard]] std::size_t countAtRangeLimit(const SensorStream& stream);
+/// Indices of the samples with a channel at the full-scale limit of the sensor's range (the
+/// smallest standard BMI160/BMM150 range that holds the stream's largest value); none for other
+/// kinds.
+[[nodiscard]] std::vector<std::size_t> samplesAtRangeLimit(const SensorStream& stream);
 
 }  // namespace imutrace

@@ -26,7 +26,10 @@ struct PathSpec {
   Eigen::Vector3d direction_global = Eigen::Vector3d::UnitX();  ///< unit vector, global frame
   double length_m = 0;
   double inner_diameter_m = 0;  ///< 0 for a rail
-  bool exit_at_end = false;     ///< the IMU leaves the path at its far end and falls
+  /// How far from the axis a rail's IMU may be (its carriage, an arm it rides on); 0: unknown.
+  /// A pipe's limit is its inner radius.
+  double axis_tolerance_m = 0;
+  bool exit_at_end = false;  ///< the IMU leaves the path at its far end and falls; else it rests on the path
 };
 
 /// One sensor's file: MetaBase (detected from its header) or generic CSV with a format.
@@ -41,6 +44,8 @@ struct TrialFile {
   nlohmann::json document;         ///< everything read, including keys imutrace does not know
   std::vector<SensorSource> sensors;
   std::optional<std::filesystem::path> calibration;  ///< absolute
+  std::optional<std::filesystem::path> noise;        ///< imutrace-noise file for the filter, absolute
+  std::optional<double> imu_mass_kg;                 ///< for the forces in kinetics.csv
   std::optional<PathSpec> path;
   std::vector<double> landmark_distances_m;  ///< magnets, distances along the path
   std::optional<Eigen::Vector3d> reference_final_position_m;

@@ -27,7 +27,9 @@ constexpr const char* kFileStart = "2026-01-01T00.00.00.000";
 
 const Parameters& environmentDefaults() {
   static const Parameters p{
-      {"perfect", 0},  // 1: no sensor errors, exact time stamps
+      {"perfect", 0},      // 1: no sensor errors, exact time stamps
+      {"sensor_seed", 0},  // > 0: the sensors' fixed errors (biases, matrices) come from it, so
+                           // one simulated device can be calibrated in one run and used in another
       {"gravity_mps2", 9.8017},
       {"field_x_uT", 20.5},
       {"field_y_uT", 0.0},
@@ -186,10 +188,13 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
   DrawnErrors& errors = stream.errors;
   errors.drift_ppm = plan.drift_ppm;
   if (!perfect) {
-    errors.initial_bias = normal3(rng, model.bias_sigma);
-    const Eigen::Vector3d scale = normal3(rng, model.scale_sigma);
-    const Eigen::Vector3d skew_a = normal3(rng, model.misalignment_sigma),
-                          skew_b = normal3(rng, model.misalignment_sigma);
+    const auto sensor_seed = static_cast<unsigned>(p.at("sensor_seed"));
+    std::mt19937_64 device_rng(sensor_seed * 3u + static_cast<unsigned>(plan.kind));
+    std::mt19937_64& draw = sensor_seed > 0 ? device_rng : rng;
+    errors.initial_bias = normal3(draw, model.bias_sigma);
+    const Eigen::Vector3d scale = normal3(draw, model.scale_sigma);
+    const Eigen::Vector3d skew_a = normal3(draw, model.misalignment_sigma),
+                          skew_b = normal3(draw, model.misalignment_sigma);
     errors.matrix << 1 + scale.x(), skew_a.x(), skew_a.y(), skew_a.z(), 1 + scale.y(), skew_b.x(), skew_b.y(),
         skew_b.z(), 1 + scale.z();
   }
@@ -413,6 +418,11 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
     path.direction_global = Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized();
     path.length_m = p.at("length_m");
     path.inner_diameter_m = sim.scenario == "pipe" ? p.at("inner_diameter_m") : 0.0;
+    if (sim.scenario != "pipe") {
+      // The rig's envelope: the roll arm's sideways swing and the spin's eccentricity, plus 2 mm.
+      path.axis_tolerance_m = p.at("roll_arm_m") * std::sin(p.at("roll_max_deg") * kDeg) +
+                              (p.at("spin_rate_radps") != 0 ? p.at("spin_offset_m") : 0.0) + 0.002;
+    }
     path.exit_at_end = sim.scenario == "pipe";
     trial.path = path;
   }

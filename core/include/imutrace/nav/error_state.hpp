@@ -1,0 +1,71 @@
+#pragma once
+/// \file error_state.hpp
+/// The 15-dimensional error state of the filter and its transition over one sample interval
+/// (Solà, "Quaternion kinematics for the error-state Kalman filter", 2017, §5 and §7, with the
+/// attitude error local: q = q̂ ⊗ Exp(δθ)).
+///
+/// Order: δp (global, m), δv (global, m/s), δθ (IMU frame, rad), δb_a (m/s²), δb_g (rad/s).
+/// The transition is that of the discrete propagation in strapdown.hpp, linearised:
+///   δp' = δp + h δv − R[Δp]× δθ − R R_mid h²/2 δb_a
+///   δv' = δv − R[Δv]× δθ − R R_mid h δb_a
+///   δθ' = R_endᵀ δθ − h δb_g
+/// with R the attitude at the interval's start, Δv, Δp the integrated specific force in that
+/// frame and R_mid, R_end the body's turn to the middle and the end of the interval. Its blocks
+/// are applied directly, never as a dense 15×15 product.
+
+#include <Eigen/Core>
+
+#include "imutrace/nav/strapdown.hpp"
+
+namespace imutrace::nav {
+
+inline constexpr int kErrorStates = 15;
+using ErrorVector = Eigen::Matrix<double, kErrorStates, 1>;
+using ErrorCovariance = Eigen::Matrix<double, kErrorStates, kErrorStates>;
+
+/// First index of each block in the error state.
+enum ErrorBlock : int { kPos = 0, kVel = 3, kAtt = 6, kAccelBias = 9, kGyroBias = 12 };
+
+/// White-noise densities of the process (continuous time, SI).
+struct ProcessNoise {
+  double accel_noise_density = 0;  ///< m/s²/√Hz
+  double gyro_noise_density = 0;   ///< rad/s/√Hz
+  double accel_bias_walk = 0;      ///< m/s²/√s
+  double gyro_bias_walk = 0;       ///< rad/s/√s
+};
+
+class Transition {
+ public:
+  Transition(const Quaternion& q_global_imu_start, const IntervalMotion& interval);
+
+  /// P ← Φ P Φᵀ + Q over the interval; P stays symmetric.
+  void propagateCovariance(ErrorCovariance& P, const ProcessNoise& noise) const;
+  /// Λ ← Φᵀ Λ Φ (the smoother's backward step of the information matrix).
+  void backPropagateInformation(ErrorCovariance& Lambda) const;
+  /// Φᵀ λ.
+  [[nodiscard]] ErrorVector transposeTimes(const ErrorVector& lambda) const;
+  /// Φ as a dense matrix (for tests).
+  [[nodiscard]] ErrorCovariance dense() const;
+
+ private:
+  double h_;
+  Eigen::Matrix3d pos_att_, pos_ba_, vel_att_, vel_ba_, att_att_;
+};
+
+/// The nominal state of the filter.
+struct FilterState {
+  NavState nav;
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
+};
+
+/// x ⊕ δx: the nominal state corrected by an error estimate.
+[[nodiscard]] FilterState inject(const FilterState& x, const ErrorVector& dx);
+
+/// x ⊖ y: the error that takes y to x (inverse of inject, for tests and the smoother's checks).
+[[nodiscard]] ErrorVector difference(const FilterState& x, const FilterState& y);
+
+/// Skew-symmetric matrix: skew(a) b = a × b.
+[[nodiscard]] Eigen::Matrix3d skew(const Eigen::Vector3d& a);
+
+}  // namespace imutrace::nav

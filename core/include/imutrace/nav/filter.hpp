@@ -1,0 +1,87 @@
+#pragma once
+/// \file filter.hpp
+/// The error-state extended Kalman filter over a trial's inertial samples, and the
+/// Rauch–Tung–Striebel smoother that follows it, in Bierman's modified Bryson–Frazier form:
+/// the backward pass carries the adjoint λ and its information Λ, so it never inverts a
+/// covariance, and the smoothed state is x̂⁻ ⊕ P⁻λ with covariance P⁻ − P⁻ΛP⁻ (Bierman,
+/// "Factorization Methods for Discrete Sequential Estimation", 1977, ch. X).
+///
+/// The forward pass keeps, per sample, the predicted state, the predicted covariance as the
+/// upper triangle in single precision (480 bytes instead of 1800 for both full matrices in double)
+/// and the interval's motion; the transition is rebuilt from it going back. Updates are the
+/// Joseph form, expanded so that it costs O(15² m) for m rows, and keep P symmetric.
+
+#include <Eigen/Core>
+#include <functional>
+#include <vector>
+
+#include "imutrace/nav/error_state.hpp"
+#include "imutrace/nav/strapdown.hpp"
+
+namespace imutrace::nav {
+
+/// One measurement of up to three rows: measured = h(x) + noise, H = ∂h/∂δx at the nominal state.
+struct Observation {
+  int rows = 0;
+  Eigen::Matrix<double, 3, kErrorStates> H = Eigen::Matrix<double, 3, kErrorStates>::Zero();
+  Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  ///< h(x)
+  Eigen::Vector3d measured = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma = Eigen::Vector3d::Ones();  ///< of each row's noise
+};
+
+/// An update as the smoother needs it (rows beyond `rows` are zero).
+struct UpdateRecord {
+  std::size_t sample = 0;
+  int rows = 0;
+  Eigen::Matrix<double, 3, kErrorStates> H;
+  Eigen::Matrix<double, kErrorStates, 3> K;
+  Eigen::Matrix3d S_inverse;
+  Eigen::Vector3d innovation;
+};
+
+/// What an observer sees and does at one sample: the current estimate, and updates of it.
+class Update {
+ public:
+  Update(FilterState& x, ErrorCovariance& P, std::vector<UpdateRecord>& records, std::size_t sample)
+      : x_(x), P_(P), records_(records), sample_(sample) {}
+  [[nodiscard]] const FilterState& state() const { return x_; }
+  [[nodiscard]] const ErrorCovariance& covariance() const { return P_; }
+  /// Innovation covariance H P Hᵀ + R of the observation.
+  [[nodiscard]] Eigen::Matrix3d innovationCovariance(const Observation& o) const;
+  /// Applies the observation to the state and the covariance.
+  void apply(const Observation& o);
+
+ private:
+  FilterState& x_;
+  ErrorCovariance& P_;
+  std::vector<UpdateRecord>& records_;
+  std::size_t sample_;
+};
+
+/// Called once per sample, before the interval that starts there is propagated.
+using Observer = std::function<void(std::size_t sample, Update& update)>;
+
+/// Process noise of each interval (e.g. raised across clipped accelerometer samples).
+using NoiseOfInterval = std::function<ProcessNoise(std::size_t first_sample)>;
+
+struct FilterProblem {
+  const std::vector<InertialSample>* samples = nullptr;
+  FilterState initial;
+  ErrorCovariance initial_covariance = ErrorCovariance::Identity();
+  Eigen::Vector3d gravity_global_mps2 = Eigen::Vector3d::Zero();
+  NoiseOfInterval noise;
+  Observer observer;
+  bool smooth = true;
+  std::vector<std::size_t> full_covariance_at;  ///< samples whose whole smoothed covariance is wanted
+};
+
+struct FilterResult {
+  std::vector<FilterState> states;                   ///< smoothed (or filtered, without smoothing), per sample
+  std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²
+  std::vector<ErrorCovariance> full_covariance;      ///< at FilterProblem::full_covariance_at, same order
+  std::size_t updates = 0;
+};
+
+[[nodiscard]] FilterResult runFilter(const FilterProblem& problem);
+
+}  // namespace imutrace::nav

@@ -1,0 +1,74 @@
+#pragma once
+/// \file filter_settings.hpp
+/// The settings of trajectory processing, each with a name, a unit and a documented default:
+/// `imutrace-cli process --set NAME=VALUE`, the trial file's "filter" object and the workbench's
+/// sliders all go through the table below. Process noise defaults are the BMI160's datasheet
+/// values (noise densities) and the bias walks of its class; an `imutrace-noise` file from
+/// `imutrace-cli allan` replaces them with measured ones.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "imutrace/diagnostic.hpp"
+
+namespace imutrace::nav {
+
+struct FilterSettings {
+  // Process noise.
+  double accel_noise_density_mps2_per_rthz = 180e-6 * 9.80665;  ///< BMI160: 180 µg/√Hz
+  double accel_bias_walk_mps2_per_s_rthz = 3e-4;
+  double gyro_noise_density_radps_per_rthz = 0.008 * 0.0174533;  ///< BMI160: 0.008 °/s/√Hz
+  double gyro_bias_walk_radps_per_s_rthz = 3.5e-5;
+  /// Across clipped accelerometer samples (a hard landing): the reading says little.
+  double clipped_accel_noise_density_mps2_per_rthz = 10;
+  // Initial uncertainty.
+  double initial_accel_bias_sigma_mps2 = 0.02;
+  double initial_gyro_bias_sigma_radps = 0.002;
+  double initial_yaw_sigma_rad = 0.05;
+  double initial_position_sigma_m = 0.001;
+  // Measurements.
+  bool use_zero_velocity = true;  ///< v = 0 and rate = bias in the static phases
+  double zero_velocity_sigma_mps = 0.002;
+  double zero_velocity_interval_s = 0.1;  ///< one update per interval (the rate over it averaged)
+  bool use_magnets = true;
+  double magnet_sigma_m = 0.002;
+  double magnet_gate_sigmas = 4;  ///< a peak farther than this from its predicted landmark is rejected
+  bool use_pipe = true;           ///< distance from the axis within the inner radius
+  double pipe_wall_sigma_m = 0.001;
+  bool use_exit = true;  ///< the free fall starts at the path's end (with exit_at_end)
+  double exit_sigma_m = 0.005;
+  // Alignment and output.
+  double gravity_mps2 = 0;       ///< 0: measured in the static phases
+  double yaw_alignment_s = 1.0;  ///< motion that sets the heading along the path (thesis ch. 5)
+  /// At the end of the alignment the IMU is on the path's axis within this σ (a measurement, so
+  /// the filter refines the heading the base algorithm started from). For a rail whose far end
+  /// is reached after the alignment time, set yaw_alignment_s to that time.
+  bool use_alignment = true;
+  double alignment_sigma_m = 0.005;
+  bool smoother = true;  ///< false: the forward filter alone
+};
+
+/// One numeric setting for tools (CLI, sliders).
+struct SettingInfo {
+  std::string_view name, unit, description;
+  double minimum, maximum;
+  bool logarithmic;  ///< the useful range spans decades
+};
+
+/// Every setting, switches (0/1) included, in display order.
+[[nodiscard]] const std::vector<SettingInfo>& filterSettingInfos();
+[[nodiscard]] std::optional<double> settingValue(const FilterSettings& settings, std::string_view name);
+/// Sets `name`; fails for an unknown name or a value outside the setting's range.
+[[nodiscard]] std::optional<Diagnostic> setSetting(FilterSettings& settings, std::string_view name, double value);
+
+[[nodiscard]] nlohmann::json toJson(const FilterSettings& settings);
+/// Applies the keys of a JSON object ({"name": value}); `where` names it in messages.
+[[nodiscard]] std::optional<Diagnostic> applyJson(FilterSettings& settings, const nlohmann::json& object,
+                                                  const std::string& where);
+/// Takes the process noise from an `imutrace-noise` document's "filter_settings".
+[[nodiscard]] std::optional<Diagnostic> applyNoiseFile(FilterSettings& settings, const std::string& path);
+
+}  // namespace imutrace::nav

@@ -1,0 +1,41 @@
+#pragma once
+/// \file magnet_peaks.hpp
+/// Passes of the magnets along the path, found on the magnetometer's own samples (never
+/// resampled).
+///
+/// The magnets' field is the calibrated reading minus the Earth's field turned into the IMU
+/// frame by the attitude at that instant. Its magnitude peaks where the IMU passes closest to a
+/// magnet; the magnitude of the raw reading would not: there the magnet's field adds to the
+/// Earth's, and its horizontal part shifts the peak (3 mm for the thesis's magnets 30 mm below a
+/// path along the Earth's horizontal field). A pass is a maximum above the threshold that stands
+/// out of its run of samples above it by the threshold again (two passes of one magnet, with a
+/// stop near it between them, make one run with two such maxima); its
+/// time is the vertex of the parabola through the largest sample and its neighbours, and a pass
+/// seen in fewer than three samples is timed with the σ of a uniform position in its sample.
+
+#include <Eigen/Core>
+#include <functional>
+#include <vector>
+
+#include "imutrace/conventions.hpp"
+#include "imutrace/stream.hpp"
+
+namespace imutrace::nav {
+
+struct MagnetPeak {
+  double time_s = 0;          ///< trial time of the peak
+  double timing_sigma_s = 0;  ///< σ of that time
+  double excess_T = 0;        ///< the magnets' field at the peak
+  std::size_t samples = 0;    ///< magnetometer samples in the run above the threshold
+};
+
+/// |m_imu − q_imu_global · earth_global| at each magnetometer sample, tesla.
+[[nodiscard]] std::vector<double> magnetField(const SensorStream& magnetometer,
+                                              const std::function<Quaternion(double time_s)>& q_global_imu_at,
+                                              const Eigen::Vector3d& earth_field_global_T);
+
+/// The passes: runs of `field_T` above `threshold_T`.
+[[nodiscard]] std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& time_s,
+                                                        const std::vector<double>& field_T, double threshold_T);
+
+}  // namespace imutrace::nav

@@ -1,0 +1,35 @@
+#pragma once
+/// \file measurements.hpp
+/// The filter's measurements, each h(x) with its Jacobian with respect to the error state
+/// (tests/core/test_measurements.cpp checks every one against finite differences).
+
+#include <Eigen/Core>
+#include <optional>
+
+#include "imutrace/nav/filter.hpp"
+
+namespace imutrace::nav {
+
+/// Zero velocity: v = 0 (a static phase).
+[[nodiscard]] Observation zeroVelocity(const FilterState& x, double sigma_mps);
+
+/// Zero rate: the mean measured rate over a still stretch equals the gyroscope bias.
+[[nodiscard]] Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate_imu_radps,
+                                   double sigma_radps);
+
+/// Distance along a straight path through the origin at a time `dt_s` after the state's time:
+/// dᵀ(p + v·dt) = distance (a magnet passed, the pipe's exit). The velocity term carries a fix
+/// timed between two samples to the sample it is applied at.
+[[nodiscard]] Observation alongPath(const FilterState& x, const Eigen::Vector3d& direction_global, double dt_s,
+                                    double distance_m, double sigma_m);
+
+/// On the path's axis: the two components of the position across the path are zero (the end
+/// of the heading alignment: the motion so far ran along the path).
+[[nodiscard]] Observation onAxis(const FilterState& x, const Eigen::Vector3d& direction_global, double sigma_m);
+
+/// The pipe's wall: when the position is farther than `radius_m` from the path's axis, the
+/// distance to the axis is measured as `radius_m`; nothing when inside.
+[[nodiscard]] std::optional<Observation> pipeWall(const FilterState& x, const Eigen::Vector3d& direction_global,
+                                                  double radius_m, double sigma_m);
+
+}  // namespace imutrace::nav

@@ -1,0 +1,72 @@
+#pragma once
+/// \file process.hpp
+/// From a calibrated trial to its trajectory: phases, the base algorithm, and the error-state
+/// filter with its smoother using the static phases (zero velocity and rate), the magnets
+/// passed (distance along the path), the pipe's wall and its exit. `imutrace-cli process` and
+/// the workbench both call processTrial.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/nav/baseline.hpp"
+#include "imutrace/nav/error_state.hpp"
+#include "imutrace/nav/filter_settings.hpp"
+#include "imutrace/nav/magnet_peaks.hpp"
+#include "imutrace/phases.hpp"
+#include "imutrace/trial.hpp"
+#include "imutrace/trial_file.hpp"
+
+namespace imutrace::nav {
+
+/// A magnet pass and what the filter made of it.
+struct LandmarkFix {
+  MagnetPeak peak;
+  std::optional<double> distance_m;  ///< the landmark it was assigned to
+  double sigma_m = 0;                ///< of the fix along the path, timing included
+  double innovation_m = 0;           ///< assigned distance − the filter's prediction
+  double residual_m = 0;             ///< the final estimate's distance at the peak − assigned distance
+  bool used = false;
+  std::string reason;  ///< why it was rejected; "" when used
+};
+
+/// An estimate with its σ.
+struct Estimate3 {
+  Eigen::Vector3d value = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sigma = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+
+struct ProcessResult {
+  std::vector<Phase> phases;
+  FilterSettings settings;
+  double gravity_mps2 = 0;
+  std::optional<double> heading_correction_rad;  ///< turned about Z so the motion starts along the path
+  Trajectory baseline;
+  std::optional<Trajectory> estimate;  ///< smoothed (or filtered): absent with baseline_only
+  std::vector<LandmarkFix> landmarks;
+  std::size_t motion_start_sample = 0;     ///< first sample after the prior static phase
+  std::size_t final_sample = 0;            ///< end of the posterior static phase (or the last sample)
+  std::optional<std::size_t> exit_sample;  ///< where the free fall starts, with a path that has an exit
+  std::optional<double> exit_time_s;       ///< the exit timed between samples
+  std::optional<Estimate3> final_position_m, exit_position_m;  ///< of the estimate, with σ
+  std::optional<Estimate3> accel_bias_mps2, gyro_bias_radps;   ///< estimated, at the final sample
+  std::size_t updates = 0;
+  std::vector<std::string> notes;  ///< how alignment was done, what was left out and why
+};
+
+struct ProcessOptions {
+  bool baseline_only = false;
+};
+
+/// Defaults, then the trial's noise file, then its "filter" object.
+[[nodiscard]] Expected<FilterSettings> settingsForTrial(const TrialFile& file);
+
+/// Fails (with the reason) when the trial has no prior static phase to initialise from, or no
+/// motion after it.
+[[nodiscard]] Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file,
+                                                   const FilterSettings& settings, const ProcessOptions& options = {});
+
+}  // namespace imutrace::nav

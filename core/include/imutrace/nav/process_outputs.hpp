@@ -1,0 +1,29 @@
+#pragma once
+/// \file process_outputs.hpp
+/// The files of `imutrace-cli process` (columns fixed, documented in the README; more may follow):
+/// trajectory.csv, baseline.csv, phases.csv, landmarks.csv, kinetics.csv and summary.json.
+
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "imutrace/diagnostic.hpp"
+#include "imutrace/nav/process.hpp"
+
+namespace imutrace::nav {
+
+/// time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_m
+/// (σ empty for a trajectory without uncertainty).
+[[nodiscard]] std::string trajectoryCsv(const Trajectory& trajectory);
+[[nodiscard]] std::string phasesCsv(const std::vector<Phase>& phases);
+[[nodiscard]] std::string landmarksCsv(const std::vector<LandmarkFix>& fixes);
+/// time_s,speed_mps,fx_N,fy_N,fz_N,force_N,fx_with_gravity_N,fy_with_gravity_N,fz_with_gravity_N,force_with_gravity_N:
+/// m·a (the net force) and m·(a − g) (the force of the pipe, the air and the particles on the IMU).
+[[nodiscard]] std::string kineticsCsv(const Trajectory& trajectory, double imu_mass_kg, double gravity_mps2);
+[[nodiscard]] nlohmann::json summaryJson(const ProcessResult& result, const TrialFile& file);
+
+/// Writes every file into `folder` (created), each atomically.
+[[nodiscard]] std::optional<Diagnostic> writeProcessOutputs(const ProcessResult& result, const TrialFile& file,
+                                                            const std::string& folder);
+
+}  // namespace imutrace::nav

@@ -1,0 +1,410 @@
+#include "imutrace/nav/process.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "imutrace/nav/filter.hpp"
+#include "imutrace/nav/measurements.hpp"
+
+namespace imutrace::nav {
+namespace {
+
+constexpr double kUniformSigma = 0.28867513459;  // 1/√12
+
+/// Index of the sample nearest to time t.
+std::size_t nearestSample(const std::vector<InertialSample>& s, double t) {
+  const auto it =
+      std::lower_bound(s.begin(), s.end(), t, [](const InertialSample& a, double v) { return a.time_s < v; });
+  if (it == s.begin()) return 0;
+  if (it == s.end()) return s.size() - 1;
+  const auto i = static_cast<std::size_t>(it - s.begin());
+  return (t - s[i - 1].time_s < s[i].time_s - t) ? i - 1 : i;
+}
+
+/// A time range of samples, [first, last].
+struct SampleRange {
+  std::size_t first = 0, last = 0;
+  [[nodiscard]] bool contains(std::size_t k) const { return k >= first && k <= last; }
+};
+
+/// The samples of a static phase to use as still: detected phases lose one detection window
+/// at each end (their boundaries are known to a window), phases set by hand are taken as given.
+std::optional<SampleRange> stillSamples(const std::vector<InertialSample>& s, const Phase& phase) {
+  const double margin = phase.manual ? 0.0 : PhaseOptions{}.window_s;
+  const double from = phase.start_s + (phase.kind == PhaseKind::PriorStatic ? 0.0 : margin);
+  const double to = phase.end_s - margin;
+  if (to <= from) return std::nullopt;
+  return SampleRange{nearestSample(s, from), nearestSample(s, to)};
+}
+
+/// When the accelerometer's magnitude first falls through half of gravity near `around_s`:
+/// the exit of the pipe (the free fall's start), interpolated between samples.
+double freeFallStart(const std::vector<InertialSample>& s, double around_s, double gravity) {
+  const double window = 2 * PhaseOptions{}.window_s;
+  const std::size_t from = nearestSample(s, around_s - window), to = nearestSample(s, around_s + window);
+  for (std::size_t k = std::max<std::size_t>(from, 1); k <= to; ++k) {
+    const double a = s[k - 1].specific_force_imu_mps2.norm(), b = s[k].specific_force_imu_mps2.norm();
+    if (a >= 0.5 * gravity && b < 0.5 * gravity) {
+      return s[k - 1].time_s + (s[k].time_s - s[k - 1].time_s) * (a - 0.5 * gravity) / (a - b);
+    }
+  }
+  return around_s;
+}
+
+Estimate3 estimate3(const Eigen::Vector3d& value, const Eigen::Matrix3d& covariance) {
+  return {value, covariance.diagonal().cwiseMax(0.0).cwiseSqrt(), covariance};
+}
+
+/// Everything the measurements need, fixed before the filter runs.
+struct MeasurementPlan {
+  std::vector<SampleRange> still;
+  std::optional<SampleRange> in_pipe;
+  std::vector<std::pair<std::size_t, std::size_t>> magnet_at;  ///< (sample, index of the fix)
+  std::optional<std::size_t> exit_at;
+  std::optional<std::size_t> aligned_at;        ///< end of the heading alignment
+  std::optional<std::size_t> rests_on_axis_at;  ///< first still sample after the motion on a path without exit
+  double axis_limit_m = 0;                      ///< the pipe's inner radius or the rail's tolerance
+};
+
+class TrialObserver {
+ public:
+  TrialObserver(const std::vector<InertialSample>& samples, const TrialFile& file, const FilterSettings& settings,
+                const MeasurementPlan& plan, std::vector<LandmarkFix>& fixes, double exit_time_s)
+      : s_(samples), file_(file), settings_(settings), plan_(plan), fixes_(fixes), exit_time_s_(exit_time_s) {}
+
+  void operator()(std::size_t k, Update& u) {
+    stillUpdates(k, u);
+    if (plan_.in_pipe && plan_.in_pipe->contains(k)) wallUpdate(u);
+    for (; next_magnet_ < plan_.magnet_at.size() && plan_.magnet_at[next_magnet_].first == k; ++next_magnet_) {
+      magnetUpdate(k, fixes_[plan_.magnet_at[next_magnet_].second], u);
+    }
+    if (plan_.exit_at && *plan_.exit_at == k) exitUpdate(k, u);
+    if ((plan_.aligned_at && *plan_.aligned_at == k) || (plan_.rests_on_axis_at && *plan_.rests_on_axis_at == k)) {
+      u.apply(onAxis(u.state(), file_.path->direction_global, settings_.alignment_sigma_m));
+    }
+  }
+
+ private:
+  void stillUpdates(std::size_t k, Update& u) {
+    const auto range =
+        std::find_if(plan_.still.begin(), plan_.still.end(), [&](const SampleRange& r) { return r.contains(k); });
+    if (range == plan_.still.end()) {
+      rate_sum_.setZero();
+      rate_count_ = 0;
+      return;
+    }
+    if (rate_count_ == 0) since_s_ = s_[k].time_s;
+    rate_sum_ += s_[k].rate_imu_radps;
+    ++rate_count_;
+    const double span = s_[k].time_s - since_s_;
+    if (span + 1e-9 < settings_.zero_velocity_interval_s && k != range->last) return;
+    u.apply(zeroVelocity(u.state(), settings_.zero_velocity_sigma_mps));
+    // The mean of n rate samples spaced h apart averages white noise over n·h seconds.
+    const double averaged_s = std::max(span, 1e-3) * static_cast<double>(rate_count_) /
+                              std::max<double>(1.0, static_cast<double>(rate_count_ - 1));
+    u.apply(zeroRate(u.state(), rate_sum_ / static_cast<double>(rate_count_),
+                     settings_.gyro_noise_density_radps_per_rthz / std::sqrt(averaged_s)));
+    rate_sum_.setZero();
+    rate_count_ = 0;
+  }
+
+  void wallUpdate(Update& u) {
+    const PathSpec& path = *file_.path;
+    const Eigen::Vector3d& d = path.direction_global;
+    if (d.dot(u.state().nav.p_global_m) > path.length_m) return;
+    if (auto o = pipeWall(u.state(), d, plan_.axis_limit_m, settings_.pipe_wall_sigma_m)) u.apply(*o);
+  }
+
+  void magnetUpdate(std::size_t k, LandmarkFix& fix, Update& u) {
+    const Eigen::Vector3d& d = file_.path->direction_global;
+    const double dt = fix.peak.time_s - s_[k].time_s;
+    const FilterState& x = u.state();
+    const double predicted = d.dot(x.nav.p_global_m + dt * x.nav.v_global_mps);
+    const double speed = std::abs(d.dot(x.nav.v_global_mps));
+    fix.sigma_m = std::hypot(settings_.magnet_sigma_m, speed * fix.peak.timing_sigma_s);
+    std::vector<double> by_distance = file_.landmark_distances_m;
+    std::sort(by_distance.begin(), by_distance.end(),
+              [&](double a, double b) { return std::abs(a - predicted) < std::abs(b - predicted); });
+    const auto gateOf = [&](double distance) {
+      const Observation o = alongPath(x, d, dt, distance, fix.sigma_m);
+      return std::abs(o.measured[0] - o.predicted[0]) / std::sqrt(u.innovationCovariance(o)(0, 0));
+    };
+    fix.distance_m = by_distance.front();
+    fix.innovation_m = by_distance.front() - predicted;
+    const double gate = settings_.magnet_gate_sigmas;
+    std::ostringstream why;
+    if (gateOf(by_distance.front()) > gate) {
+      why << "no landmark within " << gate << " σ of the predicted " << predicted << " m";
+      fix.reason = why.str();
+      fix.distance_m.reset();
+      return;
+    }
+    if (by_distance.size() > 1 && gateOf(by_distance[1]) <= gate) {
+      why << "ambiguous: landmarks at " << by_distance[0] << " and " << by_distance[1] << " m both within the gate";
+      fix.reason = why.str();
+      return;
+    }
+    u.apply(alongPath(x, d, dt, *fix.distance_m, fix.sigma_m));
+    fix.used = true;
+  }
+
+  void exitUpdate(std::size_t k, Update& u) {
+    const Eigen::Vector3d& d = file_.path->direction_global;
+    const double dt = exit_time_s_ - s_[k].time_s;
+    const double h = k + 1 < s_.size() ? s_[k + 1].time_s - s_[k].time_s : s_[k].time_s - s_[k - 1].time_s;
+    const double speed = std::abs(d.dot(u.state().nav.v_global_mps));
+    const double sigma = std::hypot(settings_.exit_sigma_m, speed * kUniformSigma * h);
+    u.apply(alongPath(u.state(), d, dt, file_.path->length_m, sigma));
+  }
+
+  const std::vector<InertialSample>& s_;
+  const TrialFile& file_;
+  const FilterSettings& settings_;
+  const MeasurementPlan& plan_;
+  std::vector<LandmarkFix>& fixes_;
+  double exit_time_s_;
+  std::size_t next_magnet_ = 0;
+  Eigen::Vector3d rate_sum_ = Eigen::Vector3d::Zero();
+  std::size_t rate_count_ = 0;
+  double since_s_ = 0;
+};
+
+/// The attitude of a trajectory at any time, between its samples by spherical interpolation.
+Quaternion attitudeAt(const Trajectory& t, double time_s) {
+  const auto it = std::upper_bound(t.time_s.begin(), t.time_s.end(), time_s);
+  if (it == t.time_s.begin()) return t.states.front().q_global_imu;
+  if (it == t.time_s.end()) return t.states.back().q_global_imu;
+  const auto k = static_cast<std::size_t>(it - t.time_s.begin());
+  const double u = (time_s - t.time_s[k - 1]) / (t.time_s[k] - t.time_s[k - 1]);
+  return t.states[k - 1].q_global_imu.slerp(u, t.states[k].q_global_imu);
+}
+
+/// The magnet passes, with the Earth's field (global frame) and the noise measured while the IMU
+/// rests before `rest_until_s`, the attitude from the base algorithm. The threshold is ten noise
+/// σ, or a tenth of the Earth's field if larger (calibration residuals turn with the IMU).
+std::vector<MagnetPeak> magnetPasses(const SensorStream& mag, const Trajectory& baseline, double rest_until_s) {
+  const auto q_at = [&](double t) { return attitudeAt(baseline, t); };
+  Eigen::Vector3d earth = Eigen::Vector3d::Zero();
+  std::size_t resting = 0;
+  for (; resting < mag.size() && mag.time_s[resting] <= rest_until_s; ++resting) {
+    earth += q_at(mag.time_s[resting]) * mag.vector3(resting);
+  }
+  if (resting < 2) return {};
+  earth /= static_cast<double>(resting);
+  const std::vector<double> field = magnetField(mag, q_at, earth);
+  double noise_sq = 0;
+  for (std::size_t i = 0; i < resting; ++i) noise_sq += field[i] * field[i];
+  const double noise = std::sqrt(noise_sq / static_cast<double>(resting));
+  return detectMagnetPeaks(mag.time_s, field, std::max(10 * noise, 0.1 * earth.norm()));
+}
+
+Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const FilterResult& r, double gravity) {
+  Trajectory t;
+  const std::size_t n = samples.size();
+  t.time_s.resize(n);
+  t.states.resize(n);
+  t.accel_global_mps2.resize(n);
+  t.sigma_position_m.resize(n);
+  const Eigen::Vector3d g = gravity_global_mps2(gravity);
+  for (std::size_t k = 0; k < n; ++k) {
+    const FilterState& x = r.states[k];
+    t.time_s[k] = samples[k].time_s;
+    t.states[k] = x.nav;
+    t.accel_global_mps2[k] = x.nav.q_global_imu * (samples[k].specific_force_imu_mps2 - x.accel_bias_mps2) + g;
+    t.sigma_position_m[k] = r.position_covariance[k].diagonal().cwiseMax(0.0).cwiseSqrt();
+  }
+  return t;
+}
+
+}  // namespace
+
+Expected<FilterSettings> settingsForTrial(const TrialFile& file) {
+  FilterSettings settings;
+  if (file.noise) {
+    if (auto error = applyNoiseFile(settings, file.noise->string())) return *error;
+  }
+  if (file.document.contains("filter")) {
+    if (auto error = applyJson(settings, file.document["filter"], file.location.string() + ": \"filter\""))
+      return *error;
+  }
+  return settings;
+}
+
+Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, const FilterSettings& settings,
+                                     const ProcessOptions& options) {
+  auto samples_or = inertialSamples(trial);
+  if (!samples_or) return samples_or.error();
+  const std::vector<InertialSample>& samples = *samples_or;
+  auto phases = trialPhases(trial, file.phases);
+  if (!phases) return phases.error();
+  ProcessResult result;
+  result.settings = settings;
+  result.phases = *phases;
+  const auto phaseOf = [&](PhaseKind kind) -> const Phase* {
+    const auto it =
+        std::find_if(result.phases.begin(), result.phases.end(), [&](const Phase& p) { return p.kind == kind; });
+    return it == result.phases.end() ? nullptr : &*it;
+  };
+  const Phase* prior = phaseOf(PhaseKind::PriorStatic);
+  const Phase* dynamic = phaseOf(PhaseKind::Dynamic);
+  const Phase* posterior = phaseOf(PhaseKind::PosteriorStatic);
+  const Phase* free_fall = phaseOf(PhaseKind::FreeFall);
+  if (prior == nullptr || prior->end_s - prior->start_s < 0.5) {
+    return Diagnostic{trial.name, 0,
+                      "no prior static phase of 0.5 s or more to initialise from: the IMU must rest before it moves "
+                      "(or give the phases in the trial file)"};
+  }
+  if (dynamic == nullptr) return Diagnostic{trial.name, 0, "no motion found after the prior static phase"};
+
+  // Gravity and the initial attitude from the static phases.
+  const SampleRange prior_range{0, nearestSample(samples, prior->end_s - PhaseOptions{}.window_s)};
+  Eigen::Vector3d mean_force = Eigen::Vector3d::Zero(), mean_rate = Eigen::Vector3d::Zero();
+  for (std::size_t k = prior_range.first; k <= prior_range.last; ++k) {
+    mean_force += samples[k].specific_force_imu_mps2;
+    mean_rate += samples[k].rate_imu_radps;
+  }
+  const double prior_count = static_cast<double>(prior_range.last - prior_range.first + 1);
+  mean_force /= prior_count;
+  mean_rate /= prior_count;
+  MeasurementPlan plan;
+  for (const Phase& p : result.phases) {
+    if (p.kind != PhaseKind::PriorStatic && p.kind != PhaseKind::PosteriorStatic) continue;
+    if (auto r = stillSamples(samples, p)) plan.still.push_back(*r);
+  }
+  if (settings.gravity_mps2 > 0) {
+    result.gravity_mps2 = settings.gravity_mps2;
+  } else {
+    double sum = 0;
+    std::size_t count = 0;
+    for (const SampleRange& r : plan.still) {
+      for (std::size_t k = r.first; k <= r.last; ++k, ++count) sum += samples[k].specific_force_imu_mps2.norm();
+    }
+    result.gravity_mps2 = sum / static_cast<double>(count);
+  }
+  result.motion_start_sample = nearestSample(samples, dynamic->start_s);
+  result.final_sample = posterior ? nearestSample(samples, posterior->end_s) : samples.size() - 1;
+  const std::optional<PathSpec>& path = file.path;
+  double motion_end_s = dynamic->end_s;
+  if (path && path->exit_at_end && free_fall) {
+    result.exit_time_s = freeFallStart(samples, free_fall->start_s, result.gravity_mps2);
+    result.exit_sample = nearestSample(samples, *result.exit_time_s);
+    motion_end_s = *result.exit_time_s;
+  }
+
+  // The base algorithm, and the heading of both solutions from its first part of the motion.
+  const Quaternion level = levelAttitude(mean_force, 0.0);
+  result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic->start_s - PhaseOptions{}.window_s),
+                                      level, mean_rate, result.gravity_mps2);
+  std::optional<std::size_t> aligned_at;
+  if (path) {
+    aligned_at = nearestSample(samples, std::min(dynamic->start_s + settings.yaw_alignment_s, motion_end_s));
+    result.heading_correction_rad =
+        headingCorrection(result.baseline, result.motion_start_sample, *aligned_at, path->direction_global);
+  }
+  std::ostringstream note;
+  if (result.heading_correction_rad) {
+    turnHeading(result.baseline, *result.heading_correction_rad);
+    note << "heading turned by " << *result.heading_correction_rad * 180 / kPi << "° so that the motion's first "
+         << settings.yaw_alignment_s << " s runs along the path";
+  } else {
+    note << "heading: the IMU's own at the start ("
+         << (path ? "the first motion gives no horizontal direction" : "no path in the trial file") << ")";
+  }
+  result.notes.push_back(note.str());
+  if (options.baseline_only) return result;
+
+  // The measurements' schedule.
+  if (!settings.use_zero_velocity) plan.still.clear();
+  plan.axis_limit_m = path ? (path->inner_diameter_m > 0 ? 0.5 * path->inner_diameter_m : path->axis_tolerance_m) : 0;
+  if (path && settings.use_pipe && plan.axis_limit_m > 0) {
+    plan.in_pipe = SampleRange{result.motion_start_sample,
+                               result.exit_sample ? *result.exit_sample : nearestSample(samples, dynamic->end_s)};
+  }
+  if (path && !file.landmark_distances_m.empty()) {
+    const SensorStream* mag = trial.find(SensorKind::Magnetometer);
+    if (mag == nullptr) {
+      result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
+    } else {
+      for (const MagnetPeak& peak : magnetPasses(*mag, result.baseline, prior->end_s - PhaseOptions{}.window_s)) {
+        LandmarkFix fix;
+        fix.peak = peak;
+        if (!settings.use_magnets) {
+          fix.reason = "magnet fixes switched off";
+        } else if (peak.time_s < dynamic->start_s || peak.time_s > motion_end_s) {
+          fix.reason = "outside the motion along the path";
+        } else {
+          plan.magnet_at.emplace_back(nearestSample(samples, peak.time_s), result.landmarks.size());
+        }
+        result.landmarks.push_back(fix);
+      }
+    }
+  }
+  if (result.exit_sample && settings.use_exit) plan.exit_at = result.exit_sample;
+  if (result.heading_correction_rad && settings.use_alignment) {
+    plan.aligned_at = aligned_at;
+    if (!path->exit_at_end && posterior) {
+      if (auto still = stillSamples(samples, *posterior)) plan.rests_on_axis_at = still->first;
+    }
+  }
+
+  // The filter.
+  FilterProblem problem;
+  problem.samples = &samples;
+  problem.initial.nav.q_global_imu = levelAttitude(mean_force, result.heading_correction_rad.value_or(0.0));
+  problem.initial.gyro_bias_radps = mean_rate;
+  ErrorCovariance& P0 = problem.initial_covariance;
+  P0.setZero();
+  P0.block<3, 3>(kPos, kPos).diagonal().setConstant(std::pow(settings.initial_position_sigma_m, 2));
+  P0.block<3, 3>(kVel, kVel).diagonal().setConstant(std::pow(settings.zero_velocity_sigma_mps, 2));
+  const double tilt = settings.initial_accel_bias_sigma_mps2 / result.gravity_mps2;
+  const Eigen::Matrix3d R0 = problem.initial.nav.q_global_imu.toRotationMatrix();
+  P0.block<3, 3>(kAtt, kAtt) =
+      R0.transpose() *
+      Eigen::Vector3d(tilt * tilt, tilt * tilt, std::pow(settings.initial_yaw_sigma_rad, 2)).asDiagonal() * R0;
+  P0.block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(std::pow(settings.initial_accel_bias_sigma_mps2, 2));
+  P0.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(std::pow(settings.initial_gyro_bias_sigma_radps, 2));
+  problem.gravity_global_mps2 = gravity_global_mps2(result.gravity_mps2);
+  std::vector<bool> clipped(samples.size(), false);
+  if (const SensorStream* accel = trial.find(SensorKind::Accelerometer)) {
+    for (const std::size_t k : accel->saturated) clipped[k] = true;
+  }
+  const ProcessNoise noise{settings.accel_noise_density_mps2_per_rthz, settings.gyro_noise_density_radps_per_rthz,
+                           settings.accel_bias_walk_mps2_per_s_rthz, settings.gyro_bias_walk_radps_per_s_rthz};
+  ProcessNoise clipped_noise = noise;
+  clipped_noise.accel_noise_density = settings.clipped_accel_noise_density_mps2_per_rthz;
+  problem.noise = [&](std::size_t k) { return clipped[k] || clipped[k + 1] ? clipped_noise : noise; };
+  TrialObserver observer(samples, file, settings, plan, result.landmarks, result.exit_time_s.value_or(0.0));
+  problem.observer = [&](std::size_t k, Update& u) { observer(k, u); };
+  problem.smooth = settings.smoother;
+  problem.full_covariance_at = {result.final_sample};
+  if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
+  const FilterResult filtered = runFilter(problem);
+  result.updates = filtered.updates;
+  result.estimate = trajectoryOf(samples, filtered, result.gravity_mps2);
+
+  const FilterState& final_state = filtered.states[result.final_sample];
+  const ErrorCovariance& final_cov = filtered.full_covariance[0];
+  result.final_position_m = estimate3(final_state.nav.p_global_m, final_cov.block<3, 3>(kPos, kPos));
+  result.accel_bias_mps2 = estimate3(final_state.accel_bias_mps2, final_cov.block<3, 3>(kAccelBias, kAccelBias));
+  result.gyro_bias_radps = estimate3(final_state.gyro_bias_radps, final_cov.block<3, 3>(kGyroBias, kGyroBias));
+  if (result.exit_sample) {
+    const FilterState& at_exit = filtered.states[*result.exit_sample];
+    const double dt = *result.exit_time_s - samples[*result.exit_sample].time_s;
+    result.exit_position_m = estimate3(at_exit.nav.p_global_m + dt * at_exit.nav.v_global_mps,
+                                       filtered.full_covariance[1].block<3, 3>(kPos, kPos));
+  }
+  if (path) {
+    for (LandmarkFix& fix : result.landmarks) {
+      if (!fix.distance_m) continue;
+      const std::size_t k = nearestSample(samples, fix.peak.time_s);
+      const NavState& s = result.estimate->states[k];
+      const double dt = fix.peak.time_s - samples[k].time_s;
+      fix.residual_m = path->direction_global.dot(s.p_global_m + dt * s.v_global_mps) - *fix.distance_m;
+    }
+  }
+  return result;
+}
+
+}  // namespace imutrace::nav

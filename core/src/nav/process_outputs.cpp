@@ -1,0 +1,200 @@
+#include "imutrace/nav/process_outputs.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+
+#include "imutrace/atomic_file.hpp"
+
+namespace imutrace::nav {
+namespace {
+
+/// Appends a number with nine significant digits, or nothing for NaN (an empty field).
+void put(std::string& out, double v, char after = ',') {
+  if (std::isfinite(v)) {
+    char buffer[32];
+    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 9);
+    out.append(buffer, r.ptr);
+  }
+  out.push_back(after);
+}
+
+void put3(std::string& out, const Eigen::Vector3d& v, char after = ',') {
+  put(out, v.x());
+  put(out, v.y());
+  put(out, v.z(), after);
+}
+
+nlohmann::json array3(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+/// Distance along the trajectory and the peak speed between two samples.
+struct Travel {
+  double distance_m = 0, peak_speed_mps = 0;
+};
+
+Travel travel(const Trajectory& t, std::size_t from, std::size_t to) {
+  Travel out;
+  for (std::size_t k = from; k <= to && k < t.size(); ++k) {
+    if (k > from) out.distance_m += (t.states[k].p_global_m - t.states[k - 1].p_global_m).norm();
+    out.peak_speed_mps = std::max(out.peak_speed_mps, t.states[k].v_global_mps.norm());
+  }
+  return out;
+}
+
+nlohmann::json solutionJson(const ProcessResult& r, const Trajectory& t) {
+  nlohmann::json j;
+  const Travel moved = travel(t, r.motion_start_sample, r.final_sample);
+  j["final_position_m"] = array3(t.states[r.final_sample].p_global_m);
+  if (r.exit_sample) j["exit_position_m"] = array3(t.states[*r.exit_sample].p_global_m);
+  j["distance_travelled_m"] = moved.distance_m;
+  j["peak_speed_mps"] = moved.peak_speed_mps;
+  const std::size_t path_end = r.exit_sample.value_or(r.final_sample);
+  const double duration = t.time_s[path_end] - t.time_s[r.motion_start_sample];
+  if (duration > 0) j["mean_speed_mps"] = travel(t, r.motion_start_sample, path_end).distance_m / duration;
+  return j;
+}
+
+}  // namespace
+
+std::string trajectoryCsv(const Trajectory& t) {
+  std::string out =
+      "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_"
+      "m\n";
+  out.reserve(out.size() + t.size() * 180);
+  const bool with_sigma = !t.sigma_position_m.empty();
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const NavState& s = t.states[k];
+    put(out, t.time_s[k]);
+    put3(out, s.p_global_m);
+    put3(out, s.v_global_mps);
+    put3(out, t.accel_global_mps2[k]);
+    const Eigen::Vector4d q = toWxyz(s.q_global_imu);
+    for (int i = 0; i < 4; ++i) put(out, q[i]);
+    put3(out, with_sigma ? t.sigma_position_m[k] : Eigen::Vector3d::Constant(NAN), '\n');
+  }
+  return out;
+}
+
+std::string phasesCsv(const std::vector<Phase>& phases) {
+  std::string out =
+      "kind,start_s,end_s,manual,accel_mean_mps2,accel_std_mps2,accel_peak_mps2,gyro_mean_radps,gyro_peak_radps\n";
+  for (const Phase& p : phases) {
+    out += std::string(phaseKindName(p.kind)) + ",";
+    put(out, p.start_s);
+    put(out, p.end_s);
+    out += p.manual ? "1," : "0,";
+    put(out, p.accel_mean_mps2);
+    put(out, p.accel_std_mps2);
+    put(out, p.accel_peak_mps2);
+    put(out, p.gyro_mean_radps);
+    put(out, p.gyro_peak_radps, '\n');
+  }
+  return out;
+}
+
+std::string landmarksCsv(const std::vector<LandmarkFix>& fixes) {
+  std::string out =
+      "time_s,distance_m,residual_m,status,reason,innovation_m,sigma_m,timing_sigma_s,peak_excess_uT,samples\n";
+  for (const LandmarkFix& f : fixes) {
+    put(out, f.peak.time_s);
+    put(out, f.distance_m.value_or(NAN));
+    put(out, f.distance_m ? f.residual_m : NAN);
+    out += f.used ? "used," : "rejected,";
+    out += "\"" + f.reason + "\",";
+    put(out, f.distance_m ? f.innovation_m : NAN);
+    put(out, f.sigma_m > 0 ? f.sigma_m : NAN);
+    put(out, f.peak.timing_sigma_s);
+    put(out, f.peak.excess_T * 1e6);
+    out += std::to_string(f.peak.samples) + "\n";
+  }
+  return out;
+}
+
+std::string kineticsCsv(const Trajectory& t, double mass, double gravity) {
+  std::string out =
+      "time_s,speed_mps,fx_N,fy_N,fz_N,force_N,fx_with_gravity_N,fy_with_gravity_N,fz_with_gravity_N,"
+      "force_with_gravity_N\n";
+  const Eigen::Vector3d g = gravity_global_mps2(gravity);
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const Eigen::Vector3d net = mass * t.accel_global_mps2[k], contact = mass * (t.accel_global_mps2[k] - g);
+    put(out, t.time_s[k]);
+    put(out, t.states[k].v_global_mps.norm());
+    put3(out, net);
+    put(out, net.norm());
+    put3(out, contact);
+    put(out, contact.norm(), '\n');
+  }
+  return out;
+}
+
+nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
+  nlohmann::json j{{"format", "imutrace-summary"}, {"version", 1}};
+  j["trial"] = file.location.string();
+  nlohmann::json phases = nlohmann::json::array();
+  for (const Phase& p : r.phases) {
+    phases.push_back({{"kind", std::string(phaseKindName(p.kind))},
+                      {"start_s", p.start_s},
+                      {"end_s", p.end_s},
+                      {"manual", p.manual}});
+  }
+  j["phases"] = phases;
+  j["gravity_mps2"] = r.gravity_mps2;
+  if (r.heading_correction_rad) j["heading_correction_deg"] = *r.heading_correction_rad * 180 / kPi;
+  if (r.exit_time_s) j["exit_time_s"] = *r.exit_time_s;
+  j["final_time_s"] = r.baseline.time_s[r.final_sample];
+  j["baseline"] = solutionJson(r, r.baseline);
+  if (r.estimate) {
+    nlohmann::json e = solutionJson(r, *r.estimate);
+    e["final_position_m"] = array3(r.final_position_m->value);
+    e["final_position_sigma_m"] = array3(r.final_position_m->sigma);
+    if (r.exit_position_m) {
+      e["exit_position_m"] = array3(r.exit_position_m->value);
+      e["exit_position_sigma_m"] = array3(r.exit_position_m->sigma);
+    }
+    e["accel_bias_mps2"] = array3(r.accel_bias_mps2->value);
+    e["accel_bias_sigma_mps2"] = array3(r.accel_bias_mps2->sigma);
+    e["gyro_bias_radps"] = array3(r.gyro_bias_radps->value);
+    e["gyro_bias_sigma_radps"] = array3(r.gyro_bias_radps->sigma);
+    e["updates"] = r.updates;
+    std::size_t used = 0;
+    for (const LandmarkFix& f : r.landmarks) used += f.used ? 1 : 0;
+    e["landmarks_used"] = used;
+    e["landmarks_rejected"] = r.landmarks.size() - used;
+    e["smoothed"] = r.settings.smoother;
+    j["estimate"] = e;
+  }
+  if (file.reference_final_position_m) {
+    const Eigen::Vector3d& ref = *file.reference_final_position_m;
+    nlohmann::json reference{{"final_position_m", array3(ref)}};
+    reference["baseline_error_m"] = array3(r.baseline.states[r.final_sample].p_global_m - ref);
+    if (r.final_position_m) reference["estimate_error_m"] = array3(r.final_position_m->value - ref);
+    j["reference"] = reference;
+  }
+  j["settings"] = toJson(r.settings);
+  j["notes"] = r.notes;
+  return j;
+}
+
+std::optional<Diagnostic> writeProcessOutputs(const ProcessResult& r, const TrialFile& file,
+                                              const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(folder, ec);
+  if (ec) return Diagnostic{folder, 0, "cannot create the output folder: " + ec.message()};
+  const auto write = [&](const char* name, const std::string& text) {
+    return writeFileAtomically((fs::path(folder) / name).string(), text);
+  };
+  const Trajectory& best = r.estimate ? *r.estimate : r.baseline;
+  if (r.estimate) {
+    if (auto e = write("trajectory.csv", trajectoryCsv(*r.estimate))) return e;
+  }
+  if (auto e = write("baseline.csv", trajectoryCsv(r.baseline))) return e;
+  if (auto e = write("phases.csv", phasesCsv(r.phases))) return e;
+  if (auto e = write("landmarks.csv", landmarksCsv(r.landmarks))) return e;
+  if (auto e = write("kinetics.csv", kineticsCsv(best, file.imu_mass_kg.value_or(NAN), r.gravity_mps2))) return e;
+  return write("summary.json", summaryJson(r, file).dump(2) + "\n");
+}
+
+}  // namespace imutrace::nav
