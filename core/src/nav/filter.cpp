@@ -99,7 +99,8 @@ FilterResult runFilter(const FilterProblem& problem) {
       }
     }
     if (k + 1 == n) break;
-    const IntervalMotion motion = intervalMotion(samples[k], samples[k + 1], x.accel_bias_mps2, x.gyro_bias_radps);
+    const IntervalMotion motion =
+        intervalMotion(samples[k], samples[k + 1], x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale);
     Transition(x.nav.q_global_imu, motion).propagateCovariance(P, problem.noise(k));
     if (problem.smooth) intervals[k] = {x.nav.q_global_imu, motion};
     x.nav = propagate(x.nav, motion, problem.gravity_global_mps2);

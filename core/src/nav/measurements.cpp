@@ -1,6 +1,8 @@
 #include "imutrace/nav/measurements.hpp"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 namespace imutrace::nav {
 
@@ -48,17 +50,32 @@ Observation onAxis(const FilterState& x, const Eigen::Vector3d& d, double sigma)
   return o;
 }
 
-std::optional<Observation> pipeWall(const FilterState& x, const Eigen::Vector3d& d, double radius, double sigma) {
+std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance& P, const Eigen::Vector3d& d,
+                                    double radius) {
   const Eigen::Vector3d& p = x.nav.p_global_m;
   const Eigen::Vector3d off_axis = p - d * d.dot(p);
   const double r = off_axis.norm();
-  if (r <= radius) return std::nullopt;
+  if (r < 1e-9) return std::nullopt;
+  const Eigen::Vector3d u = off_axis / r;
+  const double variance = u.dot(P.block<3, 3>(kPos, kPos) * u);
+  const double sigma = std::sqrt(variance);
+  const double alpha = (radius - r) / sigma;  // the wall, in σ beyond the estimate
+  if (!(sigma > 0) || alpha > 3) return std::nullopt;
+  // Moments of N(r, σ²) truncated to (−∞, radius]; the inverse Mills ratio by erfc, stable far out.
+  constexpr double kSqrt2 = 1.4142135623730951, kSqrt2Pi = 2.5066282746310002;
+  const double cdf = 0.5 * std::erfc(-alpha / kSqrt2);
+  const double ratio = cdf > 1e-300 ? std::exp(-0.5 * alpha * alpha) / kSqrt2Pi / cdf : -alpha;
+  const double mean = r - sigma * ratio;
+  const double truncated = variance * std::max(1e-6, 1 - alpha * ratio - ratio * ratio);
+  // The scalar measurement of r that turns N(r, variance) into N(mean, truncated).
+  const double noise = variance * truncated / (variance - truncated);
+  const double gain = variance / (variance + noise);
   Observation o;
   o.rows = 1;
-  o.H.block<1, 3>(0, kPos) = (off_axis / r).transpose();
+  o.H.block<1, 3>(0, kPos) = u.transpose();
   o.predicted[0] = r;
-  o.measured[0] = radius;
-  o.sigma[0] = sigma;
+  o.measured[0] = r + (mean - r) / gain;
+  o.sigma[0] = std::sqrt(noise);
   return o;
 }
 

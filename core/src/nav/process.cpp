@@ -57,13 +57,38 @@ Estimate3 estimate3(const Eigen::Vector3d& value, const Eigen::Matrix3d& covaria
   return {value, covariance.diagonal().cwiseMax(0.0).cwiseSqrt(), covariance};
 }
 
+struct Association {
+  std::optional<double> distance_m;
+  std::string reason;  ///< why there is none
+};
+
+/// The landmark of a pass predicted at `predicted_m` along the path with σ `sigma_m` (its own
+/// included): the nearest, unless it lies beyond the gate or a second one lies within it.
+Association associate(const std::vector<double>& landmarks, double predicted_m, double sigma_m, double gate) {
+  std::vector<double> by_distance = landmarks;
+  std::sort(by_distance.begin(), by_distance.end(),
+            [&](double a, double b) { return std::abs(a - predicted_m) < std::abs(b - predicted_m); });
+  std::ostringstream why;
+  if (by_distance.empty() || std::abs(by_distance[0] - predicted_m) > gate * sigma_m) {
+    why << "no landmark within " << gate << " σ (" << gate * sigma_m << " m) of the predicted " << predicted_m << " m";
+    return {std::nullopt, why.str()};
+  }
+  if (by_distance.size() > 1 && std::abs(by_distance[1] - predicted_m) <= gate * sigma_m) {
+    why << "ambiguous: landmarks at " << by_distance[0] << " and " << by_distance[1] << " m both within " << gate
+        << " σ of the predicted " << predicted_m << " m";
+    return {std::nullopt, why.str()};
+  }
+  return {by_distance[0], ""};
+}
+
 /// Everything the measurements need, fixed before the filter runs.
 struct MeasurementPlan {
   std::vector<SampleRange> still;
   std::optional<SampleRange> in_pipe;
   std::vector<std::pair<std::size_t, std::size_t>> magnet_at;  ///< (sample, index of the fix)
+  std::vector<std::optional<double>> assigned;  ///< per fix: its landmark, when known before the pass
   std::optional<std::size_t> exit_at;
-  std::optional<std::size_t> aligned_at;        ///< end of the heading alignment
+  
   std::optional<std::size_t> rests_on_axis_at;  ///< first still sample after the motion on a path without exit
   double axis_limit_m = 0;                      ///< the pipe's inner radius or the rail's tolerance
 };
@@ -76,13 +101,13 @@ class TrialObserver {
 
   void operator()(std::size_t k, Update& u) {
     stillUpdates(k, u);
-    if (plan_.in_pipe && plan_.in_pipe->contains(k)) wallUpdate(u);
+    if (plan_.in_pipe && plan_.in_pipe->contains(k)) wallUpdate(k, u);
     for (; next_magnet_ < plan_.magnet_at.size() && plan_.magnet_at[next_magnet_].first == k; ++next_magnet_) {
-      magnetUpdate(k, fixes_[plan_.magnet_at[next_magnet_].second], u);
+      magnetUpdate(k, plan_.magnet_at[next_magnet_].second, u);
     }
     if (plan_.exit_at && *plan_.exit_at == k) exitUpdate(k, u);
-    if ((plan_.aligned_at && *plan_.aligned_at == k) || (plan_.rests_on_axis_at && *plan_.rests_on_axis_at == k)) {
-      u.apply(onAxis(u.state(), file_.path->direction_global, settings_.alignment_sigma_m));
+    if (plan_.rests_on_axis_at && *plan_.rests_on_axis_at == k) {
+      u.apply(onAxis(u.state(), file_.path->direction_global, settings_.rest_on_axis_sigma_m));
     }
   }
 
@@ -110,42 +135,37 @@ class TrialObserver {
     rate_count_ = 0;
   }
 
-  void wallUpdate(Update& u) {
+  /// At most once per zero-velocity interval: the truncation is repeated as the estimate moves,
+  /// not at every sample.
+  void wallUpdate(std::size_t k, Update& u) {
     const PathSpec& path = *file_.path;
     const Eigen::Vector3d& d = path.direction_global;
     if (d.dot(u.state().nav.p_global_m) > path.length_m) return;
-    if (auto o = pipeWall(u.state(), d, plan_.axis_limit_m, settings_.pipe_wall_sigma_m)) u.apply(*o);
+    if (s_[k].time_s < next_wall_s_) return;
+    if (auto o = pipeWall(u.state(), u.covariance(), d, plan_.axis_limit_m)) {
+      u.apply(*o);
+      next_wall_s_ = s_[k].time_s + settings_.zero_velocity_interval_s;
+    }
   }
 
-  void magnetUpdate(std::size_t k, LandmarkFix& fix, Update& u) {
+  void magnetUpdate(std::size_t k, std::size_t index, Update& u) {
+    LandmarkFix& fix = fixes_[index];
     const Eigen::Vector3d& d = file_.path->direction_global;
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
     const double predicted = d.dot(x.nav.p_global_m + dt * x.nav.v_global_mps);
-    const double speed = std::abs(d.dot(x.nav.v_global_mps));
-    fix.sigma_m = std::hypot(settings_.magnet_sigma_m, speed * fix.peak.timing_sigma_s);
-    std::vector<double> by_distance = file_.landmark_distances_m;
-    std::sort(by_distance.begin(), by_distance.end(),
-              [&](double a, double b) { return std::abs(a - predicted) < std::abs(b - predicted); });
-    const auto gateOf = [&](double distance) {
-      const Observation o = alongPath(x, d, dt, distance, fix.sigma_m);
-      return std::abs(o.measured[0] - o.predicted[0]) / std::sqrt(u.innovationCovariance(o)(0, 0));
-    };
-    fix.distance_m = by_distance.front();
-    fix.innovation_m = by_distance.front() - predicted;
-    const double gate = settings_.magnet_gate_sigmas;
-    std::ostringstream why;
-    if (gateOf(by_distance.front()) > gate) {
-      why << "no landmark within " << gate << " σ of the predicted " << predicted << " m";
-      fix.reason = why.str();
-      fix.distance_m.reset();
-      return;
+    fix.sigma_m = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * fix.peak.timing_sigma_s);
+    if (plan_.assigned[index]) {
+      fix.distance_m = plan_.assigned[index];
+    } else {
+      const Observation probe = alongPath(x, d, dt, predicted, fix.sigma_m);
+      const Association a = associate(file_.landmark_distances_m, predicted,
+                                      std::sqrt(u.innovationCovariance(probe)(0, 0)), settings_.magnet_gate_sigmas);
+      fix.distance_m = a.distance_m;
+      fix.reason = a.reason;
     }
-    if (by_distance.size() > 1 && gateOf(by_distance[1]) <= gate) {
-      why << "ambiguous: landmarks at " << by_distance[0] << " and " << by_distance[1] << " m both within the gate";
-      fix.reason = why.str();
-      return;
-    }
+    if (!fix.distance_m) return;
+    fix.innovation_m = *fix.distance_m - predicted;
     u.apply(alongPath(x, d, dt, *fix.distance_m, fix.sigma_m));
     fix.used = true;
   }
@@ -169,6 +189,7 @@ class TrialObserver {
   Eigen::Vector3d rate_sum_ = Eigen::Vector3d::Zero();
   std::size_t rate_count_ = 0;
   double since_s_ = 0;
+  double next_wall_s_ = -INFINITY;
 };
 
 /// The attitude of a trajectory at any time, between its samples by spherical interpolation.
@@ -297,11 +318,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   const Quaternion level = levelAttitude(mean_force, 0.0);
   result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic->start_s - PhaseOptions{}.window_s),
                                       level, mean_rate, result.gravity_mps2);
-  std::optional<std::size_t> aligned_at;
   if (path) {
-    aligned_at = nearestSample(samples, std::min(dynamic->start_s + settings.yaw_alignment_s, motion_end_s));
+    const std::size_t aligned_at =
+        nearestSample(samples, std::min(dynamic->start_s + settings.yaw_alignment_s, motion_end_s));
     result.heading_correction_rad =
-        headingCorrection(result.baseline, result.motion_start_sample, *aligned_at, path->direction_global);
+        headingCorrection(result.baseline, result.motion_start_sample, aligned_at, path->direction_global);
   }
   std::ostringstream note;
   if (result.heading_correction_rad) {
@@ -342,11 +363,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     }
   }
   if (result.exit_sample && settings.use_exit) plan.exit_at = result.exit_sample;
-  if (result.heading_correction_rad && settings.use_alignment) {
-    plan.aligned_at = aligned_at;
-    if (!path->exit_at_end && posterior) {
-      if (auto still = stillSamples(samples, *posterior)) plan.rests_on_axis_at = still->first;
-    }
+  if (path && !path->exit_at_end && posterior && settings.use_rest_on_axis) {
+    if (auto still = stillSamples(samples, *posterior)) plan.rests_on_axis_at = still->first;
   }
 
   // The filter.
@@ -365,6 +383,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       Eigen::Vector3d(tilt * tilt, tilt * tilt, std::pow(settings.initial_yaw_sigma_rad, 2)).asDiagonal() * R0;
   P0.block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(std::pow(settings.initial_accel_bias_sigma_mps2, 2));
   P0.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(std::pow(settings.initial_gyro_bias_sigma_radps, 2));
+  P0.block<3, 3>(kGyroScale, kGyroScale).diagonal().setConstant(std::pow(settings.initial_gyro_scale_sigma, 2));
   problem.gravity_global_mps2 = gravity_global_mps2(result.gravity_mps2);
   std::vector<bool> clipped(samples.size(), false);
   if (const SensorStream* accel = trial.find(SensorKind::Accelerometer)) {
@@ -375,12 +394,41 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   ProcessNoise clipped_noise = noise;
   clipped_noise.accel_noise_density = settings.clipped_accel_noise_density_mps2_per_rthz;
   problem.noise = [&](std::size_t k) { return clipped[k] || clipped[k + 1] ? clipped_noise : noise; };
-  TrialObserver observer(samples, file, settings, plan, result.landmarks, result.exit_time_s.value_or(0.0));
-  problem.observer = [&](std::size_t k, Update& u) { observer(k, u); };
   problem.smooth = settings.smoother;
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
-  const FilterResult filtered = runFilter(problem);
+  plan.assigned.assign(result.landmarks.size(), std::nullopt);
+  const std::vector<LandmarkFix> detected = result.landmarks;
+  const auto run = [&] {
+    result.landmarks = detected;
+    TrialObserver observer(samples, file, settings, plan, result.landmarks, result.exit_time_s.value_or(0.0));
+    problem.observer = [&observer](std::size_t k, Update& u) { observer(k, u); };
+    return runFilter(problem);
+  };
+  FilterResult filtered = run();
+  // Passes the forward prediction could not place are placed again from the smoothed estimate,
+  // which also knows what came after them; then the filter runs again, while that places more.
+  constexpr int kAssociationRuns = 4;
+  for (int again = 1; settings.smoother && again < kAssociationRuns; ++again) {
+    bool placed_more = false;
+    for (const auto& [k, i] : plan.magnet_at) {
+      const LandmarkFix& fix = result.landmarks[i];
+      if (fix.used) {
+        plan.assigned[i] = fix.distance_m;
+        continue;
+      }
+      const Eigen::Vector3d& d = path->direction_global;
+      const NavState& x = filtered.states[k].nav;
+      const double predicted = d.dot(x.p_global_m + (fix.peak.time_s - samples[k].time_s) * x.v_global_mps);
+      const double sigma = std::sqrt(d.dot(filtered.position_covariance[k] * d) + fix.sigma_m * fix.sigma_m);
+      if (auto a = associate(file.landmark_distances_m, predicted, sigma, settings.magnet_gate_sigmas); a.distance_m) {
+        plan.assigned[i] = a.distance_m;
+        placed_more = true;
+      }
+    }
+    if (!placed_more) break;
+    filtered = run();
+  }
   result.updates = filtered.updates;
   result.estimate = trajectoryOf(samples, filtered, result.gravity_mps2);
 
@@ -389,6 +437,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   result.final_position_m = estimate3(final_state.nav.p_global_m, final_cov.block<3, 3>(kPos, kPos));
   result.accel_bias_mps2 = estimate3(final_state.accel_bias_mps2, final_cov.block<3, 3>(kAccelBias, kAccelBias));
   result.gyro_bias_radps = estimate3(final_state.gyro_bias_radps, final_cov.block<3, 3>(kGyroBias, kGyroBias));
+  result.gyro_scale = estimate3(final_state.gyro_scale, final_cov.block<3, 3>(kGyroScale, kGyroScale));
   if (result.exit_sample) {
     const FilterState& at_exit = filtered.states[*result.exit_sample];
     const double dt = *result.exit_time_s - samples[*result.exit_sample].time_s;

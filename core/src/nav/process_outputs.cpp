@@ -157,6 +157,8 @@ nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
     e["accel_bias_sigma_mps2"] = array3(r.accel_bias_mps2->sigma);
     e["gyro_bias_radps"] = array3(r.gyro_bias_radps->value);
     e["gyro_bias_sigma_radps"] = array3(r.gyro_bias_radps->sigma);
+    e["gyro_scale_error"] = array3(r.gyro_scale->value);
+    e["gyro_scale_error_sigma"] = array3(r.gyro_scale->sigma);
     e["updates"] = r.updates;
     std::size_t used = 0;
     for (const LandmarkFix& f : r.landmarks) used += f.used ? 1 : 0;

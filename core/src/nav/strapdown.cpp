@@ -34,16 +34,19 @@ Quaternion rotationFromVector(const Eigen::Vector3d& v) {
 }
 
 IntervalMotion intervalMotion(const InertialSample& a, const InertialSample& b, const Eigen::Vector3d& accel_bias,
-                              const Eigen::Vector3d& gyro_bias) {
+                              const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& gyro_scale) {
   IntervalMotion m;
   const double h = b.time_s - a.time_s;
   m.h_s = h;
-  const Eigen::Vector3d w0 = a.rate_imu_radps - gyro_bias, w1 = b.rate_imu_radps - gyro_bias;
+  const Eigen::Vector3d scale = Eigen::Vector3d::Ones() + gyro_scale;
+  const Eigen::Vector3d w0 = scale.cwiseProduct(a.rate_imu_radps - gyro_bias);
+  const Eigen::Vector3d w1 = scale.cwiseProduct(b.rate_imu_radps - gyro_bias);
   const Eigen::Vector3d f0 = a.specific_force_imu_mps2 - accel_bias, f1 = b.specific_force_imu_mps2 - accel_bias;
   const Eigen::Vector3d w_mid = 0.5 * (w0 + w1);
   // Rotation vectors of [0, h/2] and [0, h] for a rate linear in time, each with its coning term.
   const Eigen::Vector3d half = 0.125 * h * (3 * w0 + w1) + (h * h / 48) * w0.cross(w_mid);
   const Eigen::Vector3d full = h * w_mid + (h * h / 12) * w0.cross(w1);
+  m.mean_rate_imu_radps = w_mid;
   m.q_start_mid = rotationFromVector(half);
   m.q_start_end = rotationFromVector(full);
   m.mean_force_imu_mps2 = 0.5 * (f0 + f1);

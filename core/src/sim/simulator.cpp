@@ -418,10 +418,10 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
     path.direction_global = Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized();
     path.length_m = p.at("length_m");
     path.inner_diameter_m = sim.scenario == "pipe" ? p.at("inner_diameter_m") : 0.0;
-    if (sim.scenario != "pipe") {
-      // The rig's envelope: the roll arm's sideways swing and the spin's eccentricity, plus 2 mm.
-      path.axis_tolerance_m = p.at("roll_arm_m") * std::sin(p.at("roll_max_deg") * kDeg) +
-                              (p.at("spin_rate_radps") != 0 ? p.at("spin_offset_m") : 0.0) + 0.002;
+    // A straight rail holds its carriage on the axis (2 mm of play); a roll arm or a spin moves
+    // the IMU off it, by an amount no bound describes well (a ring of that radius).
+    if (sim.scenario.starts_with("rail") && p.at("roll_max_deg") == 0 && p.at("spin_rate_radps") == 0) {
+      path.axis_tolerance_m = 0.002;
     }
     path.exit_at_end = sim.scenario == "pipe";
     trial.path = path;

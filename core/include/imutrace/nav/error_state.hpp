@@ -1,16 +1,19 @@
 #pragma once
 /// \file error_state.hpp
-/// The 15-dimensional error state of the filter and its transition over one sample interval
+/// The 18-dimensional error state of the filter and its transition over one sample interval
 /// (Solà, "Quaternion kinematics for the error-state Kalman filter", 2017, §5 and §7, with the
 /// attitude error local: q = q̂ ⊗ Exp(δθ)).
 ///
-/// Order: δp (global, m), δv (global, m/s), δθ (IMU frame, rad), δb_a (m/s²), δb_g (rad/s).
+/// Order: δp (global, m), δv (global, m/s), δθ (IMU frame, rad), δb_a (m/s²), δb_g (rad/s),
+/// δs_g (gyroscope scale, per axis: what a calibration leaves, which a spinning IMU turns into
+/// attitude error in proportion to the angle turned).
 /// The transition is that of the discrete propagation in strapdown.hpp, linearised:
 ///   δp' = δp + h δv − R[Δp]× δθ − R R_mid h²/2 δb_a
-///   δv' = δv − R[Δv]× δθ − R R_mid h δb_a
-///   δθ' = R_endᵀ δθ − h δb_g
+///   δv' = δv − R[Δv]× δθ − R R_mid h δb_a + (h²/2) R[f̄]× (δb_g − diag(ω̄) δs_g)
+///   δθ' = R_endᵀ δθ − h δb_g + h diag(ω̄) δs_g
 /// with R the attitude at the interval's start, Δv, Δp the integrated specific force in that
-/// frame and R_mid, R_end the body's turn to the middle and the end of the interval. Its blocks
+/// frame, R_mid, R_end the body's turn to the middle and the end of the interval and ω̄ its mean
+/// rate. Its blocks
 /// are applied directly, never as a dense 15×15 product.
 
 #include <Eigen/Core>
@@ -19,12 +22,12 @@
 
 namespace imutrace::nav {
 
-inline constexpr int kErrorStates = 15;
+inline constexpr int kErrorStates = 18;
 using ErrorVector = Eigen::Matrix<double, kErrorStates, 1>;
 using ErrorCovariance = Eigen::Matrix<double, kErrorStates, kErrorStates>;
 
 /// First index of each block in the error state.
-enum ErrorBlock : int { kPos = 0, kVel = 3, kAtt = 6, kAccelBias = 9, kGyroBias = 12 };
+enum ErrorBlock : int { kPos = 0, kVel = 3, kAtt = 6, kAccelBias = 9, kGyroBias = 12, kGyroScale = 15 };
 
 /// White-noise densities of the process (continuous time, SI).
 struct ProcessNoise {
@@ -49,7 +52,8 @@ class Transition {
 
  private:
   double h_;
-  Eigen::Matrix3d pos_att_, pos_ba_, vel_att_, vel_ba_, att_att_;
+  Eigen::Matrix3d pos_att_, pos_ba_, vel_att_, vel_ba_, vel_bg_, vel_scale_, att_att_;
+  Eigen::Vector3d att_scale_;  ///< diagonal of the δθ/δs_g block: h ω̄
 };
 
 /// The nominal state of the filter.
@@ -57,6 +61,7 @@ struct FilterState {
   NavState nav;
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();  ///< rate = (1 + s) ⊙ (measured − bias)
 };
 
 /// x ⊕ δx: the nominal state corrected by an error estimate.

@@ -7,7 +7,7 @@
 /// "Factorization Methods for Discrete Sequential Estimation", 1977, ch. X).
 ///
 /// The forward pass keeps, per sample, the predicted state, the predicted covariance as the
-/// upper triangle in single precision (480 bytes instead of 1800 for both full matrices in double)
+/// upper triangle in single precision (684 bytes instead of 5184 for both full matrices in double)
 /// and the interval's motion; the transition is rebuilt from it going back. Updates are the
 /// Joseph form, expanded so that it costs O(15² m) for m rows, and keep P symmetric.
 

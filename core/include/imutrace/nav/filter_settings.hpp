@@ -27,6 +27,7 @@ struct FilterSettings {
   // Initial uncertainty.
   double initial_accel_bias_sigma_mps2 = 0.02;
   double initial_gyro_bias_sigma_radps = 0.002;
+  double initial_gyro_scale_sigma = 0.002;  ///< what a calibration leaves (0.3 % uncalibrated)
   double initial_yaw_sigma_rad = 0.05;
   double initial_position_sigma_m = 0.001;
   // Measurements.
@@ -36,18 +37,16 @@ struct FilterSettings {
   bool use_magnets = true;
   double magnet_sigma_m = 0.002;
   double magnet_gate_sigmas = 4;  ///< a peak farther than this from its predicted landmark is rejected
-  bool use_pipe = true;           ///< distance from the axis within the inner radius
-  double pipe_wall_sigma_m = 0.001;
+  bool use_pipe = true;  ///< distance from the axis within the inner radius (or a rail's tolerance)
   bool use_exit = true;  ///< the free fall starts at the path's end (with exit_at_end)
   double exit_sigma_m = 0.005;
   // Alignment and output.
   double gravity_mps2 = 0;       ///< 0: measured in the static phases
   double yaw_alignment_s = 1.0;  ///< motion that sets the heading along the path (thesis ch. 5)
-  /// At the end of the alignment the IMU is on the path's axis within this σ (a measurement, so
-  /// the filter refines the heading the base algorithm started from). For a rail whose far end
-  /// is reached after the alignment time, set yaw_alignment_s to that time.
-  bool use_alignment = true;
-  double alignment_sigma_m = 0.005;
+  /// On a path without an exit (a rail) the IMU comes to rest on its axis: a measurement of the
+  /// two components across the path, which gives the heading over the whole motion.
+  bool use_rest_on_axis = true;
+  double rest_on_axis_sigma_m = 0.005;
   bool smoother = true;  ///< false: the forward filter alone
 };
 

@@ -23,13 +23,18 @@ namespace imutrace::nav {
 [[nodiscard]] Observation alongPath(const FilterState& x, const Eigen::Vector3d& direction_global, double dt_s,
                                     double distance_m, double sigma_m);
 
-/// On the path's axis: the two components of the position across the path are zero (the end
-/// of the heading alignment: the motion so far ran along the path).
+/// On the path's axis: the two components of the position across the path are zero (an IMU at
+/// rest on a rail).
 [[nodiscard]] Observation onAxis(const FilterState& x, const Eigen::Vector3d& direction_global, double sigma_m);
 
-/// The pipe's wall: when the position is farther than `radius_m` from the path's axis, the
-/// distance to the axis is measured as `radius_m`; nothing when inside.
-[[nodiscard]] std::optional<Observation> pipeWall(const FilterState& x, const Eigen::Vector3d& direction_global,
-                                                  double radius_m, double sigma_m);
+/// The pipe's wall, a bound: the distance r from the path's axis is at most `radius_m`. Applied
+/// by truncating the estimate's distribution of r at the wall (Simon, "Kalman filtering with
+/// state constraints: a survey of linear and nonlinear algorithms", IET CTA 2010, §2.5): the
+/// observation returned moves the mean and shrinks the variance of r to those of the truncated
+/// normal. Measuring r = radius instead would claim the IMU is at the wall, and put it with
+/// confidence on whatever side of the axis the estimate happened to be. Nothing when the wall is
+/// more than three σ away.
+[[nodiscard]] std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance& P,
+                                                  const Eigen::Vector3d& direction_global, double radius_m);
 
 }  // namespace imutrace::nav
