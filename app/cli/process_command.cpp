@@ -57,7 +57,8 @@ int runProcess(const ProcessCommandOptions& o) {
   std::printf("baseline\n");
   printPosition("final position", result->baseline.states[result->final_sample].p_global_m, nullptr);
   if (result->final_position_m) {
-    std::printf("%s (%zu updates)\n", settings->smoother ? "smoothed" : "filtered", result->updates);
+    std::printf("%s (%zu updates, %d filter run%s)\n", settings->smoother ? "smoothed" : "filtered", result->updates,
+                result->filter_runs, result->filter_runs == 1 ? "" : "s");
     printPosition("final position", result->final_position_m->value, &result->final_position_m->sigma);
     if (result->exit_position_m) {
       printPosition("exit position", result->exit_position_m->value, &result->exit_position_m->sigma);

@@ -79,14 +79,32 @@ void measurePhase(const Trial& trial, Phase& phase) {
   phase.gyro_mean_radps = gyro_count > 0 ? gyro_sum / gyro_count : 0;
 }
 
-Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions& options) {
+namespace {
+
+/// The detection windows of a trial and the tests derived from its measured noise.
+struct WindowAnalysis {
+  std::vector<Window> windows;
+  double a_noise = 0, g_noise = 0, gravity = 0, period = 0;
+  Eigen::Vector3d rest_rate = Eigen::Vector3d::Zero();
+  std::size_t min_static = 1;  ///< windows in the shortest static stretch
+
+  [[nodiscard]] bool isStill(const Window& w) const {
+    return w.accel_spread <= 4 * a_noise && w.gyro_spread <= 4 * g_noise &&
+           (w.gyro_mean - rest_rate).norm() <= 4 * g_noise;
+  }
+  [[nodiscard]] bool isFalling(const Window& w) const { return w.accel_norm < 0.25 * gravity; }
+};
+
+Expected<WindowAnalysis> analyseWindows(const Trial& trial, const PhaseOptions& options) {
   const SensorStream* accel = trial.find(SensorKind::Accelerometer);
   const SensorStream* gyro = trial.find(SensorKind::Gyroscope);
   if (accel == nullptr || gyro == nullptr)
     return Diagnostic{trial.name, 0, "phases need an accelerometer and a gyroscope"};
+  WindowAnalysis out;
   const double period = accel->clock.period_s > 0 ? accel->clock.period_s : 0.01;
+  out.period = period;
   const std::size_t width = std::max<std::size_t>(4, static_cast<std::size_t>(std::lround(options.window_s / period)));
-  std::vector<Window> windows;
+  std::vector<Window>& windows = out.windows;
   for (std::size_t begin = 0; begin + width <= accel->size(); begin += width) {
     Window w;
     w.start_s = accel->time_s[begin];
@@ -116,23 +134,43 @@ Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions
 
   std::vector<double> a_spread, g_spread;
   for (const auto& w : windows) a_spread.push_back(w.accel_spread), g_spread.push_back(w.gyro_spread);
-  const double a_noise = detail::quantile(a_spread, 0.1), g_noise = detail::quantile(g_spread, 0.1);
-  Eigen::Vector3d rest_rate = Eigen::Vector3d::Zero();
+  out.a_noise = detail::quantile(a_spread, 0.1);
+  out.g_noise = detail::quantile(g_spread, 0.1);
   std::vector<double> still_norms;
   for (const auto& w : windows) {
-    if (w.gyro_spread <= g_noise && w.accel_spread <= a_noise * 2)
-      rest_rate += w.gyro_mean, still_norms.push_back(w.accel_norm);
+    if (w.gyro_spread <= out.g_noise && w.accel_spread <= out.a_noise * 2)
+      out.rest_rate += w.gyro_mean, still_norms.push_back(w.accel_norm);
   }
   if (still_norms.empty()) return Diagnostic{trial.name, 0, "no still window: no static phase to start from"};
-  rest_rate /= static_cast<double>(still_norms.size());
-  const double gravity = detail::quantile(still_norms, 0.5);
-  const auto isStill = [&](const Window& w) {
-    return w.accel_spread <= 4 * a_noise && w.gyro_spread <= 4 * g_noise &&
-           (w.gyro_mean - rest_rate).norm() <= 4 * g_noise;
-  };
-  const auto isFalling = [&](const Window& w) { return w.accel_norm < 0.25 * gravity; };
-  const std::size_t min_static = std::max<std::size_t>(
+  out.rest_rate /= static_cast<double>(still_norms.size());
+  out.gravity = detail::quantile(still_norms, 0.5);
+  out.min_static = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::ceil(options.min_static_s / (period * static_cast<double>(width)))));
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<double, double>> stillStretches(const Trial& trial, const PhaseOptions& options) {
+  const auto analysis = analyseWindows(trial, options);
+  if (!analysis) return {};
+  const auto& w = analysis->windows;
+  std::vector<std::pair<double, double>> out;
+  for (const auto& [first, last] : runs(w, 0, w.size(), [&](const Window& x) { return analysis->isStill(x); })) {
+    if (last - first + 1 >= analysis->min_static) out.emplace_back(w[first].start_s, w[last].end_s);
+  }
+  return out;
+}
+
+Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions& options) {
+  const auto analysis = analyseWindows(trial, options);
+  if (!analysis) return analysis.error();
+  const SensorStream* accel = trial.find(SensorKind::Accelerometer);
+  const std::vector<Window>& windows = analysis->windows;
+  const double period = analysis->period;
+  const std::size_t min_static = analysis->min_static;
+  const auto isStill = [&](const Window& w) { return analysis->isStill(w); };
+  const auto isFalling = [&](const Window& w) { return analysis->isFalling(w); };
 
   std::vector<Phase> phases;
   const auto add = [&](PhaseKind kind, double start, double end) {

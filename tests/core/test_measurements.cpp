@@ -88,9 +88,9 @@ class TestMeasurements : public QObject {
     double worst = 0;
     for (int i = 0; i < kErrorStates; ++i) {
       const double size = 1e-6;
-      const ErrorVector numeric = (difference(step(inject(x, unit(i, size))), next) -
-                                   difference(step(inject(x, unit(i, -size))), next)) /
-                                  (2 * size);
+      const ErrorVector numeric =
+          (difference(step(inject(x, unit(i, size))), next) - difference(step(inject(x, unit(i, -size))), next)) /
+          (2 * size);
       worst = std::max(worst, (numeric - F.col(i)).cwiseAbs().maxCoeff());
     }
     qInfo("transition: largest difference to finite differences %.2g", worst);

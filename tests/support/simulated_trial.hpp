@@ -36,9 +36,8 @@ struct CalibratedRun {
   Trial trial;
 };
 
-inline Expected<CalibratedRun> calibratedRun(const std::string& scenario, unsigned seed, sim::Parameters overrides,
-                                             const std::string& name) {
-  overrides["sensor_seed"] = seed;
+/// The calibration of the simulated device `seed` from its own simulated calibration recording.
+inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string& name) {
   const auto recording = sim::simulate("calibration", seed + 1000, {{"sensor_seed", seed}});
   if (!recording) return recording.error();
   const auto calibration_trial = throughExport(*recording, name + "-calibration");
@@ -47,7 +46,13 @@ inline Expected<CalibratedRun> calibratedRun(const std::string& scenario, unsign
   CalibrationOptions options;
   options.gravity_mps2 = p.at("gravity_mps2");
   options.field_T = 1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")).norm();
-  const auto calibration = calibrate(*calibration_trial, options);
+  return calibrate(*calibration_trial, options);
+}
+
+inline Expected<CalibratedRun> calibratedRun(const std::string& scenario, unsigned seed, sim::Parameters overrides,
+                                             const std::string& name) {
+  overrides["sensor_seed"] = seed;
+  const auto calibration = deviceCalibration(seed, name);
   if (!calibration) return calibration.error();
 
   auto simulation = sim::simulate(scenario, seed, overrides);

@@ -47,6 +47,11 @@ struct PhaseOptions {
 /// Detected phases, in time order, covering the trial. Needs accelerometer and gyroscope.
 [[nodiscard]] Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions& options = {});
 
+/// Every still stretch of at least options.min_static_s (start, end), by the same test as the
+/// static phases: also dwells in the middle of a motion, and steady cruises, which feel the same.
+[[nodiscard]] std::vector<std::pair<double, double>> stillStretches(const Trial& trial,
+                                                                    const PhaseOptions& options = {});
+
 /// Fills the statistics of `phase` from the trial's streams.
 void measurePhase(const Trial& trial, Phase& phase);
 

@@ -11,41 +11,73 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& a) {
   return m;
 }
 
-Transition::Transition(const Quaternion& q, const IntervalMotion& m) : h_(m.h_s) {
+Transition::Transition() {
+  for (auto& row : b_) {
+    for (auto& block : row) block.setZero();
+  }
+  b_[kRowAtt][0].setIdentity();
+}
+
+Transition::Transition(const Quaternion& q, const IntervalMotion& m) : Transition() {
+  h_ = m.h_s;
   const Eigen::Matrix3d R = q.toRotationMatrix();
-  const Eigen::Matrix3d R_mean = R * m.q_start_mid.toRotationMatrix();
-  pos_att_ = -R * skew(m.delta_p_start_m);
-  // The bias's blocks are Simpson's weights of the interval's turning, as in the integration.
+  const Eigen::Matrix3d R_mid = R * m.q_start_mid.toRotationMatrix();
   const Eigen::Matrix3d R_end = m.q_start_end.toRotationMatrix();
-  pos_ba_ = -(h_ * h_ / 6) * (R + 2 * R_mean);
-  vel_att_ = -R * skew(m.delta_v_start_mps);
-  vel_ba_ = -(h_ / 6) * (R + 4 * R_mean + R * R_end);
-  // A rate error turns the specific force within the interval: (h²/2) R[f̄]× per rad/s.
-  vel_bg_ = (0.5 * h_ * h_) * R * skew(m.mean_force_imu_mps2);
-  vel_scale_ = -vel_bg_ * m.mean_rate_imu_radps.asDiagonal();
-  att_att_ = R_end.transpose();
-  att_scale_ = h_ * m.mean_rate_imu_radps;
+  b_[kRowPos][0] = -R * skew(m.delta_p_start_m);
+  b_[kRowVel][0] = -R * skew(m.delta_v_start_mps);
+  b_[kRowAtt][0] = R_end.transpose();
+  // The accelerometer bias's blocks: Simpson's weights of the interval's turning, as integrated.
+  b_[kRowPos][1] = -(h_ * h_ / 6) * (R + 2 * R_mid);
+  b_[kRowVel][1] = -(h_ / 6) * (R + 4 * R_mid + R * R_end);
+  // A rate error δω = −δb_g + diag(ω̄) δs_g turns the attitude by h δω and, within the interval,
+  // the specific force: (h²/2) R[f̄]× per rad/s in velocity.
+  const Eigen::Matrix3d force_turn = (0.5 * h_ * h_) * R * skew(m.mean_force_imu_mps2);
+  b_[kRowVel][2] = force_turn;
+  b_[kRowVel][3] = -force_turn * m.mean_rate_imu_radps.asDiagonal();
+  b_[kRowAtt][2] = -h_ * Eigen::Matrix3d::Identity();
+  b_[kRowAtt][3] = (h_ * m.mean_rate_imu_radps).asDiagonal();
+}
+
+Transition Transition::then(const Transition& next) const {
+  Transition out;
+  out.h_ = h_ + next.h_;
+  const auto& a = b_;       // first
+  const auto& b = next.b_;  // then
+  for (int c = 0; c < 4; ++c) {
+    // Row r of Φ_b Φ_a: Φ_a's row r, carried through Φ_b's dependence on v and θ, plus Φ_b's own
+    // dependence on the biases (which Φ_a leaves as they are).
+    const bool att = c == 0;
+    out.b_[kRowPos][c] = a[kRowPos][c] + next.h_ * a[kRowVel][c] + b[kRowPos][0] * a[kRowAtt][c];
+    out.b_[kRowVel][c] = a[kRowVel][c] + b[kRowVel][0] * a[kRowAtt][c];
+    out.b_[kRowAtt][c] = b[kRowAtt][0] * a[kRowAtt][c];
+    if (!att) {
+      out.b_[kRowPos][c] += b[kRowPos][c];
+      out.b_[kRowVel][c] += b[kRowVel][c];
+      out.b_[kRowAtt][c] += b[kRowAtt][c];
+    }
+  }
+  return out;
 }
 
 void Transition::propagateCovariance(ErrorCovariance& P, const ProcessNoise& n) const {
   // Rows: M = Φ P.
   ErrorCovariance M = P;
-  M.middleRows<3>(kPos) +=
-      h_ * P.middleRows<3>(kVel) + pos_att_ * P.middleRows<3>(kAtt) + pos_ba_ * P.middleRows<3>(kAccelBias);
-  M.middleRows<3>(kVel) += vel_att_ * P.middleRows<3>(kAtt) + vel_ba_ * P.middleRows<3>(kAccelBias) +
-                           vel_bg_ * P.middleRows<3>(kGyroBias) + vel_scale_ * P.middleRows<3>(kGyroScale);
-  M.middleRows<3>(kAtt) = att_att_ * P.middleRows<3>(kAtt) - h_ * P.middleRows<3>(kGyroBias) +
-                          att_scale_.asDiagonal() * P.middleRows<3>(kGyroScale);
+  M.middleRows<3>(kPos) += h_ * P.middleRows<3>(kVel);
+  for (int c = 0; c < 4; ++c) {
+    M.middleRows<3>(kPos) += b_[kRowPos][c] * P.middleRows<3>(kColumns[c]);
+    M.middleRows<3>(kVel) += b_[kRowVel][c] * P.middleRows<3>(kColumns[c]);
+  }
+  M.middleRows<3>(kAtt) = b_[kRowAtt][0] * P.middleRows<3>(kAtt);
+  for (int c = 2; c < 4; ++c) M.middleRows<3>(kAtt) += b_[kRowAtt][c] * P.middleRows<3>(kColumns[c]);
   // Columns: P = M Φᵀ.
   P = M;
-  P.middleCols<3>(kPos) += h_ * M.middleCols<3>(kVel) + M.middleCols<3>(kAtt) * pos_att_.transpose() +
-                           M.middleCols<3>(kAccelBias) * pos_ba_.transpose();
-    P.middleCols<3>(kVel) += M.middleCols<3>(kAtt) * vel_att_.transpose() +
-                           M.middleCols<3>(kAccelBias) * vel_ba_.transpose() +
-                           M.middleCols<3>(kGyroBias) * vel_bg_.transpose() +
-                           M.middleCols<3>(kGyroScale) * vel_scale_.transpose();
-  P.middleCols<3>(kAtt) = M.middleCols<3>(kAtt) * att_att_.transpose() - h_ * M.middleCols<3>(kGyroBias) +
-                          M.middleCols<3>(kGyroScale) * att_scale_.asDiagonal();
+  P.middleCols<3>(kPos) += h_ * M.middleCols<3>(kVel);
+  for (int c = 0; c < 4; ++c) {
+    P.middleCols<3>(kPos) += M.middleCols<3>(kColumns[c]) * b_[kRowPos][c].transpose();
+    P.middleCols<3>(kVel) += M.middleCols<3>(kColumns[c]) * b_[kRowVel][c].transpose();
+  }
+  P.middleCols<3>(kAtt) = M.middleCols<3>(kAtt) * b_[kRowAtt][0].transpose();
+  for (int c = 2; c < 4; ++c) P.middleCols<3>(kAtt) += M.middleCols<3>(kColumns[c]) * b_[kRowAtt][c].transpose();
   // Q: white specific-force noise integrated twice (Van Loan), rate noise once, bias walks.
   const double qa = n.accel_noise_density * n.accel_noise_density;
   const double h2 = h_ * h_;
@@ -65,48 +97,43 @@ void Transition::backPropagateInformation(ErrorCovariance& L) const {
   // Rows: M = Φᵀ Λ.
   ErrorCovariance M = L;
   M.middleRows<3>(kVel) += h_ * L.middleRows<3>(kPos);
-  M.middleRows<3>(kAtt) = pos_att_.transpose() * L.middleRows<3>(kPos) + vel_att_.transpose() * L.middleRows<3>(kVel) +
-                          att_att_.transpose() * L.middleRows<3>(kAtt);
-  M.middleRows<3>(kAccelBias) +=
-      pos_ba_.transpose() * L.middleRows<3>(kPos) + vel_ba_.transpose() * L.middleRows<3>(kVel);
-  M.middleRows<3>(kGyroBias) += vel_bg_.transpose() * L.middleRows<3>(kVel) - h_ * L.middleRows<3>(kAtt);
-  M.middleRows<3>(kGyroScale) +=
-      vel_scale_.transpose() * L.middleRows<3>(kVel) + att_scale_.asDiagonal() * L.middleRows<3>(kAtt);
+  M.middleRows<3>(kAtt) = b_[kRowAtt][0].transpose() * L.middleRows<3>(kAtt);
+  for (int c = 0; c < 4; ++c) {
+    M.middleRows<3>(kColumns[c]) +=
+        b_[kRowPos][c].transpose() * L.middleRows<3>(kPos) + b_[kRowVel][c].transpose() * L.middleRows<3>(kVel);
+  }
+  for (int c = 2; c < 4; ++c) M.middleRows<3>(kColumns[c]) += b_[kRowAtt][c].transpose() * L.middleRows<3>(kAtt);
   // Columns: Λ = M Φ.
   L = M;
   L.middleCols<3>(kVel) += h_ * M.middleCols<3>(kPos);
-  L.middleCols<3>(kAtt) =
-      M.middleCols<3>(kPos) * pos_att_ + M.middleCols<3>(kVel) * vel_att_ + M.middleCols<3>(kAtt) * att_att_;
-  L.middleCols<3>(kAccelBias) += M.middleCols<3>(kPos) * pos_ba_ + M.middleCols<3>(kVel) * vel_ba_;
-  L.middleCols<3>(kGyroBias) += M.middleCols<3>(kVel) * vel_bg_ - h_ * M.middleCols<3>(kAtt);
-  L.middleCols<3>(kGyroScale) += M.middleCols<3>(kVel) * vel_scale_ + M.middleCols<3>(kAtt) * att_scale_.asDiagonal();
+  L.middleCols<3>(kAtt) = M.middleCols<3>(kAtt) * b_[kRowAtt][0];
+  for (int c = 0; c < 4; ++c) {
+    L.middleCols<3>(kColumns[c]) += M.middleCols<3>(kPos) * b_[kRowPos][c] + M.middleCols<3>(kVel) * b_[kRowVel][c];
+  }
+  for (int c = 2; c < 4; ++c) L.middleCols<3>(kColumns[c]) += M.middleCols<3>(kAtt) * b_[kRowAtt][c];
   L = 0.5 * (L + L.transpose()).eval();
 }
 
 ErrorVector Transition::transposeTimes(const ErrorVector& l) const {
   ErrorVector out = l;
   out.segment<3>(kVel) += h_ * l.segment<3>(kPos);
-  out.segment<3>(kAtt) = pos_att_.transpose() * l.segment<3>(kPos) + vel_att_.transpose() * l.segment<3>(kVel) +
-                         att_att_.transpose() * l.segment<3>(kAtt);
-  out.segment<3>(kAccelBias) += pos_ba_.transpose() * l.segment<3>(kPos) + vel_ba_.transpose() * l.segment<3>(kVel);
-  out.segment<3>(kGyroBias) += vel_bg_.transpose() * l.segment<3>(kVel) - h_ * l.segment<3>(kAtt);
-  out.segment<3>(kGyroScale) +=
-      vel_scale_.transpose() * l.segment<3>(kVel) + att_scale_.cwiseProduct(l.segment<3>(kAtt));
+  out.segment<3>(kAtt) = b_[kRowAtt][0].transpose() * l.segment<3>(kAtt);
+  for (int c = 0; c < 4; ++c) {
+    out.segment<3>(kColumns[c]) +=
+        b_[kRowPos][c].transpose() * l.segment<3>(kPos) + b_[kRowVel][c].transpose() * l.segment<3>(kVel);
+  }
+  for (int c = 2; c < 4; ++c) out.segment<3>(kColumns[c]) += b_[kRowAtt][c].transpose() * l.segment<3>(kAtt);
   return out;
 }
 
 ErrorCovariance Transition::dense() const {
   ErrorCovariance F = ErrorCovariance::Identity();
   F.block<3, 3>(kPos, kVel) = h_ * Eigen::Matrix3d::Identity();
-  F.block<3, 3>(kPos, kAtt) = pos_att_;
-  F.block<3, 3>(kPos, kAccelBias) = pos_ba_;
-  F.block<3, 3>(kVel, kAtt) = vel_att_;
-  F.block<3, 3>(kVel, kAccelBias) = vel_ba_;
-  F.block<3, 3>(kVel, kGyroBias) = vel_bg_;
-  F.block<3, 3>(kVel, kGyroScale) = vel_scale_;
-  F.block<3, 3>(kAtt, kAtt) = att_att_;
-  F.block<3, 3>(kAtt, kGyroBias) = -h_ * Eigen::Matrix3d::Identity();
-  F.block<3, 3>(kAtt, kGyroScale) = att_scale_.asDiagonal();
+  for (int c = 0; c < 4; ++c) {
+    F.block<3, 3>(kPos, kColumns[c]) = b_[kRowPos][c];
+    F.block<3, 3>(kVel, kColumns[c]) = b_[kRowVel][c];
+    F.block<3, 3>(kAtt, kColumns[c]) = b_[kRowAtt][c];
+  }
   return F;
 }
 

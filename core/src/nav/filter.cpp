@@ -1,6 +1,7 @@
 #include "imutrace/nav/filter.hpp"
 
 #include <Eigen/LU>
+#include <algorithm>
 
 namespace imutrace::nav {
 namespace {
@@ -26,118 +27,235 @@ ErrorCovariance unpack(const PackedCovariance& packed) {
   return P;
 }
 
-/// The interval from one sample to the next as the forward pass integrated it.
-struct IntervalRecord {
-  Quaternion q_global_imu_start;
-  IntervalMotion motion;
+/// A sample at which the covariance was propagated to: the start of a stretch.
+struct Epoch {
+  std::size_t sample = 0;
+  PackedCovariance predicted_covariance;  ///< P⁻ at the sample, before its updates
+  FilterState updated;                    ///< the nominal state after the updates (before: nominal())
+  Eigen::Matrix3d updated_position_covariance = Eigen::Matrix3d::Zero();  ///< for the filter alone
+  Transition to_next;                                                     ///< the stretch to the next epoch
+  std::size_t first_update = 0, updates = 0;                              ///< its records
 };
+
+class ForwardPass {
+ public:
+  explicit ForwardPass(const FilterProblem& p) : p_(p), x_(p.initial), P_(p.initial_covariance) {}
+
+  /// Propagates the covariance to sample k, which starts a new stretch (once per sample).
+  void ensureCovariance(std::size_t k) {
+    if (!epochs_.empty() && epochs_.back().sample == k) return;
+    if (!epochs_.empty()) {
+      pending_.propagateCovariance(P_, pending_noise_);
+      epochs_.back().to_next = pending_;
+    }
+    Epoch& e = epochs_.emplace_back();
+    e.sample = k;
+    if (p_.smooth) e.predicted_covariance = pack(P_);
+    e.first_update = records_.size();
+    pending_ = Transition();
+  }
+
+  void run() {
+    const std::vector<InertialSample>& s = *p_.samples;
+    const std::size_t n = s.size();
+    nominal_.resize(n);
+    filtered_full_.resize(p_.full_covariance_at.size());
+    // Stretches end at the interval, at measurements and at changes of noise: reserve generously.
+    const double period = n > 1 ? (s.back().time_s - s.front().time_s) / static_cast<double>(n - 1) : 1.0;
+    epochs_.reserve(static_cast<std::size_t>(static_cast<double>(n) * period / p_.covariance_interval_s) + n / 8 + 16);
+    records_.reserve(epochs_.capacity());
+    for (std::size_t k = 0; k < n; ++k) {
+      if (k == 0 || k + 1 == n || pending_.duration_s() >= p_.covariance_interval_s || noiseChangesAt(k) ||
+          requested(k)) {
+        ensureCovariance(k);
+      }
+      nominal_[k] = x_;
+      Update update(x_, P_, records_, k, [this, k] { ensureCovariance(k); });
+      if (p_.observer) p_.observer(k, update);
+      if (epochs_.back().sample == k) {
+        Epoch& e = epochs_.back();
+        e.updated = x_;
+        e.updates = records_.size() - e.first_update;
+        e.updated_position_covariance = P_.block<3, 3>(kPos, kPos);
+        for (std::size_t i = 0; i < p_.full_covariance_at.size(); ++i) {
+          if (p_.full_covariance_at[i] == k) filtered_full_[i] = P_;
+        }
+      }
+      if (k + 1 == n) break;
+      pending_noise_ = p_.noise(k);
+      const IntervalMotion motion =
+          intervalMotion(s[k], s[k + 1], x_.accel_bias_mps2, x_.gyro_bias_radps, x_.gyro_scale);
+      pending_ = pending_.then(Transition(x_.nav.q_global_imu, motion));
+      x_.nav = propagate(x_.nav, motion, p_.gravity_global_mps2);
+    }
+  }
+
+  const std::vector<Epoch>& epochs() const { return epochs_; }
+  /// The nominal state of every sample, before its updates; taken, to become the result in place.
+  std::vector<FilterState> takeNominal() { return std::move(nominal_); }
+  const std::vector<UpdateRecord>& records() const { return records_; }
+  /// The filter's covariance after the updates at FilterProblem::full_covariance_at.
+  const std::vector<ErrorCovariance>& filteredFull() const { return filtered_full_; }
+
+ private:
+  bool requested(std::size_t k) const {
+    return std::find(p_.full_covariance_at.begin(), p_.full_covariance_at.end(), k) != p_.full_covariance_at.end();
+  }
+
+  /// A stretch keeps one process noise: a sample whose interval's noise differs from the
+  /// previous one's (a clipped reading) starts a new one.
+  bool noiseChangesAt(std::size_t k) const {
+    if (k == 0 || k + 1 >= p_.samples->size()) return false;
+    const ProcessNoise a = p_.noise(k - 1), b = p_.noise(k);
+    return a.accel_noise_density != b.accel_noise_density || a.gyro_noise_density != b.gyro_noise_density;
+  }
+
+  const FilterProblem& p_;
+  FilterState x_;
+  ErrorCovariance P_;
+  Transition pending_;
+  ProcessNoise pending_noise_;
+  std::vector<Epoch> epochs_;
+  std::vector<FilterState> nominal_;  ///< before the updates of each sample
+  std::vector<UpdateRecord> records_;
+  std::vector<ErrorCovariance> filtered_full_;
+};
+
+/// The filter's own estimate: the updated state at each sample, the position covariance between
+/// epochs interpolated.
+void filteredResult(ForwardPass& f, FilterResult& r) {
+  r.states = f.takeNominal();
+  const auto& epochs = f.epochs();
+  for (std::size_t e = 0; e < epochs.size(); ++e) {
+    const std::size_t from = epochs[e].sample;
+    const std::size_t to = e + 1 < epochs.size() ? epochs[e + 1].sample : from + 1;
+    const Eigen::Matrix3d& a = epochs[e].updated_position_covariance;
+    const Eigen::Matrix3d& b = e + 1 < epochs.size() ? epochs[e + 1].updated_position_covariance : a;
+    for (std::size_t k = from; k < to; ++k) {
+      if (k == from) r.states[k] = epochs[e].updated;
+      const double u = static_cast<double>(k - from) / static_cast<double>(to - from);
+      r.position_covariance[k] = (1 - u) * a + u * b;
+    }
+  }
+  r.full_covariance = f.filteredFull();
+}
 
 }  // namespace
 
 Eigen::Matrix3d Update::innovationCovariance(const Observation& o) const {
-  const int m = o.rows;
-  Eigen::Matrix3d S = Eigen::Matrix3d::Identity();
-  const auto H = o.H.topRows(m);
-  S.topLeftCorner(m, m) = H * P_ * H.transpose();
-  for (int i = 0; i < m; ++i) S(i, i) += o.sigma[i] * o.sigma[i];
+  ensure_();
+  const Eigen::Matrix<double, 3, kErrorStates> H = paddedH(o);
+  Eigen::Matrix3d S = H.lazyProduct(P_).lazyProduct(H.transpose());
+  for (int i = 0; i < 3; ++i) S(i, i) += i < o.rows ? o.sigma[i] * o.sigma[i] : 1.0;
   return S;
 }
 
+const ErrorCovariance& Update::covariance() const {
+  ensure_();
+  return P_;
+}
+
+Eigen::Matrix<double, 3, kErrorStates> Update::paddedH(const Observation& o) {
+  Eigen::Matrix<double, 3, kErrorStates> H = Eigen::Matrix<double, 3, kErrorStates>::Zero();
+  H.topRows(o.rows) = o.H.topRows(o.rows);
+  return H;
+}
+
 void Update::apply(const Observation& o) {
+  ensure_();
   const int m = o.rows;
   UpdateRecord r;
   r.sample = sample_;
   r.rows = m;
-  r.H = Eigen::Matrix<double, 3, kErrorStates>::Zero();
-  r.H.topRows(m) = o.H.topRows(m);
+  const Eigen::Matrix<double, 3, kErrorStates> H = paddedH(o);
   const Eigen::Matrix3d S = innovationCovariance(o);
-  r.S_inverse = Eigen::Matrix3d::Zero();
-  r.S_inverse.topLeftCorner(m, m) = S.topLeftCorner(m, m).inverse();
-  const Eigen::Matrix<double, kErrorStates, 3> PHt = P_ * r.H.transpose();
-  r.K = PHt * r.S_inverse;
+  // Rows beyond m have S = 1 and H = 0: their gain is zero and the fixed size holds.
+  r.S_inverse = S.inverse();
+  for (int i = m; i < 3; ++i) r.S_inverse.row(i).setZero(), r.S_inverse.col(i).setZero();
+  const Eigen::Matrix<double, kErrorStates, 3> PHt = P_.lazyProduct(H.transpose());
+  const Eigen::Matrix<double, kErrorStates, 3> K = PHt * r.S_inverse;
+  r.H = H.cast<float>();
+  r.K = K.cast<float>();
   r.innovation = Eigen::Vector3d::Zero();
   r.innovation.head(m) = (o.measured - o.predicted).head(m);
   // Joseph form (I−KH)P(I−KH)ᵀ + KRKᵀ, expanded: P − K(HP) − (HP)ᵀKᵀ + K S Kᵀ.
-  const Eigen::Matrix<double, kErrorStates, kErrorStates> KHP = r.K * PHt.transpose();
-  P_ += r.K * S * r.K.transpose() - KHP - KHP.transpose();
+  const ErrorCovariance KHP = K.lazyProduct(PHt.transpose());
+  P_ += (K * S).lazyProduct(K.transpose()) - KHP - KHP.transpose();
   P_ = 0.5 * (P_ + P_.transpose()).eval();
-  x_ = inject(x_, r.K * r.innovation);
+  x_ = inject(x_, K * r.innovation);
   records_.push_back(r);
 }
 
 FilterResult runFilter(const FilterProblem& problem) {
-  const std::vector<InertialSample>& samples = *problem.samples;
-  const std::size_t n = samples.size();
+  const std::size_t n = problem.samples->size();
   FilterResult result;
-  result.states.resize(n);
   result.position_covariance.resize(n);
-  std::vector<FilterState> predicted_states;
-  std::vector<PackedCovariance> predicted_covariances;
-  std::vector<IntervalRecord> intervals;
-  if (problem.smooth) {
-    predicted_states.resize(n);
-    predicted_covariances.resize(n);
-    intervals.resize(n > 0 ? n - 1 : 0);
-  }
-  std::vector<UpdateRecord> records;
   result.full_covariance.resize(problem.full_covariance_at.size());
-
-  FilterState x = problem.initial;
-  ErrorCovariance P = problem.initial_covariance;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (problem.smooth) {
-      predicted_states[k] = x;
-      predicted_covariances[k] = pack(P);
-    }
-    Update update(x, P, records, k);
-    if (problem.observer) problem.observer(k, update);
-    if (!problem.smooth) {
-      result.states[k] = x;
-      result.position_covariance[k] = P.block<3, 3>(kPos, kPos);
-      for (std::size_t i = 0; i < problem.full_covariance_at.size(); ++i) {
-        if (problem.full_covariance_at[i] == k) result.full_covariance[i] = P;
-      }
-    }
-    if (k + 1 == n) break;
-    const IntervalMotion motion =
-        intervalMotion(samples[k], samples[k + 1], x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale);
-    Transition(x.nav.q_global_imu, motion).propagateCovariance(P, problem.noise(k));
-    if (problem.smooth) intervals[k] = {x.nav.q_global_imu, motion};
-    x.nav = propagate(x.nav, motion, problem.gravity_global_mps2);
-  }
+  ForwardPass forward(problem);
+  forward.run();
+  const auto& epochs = forward.epochs();
+  const auto& records = forward.records();
   result.updates = records.size();
-  if (!problem.smooth) return result;
+  result.epochs = epochs.size();
+  if (!problem.smooth) {
+    filteredResult(forward, result);
+    return result;
+  }
 
-  // Backward pass (modified Bryson–Frazier).
+  // Backward pass (modified Bryson–Frazier) over the epochs. Within a stretch the nominal states
+  // run on from the updated state at its start to the predicted one at its end, and the
+  // smoothed error relative to them is interpolated between those two ends (over a tenth of a
+  // second it is linear in time to second order: it changes by δv·t), as is the position
+  // covariance.
   ErrorVector lambda = ErrorVector::Zero();
   ErrorCovariance Lambda = ErrorCovariance::Zero();
-  auto record = records.rbegin();
-  for (std::size_t k = n; k-- > 0;) {
-    for (; record != records.rend() && record->sample == k; ++record) {
-      // Rows beyond record->rows are zero in H, K and S⁻¹, so the fixed 3-row forms hold.
-      const auto& H = record->H;
-      const auto& K = record->K;
-      const Eigen::Matrix<double, kErrorStates, 3> HtSinv = H.transpose() * record->S_inverse;
+  Eigen::Matrix3d next_position_covariance = Eigen::Matrix3d::Zero();
+  ErrorVector next_correction = ErrorVector::Zero();  ///< smoothed error at the next epoch, before its updates
+  // The nominal states become the smoothed ones in place, from the end (a stretch reads only its own).
+  result.states = forward.takeNominal();
+  for (std::size_t e = epochs.size(); e-- > 0;) {
+    const Epoch& epoch = epochs[e];
+    if (e + 1 < epochs.size()) {
+      lambda = epoch.to_next.transposeTimes(lambda);
+      epoch.to_next.backPropagateInformation(Lambda);
+    }
+    for (std::size_t i = epoch.first_update + epoch.updates; i-- > epoch.first_update;) {
+      // Rows beyond record.rows are zero in H, K and S⁻¹, so the fixed 3-row forms hold.
+      const UpdateRecord& record = records[i];
+      const Eigen::Matrix<double, 3, kErrorStates> H = record.H.cast<double>();
+      const Eigen::Matrix<double, kErrorStates, 3> K = record.K.cast<double>();
+      const Eigen::Matrix<double, kErrorStates, 3> HtSinv = H.transpose() * record.S_inverse;
       // λ ← (I−KH)ᵀλ + HᵀS⁻¹ν;  Λ ← (I−KH)ᵀΛ(I−KH) + HᵀS⁻¹H.
       const Eigen::Vector3d Kt_lambda = K.transpose() * lambda;
-      lambda += HtSinv * record->innovation - H.transpose() * Kt_lambda;
+      lambda += HtSinv * record.innovation - H.transpose() * Kt_lambda;
       const Eigen::Matrix<double, kErrorStates, 3> W = Lambda * K;
       const Eigen::Matrix3d KtW = K.transpose() * W;
       const ErrorCovariance WH = W * H;
       Lambda += H.transpose() * (KtW * H) - WH - WH.transpose() + HtSinv * H;
       Lambda = 0.5 * (Lambda + Lambda.transpose()).eval();
     }
-    const ErrorCovariance Pk = unpack(predicted_covariances[k]);
-    result.states[k] = inject(predicted_states[k], Pk * lambda);
+    const ErrorCovariance Pk = unpack(epoch.predicted_covariance);
+    const ErrorVector correction = Pk * lambda;
+    const FilterState smoothed = inject(result.states[epoch.sample], correction);
     const Eigen::Matrix<double, 3, kErrorStates> Pp = Pk.middleRows<3>(kPos);
-    result.position_covariance[k] = Pp.middleCols<3>(kPos) - Pp * Lambda * Pp.transpose();
+    const Eigen::Matrix3d position_covariance =
+        Pp.middleCols<3>(kPos) - Pp.lazyProduct(Lambda).lazyProduct(Pp.transpose());
     for (std::size_t i = 0; i < problem.full_covariance_at.size(); ++i) {
-      if (problem.full_covariance_at[i] == k) result.full_covariance[i] = Pk - Pk * Lambda * Pk;
+      if (problem.full_covariance_at[i] == epoch.sample) result.full_covariance[i] = Pk - Pk * Lambda * Pk;
     }
-    if (k == 0) break;
-    const Transition transition(intervals[k - 1].q_global_imu_start, intervals[k - 1].motion);
-    lambda = transition.transposeTimes(lambda);
-    transition.backPropagateInformation(Lambda);
+    // The stretch up to the next epoch.
+    const std::size_t to = e + 1 < epochs.size() ? epochs[e + 1].sample : epoch.sample + 1;
+    result.states[epoch.sample] = smoothed;
+    result.position_covariance[epoch.sample] = position_covariance;
+    const ErrorVector start = difference(smoothed, epoch.updated);
+    if (e + 1 == epochs.size()) next_position_covariance = position_covariance, next_correction = start;
+    for (std::size_t k = epoch.sample + 1; k < to; ++k) {
+      const double u = static_cast<double>(k - epoch.sample) / static_cast<double>(to - epoch.sample);
+      result.states[k] = inject(result.states[k], (1 - u) * start + u * next_correction);
+      result.position_covariance[k] = (1 - u) * position_covariance + u * next_position_covariance;
+    }
+    next_position_covariance = position_covariance;
+    next_correction = correction;
   }
   return result;
 }

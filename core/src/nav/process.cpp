@@ -63,7 +63,8 @@ struct Association {
 };
 
 /// The landmark of a pass predicted at `predicted_m` along the path with σ `sigma_m` (its own
-/// included): the nearest, unless it lies beyond the gate or a second one lies within it.
+/// included): the nearest, unless it lies beyond the gate, or a second one lies within the gate
+/// and is not at least a hundred times less likely than the nearest.
 Association associate(const std::vector<double>& landmarks, double predicted_m, double sigma_m, double gate) {
   std::vector<double> by_distance = landmarks;
   std::sort(by_distance.begin(), by_distance.end(),
@@ -73,7 +74,10 @@ Association associate(const std::vector<double>& landmarks, double predicted_m, 
     why << "no landmark within " << gate << " σ (" << gate * sigma_m << " m) of the predicted " << predicted_m << " m";
     return {std::nullopt, why.str()};
   }
-  if (by_distance.size() > 1 && std::abs(by_distance[1] - predicted_m) <= gate * sigma_m) {
+  const auto z = [&](double d) { return (d - predicted_m) / sigma_m; };
+  constexpr double kLikelihoodRatio = 100;
+  if (by_distance.size() > 1 && std::abs(z(by_distance[1])) <= gate &&
+      z(by_distance[1]) * z(by_distance[1]) - z(by_distance[0]) * z(by_distance[0]) < 2 * std::log(kLikelihoodRatio)) {
     why << "ambiguous: landmarks at " << by_distance[0] << " and " << by_distance[1] << " m both within " << gate
         << " σ of the predicted " << predicted_m << " m";
     return {std::nullopt, why.str()};
@@ -86,9 +90,9 @@ struct MeasurementPlan {
   std::vector<SampleRange> still;
   std::optional<SampleRange> in_pipe;
   std::vector<std::pair<std::size_t, std::size_t>> magnet_at;  ///< (sample, index of the fix)
-  std::vector<std::optional<double>> assigned;  ///< per fix: its landmark, when known before the pass
+  std::vector<std::optional<double>> assigned;                 ///< per fix: its landmark, when known before the pass
   std::optional<std::size_t> exit_at;
-  
+
   std::optional<std::size_t> rests_on_axis_at;  ///< first still sample after the motion on a path without exit
   double axis_limit_m = 0;                      ///< the pipe's inner radius or the rail's tolerance
 };
@@ -135,17 +139,14 @@ class TrialObserver {
     rate_count_ = 0;
   }
 
-  /// At most once per zero-velocity interval: the truncation is repeated as the estimate moves,
-  /// not at every sample.
+  /// Once per zero-velocity interval: the truncation is repeated as the estimate moves, not at
+  /// every sample.
   void wallUpdate(std::size_t k, Update& u) {
     const PathSpec& path = *file_.path;
     const Eigen::Vector3d& d = path.direction_global;
-    if (d.dot(u.state().nav.p_global_m) > path.length_m) return;
-    if (s_[k].time_s < next_wall_s_) return;
-    if (auto o = pipeWall(u.state(), u.covariance(), d, plan_.axis_limit_m)) {
-      u.apply(*o);
-      next_wall_s_ = s_[k].time_s + settings_.zero_velocity_interval_s;
-    }
+    if (s_[k].time_s < next_wall_s_ || d.dot(u.state().nav.p_global_m) > path.length_m) return;
+    next_wall_s_ = s_[k].time_s + settings_.zero_velocity_interval_s;
+    if (auto o = pipeWall(u.state(), u.covariance(), d, plan_.axis_limit_m)) u.apply(*o);
   }
 
   void magnetUpdate(std::size_t k, std::size_t index, Update& u) {
@@ -202,23 +203,55 @@ Quaternion attitudeAt(const Trajectory& t, double time_s) {
   return t.states[k - 1].q_global_imu.slerp(u, t.states[k].q_global_imu);
 }
 
-/// The magnet passes, with the Earth's field (global frame) and the noise measured while the IMU
-/// rests before `rest_until_s`, the attitude from the base algorithm. The threshold is ten noise
-/// σ, or a tenth of the Earth's field if larger (calibration residuals turn with the IMU).
-std::vector<MagnetPeak> magnetPasses(const SensorStream& mag, const Trajectory& baseline, double rest_until_s) {
+/// The magnets' field along a trial, with the Earth's field (global frame) and the noise measured
+/// while the IMU rests before `rest_until_s`, the attitude from the base algorithm. The threshold
+/// is ten noise σ, or a tenth of the Earth's field if larger (calibration residuals turn with
+/// the IMU).
+struct MagnetsField {
+  std::vector<double> field_T;
+  double threshold_T = 0;
+  double reading_noise_T = 0;  ///< σ of one component of a reading at rest
+};
+
+std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajectory& baseline, double rest_until_s) {
   const auto q_at = [&](double t) { return attitudeAt(baseline, t); };
-  Eigen::Vector3d earth = Eigen::Vector3d::Zero();
+  Eigen::Vector3d earth = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
   std::size_t resting = 0;
   for (; resting < mag.size() && mag.time_s[resting] <= rest_until_s; ++resting) {
     earth += q_at(mag.time_s[resting]) * mag.vector3(resting);
+    mean += mag.vector3(resting);
   }
-  if (resting < 2) return {};
+  if (resting < 2) return std::nullopt;
   earth /= static_cast<double>(resting);
-  const std::vector<double> field = magnetField(mag, q_at, earth);
+  mean /= static_cast<double>(resting);
+  MagnetsField out;
+  out.field_T = magnetField(mag, q_at, earth);
   double noise_sq = 0;
-  for (std::size_t i = 0; i < resting; ++i) noise_sq += field[i] * field[i];
-  const double noise = std::sqrt(noise_sq / static_cast<double>(resting));
-  return detectMagnetPeaks(mag.time_s, field, std::max(10 * noise, 0.1 * earth.norm()));
+  Eigen::Vector3d component_sq = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < resting; ++i) {
+    noise_sq += out.field_T[i] * out.field_T[i];
+    component_sq += (mag.vector3(i) - mean).cwiseAbs2();
+  }
+  out.threshold_T = std::max(10 * std::sqrt(noise_sq / static_cast<double>(resting)), 0.1 * earth.norm());
+  out.reading_noise_T = std::sqrt(component_sq.maxCoeff() / static_cast<double>(resting - 1));
+  return out;
+}
+
+/// Whether the IMU stands still over [from, to] by the magnetometer: near a magnet (its field
+/// above the threshold) moving would change the reading, so a reading that stays within its
+/// noise there tells a stop from a steady cruise, which the inertial sensors cannot.
+bool magnetometerConfirmsStill(const SensorStream& mag, const MagnetsField& f, double from_s, double to_s) {
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY), high = -low;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < mag.size(); ++i) {
+    if (mag.time_s[i] < from_s || mag.time_s[i] > to_s) continue;
+    if (f.field_T[i] <= f.threshold_T) return false;
+    low = low.cwiseMin(mag.vector3(i));
+    high = high.cwiseMax(mag.vector3(i));
+    ++n;
+  }
+  constexpr std::size_t kMinSamples = 5;
+  return n >= kMinSamples && (high - low).maxCoeff() <= 8 * f.reading_noise_T;
 }
 
 Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const FilterResult& r, double gravity) {
@@ -304,6 +337,13 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     }
     result.gravity_mps2 = sum / static_cast<double>(count);
   }
+  if (std::abs(result.gravity_mps2 / kStandardGravity_mps2 - 1) > 0.005 && trial.calibration.empty()) {
+    std::ostringstream warning;
+    warning << "the static phases read " << result.gravity_mps2
+            << " m/s² of gravity and no calibration is applied: calibrate the sensors (imutrace-cli calibrate), "
+               "or the trajectory carries their errors";
+    result.notes.push_back(warning.str());
+  }
   result.motion_start_sample = nearestSample(samples, dynamic->start_s);
   result.final_sample = posterior ? nearestSample(samples, posterior->end_s) : samples.size() - 1;
   const std::optional<PathSpec>& path = file.path;
@@ -348,7 +388,21 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     if (mag == nullptr) {
       result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
     } else {
-      for (const MagnetPeak& peak : magnetPasses(*mag, result.baseline, prior->end_s - PhaseOptions{}.window_s)) {
+      const double window = PhaseOptions{}.window_s;
+      const auto field = magnetsField(*mag, result.baseline, prior->end_s - window);
+      const std::vector<MagnetPeak> peaks =
+          field ? detectMagnetPeaks(mag->time_s, field->field_T, field->threshold_T) : std::vector<MagnetPeak>{};
+      for (const auto& [from, to] :
+           field&& settings.use_zero_velocity ? stillStretches(trial) : decltype(stillStretches(trial)){}) {
+        if (from < dynamic->start_s + window || to > motion_end_s - window) continue;
+        if (!magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
+        plan.still.push_back({nearestSample(samples, from + window), nearestSample(samples, to - window)});
+        std::ostringstream stop;
+        stop << "still from " << from << " to " << to
+             << " s within the motion (the magnetometer confirms it): zero velocity used";
+        result.notes.push_back(stop.str());
+      }
+      for (const MagnetPeak& peak : peaks) {
         LandmarkFix fix;
         fix.peak = peak;
         if (!settings.use_magnets) {
@@ -403,6 +457,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     result.landmarks = detected;
     TrialObserver observer(samples, file, settings, plan, result.landmarks, result.exit_time_s.value_or(0.0));
     problem.observer = [&observer](std::size_t k, Update& u) { observer(k, u); };
+    ++result.filter_runs;
     return runFilter(problem);
   };
   FilterResult filtered = run();

@@ -9,20 +9,44 @@
 namespace imutrace::nav {
 namespace {
 
-/// Appends a number with nine significant digits, or nothing for NaN (an empty field).
-void put(std::string& out, double v, char after = ',') {
-  if (std::isfinite(v)) {
-    char buffer[32];
-    const auto r = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 9);
-    out.append(buffer, r.ptr);
+/// Appends a number with `decimals` digits after the point (trailing zeros dropped), or nothing
+/// for NaN (an empty field). Fixed point by integers: a one-hour trajectory has six million of
+/// them, and the general formatting of the standard library takes most of the time there.
+void put(std::string& out, double v, char after = ',', int decimals = 6) {
+  static constexpr double kPowers[] = {1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9};
+  if (!std::isfinite(v)) {
+    out.push_back(after);
+    return;
   }
+  const double scaled = std::abs(v) * kPowers[decimals];
+  char buffer[40];
+  char* end = buffer;
+  if (scaled < 9e15) {
+    auto units = static_cast<std::uint64_t>(std::llround(scaled));
+    int shown = decimals;
+    while (shown > 0 && units % 10 == 0) units /= 10, --shown;
+    char digits[24];
+    int n = 0;
+    do {
+      digits[n++] = static_cast<char>('0' + units % 10);
+      units /= 10;
+    } while (units > 0 || n <= shown);
+    if (v < 0 && (n > 1 || digits[0] != '0')) *end++ = '-';
+    for (int i = n - 1; i >= 0; --i) {
+      *end++ = digits[i];
+      if (i == shown && shown > 0) *end++ = '.';
+    }
+  } else {
+    end = std::to_chars(buffer, buffer + sizeof buffer, v, std::chars_format::general, 9).ptr;
+  }
+  out.append(buffer, end);
   out.push_back(after);
 }
 
-void put3(std::string& out, const Eigen::Vector3d& v, char after = ',') {
-  put(out, v.x());
-  put(out, v.y());
-  put(out, v.z(), after);
+void put3(std::string& out, const Eigen::Vector3d& v, char after = ',', int decimals = 6) {
+  put(out, v.x(), ',', decimals);
+  put(out, v.y(), ',', decimals);
+  put(out, v.z(), after, decimals);
 }
 
 nlohmann::json array3(const Eigen::Vector3d& v) {
@@ -62,7 +86,7 @@ std::string trajectoryCsv(const Trajectory& t) {
   std::string out =
       "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_"
       "m\n";
-  out.reserve(out.size() + t.size() * 180);
+  out.reserve(out.size() + t.size() * 200);
   const bool with_sigma = !t.sigma_position_m.empty();
   for (std::size_t k = 0; k < t.size(); ++k) {
     const NavState& s = t.states[k];
@@ -71,7 +95,7 @@ std::string trajectoryCsv(const Trajectory& t) {
     put3(out, s.v_global_mps);
     put3(out, t.accel_global_mps2[k]);
     const Eigen::Vector4d q = toWxyz(s.q_global_imu);
-    for (int i = 0; i < 4; ++i) put(out, q[i]);
+    for (int i = 0; i < 4; ++i) put(out, q[i], ',', 9);
     put3(out, with_sigma ? t.sigma_position_m[k] : Eigen::Vector3d::Constant(NAN), '\n');
   }
   return out;
@@ -116,6 +140,7 @@ std::string kineticsCsv(const Trajectory& t, double mass, double gravity) {
   std::string out =
       "time_s,speed_mps,fx_N,fy_N,fz_N,force_N,fx_with_gravity_N,fy_with_gravity_N,fz_with_gravity_N,"
       "force_with_gravity_N\n";
+  out.reserve(out.size() + t.size() * 130);
   const Eigen::Vector3d g = gravity_global_mps2(gravity);
   for (std::size_t k = 0; k < t.size(); ++k) {
     const Eigen::Vector3d net = mass * t.accel_global_mps2[k], contact = mass * (t.accel_global_mps2[k] - g);
@@ -160,6 +185,7 @@ nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
     e["gyro_scale_error"] = array3(r.gyro_scale->value);
     e["gyro_scale_error_sigma"] = array3(r.gyro_scale->sigma);
     e["updates"] = r.updates;
+    e["filter_runs"] = r.filter_runs;
     std::size_t used = 0;
     for (const LandmarkFix& f : r.landmarks) used += f.used ? 1 : 0;
     e["landmarks_used"] = used;

@@ -37,11 +37,22 @@ struct ProcessNoise {
   double gyro_bias_walk = 0;       ///< rad/s/√s
 };
 
+/// The transition of the error state over one interval or several in a row, kept as its blocks:
+/// rows p, v, θ against columns θ, b_a, b_g, s_g, plus p's dependence on v (the duration). The
+/// biases and scales map to themselves and θ never depends on b_a, so the product of two
+/// transitions has the same form; the filter composes the samples of a short stretch this way and
+/// propagates the covariance once for the stretch.
 class Transition {
  public:
+  /// The identity (no time).
+  Transition();
   Transition(const Quaternion& q_global_imu_start, const IntervalMotion& interval);
 
-  /// P ← Φ P Φᵀ + Q over the interval; P stays symmetric.
+  /// This transition followed by `next`: next · this.
+  [[nodiscard]] Transition then(const Transition& next) const;
+  [[nodiscard]] double duration_s() const { return h_; }
+
+  /// P ← Φ P Φᵀ + Q, with Q of the noise densities over the whole duration; P stays symmetric.
   void propagateCovariance(ErrorCovariance& P, const ProcessNoise& noise) const;
   /// Λ ← Φᵀ Λ Φ (the smoother's backward step of the information matrix).
   void backPropagateInformation(ErrorCovariance& Lambda) const;
@@ -51,9 +62,10 @@ class Transition {
   [[nodiscard]] ErrorCovariance dense() const;
 
  private:
-  double h_;
-  Eigen::Matrix3d pos_att_, pos_ba_, vel_att_, vel_ba_, vel_bg_, vel_scale_, att_att_;
-  Eigen::Vector3d att_scale_;  ///< diagonal of the δθ/δs_g block: h ω̄
+  enum Row { kRowPos, kRowVel, kRowAtt };
+  static constexpr int kColumns[4] = {kAtt, kAccelBias, kGyroBias, kGyroScale};
+  double h_ = 0;             ///< δp from δv: the duration
+  Eigen::Matrix3d b_[3][4];  ///< row (p, v, θ) from column (θ, b_a, b_g, s_g)
 };
 
 /// The nominal state of the filter.

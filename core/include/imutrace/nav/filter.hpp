@@ -6,10 +6,13 @@
 /// covariance, and the smoothed state is x̂⁻ ⊕ P⁻λ with covariance P⁻ − P⁻ΛP⁻ (Bierman,
 /// "Factorization Methods for Discrete Sequential Estimation", 1977, ch. X).
 ///
-/// The forward pass keeps, per sample, the predicted state, the predicted covariance as the
-/// upper triangle in single precision (684 bytes instead of 5184 for both full matrices in double)
-/// and the interval's motion; the transition is rebuilt from it going back. Updates are the
-/// Joseph form, expanded so that it costs O(15² m) for m rows, and keep P symmetric.
+/// The nominal state is integrated at every sample; the covariance is propagated once per short
+/// stretch (FilterProblem::covariance_interval_s), with the stretch's transition composed from
+/// its samples' in block form, and whenever a measurement needs it. Per stretch the forward pass
+/// keeps the predicted covariance as its upper triangle in single precision, which the smoother
+/// reads back; per sample only the nominal state. Going back, the smoothed error of a stretch's
+/// first sample is carried through its samples by their transitions. Updates are the Joseph
+/// form, expanded so that it costs O(n² m) for m rows, and keep P symmetric.
 
 #include <Eigen/Core>
 #include <functional>
@@ -29,33 +32,40 @@ struct Observation {
   Eigen::Vector3d sigma = Eigen::Vector3d::Ones();  ///< of each row's noise
 };
 
-/// An update as the smoother needs it (rows beyond `rows` are zero).
+/// An update as the smoother needs it (rows beyond `rows` are zero); H and K kept in single
+/// precision, which the smoother's sums do not notice.
 struct UpdateRecord {
   std::size_t sample = 0;
   int rows = 0;
-  Eigen::Matrix<double, 3, kErrorStates> H;
-  Eigen::Matrix<double, kErrorStates, 3> K;
+  Eigen::Matrix<float, 3, kErrorStates> H;
+  Eigen::Matrix<float, kErrorStates, 3> K;
   Eigen::Matrix3d S_inverse;
   Eigen::Vector3d innovation;
 };
 
-/// What an observer sees and does at one sample: the current estimate, and updates of it.
+/// What an observer sees and does at one sample: the current estimate, and updates of it. The
+/// covariance is brought to the sample when it is first asked for.
 class Update {
  public:
-  Update(FilterState& x, ErrorCovariance& P, std::vector<UpdateRecord>& records, std::size_t sample)
-      : x_(x), P_(P), records_(records), sample_(sample) {}
+  Update(FilterState& x, ErrorCovariance& P, std::vector<UpdateRecord>& records, std::size_t sample,
+         std::function<void()> bring_covariance_here)
+      : x_(x), P_(P), records_(records), sample_(sample), ensure_(std::move(bring_covariance_here)) {}
   [[nodiscard]] const FilterState& state() const { return x_; }
-  [[nodiscard]] const ErrorCovariance& covariance() const { return P_; }
+  [[nodiscard]] const ErrorCovariance& covariance() const;
   /// Innovation covariance H P Hᵀ + R of the observation.
   [[nodiscard]] Eigen::Matrix3d innovationCovariance(const Observation& o) const;
   /// Applies the observation to the state and the covariance.
   void apply(const Observation& o);
 
  private:
+  /// H with the rows beyond o.rows zero.
+  static Eigen::Matrix<double, 3, kErrorStates> paddedH(const Observation& o);
+
   FilterState& x_;
   ErrorCovariance& P_;
   std::vector<UpdateRecord>& records_;
   std::size_t sample_;
+  std::function<void()> ensure_;
 };
 
 /// Called once per sample, before the interval that starts there is propagated.
@@ -72,7 +82,8 @@ struct FilterProblem {
   NoiseOfInterval noise;
   Observer observer;
   bool smooth = true;
-  std::vector<std::size_t> full_covariance_at;  ///< samples whose whole smoothed covariance is wanted
+  double covariance_interval_s = 0.1;           ///< longest stretch between covariance propagations
+  std::vector<std::size_t> full_covariance_at;  ///< samples whose whole covariance is wanted
 };
 
 struct FilterResult {
@@ -80,6 +91,7 @@ struct FilterResult {
   std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²
   std::vector<ErrorCovariance> full_covariance;      ///< at FilterProblem::full_covariance_at, same order
   std::size_t updates = 0;
+  std::size_t epochs = 0;  ///< covariance propagations
 };
 
 [[nodiscard]] FilterResult runFilter(const FilterProblem& problem);

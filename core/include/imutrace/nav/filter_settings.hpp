@@ -27,7 +27,7 @@ struct FilterSettings {
   // Initial uncertainty.
   double initial_accel_bias_sigma_mps2 = 0.02;
   double initial_gyro_bias_sigma_radps = 0.002;
-  double initial_gyro_scale_sigma = 0.002;  ///< what a calibration leaves (0.3 % uncalibrated)
+  double initial_gyro_scale_sigma = 0.001;  ///< what a calibration leaves (0.3 % uncalibrated)
   double initial_yaw_sigma_rad = 0.05;
   double initial_position_sigma_m = 0.001;
   // Measurements.
@@ -37,8 +37,8 @@ struct FilterSettings {
   bool use_magnets = true;
   double magnet_sigma_m = 0.002;
   double magnet_gate_sigmas = 4;  ///< a peak farther than this from its predicted landmark is rejected
-  bool use_pipe = true;  ///< distance from the axis within the inner radius (or a rail's tolerance)
-  bool use_exit = true;  ///< the free fall starts at the path's end (with exit_at_end)
+  bool use_pipe = true;           ///< distance from the axis within the inner radius (or a rail's tolerance)
+  bool use_exit = true;           ///< the free fall starts at the path's end (with exit_at_end)
   double exit_sigma_m = 0.005;
   // Alignment and output.
   double gravity_mps2 = 0;       ///< 0: measured in the static phases

@@ -52,9 +52,10 @@ struct ProcessResult {
   std::optional<std::size_t> exit_sample;  ///< where the free fall starts, with a path that has an exit
   std::optional<double> exit_time_s;       ///< the exit timed between samples
   std::optional<Estimate3> final_position_m, exit_position_m;  ///< of the estimate, with σ
-  std::optional<Estimate3> accel_bias_mps2, gyro_bias_radps;  ///< estimated, at the final sample
+  std::optional<Estimate3> accel_bias_mps2, gyro_bias_radps;   ///< estimated, at the final sample
   std::optional<Estimate3> gyro_scale;                         ///< residual scale error, per axis
   std::size_t updates = 0;
+  int filter_runs = 0;  ///< the forward-backward passes (more when the smoothed estimate placed more magnet passes)
   std::vector<std::string> notes;  ///< how alignment was done, what was left out and why
 };
 
