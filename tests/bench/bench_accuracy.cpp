@@ -74,7 +74,15 @@ void printRow(const char* what, const Stats& s, const char* unit_note = "") {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // bench_accuracy [SEEDS [NAME=VALUE...]]: the filter settings given override the trial's.
   const unsigned seeds = argc > 1 ? static_cast<unsigned>(std::atoi(argv[1])) : 10;
+  std::vector<std::pair<std::string, double>> overrides;
+  for (int i = 2; i < argc; ++i) {
+    const std::string set = argv[i];
+    const auto eq = set.find('=');
+    if (eq == std::string::npos) return 2;
+    overrides.emplace_back(set.substr(0, eq), std::atof(set.c_str() + eq + 1));
+  }
   const std::vector<Case> cases{
       {"Exp 1, rail straight A to B",
        "rail-straight",
@@ -99,7 +107,7 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   for (const Case& c : cases) {
     Stats filtered, baseline, sigma, exit_error, exit_sigma;
-    double nees_sum = 0, along_worst = 0, along_sq = 0;
+    double nees_sum = 0, exit_nees_sum = 0, exit_time_sum = 0, exit_time_sq = 0, along_worst = 0, along_sq = 0;
     std::size_t along_n = 0, used = 0, found = 0;
     for (unsigned seed = 1; seed <= seeds; ++seed) {
       auto run = test::calibratedRun(c.scenario, seed, c.overrides, "imutrace-bench-accuracy");
@@ -107,7 +115,13 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "%s\n", run.error().str().c_str());
         return 1;
       }
-      const auto settings = nav::settingsForTrial(run->file);
+      auto settings = nav::settingsForTrial(run->file);
+      for (const auto& [name, value] : overrides) {
+        if (auto error = nav::setSetting(*settings, name, value)) {
+          std::fprintf(stderr, "%s\n", error->message.c_str());
+          return 1;
+        }
+      }
       const auto r = nav::processTrial(run->trial, run->file, *settings);
       if (!r) {
         std::fprintf(stderr, "%s seed %u: %s\n", c.label, seed, r.error().str().c_str());
@@ -121,8 +135,12 @@ int main(int argc, char** argv) {
       nees_sum += e.dot(r->final_position_m->covariance.ldlt().solve(e));
       if (r->exit_position_m) {
         const Eigen::Vector3d truth_exit = truthAt(run->truth, eventTime(run->truth, "pipe_exit"));
-        exit_error.values.push_back(r->exit_position_m->value - truth_exit);
+        const Eigen::Vector3d e_exit = r->exit_position_m->value - truth_exit;
+        exit_error.values.push_back(e_exit);
         exit_sigma.values.push_back(r->exit_position_m->sigma);
+        exit_nees_sum += e_exit.dot(r->exit_position_m->covariance.ldlt().solve(e_exit));
+        const double dt = *r->exit_time_s - eventTime(run->truth, "pipe_exit");
+        exit_time_sum += dt, exit_time_sq += dt * dt;
       }
       // Along the path, over the stretch the used magnets span.
       double first = INFINITY, last = -INFINITY;
@@ -150,6 +168,9 @@ int main(int argc, char** argv) {
     if (!exit_error.values.empty()) {
       printRow("exit, filter", exit_error);
       printRow("  its own sigma", exit_sigma);
+      const double n = static_cast<double>(exit_error.values.size());
+      std::printf("    exit timed %.1f ms (RMS %.1f ms) from the truth; exit NEES: mean %.2f\n",
+                  1e3 * exit_time_sum / n, 1e3 * std::sqrt(exit_time_sq / n), exit_nees_sum / n);
     }
     if (c.thesis != nullptr) std::printf("    thesis (w/ KF w/o KF per axis): %s\n", c.thesis);
     if (along_n > 0) {

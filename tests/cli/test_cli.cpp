@@ -1,5 +1,7 @@
 // imutrace-cli as a user runs it: exit codes, messages, the JSON other programs read, and that
 // it is headless.
+#include <QDir>
+#include <QFile>
 #include <QProcess>
 #include <QTest>
 #include <nlohmann/json.hpp>
@@ -67,6 +69,59 @@ class TestCli : public QObject {
     for (const auto& p : phases) kinds.push_back(p["kind"].get<std::string>());
     QCOMPARE(kinds, (std::vector<std::string>{"prior_static", "dynamic", "free_fall", "impact", "posterior_static",
                                               "handling"}));
+  }
+
+  void processWritesTheDocumentedFiles() {
+    const QString out = QDir::temp().filePath("imutrace-test-cli-process");
+    QDir(out).removeRecursively();
+    const QString trial = QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json";
+    const Run r = runCli({"process", trial, "--out", out});
+    QCOMPARE(r.exit_code, 0);
+    QVERIFY2(r.out.find("estimate error") != std::string::npos, r.out.c_str());
+    const auto firstLine = [&](const char* name) {
+      QFile f(QDir(out).filePath(name));
+      if (!f.open(QIODevice::ReadOnly)) return std::string("(missing)");
+      return f.readLine().trimmed().toStdString();
+    };
+    const std::string columns =
+        "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_"
+        "m";
+    QCOMPARE(firstLine("trajectory.csv"), columns);
+    QCOMPARE(firstLine("baseline.csv"), columns);
+    QVERIFY(firstLine("phases.csv").starts_with("kind,start_s,end_s"));
+    QVERIFY(firstLine("landmarks.csv").starts_with("time_s,distance_m,residual_m,status,reason"));
+    QVERIFY(firstLine("kinetics.csv").starts_with("time_s,speed_mps,fx_N"));
+    QFile summary_file(QDir(out).filePath("summary.json"));
+    QVERIFY(summary_file.open(QIODevice::ReadOnly));
+    const auto summary = nlohmann::json::parse(summary_file.readAll().toStdString());
+    QCOMPARE(summary["format"].get<std::string>(), std::string("imutrace-summary"));
+    // The sample's rest in the bucket, against its truth: within 3 cm (σ about 4 cm, the landing).
+    const auto error = summary["reference"]["estimate_error_m"].get<std::vector<double>>();
+    for (const double e : error) QVERIFY2(std::abs(e) < 0.03, summary["reference"].dump().c_str());
+    QVERIFY(summary["estimate"]["exit_position_sigma_m"].size() == 3);
+    QCOMPARE(summary["settings"]["magnet_sigma_m"].get<double>(), 0.002);
+  }
+
+  void processSettingsAndBaselineOnly() {
+    const QString out = QDir::temp().filePath("imutrace-test-cli-process-baseline");
+    QDir(out).removeRecursively();
+    const QString trial = QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json";
+    Run r = runCli({"process", trial, "--set", "magnet_sigma=3"});
+    QCOMPARE(r.exit_code, 2);
+    QVERIFY2(r.err.find("unknown filter setting 'magnet_sigma'") != std::string::npos, r.err.c_str());
+    r = runCli({"process", trial, "--set", "magnet_sigma_m"});
+    QCOMPARE(r.exit_code, 2);
+    QVERIFY2(r.err.find("expected NAME=NUMBER") != std::string::npos, r.err.c_str());
+    r = runCli({"process", trial, "--baseline-only", "--out", out});
+    QCOMPARE(r.exit_code, 0);
+    QVERIFY(QFile::exists(QDir(out).filePath("baseline.csv")));
+    QVERIFY(!QFile::exists(QDir(out).filePath("trajectory.csv")));
+    // A recording that never moves cannot be processed, and says so.
+    const QString still = QDir::temp().filePath("imutrace-test-cli-still");
+    QCOMPARE(runCli({"simulate", "static", "--set", "duration_s=20", "--out", still}).exit_code, 0);
+    r = runCli({"process", still + "/trial.json"});
+    QCOMPARE(r.exit_code, 2);
+    QVERIFY2(r.err.find("cannot process: no motion found") != std::string::npos, r.err.c_str());
   }
 
   void badInputExitsTwoWithFileLineMessage() {

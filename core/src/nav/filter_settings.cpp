@@ -44,6 +44,8 @@ const std::vector<Entry>& entries() {
       {{"use_magnets", "", "magnet fixes (0/1)", 0, 1, false}, &S::use_magnets},
       {{"magnet_sigma_m", "m", "magnet fix σ along the path", 1e-5, 1, true}, &S::magnet_sigma_m},
       {{"magnet_gate_sigmas", "σ", "gate of a magnet fix", 1, 100, true}, &S::magnet_gate_sigmas},
+      {{"magnet_timing_sigma_s", "s", "magnetometer-to-accelerometer clock alignment σ", 1e-5, 0.1, true},
+       &S::magnet_timing_sigma_s},
       {{"use_pipe", "", "pipe wall constraint (0/1)", 0, 1, false}, &S::use_pipe},
       {{"use_exit", "", "free fall starts at the path's end (0/1)", 0, 1, false}, &S::use_exit},
       {{"exit_sigma_m", "m", "exit fix σ along the path", 1e-5, 1, true}, &S::exit_sigma_m},

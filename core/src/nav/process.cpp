@@ -155,7 +155,8 @@ class TrialObserver {
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
     const double predicted = d.dot(x.nav.p_global_m + dt * x.nav.v_global_mps);
-    fix.sigma_m = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * fix.peak.timing_sigma_s);
+    const double timing_s = std::hypot(fix.peak.timing_sigma_s, settings_.magnet_timing_sigma_s);
+    fix.sigma_m = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
     if (plan_.assigned[index]) {
       fix.distance_m = plan_.assigned[index];
     } else {

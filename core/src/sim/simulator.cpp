@@ -423,11 +423,27 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
     if (sim.scenario.starts_with("rail") && p.at("roll_max_deg") == 0 && p.at("spin_rate_radps") == 0) {
       path.axis_tolerance_m = 0.002;
     }
+    if (sim.scenario.starts_with("rail")) {
+      // The rig's tolerances, as its user would enter them: the carriage at rest on the axis to
+      // 1 mm (or the spin's eccentricity), and still when it rests.
+      const double rest_offset_m = p.at("spin_rate_radps") != 0 ? p.at("spin_offset_m") : 0.001;
+      trial.document["filter"] = {{"rest_on_axis_sigma_m", std::max(0.001, rest_offset_m)},
+                                  {"zero_velocity_sigma_mps", 0.0005}};
+    }
     path.exit_at_end = sim.scenario == "pipe";
     trial.path = path;
   }
   trial.landmark_distances_m = sim.magnet_distances_m;
-  if (!sim.truth.empty()) trial.reference_final_position_m = sim.truth.back().state.p_global_m;
+  // The rest at the end: before the IMU is taken out, when the trial has handling.
+  if (!sim.truth.empty()) {
+    double rest_end_s = sim.truth.back().time_s;
+    for (const MotionEvent& e : sim.events) {
+      if (e.name == "handling_start") rest_end_s = e.time_s;
+    }
+    const auto at =
+        std::find_if(sim.truth.begin(), sim.truth.end(), [&](const TruthSample& s) { return s.time_s >= rest_end_s; });
+    trial.reference_final_position_m = (at == sim.truth.end() ? sim.truth.back() : *at).state.p_global_m;
+  }
   trial.document["simulated"] = {{"scenario", sim.scenario}, {"seed", sim.seed}, {"truth", "truth.csv"}};
   if (auto error = saveTrialFile(trial, trial.location)) return error;
   if (auto error = writeFileAtomically((fs::path(folder) / "truth.csv").string(), truthCsv(sim))) return error;

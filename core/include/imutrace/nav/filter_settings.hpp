@@ -37,8 +37,12 @@ struct FilterSettings {
   bool use_magnets = true;
   double magnet_sigma_m = 0.002;
   double magnet_gate_sigmas = 4;  ///< a peak farther than this from its predicted landmark is rejected
-  bool use_pipe = true;           ///< distance from the axis within the inner radius (or a rail's tolerance)
-  bool use_exit = true;           ///< the free fall starts at the path's end (with exit_at_end)
+  /// How well the magnetometer's clock is aligned with the accelerometer's (each stream's time
+  /// comes from its own clock model, and Bluetooth delays them differently): at 3 m/s, 4 ms is
+  /// 12 mm along the path.
+  double magnet_timing_sigma_s = 0.004;
+  bool use_pipe = true;  ///< distance from the axis within the inner radius (or a rail's tolerance)
+  bool use_exit = true;  ///< the free fall starts at the path's end (with exit_at_end)
   double exit_sigma_m = 0.005;
   // Alignment and output.
   double gravity_mps2 = 0;       ///< 0: measured in the static phases

@@ -1,0 +1,171 @@
+// The trajectory engine end to end on simulated trials recorded as a lab would (calibrated
+// device, MetaBase export): accuracy against the truth, the smoother against the filter, the
+// association of magnet passes, and the errors a user meets.
+#include <QTest>
+
+#include "imutrace/nav/process.hpp"
+#include "simulated_trial.hpp"
+#include "test_support.hpp"
+
+using namespace imutrace;
+
+namespace {
+
+struct Processed {
+  test::CalibratedRun run;
+  nav::ProcessResult result;
+};
+
+Processed processed(const std::string& scenario, unsigned seed, const sim::Parameters& overrides = {},
+                    const std::vector<std::pair<std::string, double>>& settings = {}) {
+  auto run = test::calibratedRun(scenario, seed, overrides, "imutrace-test-filter");
+  if (!run) qFatal("%s", run.error().str().c_str());
+  auto s = nav::settingsForTrial(run->file);
+  for (const auto& [name, value] : settings) {
+    if (auto error = nav::setSetting(*s, name, value)) qFatal("%s", error->message.c_str());
+  }
+  auto r = nav::processTrial(run->trial, run->file, *s);
+  if (!r) qFatal("%s", r.error().str().c_str());
+  return {std::move(*run), std::move(*r)};
+}
+
+double eventTime(const sim::Simulation& s, const char* name) {
+  for (const auto& e : s.events) {
+    if (e.name == name) return e.time_s;
+  }
+  qFatal("no event %s", name);
+}
+
+/// The truth's sample nearest to trial time t.
+const sim::MotionState& truthAt(const sim::Simulation& s, double t) {
+  const auto it = std::min_element(s.truth.begin(), s.truth.end(), [&](const auto& a, const auto& b) {
+    return std::abs(a.time_s - t) < std::abs(b.time_s - t);
+  });
+  return it->state;
+}
+
+}  // namespace
+
+class TestFilter : public QObject {
+  Q_OBJECT
+ private slots:
+  void railTrialEndsWhereTheTruthDoes() {
+    // Thesis Exp. 1, A to B, 8 magnets: Table 7.2 has 2–86 mm with its filter.
+    const Processed p = processed("rail-straight", 2, {{"round_trip", 0}});
+    const Eigen::Vector3d error = p.result.final_position_m->value - *p.run.file.reference_final_position_m;
+    const Eigen::Vector3d sigma = p.result.final_position_m->sigma;
+    qInfo("final error [%.4f %.4f %.4f] m, σ [%.4f %.4f %.4f] m", error.x(), error.y(), error.z(), sigma.x(), sigma.y(),
+          sigma.z());
+    QVERIFY(error.cwiseAbs().maxCoeff() < 0.005);
+    QVERIFY((error.cwiseAbs().array() < 4 * sigma.array()).all());
+    QVERIFY(sigma.maxCoeff() < 0.02);
+    std::size_t used = 0;
+    for (const auto& f : p.result.landmarks) used += f.used ? 1 : 0;
+    QCOMPARE(used, std::size_t{8});
+    // The base algorithm, for comparison, is decimetres off.
+    const Eigen::Vector3d base = p.result.baseline.states[p.result.final_sample].p_global_m;
+    QVERIFY((base - *p.run.file.reference_final_position_m).norm() > 0.05);
+  }
+
+  void alongThePathWithinMillimetresWhereMagnetsAre() {
+    const Processed p = processed("rail-straight", 3, {{"round_trip", 0}});
+    const Eigen::Vector3d& d = p.run.file.path->direction_global;
+    double first = INFINITY, last = -INFINITY, worst = 0;
+    for (const auto& f : p.result.landmarks) {
+      if (f.used) first = std::min(first, f.peak.time_s), last = std::max(last, f.peak.time_s);
+    }
+    for (std::size_t k = 0; k < p.result.estimate->size(); ++k) {
+      const double t = p.result.estimate->time_s[k];
+      if (t < first || t > last) continue;
+      worst = std::max(worst,
+                       std::abs(d.dot(p.result.estimate->states[k].p_global_m - truthAt(p.run.truth, t).p_global_m)));
+    }
+    qInfo("along the path between the first and last magnet: worst %.4f m", worst);
+    QVERIFY(worst < 0.005);
+  }
+
+  void roundTripWithAStopNearAMagnet() {
+    // A-B-A with a 2 s dwell at B: the stop looks like a cruise to the IMU, the magnetometer tells
+    // them apart; the way back is placed by the passes again.
+    const Processed p = processed("rail-roll", 1);
+    bool stop_found = false;
+    for (const auto& note : p.result.notes)
+      stop_found |= note.find("the magnetometer confirms it") != std::string::npos;
+    QVERIFY(stop_found);
+    std::size_t used = 0, back = 0;
+    for (const auto& f : p.result.landmarks) {
+      used += f.used ? 1 : 0;
+      back += f.used && f.peak.time_s > eventTime(p.run.truth, "departure_b") ? 1 : 0;
+    }
+    QVERIFY(back >= 3);
+    const Eigen::Vector3d error = p.result.final_position_m->value - *p.run.file.reference_final_position_m;
+    qInfo("%zu passes used, %zu on the way back; final error [%.4f %.4f %.4f] m", used, back, error.x(), error.y(),
+          error.z());
+    QVERIFY(error.cwiseAbs().maxCoeff() < 0.01);
+  }
+
+  void pipeExitWithinCentimetres() {
+    const Processed p = processed("pipe", 3, {{"magnet_count", 19}});
+    QVERIFY(p.result.exit_position_m.has_value());
+    const Eigen::Vector3d truth = truthAt(p.run.truth, eventTime(p.run.truth, "pipe_exit")).p_global_m;
+    const Eigen::Vector3d error = p.result.exit_position_m->value - truth;
+    qInfo("exit error [%.4f %.4f %.4f] m, σ [%.4f %.4f %.4f] m", error.x(), error.y(), error.z(),
+          p.result.exit_position_m->sigma.x(), p.result.exit_position_m->sigma.y(),
+          p.result.exit_position_m->sigma.z());
+    QVERIFY(error.cwiseAbs().maxCoeff() < 0.03);
+    // Inside the pipe all the way: within its radius of the axis up to the exit.
+    const Eigen::Vector3d& d = p.run.file.path->direction_global;
+    for (std::size_t k = p.result.motion_start_sample; k < *p.result.exit_sample; ++k) {
+      const Eigen::Vector3d& x = p.result.estimate->states[k].p_global_m;
+      QVERIFY((x - d * d.dot(x)).norm() < 0.5 * p.run.file.path->inner_diameter_m + 0.003);
+    }
+  }
+
+  void smootherIsNeverLessCertainThanTheFilter() {
+    const Processed smoothed = processed("rail-straight", 4, {{"round_trip", 0}});
+    const Processed filtered = processed("rail-straight", 4, {{"round_trip", 0}}, {{"smoother", 0}});
+    const auto& a = smoothed.result.estimate->sigma_position_m;
+    const auto& b = filtered.result.estimate->sigma_position_m;
+    QCOMPARE(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) QVERIFY((a[k].array() <= b[k].array() * (1 + 1e-3) + 1e-6).all());
+    // At the last sample both have seen everything.
+    QVERIFY((a.back() - b.back()).cwiseAbs().maxCoeff() < 1e-4);
+  }
+
+  void trialsThatCannotBeProcessedSayWhy() {
+    // Motionless: no dynamic phase.
+    auto run = test::calibratedRun("static", 1, {{"duration_s", 30}}, "imutrace-test-filter-static");
+    QVERIFY(run.ok());
+    auto r = nav::processTrial(run->trial, run->file, nav::FilterSettings{});
+    QVERIFY(!r.ok());
+    QVERIFY2(r.error().message.find("no motion") != std::string::npos, r.error().message.c_str());
+    // Phases given by hand without a prior static phase.
+    TrialFile file = run->file;
+    file.phases = {{PhaseKind::Dynamic, 0.0, 30.0, true}};
+    r = nav::processTrial(run->trial, file, nav::FilterSettings{});
+    QVERIFY(!r.ok());
+    QVERIFY2(r.error().message.find("no prior static phase") != std::string::npos, r.error().message.c_str());
+  }
+
+  void settingsAreCheckedByName() {
+    nav::FilterSettings s;
+    QVERIFY(!nav::setSetting(s, "magnet_sigma_m", 0.004));
+    QCOMPARE(s.magnet_sigma_m, 0.004);
+    QVERIFY(!nav::setSetting(s, "smoother", 0));
+    QVERIFY(!s.smoother);
+    const auto unknown = nav::setSetting(s, "magnet_sigma", 1);
+    QVERIFY(unknown && unknown->message.find("known: accel_noise_density_mps2_per_rthz") != std::string::npos);
+    const auto range = nav::setSetting(s, "magnet_sigma_m", -1);
+    QVERIFY(range && range->message.find("expected a value in") != std::string::npos);
+    QVERIFY(nav::setSetting(s, "use_pipe", 0.5).has_value());
+    // Every setting in the table reads back what was set.
+    for (const auto& info : nav::filterSettingInfos()) {
+      const double v = info.logarithmic ? std::sqrt(info.minimum * info.maximum) : info.maximum;
+      QVERIFY(!nav::setSetting(s, info.name, v));
+      QCOMPARE(*nav::settingValue(s, info.name), v);
+    }
+  }
+};
+
+QTEST_GUILESS_MAIN(TestFilter)
+#include "test_filter.moc"
