@@ -34,7 +34,8 @@ case "${1:-}" in
     echo "No display: running imutrace-cli on the sample trial instead; results in $out"
     "$build_dir/app/cli/imutrace-cli" info "$sample" | tee "$out/info.txt"
     "$build_dir/app/cli/imutrace-cli" info --json "$sample" > "$out/info.json"
-    echo "Wrote $out/info.txt and $out/info.json"
+    "$build_dir/app/cli/imutrace-cli" process "$sample" --out "$out/trajectory" | tee "$out/process.txt"
+    echo "Wrote $out/info.txt, $out/info.json, $out/process.txt and $out/trajectory/"
     ;;
   test)
     build

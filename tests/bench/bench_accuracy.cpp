@@ -74,11 +74,17 @@ void printRow(const char* what, const Stats& s, const char* unit_note = "") {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // bench_accuracy [SEEDS [NAME=VALUE...]]: the filter settings given override the trial's.
-  const unsigned seeds = argc > 1 ? static_cast<unsigned>(std::atoi(argv[1])) : 10;
+  // bench_accuracy [SEEDS] [NAME=VALUE...]: the filter settings given override the trial's;
+  // options of Google Benchmark's (dev.sh passes them to every bench) are ignored.
+  unsigned seeds = 10;
   std::vector<std::pair<std::string, double>> overrides;
-  for (int i = 2; i < argc; ++i) {
+  for (int i = 1; i < argc; ++i) {
     const std::string set = argv[i];
+    if (set.starts_with("-")) continue;
+    if (set.find('=') == std::string::npos) {
+      seeds = static_cast<unsigned>(std::max(1, std::atoi(set.c_str())));
+      continue;
+    }
     const auto eq = set.find('=');
     if (eq == std::string::npos) return 2;
     overrides.emplace_back(set.substr(0, eq), std::atof(set.c_str() + eq + 1));
