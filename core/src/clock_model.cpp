@@ -251,9 +251,12 @@ ClockFit summarise(GroupMember& m, double period, double nominal_period, bool ha
     if (i > 0 && e[i] < e[i - 1]) ++fit.backward_steps;
   });
   fit.jitter_rms_s = std::sqrt(sum_sq / static_cast<double>(e.size()));
-  if (fit.duplicate_epochs * 100 > e.size()) {
+  constexpr double kRoundingJitter_s = 1e-3;  // whole-millisecond stamps alone: 0.29 ms RMS
+  if (fit.duplicate_epochs * 100 > e.size() || fit.jitter_rms_s > kRoundingJitter_s) {
     // Packets arrive late, never early: the clock runs along the lower envelope of the epochs,
-    // not through their middle (the least-squares line is late by the mean latency).
+    // not through their middle (the least-squares line is late by the mean latency). Streams
+    // of one sample per packet have latency too, only no bursts: without this, the
+    // magnetometer's times would be ~10 ms later than the accelerometer's on a MetaWear.
     std::vector<double> residuals;
     const std::size_t stride = std::max<std::size_t>(1, e.size() / kMedianSamples);
     forEachIndex(

@@ -191,12 +191,26 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
   }
   if (doc.contains("landmarks")) {
     const json& l = doc["landmarks"];
-    if (!l.is_object() || !l.contains("distances_m") || !l["distances_m"].is_array()) {
-      return r.error("landmarks", "an object with \"distances_m\": [numbers]");
+    constexpr const char* kExpected =
+        "an object with \"distances_m\": [numbers], or \"reference_run\": {\"trial\", \"speed_mps\", \"start_m\"}";
+    if (!l.is_object() || (!l.contains("distances_m") && !l.contains("reference_run")))
+      return r.error("landmarks", kExpected);
+    if (l.contains("distances_m")) {
+      if (!l["distances_m"].is_array()) return r.error("landmarks", kExpected);
+      for (const auto& d : l["distances_m"]) {
+        if (!d.is_number()) return r.error("distances_m", "numbers (metres along the path)");
+        trial.landmark_distances_m.push_back(d.get<double>());
+      }
     }
-    for (const auto& d : l["distances_m"]) {
-      if (!d.is_number()) return r.error("distances_m", "numbers (metres along the path)");
-      trial.landmark_distances_m.push_back(d.get<double>());
+    if (l.contains("reference_run")) {
+      const json& run = l["reference_run"];
+      if (!run.is_object() || !run.contains("trial") || !run["trial"].is_string() || !run.contains("speed_mps") ||
+          !run["speed_mps"].is_number() || run["speed_mps"].get<double>() <= 0 ||
+          (run.contains("start_m") && !run["start_m"].is_number())) {
+        return r.error("reference_run", "{\"trial\": its trial file, \"speed_mps\": > 0, \"start_m\": metres}");
+      }
+      trial.reference_run = ReferenceRun{folder / run["trial"].get<std::string>(), run["speed_mps"].get<double>(),
+                                         run.value("start_m", 0.0)};
     }
   }
   if (doc.contains("reference")) {
@@ -284,6 +298,11 @@ std::string serializeTrialFile(const TrialFile& trial, const fs::path& location)
     p["exit_at_end"] = trial.path->exit_at_end;
   }
   if (!trial.landmark_distances_m.empty()) doc["landmarks"]["distances_m"] = trial.landmark_distances_m;
+  if (trial.reference_run) {
+    doc["landmarks"]["reference_run"] = {{"trial", relativeTo(trial.reference_run->trial, folder)},
+                                         {"speed_mps", trial.reference_run->speed_mps},
+                                         {"start_m", trial.reference_run->start_m}};
+  }
   if (trial.reference_final_position_m) {
     const Eigen::Vector3d& v = *trial.reference_final_position_m;
     doc["reference"]["final_position_m"] = {v.x(), v.y(), v.z()};

@@ -121,6 +121,39 @@ class TestFilter : public QObject {
     }
   }
 
+  void aReferenceRunAtConstantSpeedGivesTheLandmarks() {
+    // Thesis ch. 7: the magnets' positions from a run at a known constant speed (the same device,
+    // calibrated), instead of measured distances.
+    const auto dir = std::filesystem::temp_directory_path() / "imutrace-test-filter-reference";
+    std::filesystem::remove_all(dir);
+    const auto calibration = test::deviceCalibration(5, "imutrace-test-filter-reference");
+    const auto run = sim::simulate("rail-straight", 51, {{"round_trip", 0}, {"sensor_seed", 5}});
+    QVERIFY(calibration && run && !sim::writeSimulation(*run, dir.string()));
+    QVERIFY(!saveCalibration(*calibration, (dir / "calibration.json").string()));
+    auto reference = loadTrialFile((dir / "trial.json").string());
+    reference->calibration = dir / "calibration.json";
+    QVERIFY(!saveTrialFile(*reference, reference->location));
+
+    auto p = test::calibratedRun("rail-straight", 5, {{"round_trip", 0}}, "imutrace-test-filter-with-reference");
+    QVERIFY(p.ok());
+    p->file.landmark_distances_m.clear();
+    p->file.reference_run = ReferenceRun{reference->location, run->parameters.at("speed_mps"), 0.0};
+    const auto landmarks = nav::referenceRunLandmarks(p->file, nav::FilterSettings{});
+    QVERIFY2(landmarks.ok(), landmarks.ok() ? "" : landmarks.error().str().c_str());
+    QCOMPARE(landmarks->size(), run->magnet_distances_m.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < landmarks->size(); ++i)
+      worst = std::max(worst, std::abs((*landmarks)[i] - run->magnet_distances_m[i]));
+    qInfo("landmarks from the reference run: worst %.4f m from the magnets' positions", worst);
+    // The method's own limit: t₀ rests on one second of inertial integration (2.5 mm/s of velocity
+    // random walk over the ramp and the second before it).
+    QVERIFY(worst < 0.008);
+    const auto r = nav::processTrial(p->trial, p->file, *nav::settingsForTrial(p->file));
+    QVERIFY(r.ok());
+    const Eigen::Vector3d error = r->final_position_m->value - *p->file.reference_final_position_m;
+    QVERIFY(error.cwiseAbs().maxCoeff() < 0.01);
+  }
+
   void smootherIsNeverLessCertainThanTheFilter() {
     const Processed smoothed = processed("rail-straight", 4, {{"round_trip", 0}});
     const Processed filtered = processed("rail-straight", 4, {{"round_trip", 0}}, {{"smoother", 0}});

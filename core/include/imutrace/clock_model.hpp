@@ -11,9 +11,10 @@
 /// The fit (a) gives every sample its index n on the clock, counting the samples that were
 /// dropped, from the lower envelope of the epochs (bursts are only ever late, so the envelope is
 /// the clock), and (b) fits offset and period to (n, epoch) by robust least squares. Steps (a) and
-/// (b) alternate until the indices settle. For streams delivered in bursts the offset then moves
-/// to the lower envelope (the 2nd percentile of the residuals): stamps are late, never early, so
-/// the least-squares line would be late by the mean latency. Streams of one chip share an
+/// (b) alternate until the indices settle. For streams delivered in bursts, or with more jitter
+/// than millisecond rounding gives, the offset then moves to the lower envelope (the 2nd
+/// percentile of the residuals): stamps are late, never early, so the least-squares line would be
+/// late by the mean latency. Streams of one chip share an
 /// oscillator: their periods keep the ratio of their nominal rates and are fitted jointly
 /// (fitSharedClock).
 

@@ -32,6 +32,14 @@ struct PathSpec {
   bool exit_at_end = false;  ///< the IMU leaves the path at its far end and falls; else it rests on the path
 };
 
+/// The thesis's way to the magnets' positions (ch. 7): a run over the same path at a known
+/// constant speed, whose magnet passes then lie at start + speed · (t − t₀).
+struct ReferenceRun {
+  std::filesystem::path trial;  ///< its trial file, absolute
+  double speed_mps = 0;
+  double start_m = 0;  ///< distance along the path where its motion starts
+};
+
 /// One sensor's file: MetaBase (detected from its header) or generic CSV with a format.
 struct SensorSource {
   std::string name;                     ///< "accelerometer", "gyroscope", "magnetometer", or another stream's name
@@ -47,7 +55,8 @@ struct TrialFile {
   std::optional<std::filesystem::path> noise;        ///< imutrace-noise file for the filter, absolute
   std::optional<double> imu_mass_kg;                 ///< for the forces in kinetics.csv
   std::optional<PathSpec> path;
-  std::vector<double> landmark_distances_m;  ///< magnets, distances along the path
+  std::vector<double> landmark_distances_m;   ///< magnets, distances along the path
+  std::optional<ReferenceRun> reference_run;  ///< or the run that gives them
   std::optional<Eigen::Vector3d> reference_final_position_m;
   std::vector<Phase> phases;  ///< set by hand (statistics not stored); they win over detection
 };

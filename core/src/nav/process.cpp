@@ -89,6 +89,7 @@ Association associate(const std::vector<double>& landmarks, double predicted_m, 
 struct MeasurementPlan {
   std::vector<SampleRange> still;
   std::optional<SampleRange> in_pipe;
+  std::vector<double> landmarks;                               ///< distances along the path
   std::vector<std::pair<std::size_t, std::size_t>> magnet_at;  ///< (sample, index of the fix)
   std::vector<std::optional<double>> assigned;                 ///< per fix: its landmark, when known before the pass
   std::optional<std::size_t> exit_at;
@@ -161,8 +162,8 @@ class TrialObserver {
       fix.distance_m = plan_.assigned[index];
     } else {
       const Observation probe = alongPath(x, d, dt, predicted, fix.sigma_m);
-      const Association a = associate(file_.landmark_distances_m, predicted,
-                                      std::sqrt(u.innovationCovariance(probe)(0, 0)), settings_.magnet_gate_sigmas);
+      const Association a = associate(plan_.landmarks, predicted, std::sqrt(u.innovationCovariance(probe)(0, 0)),
+                                      settings_.magnet_gate_sigmas);
       fix.distance_m = a.distance_m;
       fix.reason = a.reason;
     }
@@ -275,6 +276,38 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
 
 }  // namespace
 
+Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const FilterSettings& settings) {
+  const ReferenceRun& run = *file.reference_run;
+  const std::string where = run.trial.string();
+  if (!file.path) return Diagnostic{file.location.string(), 0, "a reference run needs the trial's path"};
+  auto reference_file = loadTrialFile(where);
+  if (!reference_file) return reference_file.error();
+  auto reference = importTrial(*reference_file);
+  if (!reference) return reference.error();
+  reference_file->path = file.path;  // the same rig
+  reference_file->landmark_distances_m.clear();
+  reference_file->reference_run.reset();
+  ProcessOptions options;
+  options.baseline_only = true;
+  const auto r = processTrial(*reference, *reference_file, settings, options);
+  if (!r) return Diagnostic{where, 0, "the reference run cannot be processed: " + r.error().message};
+  // t₀: when a motion at the run's speed from its start would have begun, from the base
+  // algorithm's distance one alignment time into the motion (the ramp up to speed over by then).
+  const Trajectory& b = r->baseline;
+  const double t_start = b.time_s[r->motion_start_sample];
+  const auto at = std::lower_bound(b.time_s.begin(), b.time_s.end(), t_start + settings.yaw_alignment_s);
+  const auto k = static_cast<std::size_t>(std::min(at - b.time_s.begin(), static_cast<std::ptrdiff_t>(b.size()) - 1));
+  const double t0 = b.time_s[k] - file.path->direction_global.dot(b.states[k].p_global_m) / run.speed_mps;
+  const double end_s = b.time_s[r->final_sample] - settings.yaw_alignment_s;  // the stop left out
+  std::vector<double> distances;
+  for (const LandmarkFix& f : r->landmarks) {
+    if (f.peak.time_s > t_start && f.peak.time_s < end_s)
+      distances.push_back(run.start_m + run.speed_mps * (f.peak.time_s - t0));
+  }
+  if (distances.empty()) return Diagnostic{where, 0, "the reference run shows no magnet pass at its constant speed"};
+  return distances;
+}
+
 Expected<FilterSettings> settingsForTrial(const TrialFile& file) {
   FilterSettings settings;
   if (file.noise) {
@@ -357,7 +390,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
 
   // The base algorithm, and the heading of both solutions from its first part of the motion.
   const Quaternion level = levelAttitude(mean_force, 0.0);
-  result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic->start_s - PhaseOptions{}.window_s),
+  // Integrated from two detection windows before the detected start: a smooth start looks still
+  // for a while, and the speed gained then would be missed.
+  result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic->start_s - 2 * PhaseOptions{}.window_s),
                                       level, mean_rate, result.gravity_mps2);
   if (path) {
     const std::size_t aligned_at =
@@ -375,7 +410,32 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
          << (path ? "the first motion gives no horizontal direction" : "no path in the trial file") << ")";
   }
   result.notes.push_back(note.str());
-  if (options.baseline_only) return result;
+
+  // The magnet passes (on a path), and what the trial says they are.
+  const SensorStream* mag = path ? trial.find(SensorKind::Magnetometer) : nullptr;
+  const double window = PhaseOptions{}.window_s;
+  const auto field = mag ? magnetsField(*mag, result.baseline, prior->end_s - window) : std::nullopt;
+  const std::vector<MagnetPeak> peaks =
+      field ? detectMagnetPeaks(mag->time_s, field->field_T, field->threshold_T) : std::vector<MagnetPeak>{};
+  if (options.baseline_only) {
+    for (const MagnetPeak& peak : peaks)
+      result.landmarks.push_back({peak, std::nullopt, 0, 0, 0, false, "base algorithm only"});
+    return result;
+  }
+  if (file.reference_run && file.landmark_distances_m.empty()) {
+    auto from_run = referenceRunLandmarks(file, settings);
+    if (!from_run) return from_run.error();
+    plan.landmarks = *from_run;
+    std::ostringstream run_note;
+    run_note << plan.landmarks.size() << " landmarks from the reference run " << file.reference_run->trial.string()
+             << " at " << file.reference_run->speed_mps << " m/s";
+    result.notes.push_back(run_note.str());
+  } else {
+    plan.landmarks = file.landmark_distances_m;
+  }
+  if (!plan.landmarks.empty() && path && mag == nullptr) {
+    result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
+  }
 
   // The measurements' schedule.
   if (!settings.use_zero_velocity) plan.still.clear();
@@ -384,38 +444,30 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     plan.in_pipe = SampleRange{result.motion_start_sample,
                                result.exit_sample ? *result.exit_sample : nearestSample(samples, dynamic->end_s)};
   }
-  if (path && !file.landmark_distances_m.empty()) {
-    const SensorStream* mag = trial.find(SensorKind::Magnetometer);
-    if (mag == nullptr) {
-      result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
-    } else {
-      const double window = PhaseOptions{}.window_s;
-      const auto field = magnetsField(*mag, result.baseline, prior->end_s - window);
-      const std::vector<MagnetPeak> peaks =
-          field ? detectMagnetPeaks(mag->time_s, field->field_T, field->threshold_T) : std::vector<MagnetPeak>{};
-      for (const auto& [from, to] :
-           field&& settings.use_zero_velocity ? stillStretches(trial) : decltype(stillStretches(trial)){}) {
-        if (from < dynamic->start_s + window || to > motion_end_s - window) continue;
-        if (!magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
-        plan.still.push_back({nearestSample(samples, from + window), nearestSample(samples, to - window)});
-        std::ostringstream stop;
-        stop << "still from " << from << " to " << to
-             << " s within the motion (the magnetometer confirms it): zero velocity used";
-        result.notes.push_back(stop.str());
-      }
-      for (const MagnetPeak& peak : peaks) {
-        LandmarkFix fix;
-        fix.peak = peak;
-        if (!settings.use_magnets) {
-          fix.reason = "magnet fixes switched off";
-        } else if (peak.time_s < dynamic->start_s || peak.time_s > motion_end_s) {
-          fix.reason = "outside the motion along the path";
-        } else {
-          plan.magnet_at.emplace_back(nearestSample(samples, peak.time_s), result.landmarks.size());
-        }
-        result.landmarks.push_back(fix);
-      }
+  if (field && settings.use_zero_velocity) {
+    for (const auto& [from, to] : stillStretches(trial)) {
+      if (from < dynamic->start_s + window || to > motion_end_s - window) continue;
+      if (!magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
+      plan.still.push_back({nearestSample(samples, from + window), nearestSample(samples, to - window)});
+      std::ostringstream stop;
+      stop << "still from " << from << " to " << to
+           << " s within the motion (the magnetometer confirms it): zero velocity used";
+      result.notes.push_back(stop.str());
     }
+  }
+  for (const MagnetPeak& peak : peaks) {
+    LandmarkFix fix;
+    fix.peak = peak;
+    if (plan.landmarks.empty()) {
+      fix.reason = "no landmarks in the trial file";
+    } else if (!settings.use_magnets) {
+      fix.reason = "magnet fixes switched off";
+    } else if (peak.time_s < dynamic->start_s || peak.time_s > motion_end_s) {
+      fix.reason = "outside the motion along the path";
+    } else {
+      plan.magnet_at.emplace_back(nearestSample(samples, peak.time_s), result.landmarks.size());
+    }
+    result.landmarks.push_back(fix);
   }
   if (result.exit_sample && settings.use_exit) plan.exit_at = result.exit_sample;
   if (path && !path->exit_at_end && posterior && settings.use_rest_on_axis) {
@@ -477,7 +529,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       const NavState& x = filtered.states[k].nav;
       const double predicted = d.dot(x.p_global_m + (fix.peak.time_s - samples[k].time_s) * x.v_global_mps);
       const double sigma = std::sqrt(d.dot(filtered.position_covariance[k] * d) + fix.sigma_m * fix.sigma_m);
-      if (auto a = associate(file.landmark_distances_m, predicted, sigma, settings.magnet_gate_sigmas); a.distance_m) {
+      if (auto a = associate(plan.landmarks, predicted, sigma, settings.magnet_gate_sigmas); a.distance_m) {
         plan.assigned[i] = a.distance_m;
         placed_more = true;
       }

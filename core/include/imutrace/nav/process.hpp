@@ -66,8 +66,14 @@ struct ProcessOptions {
 /// Defaults, then the trial's noise file, then its "filter" object.
 [[nodiscard]] Expected<FilterSettings> settingsForTrial(const TrialFile& file);
 
+/// The landmarks a trial's reference run gives (TrialFile::reference_run): its magnet passes
+/// while it moves at its speed, placed at start + speed · (t − t₀), with t₀ from the base
+/// algorithm one alignment time into its motion.
+[[nodiscard]] Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file,
+                                                                  const FilterSettings& settings);
+
 /// Fails (with the reason) when the trial has no prior static phase to initialise from, or no
-/// motion after it.
+/// motion after it. With baseline_only the magnet passes are found but given no landmark.
 [[nodiscard]] Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file,
                                                    const FilterSettings& settings, const ProcessOptions& options = {});
 
