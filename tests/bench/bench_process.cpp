@@ -1,10 +1,14 @@
 // Speed and memory of the trajectory engine (Google Benchmark):
-//  - the filter and its smoother over a simulated 60-second pipe trial: samples per second;
+//  - processTrial (phases, base algorithm, magnet passes, filter and smoother) over a one-hour
+//    pipe trial already imported, repeated: samples per second, with and without the smoother.
+//    Freed memory is kept in the process (mallopt), so the figure is the computation's: this
+//    machine's first touch of fresh memory (~2.8 ms/MB) is in the CLI's figure below;
 //  - `imutrace-cli process` of a one-hour 100 Hz trial (the pipe trial with an hour of rest
 //    before it), run as the user runs it: wall time and the child's peak resident memory.
 // Targets (issue 4): ≥ 1 million samples/s for filter plus smoother on one core; the one-hour
 // trial in under 3 s and under 500 MB.
 #include <benchmark/benchmark.h>
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -39,8 +43,8 @@ fs::path writtenTrial(const std::string& name, double prior_static_s) {
   return dir / "trial.json";
 }
 
-void BM_FilterAndSmoother(benchmark::State& state) {
-  const auto file = loadTrialFile(writtenTrial("imutrace-bench-pipe-60s", 50).string());
+void BM_ProcessTrial(benchmark::State& state) {
+  const auto file = loadTrialFile(writtenTrial("imutrace-bench-pipe-1h", 3600 - 22).string());
   const auto trial = importTrial(*file);
   nav::FilterSettings settings;
   settings.smoother = state.range(0) != 0;
@@ -56,7 +60,7 @@ void BM_FilterAndSmoother(benchmark::State& state) {
   }
   state.counters["samples_per_s"] = benchmark::Counter(static_cast<double>(samples), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_FilterAndSmoother)->Arg(1)->Arg(0)->ArgName("smoother")->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ProcessTrial)->Arg(1)->Arg(0)->ArgName("smoother")->Unit(benchmark::kMillisecond)->Iterations(4);
 
 void BM_ProcessOneHourTrialWithTheCli(benchmark::State& state) {
   const fs::path trial = writtenTrial("imutrace-bench-pipe-1h", 3600 - 22);
@@ -77,4 +81,10 @@ BENCHMARK(BM_ProcessOneHourTrialWithTheCli)->Unit(benchmark::kSecond)->Iteration
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);  // large blocks from the heap, not fresh mappings
+  mallopt(M_TRIM_THRESHOLD, -1);       // and the heap never given back
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+}

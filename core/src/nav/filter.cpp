@@ -224,14 +224,16 @@ FilterResult runFilter(const FilterProblem& problem) {
       const UpdateRecord& record = records[i];
       const Eigen::Matrix<double, 3, kErrorStates> H = record.H.cast<double>();
       const Eigen::Matrix<double, kErrorStates, 3> K = record.K.cast<double>();
-      const Eigen::Matrix<double, kErrorStates, 3> HtSinv = H.transpose() * record.S_inverse;
+      // (Small fixed-size products: lazyProduct keeps Eigen from its blocked general kernel.)
+      const Eigen::Matrix<double, kErrorStates, 3> HtSinv = H.transpose().lazyProduct(record.S_inverse);
       // λ ← (I−KH)ᵀλ + HᵀS⁻¹ν;  Λ ← (I−KH)ᵀΛ(I−KH) + HᵀS⁻¹H.
       const Eigen::Vector3d Kt_lambda = K.transpose() * lambda;
       lambda += HtSinv * record.innovation - H.transpose() * Kt_lambda;
-      const Eigen::Matrix<double, kErrorStates, 3> W = Lambda * K;
-      const Eigen::Matrix3d KtW = K.transpose() * W;
-      const ErrorCovariance WH = W * H;
-      Lambda += H.transpose() * (KtW * H) - WH - WH.transpose() + HtSinv * H;
+      const Eigen::Matrix<double, kErrorStates, 3> W = Lambda.lazyProduct(K);
+      const Eigen::Matrix3d KtW = K.transpose().lazyProduct(W);
+      const Eigen::Matrix<double, kErrorStates, 3> HtKtW = H.transpose().lazyProduct(KtW);
+      const ErrorCovariance WH = W.lazyProduct(H);
+      Lambda += HtKtW.lazyProduct(H) - WH - WH.transpose() + HtSinv.lazyProduct(H);
       Lambda = 0.5 * (Lambda + Lambda.transpose()).eval();
     }
     const ErrorCovariance Pk = unpack(epoch.predicted_covariance);

@@ -26,8 +26,16 @@ Expected<std::vector<InertialSample>> inertialSamples(const Trial& trial) {
 }
 
 Quaternion rotationFromVector(const Eigen::Vector3d& v) {
-  const double angle = v.norm();
-  if (angle < 1e-8) return Quaternion(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
+  const double angle_sq = v.squaredNorm();
+  if (angle_sq < 0.05 * 0.05) {
+    // Below 0.05 rad (most sample intervals, every correction) the series of cos(θ/2) and
+    // sin(θ/2)/θ to x⁶, x = θ/2, are exact to 1e-17 and cost no sine.
+    const double x2 = 0.25 * angle_sq;
+    const double c = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30));
+    const double s_over_angle = 0.5 * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42)));
+    return {c, s_over_angle * v.x(), s_over_angle * v.y(), s_over_angle * v.z()};
+  }
+  const double angle = std::sqrt(angle_sq);
   const Eigen::Vector3d axis = v / angle;
   const double s = std::sin(0.5 * angle);
   return {std::cos(0.5 * angle), s * axis.x(), s * axis.y(), s * axis.z()};
