@@ -145,8 +145,8 @@ class TestFilter : public QObject {
     for (std::size_t i = 0; i < landmarks->size(); ++i)
       worst = std::max(worst, std::abs((*landmarks)[i] - run->magnet_distances_m[i]));
     qInfo("landmarks from the reference run: worst %.4f m from the magnets' positions", worst);
-    // The method's own limit: t₀ rests on one second of inertial integration (2.5 mm/s of velocity
-    // random walk over the ramp and the second before it).
+    // The method's own limit: t₀ rests on one second of inertial integration (the accelerometer's
+    // velocity random walk is 1.8 mm/s after a second).
     QVERIFY(worst < 0.008);
     const auto r = nav::processTrial(p->trial, p->file, *nav::settingsForTrial(p->file));
     QVERIFY(r.ok());

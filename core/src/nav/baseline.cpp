@@ -54,4 +54,13 @@ void turnHeading(Trajectory& t, double yaw) {
   }
 }
 
+Quaternion attitudeAt(const Trajectory& t, double time_s) {
+  const auto it = std::upper_bound(t.time_s.begin(), t.time_s.end(), time_s);
+  if (it == t.time_s.begin()) return t.states.front().q_global_imu;
+  if (it == t.time_s.end()) return t.states.back().q_global_imu;
+  const auto k = static_cast<std::size_t>(it - t.time_s.begin());
+  const double u = (time_s - t.time_s[k - 1]) / (t.time_s[k] - t.time_s[k - 1]);
+  return t.states[k - 1].q_global_imu.slerp(u, t.states[k].q_global_imu);
+}
+
 }  // namespace imutrace::nav

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
+#include "imutrace/nav/baseline.hpp"
 
 namespace imutrace::nav {
 
@@ -60,7 +63,6 @@ std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& t, const st
   std::vector<MagnetPeak> peaks;
   const std::size_t n = std::min(t.size(), field.size());
   if (n < 2) return peaks;
-  constexpr double kUniformSigma = 0.28867513459;  // 1/√12: σ of a uniform position in one interval
   const double period = (t[n - 1] - t[0]) / static_cast<double>(n - 1);
   for (std::size_t i = 0; i < n;) {
     if (field[i] <= threshold) {
@@ -74,7 +76,7 @@ std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& t, const st
       peak.samples = last - i + 1;
       peak.excess_T = field[top];
       peak.time_s = t[top];
-      peak.timing_sigma_s = kUniformSigma * period;
+      peak.timing_sigma_s = kWithinIntervalSigma * period;
       if (top > 0 && top + 1 < n) {
         const double y0 = field[top - 1], y1 = field[top], y2 = field[top + 1];
         const double curvature = y0 - 2 * y1 + y2;
@@ -88,6 +90,64 @@ std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& t, const st
     i = last + 1;
   }
   return peaks;
+}
+
+std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajectory& baseline, double rest_until_s) {
+  const auto q_at = [&](double t) { return attitudeAt(baseline, t); };
+  Eigen::Vector3d earth = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
+  std::size_t resting = 0;
+  for (; resting < mag.size() && mag.time_s[resting] <= rest_until_s; ++resting) {
+    earth += q_at(mag.time_s[resting]) * mag.vector3(resting);
+    mean += mag.vector3(resting);
+  }
+  if (resting < 2) return std::nullopt;
+  earth /= static_cast<double>(resting);
+  mean /= static_cast<double>(resting);
+  MagnetsField out;
+  out.field_T = magnetField(mag, q_at, earth);
+  double noise_sq = 0;
+  Eigen::Vector3d component_sq = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < resting; ++i) {
+    noise_sq += out.field_T[i] * out.field_T[i];
+    component_sq += (mag.vector3(i) - mean).cwiseAbs2();
+  }
+  out.threshold_T = std::max(10 * std::sqrt(noise_sq / static_cast<double>(resting)), 0.1 * earth.norm());
+  out.reading_noise_T = std::sqrt(component_sq.maxCoeff() / static_cast<double>(resting - 1));
+  return out;
+}
+
+bool magnetometerConfirmsStill(const SensorStream& mag, const MagnetsField& f, double from_s, double to_s) {
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY), high = -low;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < mag.size(); ++i) {
+    if (mag.time_s[i] < from_s || mag.time_s[i] > to_s) continue;
+    if (f.field_T[i] <= f.threshold_T) return false;
+    low = low.cwiseMin(mag.vector3(i));
+    high = high.cwiseMax(mag.vector3(i));
+    ++n;
+  }
+  constexpr std::size_t kMinSamples = 5;
+  return n >= kMinSamples && (high - low).maxCoeff() <= 8 * f.reading_noise_T;
+}
+
+Association associate(const std::vector<double>& landmarks, double predicted_m, double sigma_m, double gate) {
+  std::vector<double> by_distance = landmarks;
+  std::sort(by_distance.begin(), by_distance.end(),
+            [&](double a, double b) { return std::abs(a - predicted_m) < std::abs(b - predicted_m); });
+  std::ostringstream why;
+  if (by_distance.empty() || std::abs(by_distance[0] - predicted_m) > gate * sigma_m) {
+    why << "no landmark within " << gate << " σ (" << gate * sigma_m << " m) of the predicted " << predicted_m << " m";
+    return {std::nullopt, why.str()};
+  }
+  const auto z = [&](double d) { return (d - predicted_m) / sigma_m; };
+  constexpr double kLikelihoodRatio = 100;
+  if (by_distance.size() > 1 && std::abs(z(by_distance[1])) <= gate &&
+      z(by_distance[1]) * z(by_distance[1]) - z(by_distance[0]) * z(by_distance[0]) < 2 * std::log(kLikelihoodRatio)) {
+    why << "ambiguous: landmarks at " << by_distance[0] << " and " << by_distance[1] << " m both within " << gate
+        << " σ of the predicted " << predicted_m << " m";
+    return {std::nullopt, why.str()};
+  }
+  return {by_distance[0], ""};
 }
 
 }  // namespace imutrace::nav

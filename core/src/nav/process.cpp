@@ -11,8 +11,6 @@
 namespace imutrace::nav {
 namespace {
 
-constexpr double kUniformSigma = 0.28867513459;  // 1/√12
-
 /// Index of the sample nearest to time t.
 std::size_t nearestSample(const std::vector<InertialSample>& s, double t) {
   const auto it =
@@ -55,34 +53,6 @@ double freeFallStart(const std::vector<InertialSample>& s, double around_s, doub
 
 Estimate3 estimate3(const Eigen::Vector3d& value, const Eigen::Matrix3d& covariance) {
   return {value, covariance.diagonal().cwiseMax(0.0).cwiseSqrt(), covariance};
-}
-
-struct Association {
-  std::optional<double> distance_m;
-  std::string reason;  ///< why there is none
-};
-
-/// The landmark of a pass predicted at `predicted_m` along the path with σ `sigma_m` (its own
-/// included): the nearest, unless it lies beyond the gate, or a second one lies within the gate
-/// and is not at least a hundred times less likely than the nearest.
-Association associate(const std::vector<double>& landmarks, double predicted_m, double sigma_m, double gate) {
-  std::vector<double> by_distance = landmarks;
-  std::sort(by_distance.begin(), by_distance.end(),
-            [&](double a, double b) { return std::abs(a - predicted_m) < std::abs(b - predicted_m); });
-  std::ostringstream why;
-  if (by_distance.empty() || std::abs(by_distance[0] - predicted_m) > gate * sigma_m) {
-    why << "no landmark within " << gate << " σ (" << gate * sigma_m << " m) of the predicted " << predicted_m << " m";
-    return {std::nullopt, why.str()};
-  }
-  const auto z = [&](double d) { return (d - predicted_m) / sigma_m; };
-  constexpr double kLikelihoodRatio = 100;
-  if (by_distance.size() > 1 && std::abs(z(by_distance[1])) <= gate &&
-      z(by_distance[1]) * z(by_distance[1]) - z(by_distance[0]) * z(by_distance[0]) < 2 * std::log(kLikelihoodRatio)) {
-    why << "ambiguous: landmarks at " << by_distance[0] << " and " << by_distance[1] << " m both within " << gate
-        << " σ of the predicted " << predicted_m << " m";
-    return {std::nullopt, why.str()};
-  }
-  return {by_distance[0], ""};
 }
 
 /// Everything the measurements need, fixed before the filter runs.
@@ -178,7 +148,7 @@ class TrialObserver {
     const double dt = exit_time_s_ - s_[k].time_s;
     const double h = k + 1 < s_.size() ? s_[k + 1].time_s - s_[k].time_s : s_[k].time_s - s_[k - 1].time_s;
     const double speed = std::abs(d.dot(u.state().nav.v_global_mps));
-    const double sigma = std::hypot(settings_.exit_sigma_m, speed * kUniformSigma * h);
+    const double sigma = std::hypot(settings_.exit_sigma_m, speed * kWithinIntervalSigma * h);
     u.apply(alongPath(u.state(), d, dt, file_.path->length_m, sigma));
   }
 
@@ -194,67 +164,6 @@ class TrialObserver {
   double since_s_ = 0;
   double next_wall_s_ = -INFINITY;
 };
-
-/// The attitude of a trajectory at any time, between its samples by spherical interpolation.
-Quaternion attitudeAt(const Trajectory& t, double time_s) {
-  const auto it = std::upper_bound(t.time_s.begin(), t.time_s.end(), time_s);
-  if (it == t.time_s.begin()) return t.states.front().q_global_imu;
-  if (it == t.time_s.end()) return t.states.back().q_global_imu;
-  const auto k = static_cast<std::size_t>(it - t.time_s.begin());
-  const double u = (time_s - t.time_s[k - 1]) / (t.time_s[k] - t.time_s[k - 1]);
-  return t.states[k - 1].q_global_imu.slerp(u, t.states[k].q_global_imu);
-}
-
-/// The magnets' field along a trial, with the Earth's field (global frame) and the noise measured
-/// while the IMU rests before `rest_until_s`, the attitude from the base algorithm. The threshold
-/// is ten noise σ, or a tenth of the Earth's field if larger (calibration residuals turn with
-/// the IMU).
-struct MagnetsField {
-  std::vector<double> field_T;
-  double threshold_T = 0;
-  double reading_noise_T = 0;  ///< σ of one component of a reading at rest
-};
-
-std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajectory& baseline, double rest_until_s) {
-  const auto q_at = [&](double t) { return attitudeAt(baseline, t); };
-  Eigen::Vector3d earth = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
-  std::size_t resting = 0;
-  for (; resting < mag.size() && mag.time_s[resting] <= rest_until_s; ++resting) {
-    earth += q_at(mag.time_s[resting]) * mag.vector3(resting);
-    mean += mag.vector3(resting);
-  }
-  if (resting < 2) return std::nullopt;
-  earth /= static_cast<double>(resting);
-  mean /= static_cast<double>(resting);
-  MagnetsField out;
-  out.field_T = magnetField(mag, q_at, earth);
-  double noise_sq = 0;
-  Eigen::Vector3d component_sq = Eigen::Vector3d::Zero();
-  for (std::size_t i = 0; i < resting; ++i) {
-    noise_sq += out.field_T[i] * out.field_T[i];
-    component_sq += (mag.vector3(i) - mean).cwiseAbs2();
-  }
-  out.threshold_T = std::max(10 * std::sqrt(noise_sq / static_cast<double>(resting)), 0.1 * earth.norm());
-  out.reading_noise_T = std::sqrt(component_sq.maxCoeff() / static_cast<double>(resting - 1));
-  return out;
-}
-
-/// Whether the IMU stands still over [from, to] by the magnetometer: near a magnet (its field
-/// above the threshold) moving would change the reading, so a reading that stays within its
-/// noise there tells a stop from a steady cruise, which the inertial sensors cannot.
-bool magnetometerConfirmsStill(const SensorStream& mag, const MagnetsField& f, double from_s, double to_s) {
-  Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY), high = -low;
-  std::size_t n = 0;
-  for (std::size_t i = 0; i < mag.size(); ++i) {
-    if (mag.time_s[i] < from_s || mag.time_s[i] > to_s) continue;
-    if (f.field_T[i] <= f.threshold_T) return false;
-    low = low.cwiseMin(mag.vector3(i));
-    high = high.cwiseMax(mag.vector3(i));
-    ++n;
-  }
-  constexpr std::size_t kMinSamples = 5;
-  return n >= kMinSamples && (high - low).maxCoeff() <= 8 * f.reading_noise_T;
-}
 
 Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const FilterResult& r, double gravity) {
   Trajectory t;
@@ -287,21 +196,25 @@ Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const
   reference_file->path = file.path;  // the same rig
   reference_file->landmark_distances_m.clear();
   reference_file->reference_run.reset();
-  ProcessOptions options;
-  options.baseline_only = true;
-  const auto r = processTrial(*reference, *reference_file, settings, options);
+  // The run's own estimate, without landmarks (its rests, the path's wall or tolerance).
+  const auto r = processTrial(*reference, *reference_file, settings);
   if (!r) return Diagnostic{where, 0, "the reference run cannot be processed: " + r.error().message};
-  // t₀: when a motion at the run's speed from its start would have begun, from the base
-  // algorithm's distance one alignment time into the motion (the ramp up to speed over by then).
-  const Trajectory& b = r->baseline;
-  const double t_start = b.time_s[r->motion_start_sample];
-  const auto at = std::lower_bound(b.time_s.begin(), b.time_s.end(), t_start + settings.yaw_alignment_s);
-  const auto k = static_cast<std::size_t>(std::min(at - b.time_s.begin(), static_cast<std::ptrdiff_t>(b.size()) - 1));
-  const double t0 = b.time_s[k] - file.path->direction_global.dot(b.states[k].p_global_m) / run.speed_mps;
-  const double end_s = b.time_s[r->final_sample] - settings.yaw_alignment_s;  // the stop left out
+  // t₀: when a motion at the run's speed from its start would have begun, from its distance one
+  // alignment time into the motion (the ramp up to speed over by then).
+  const Trajectory& e = *r->estimate;
+  const Eigen::Vector3d& d = file.path->direction_global;
+  const double t_start = e.time_s[r->motion_start_sample];
+  const auto sampleAt = [&](double t) {
+    const auto at = std::lower_bound(e.time_s.begin(), e.time_s.end(), t);
+    return static_cast<std::size_t>(std::min(at - e.time_s.begin(), static_cast<std::ptrdiff_t>(e.size()) - 1));
+  };
+  const std::size_t k = sampleAt(t_start + settings.yaw_alignment_s);
+  const double t0 = e.time_s[k] - d.dot(e.states[k].p_global_m) / run.speed_mps;
   std::vector<double> distances;
   for (const LandmarkFix& f : r->landmarks) {
-    if (f.peak.time_s > t_start && f.peak.time_s < end_s)
+    // Only passes at the run's speed (within a tenth): not those of its ramps or its stop.
+    const double speed = d.dot(e.states[sampleAt(f.peak.time_s)].v_global_mps);
+    if (f.peak.time_s > t_start && std::abs(speed - run.speed_mps) < 0.1 * run.speed_mps)
       distances.push_back(run.start_m + run.speed_mps * (f.peak.time_s - t0));
   }
   if (distances.empty()) return Diagnostic{where, 0, "the reference run shows no magnet pass at its constant speed"};

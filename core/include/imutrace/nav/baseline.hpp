@@ -41,6 +41,9 @@ struct Trajectory {
 [[nodiscard]] std::optional<double> headingCorrection(const Trajectory& trajectory, std::size_t from, std::size_t to,
                                                       const Eigen::Vector3d& direction_global);
 
+/// The attitude of a trajectory at any time, between its samples by spherical interpolation.
+[[nodiscard]] Quaternion attitudeAt(const Trajectory& trajectory, double time_s);
+
 /// Turns a trajectory about the global Z axis through the origin.
 void turnHeading(Trajectory& trajectory, double yaw_rad);
 

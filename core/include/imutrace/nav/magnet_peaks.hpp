@@ -15,12 +15,18 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "imutrace/conventions.hpp"
+#include "imutrace/nav/baseline.hpp"
 #include "imutrace/stream.hpp"
 
 namespace imutrace::nav {
+
+/// σ of an instant known only to lie within one sample interval, in intervals: 1/√12.
+inline constexpr double kWithinIntervalSigma = 0.28867513459;
 
 struct MagnetPeak {
   double time_s = 0;          ///< trial time of the peak
@@ -37,5 +43,35 @@ struct MagnetPeak {
 /// The passes: runs of `field_T` above `threshold_T`.
 [[nodiscard]] std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& time_s,
                                                         const std::vector<double>& field_T, double threshold_T);
+
+/// The magnets' field along a trial, with the Earth's field (global frame) and the noise measured
+/// while the IMU rests before `rest_until_s`, the attitude from `attitude` (the base algorithm).
+/// The threshold is ten noise σ, or a tenth of the Earth's field if larger (calibration residuals
+/// turn with the IMU).
+struct MagnetsField {
+  std::vector<double> field_T;  ///< per magnetometer sample
+  double threshold_T = 0;
+  double reading_noise_T = 0;  ///< σ of one component of a reading at rest
+};
+[[nodiscard]] std::optional<MagnetsField> magnetsField(const SensorStream& magnetometer, const Trajectory& attitude,
+                                                       double rest_until_s);
+
+/// Whether the IMU stands still over [from, to] by the magnetometer: near a magnet (its field
+/// above the threshold) moving would change the reading, so a reading that stays within its
+/// noise there tells a stop from a steady cruise, which the inertial sensors cannot.
+[[nodiscard]] bool magnetometerConfirmsStill(const SensorStream& magnetometer, const MagnetsField& field, double from_s,
+                                             double to_s);
+
+/// The landmark given to a pass, or why there is none.
+struct Association {
+  std::optional<double> distance_m;
+  std::string reason;
+};
+
+/// The landmark of a pass predicted at `predicted_m` along the path with σ `sigma_m` (its own
+/// included): the nearest, unless it lies beyond `gate` σ, or a second one lies within the gate
+/// and is not at least a hundred times less likely than the nearest.
+[[nodiscard]] Association associate(const std::vector<double>& landmarks_m, double predicted_m, double sigma_m,
+                                    double gate);
 
 }  // namespace imutrace::nav

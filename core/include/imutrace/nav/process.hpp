@@ -67,8 +67,8 @@ struct ProcessOptions {
 [[nodiscard]] Expected<FilterSettings> settingsForTrial(const TrialFile& file);
 
 /// The landmarks a trial's reference run gives (TrialFile::reference_run): its magnet passes
-/// while it moves at its speed, placed at start + speed · (t − t₀), with t₀ from the base
-/// algorithm one alignment time into its motion.
+/// while it moves at its speed (within a tenth), placed at start + speed · (t − t₀), with t₀
+/// from its own estimate (without landmarks) one alignment time into its motion.
 [[nodiscard]] Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file,
                                                                   const FilterSettings& settings);
 
