@@ -35,6 +35,10 @@ target_compile_definitions(test_cli PRIVATE IMUTRACE_CLI="$<TARGET_FILE:imutrace
 add_dependencies(test_cli imutrace-cli)
 if(TARGET imutrace_ui)
   imutrace_add_test(test_main_window SOURCES ui/test_main_window.cpp LIBS imutrace::ui LABELS "ui")
+  imutrace_add_test(test_trajectory_scene SOURCES ui/test_trajectory_scene.cpp LIBS imutrace::ui Qt6::Gui ${VTK_LIBRARIES}
+                    LABELS "ui")
+  # VTK renders with GLX: the X server of the session (xvfb-run in CI), not Qt's offscreen platform.
+  set_tests_properties(test_trajectory_scene PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb")
   # The real window on the platform of the session (xcb under xvfb-run in CI).
   add_test(NAME gui_starts_renders_and_exits COMMAND ${CMAKE_COMMAND}
            -DGUI=$<TARGET_FILE:imutrace> -DTRIAL=${PROJECT_SOURCE_DIR}/resources/samples/classyglass-sit-to-stand/trial.json

@@ -1,0 +1,243 @@
+#include "imutrace/ui/trajectory_scene.hpp"
+
+#include <vtkActor.h>
+#include <vtkCamera.h>
+#include <vtkCellArray.h>
+#include <vtkCubeAxesActor.h>
+#include <vtkCylinderSource.h>
+#include <vtkDoubleArray.h>
+#include <vtkLookupTable.h>
+#include <vtkNew.h>
+#include <vtkPNGWriter.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkScalarBarActor.h>
+#include <vtkSphereSource.h>
+#include <vtkTextProperty.h>
+#include <vtkTransform.h>
+#include <vtkTransformPolyDataFilter.h>
+#include <vtkTubeFilter.h>
+#include <vtkWindowToImageFilter.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+
+namespace imutrace::ui {
+namespace {
+
+/// A tube filter is slow past ~10,000 points: the drawn trajectory keeps at most this many.
+constexpr std::size_t kTubePoints = 4000;
+
+vtkSmartPointer<vtkPolyData> polyline(const nav::Trajectory& t, std::size_t from, std::size_t to, bool with_speed) {
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  auto speed = vtkSmartPointer<vtkDoubleArray>::New();
+  speed->SetName("speed_mps");
+  const std::size_t step = std::max<std::size_t>(1, (to - from) / kTubePoints);
+  vtkNew<vtkCellArray> lines;
+  std::vector<vtkIdType> ids;
+  for (std::size_t k = from; k <= to; k += step) {
+    const Eigen::Vector3d& p = t.states[k].p_global_m;
+    ids.push_back(points->InsertNextPoint(p.x(), p.y(), p.z()));
+    speed->InsertNextValue(t.states[k].v_global_mps.norm());
+  }
+  lines->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+  auto data = vtkSmartPointer<vtkPolyData>::New();
+  data->SetPoints(points);
+  data->SetLines(lines);
+  if (with_speed) data->GetPointData()->SetScalars(speed);
+  return data;
+}
+
+vtkSmartPointer<vtkActor> marker(const Eigen::Vector3d& at, double radius, double r, double g, double b) {
+  vtkNew<vtkSphereSource> sphere;
+  sphere->SetCenter(at.x(), at.y(), at.z());
+  sphere->SetRadius(radius);
+  sphere->SetThetaResolution(24);
+  sphere->SetPhiResolution(16);
+  vtkNew<vtkPolyDataMapper> mapper;
+  mapper->SetInputConnection(sphere->GetOutputPort());
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  actor->GetProperty()->SetColor(r, g, b);
+  return actor;
+}
+
+}  // namespace
+
+struct TrajectoryScene::Pipeline {
+  vtkNew<vtkRenderer> renderer;
+  double bounds[6] = {-1, 1, -1, 1, -1, 1};
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+};
+
+TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
+  p_->renderer->SetBackground(1, 1, 1);
+}
+
+TrajectoryScene::~TrajectoryScene() = default;
+
+vtkRenderer* TrajectoryScene::renderer() const {
+  return p_->renderer;
+}
+
+void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file) {
+  vtkRenderer* ren = p_->renderer;
+  ren->RemoveAllViewProps();
+  const nav::Trajectory& shown = result.estimate ? *result.estimate : result.baseline;
+  const std::size_t from = result.motion_start_sample > 50 ? result.motion_start_sample - 50 : 0;
+  const std::size_t to = result.final_sample;
+
+  // The trajectory, a tube coloured by speed, and its colour bar.
+  const auto line = polyline(shown, from, to, true);
+  vtkNew<vtkTubeFilter> tube;
+  tube->SetInputData(line);
+  const double pipe_radius = file.path && file.path->inner_diameter_m > 0 ? 0.5 * file.path->inner_diameter_m : 0.01;
+  tube->SetRadius(0.15 * pipe_radius);
+  tube->SetNumberOfSides(12);
+  double speed_range[2];
+  line->GetPointData()->GetScalars()->GetRange(speed_range);
+  vtkNew<vtkLookupTable> colours;
+  colours->SetHueRange(0.667, 0.0);  // blue (slow) to red (fast)
+  colours->SetTableRange(speed_range);
+  colours->Build();
+  vtkNew<vtkPolyDataMapper> tube_mapper;
+  tube_mapper->SetInputConnection(tube->GetOutputPort());
+  tube_mapper->SetLookupTable(colours);
+  tube_mapper->SetScalarRange(speed_range);
+  vtkNew<vtkActor> trajectory;
+  trajectory->SetMapper(tube_mapper);
+  ren->AddActor(trajectory);
+  vtkNew<vtkScalarBarActor> bar;
+  bar->SetLookupTable(colours);
+  bar->SetTitle("speed (m/s)");
+  bar->SetNumberOfLabels(5);
+  bar->GetTitleTextProperty()->SetColor(0, 0, 0);
+  bar->GetLabelTextProperty()->SetColor(0, 0, 0);
+  bar->SetMaximumWidthInPixels(80);
+  bar->SetPosition(0.90, 0.15);
+  bar->SetWidth(0.08);
+  bar->SetHeight(0.7);
+  bar->SetLabelFormat("%.1f");
+  bar->UnconstrainedFontSizeOn();
+  bar->GetTitleTextProperty()->SetFontSize(14);
+  bar->GetLabelTextProperty()->SetFontSize(12);
+  ren->AddViewProp(bar);
+
+  // The base algorithm, faint, for comparison.
+  if (result.estimate) {
+    vtkNew<vtkPolyDataMapper> base_mapper;
+    base_mapper->SetInputData(polyline(result.baseline, from, to, false));
+    vtkNew<vtkActor> base;
+    base->SetMapper(base_mapper);
+    base->GetProperty()->SetColor(0.55, 0.55, 0.55);
+    base->GetProperty()->SetOpacity(0.5);
+    ren->AddActor(base);
+  }
+
+  // The path: a translucent pipe of its inner diameter, or a thin rod for a rail.
+  Eigen::AlignedBox3d box;
+  for (std::size_t k = from; k <= to; ++k) box.extend(shown.states[k].p_global_m);
+  if (file.path) {
+    const PathSpec& path = *file.path;
+    p_->direction = path.direction_global;
+    vtkNew<vtkCylinderSource> cylinder;  // along Y, centred on the origin
+    cylinder->SetRadius(path.inner_diameter_m > 0 ? pipe_radius : 0.002);
+    cylinder->SetHeight(path.length_m);
+    cylinder->SetResolution(48);
+    cylinder->CappingOff();
+    const Eigen::Quaterniond turn = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitY(), path.direction_global);
+    const Eigen::AngleAxisd axis_angle(turn);
+    vtkNew<vtkTransform> place;
+    const Eigen::Vector3d centre = 0.5 * path.length_m * path.direction_global;
+    place->Translate(centre.x(), centre.y(), centre.z());
+    place->RotateWXYZ(axis_angle.angle() * 180 / kPi, axis_angle.axis().x(), axis_angle.axis().y(),
+                      axis_angle.axis().z());
+    vtkNew<vtkTransformPolyDataFilter> placed;
+    placed->SetInputConnection(cylinder->GetOutputPort());
+    placed->SetTransform(place);
+    vtkNew<vtkPolyDataMapper> pipe_mapper;
+    pipe_mapper->SetInputConnection(placed->GetOutputPort());
+    vtkNew<vtkActor> pipe;
+    pipe->SetMapper(pipe_mapper);
+    pipe->GetProperty()->SetColor(0.55, 0.75, 0.95);
+    pipe->GetProperty()->SetOpacity(path.inner_diameter_m > 0 ? 0.25 : 0.6);
+    ren->AddActor(pipe);
+    box.extend(Eigen::Vector3d::Zero());
+    box.extend(path.length_m * path.direction_global);
+    // Magnets, just below the path.
+    for (const double d : file.landmark_distances_m) {
+      ren->AddActor(
+          marker(d * path.direction_global - Eigen::Vector3d(0, 0, pipe_radius + 0.004), 0.003, 0.6, 0.1, 0.1));
+    }
+  }
+  const double size = 0.25 * pipe_radius + 0.004;
+  ren->AddActor(marker(shown.states[result.motion_start_sample].p_global_m, size, 0.1, 0.6, 0.2));
+  if (result.exit_sample) ren->AddActor(marker(shown.states[*result.exit_sample].p_global_m, size, 0.95, 0.55, 0.1));
+  ren->AddActor(marker(shown.states[to].p_global_m, size, 0.1, 0.1, 0.1));
+
+  // Axes in metres around it all.
+  const Eigen::Vector3d low = box.min(), high = box.max();
+  p_->bounds[0] = low.x(), p_->bounds[1] = high.x(), p_->bounds[2] = low.y(), p_->bounds[3] = high.y();
+  p_->bounds[4] = low.z(), p_->bounds[5] = high.z();
+  vtkNew<vtkCubeAxesActor> axes;
+  axes->SetBounds(p_->bounds);
+  axes->SetCamera(ren->GetActiveCamera());
+  axes->SetXTitle("X (m)");
+  axes->SetYTitle("Y (m)");
+  axes->SetZTitle("Z (m)");
+  for (int i = 0; i < 3; ++i) {
+    axes->GetTitleTextProperty(i)->SetColor(0, 0, 0);
+    axes->GetLabelTextProperty(i)->SetColor(0, 0, 0);
+  }
+  axes->GetXAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
+  axes->GetYAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
+  axes->GetZAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
+  axes->SetFlyModeToOuterEdges();
+  axes->SetXLabelFormat("%.2f");
+  axes->SetYLabelFormat("%.2f");
+  axes->SetZLabelFormat("%.2f");
+  axes->SetLabelOffset(12);
+  ren->AddActor(axes);
+  viewFromSide();
+}
+
+void TrajectoryScene::viewFromSide() {
+  vtkCamera* camera = p_->renderer->GetActiveCamera();
+  const double* b = p_->bounds;
+  const Eigen::Vector3d centre(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+  // Perpendicular to the path, horizontal, a little from above.
+  Eigen::Vector3d side = p_->direction.cross(Eigen::Vector3d::UnitZ());
+  if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitX();
+  side.normalize();
+  const Eigen::Vector3d eye = centre + side + Eigen::Vector3d(0, 0, 0.5);  // the path runs left to right
+  camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
+  camera->SetPosition(eye.x(), eye.y(), eye.z());
+  camera->SetViewUp(0, 0, 1);
+  p_->renderer->ResetCamera(p_->bounds);
+  camera->Zoom(1.1);
+}
+
+QString TrajectoryScene::renderToPng(const QString& path, int width, int height) const {
+  vtkNew<vtkRenderWindow> window;
+  window->SetShowWindow(false);
+  window->SetMultiSamples(0);
+  window->SetSize(width, height);
+  window->AddRenderer(p_->renderer);
+  window->Render();
+  vtkNew<vtkWindowToImageFilter> grab;
+  grab->SetInput(window);
+  grab->Update();
+  vtkNew<vtkPNGWriter> writer;
+  writer->SetFileName(path.toLocal8Bit().constData());
+  writer->SetInputConnection(grab->GetOutputPort());
+  writer->Write();
+  window->RemoveRenderer(p_->renderer);
+  return writer->GetErrorCode() == 0 ? QString() : QString("cannot write %1").arg(path);
+}
+
+}  // namespace imutrace::ui
