@@ -196,7 +196,6 @@ FilterResult runFilter(const FilterProblem& problem) {
   const auto& epochs = forward.epochs();
   const auto& records = forward.records();
   result.updates = records.size();
-  result.epochs = epochs.size();
   if (!problem.smooth) {
     filteredResult(forward, result);
     return result;

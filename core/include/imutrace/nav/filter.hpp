@@ -91,7 +91,6 @@ struct FilterResult {
   std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²
   std::vector<ErrorCovariance> full_covariance;      ///< at FilterProblem::full_covariance_at, same order
   std::size_t updates = 0;
-  std::size_t epochs = 0;  ///< covariance propagations
 };
 
 [[nodiscard]] FilterResult runFilter(const FilterProblem& problem);
