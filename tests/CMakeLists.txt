@@ -39,6 +39,8 @@ if(TARGET imutrace_ui)
                     LABELS "ui")
   # VTK renders with GLX: the X server of the session (xvfb-run in CI), not Qt's offscreen platform.
   set_tests_properties(test_trajectory_scene PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+  imutrace_add_test(test_vtk_view SOURCES ui/test_vtk_view.cpp LIBS imutrace::ui LABELS "ui")
+  set_tests_properties(test_vtk_view PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
   # The real window on the platform of the session (xcb under xvfb-run in CI).
   add_test(NAME gui_starts_renders_and_exits COMMAND ${CMAKE_COMMAND}
            -DGUI=$<TARGET_FILE:imutrace> -DTRIAL=${PROJECT_SOURCE_DIR}/resources/samples/classyglass-sit-to-stand/trial.json

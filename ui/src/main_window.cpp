@@ -3,9 +3,11 @@
 #include <QApplication>
 #include <QCloseEvent>
 #include <QComboBox>
+#include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
+#include <QGuiApplication>
 #include <QHeaderView>
 #include <QLabel>
 #include <QListWidget>
@@ -19,9 +21,13 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "imutrace/nav/process.hpp"
 #include "imutrace/session.hpp"
 #include "imutrace/timing_report.hpp"
+#include "imutrace/trial_file.hpp"
 #include "imutrace/ui/stream_health_model.hpp"
+#include "imutrace/ui/trajectory_scene.hpp"
+#include "imutrace/ui/vtk_view.hpp"
 
 namespace imutrace::ui {
 
@@ -53,12 +59,25 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), health_model_(new
   setCentralWidget(central);
   connect(trial_choice_, qOverload<int>(&QComboBox::currentIndexChanged), this, &MainWindow::showTrial);
 
+  if (QGuiApplication::platformName() != "offscreen") {
+    scene_ = std::make_unique<TrajectoryScene>();
+    auto* dock = new QDockWidget("3D", this);
+    dock->setObjectName("3d");
+    view_ = new VtkView(dock);
+    view_->setRenderer(scene_->renderer());
+    dock->setWidget(view_);
+    addDockWidget(Qt::BottomDockWidgetArea, dock);
+    resizeDocks({dock}, {420}, Qt::Vertical);
+  }
   buildMenus();
   statusBar()->showMessage("Ready");
   restoreGeometry(QSettings().value("main_window/geometry").toByteArray());
 }
 
-MainWindow::~MainWindow() = default;
+MainWindow::~MainWindow() {
+  // The view goes before the scene whose renderer it shows.
+  delete view_;
+}
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
@@ -107,7 +126,27 @@ QString MainWindow::openInputs(const QStringList& paths) {
                                .arg(paths.join(", "))
                                .arg(trials_.size())
                                .arg(trials_.size() == 1 ? "" : "s"));
+  if (paths.size() == 1 && paths.front().endsWith(".json")) showTrajectory(paths.front());
   return {};
+}
+
+void MainWindow::showTrajectory(const QString& trial_file) {
+  if (view_ == nullptr || trials_.empty()) return;
+  const auto file = loadTrialFile(trial_file.toStdString());
+  auto settings = file ? nav::settingsForTrial(*file) : Expected<nav::FilterSettings>(file.error());
+  if (!settings) {
+    statusBar()->showMessage(QString::fromStdString(settings.error().str()));
+    return;
+  }
+  QApplication::setOverrideCursor(Qt::WaitCursor);
+  const auto result = nav::processTrial(trials_.front(), *file, *settings);
+  QApplication::restoreOverrideCursor();
+  if (!result) {
+    statusBar()->showMessage("No trajectory: " + QString::fromStdString(result.error().message));
+    return;
+  }
+  scene_->show(*result, *file);
+  view_->update();
 }
 
 int MainWindow::currentTrial() const {

@@ -1,9 +1,11 @@
 #pragma once
 // The workbench's main window. For now: open a trial (a trial file, MetaBase files or folders,
-// CSV files; from the menu or dropped on the window) and review its streams and timing health.
+// CSV files; from the menu or dropped on the window), review its streams and timing health, and
+// for a trial file see its processed trajectory in 3D.
 
 #include <QMainWindow>
 #include <QStringList>
+#include <memory>
 #include <vector>
 
 #include "imutrace/trial.hpp"
@@ -16,6 +18,8 @@ class QTableView;
 namespace imutrace::ui {
 
 class StreamHealthModel;
+class TrajectoryScene;
+class VtkView;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -41,6 +45,8 @@ class MainWindow : public QMainWindow {
   void buildMenus();
   void showTrial(int index);
   void openWithDialog(bool folder);
+  /// Processes a trial file's trial and shows its trajectory in the 3D view.
+  void showTrajectory(const QString& trial_file);
 
   std::vector<Trial> trials_;
   QComboBox* trial_choice_ = nullptr;
@@ -48,6 +54,8 @@ class MainWindow : public QMainWindow {
   QTableView* health_view_ = nullptr;
   StreamHealthModel* health_model_ = nullptr;
   QListWidget* warning_list_ = nullptr;
+  std::unique_ptr<TrajectoryScene> scene_;
+  VtkView* view_ = nullptr;  ///< none on Qt's offscreen platform, which cannot show OpenGL widgets
 };
 
 }  // namespace imutrace::ui

@@ -1,0 +1,83 @@
+// The Qt 6 host of a VTK scene, on a real X server (xvfb-run in CI; Qt's offscreen platform cannot
+// show OpenGL widgets): it draws the scene into the widget, turns the camera with the mouse,
+// survives being re-parented (a new context) and being destroyed.
+#include <QApplication>
+#include <QImage>
+#include <QMainWindow>
+#include <QMouseEvent>
+#include <QSurfaceFormat>
+#include <QTest>
+
+#include "imutrace/ui/trajectory_scene.hpp"
+#include "imutrace/ui/vtk_view.hpp"
+
+using namespace imutrace;
+
+namespace {
+
+int drawnPixels(const QImage& image) {
+  int drawn = 0;
+  for (int y = 0; y < image.height(); ++y) {
+    for (int x = 0; x < image.width(); ++x) drawn += image.pixelColor(x, y).lightness() < 245 ? 1 : 0;
+  }
+  return drawn;
+}
+
+}  // namespace
+
+class TestVtkView : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() {
+    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
+    const auto trial = importTrial(*file);
+    const auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
+    QVERIFY(result.ok());
+    scene_.show(*result, *file);
+  }
+
+  void drawsTurnsAndSurvivesANewContext() {
+    auto* view = new ui::VtkView;
+    view->setRenderer(scene_.renderer());
+    view->resize(640, 400);
+    view->show();
+    QVERIFY(QTest::qWaitForWindowExposed(view));
+    const QImage first = view->grabFramebuffer();
+    QVERIFY2(drawnPixels(first) > 640 * 400 / 100, "the scene is not in the widget");
+    QCOMPARE(first.pixelColor(5, 5).alpha(), 255);  // alpha cleared to opaque
+    // A drag with the left button turns the camera: the picture changes.
+    QTest::mousePress(view, Qt::LeftButton, {}, QPoint(320, 200));
+    for (int x = 330; x <= 420; x += 10) {
+      QMouseEvent move(QEvent::MouseMove, QPointF(x, 230), view->mapToGlobal(QPointF(x, 230)), Qt::NoButton,
+                       Qt::LeftButton, Qt::NoModifier);
+      QApplication::sendEvent(view, &move);
+    }
+    QTest::mouseRelease(view, Qt::LeftButton, {}, QPoint(420, 230));
+    const QImage turned = view->grabFramebuffer();
+    QVERIFY(turned != first);
+    // Re-parenting destroys the context and makes a new one.
+    QMainWindow host;
+    host.setCentralWidget(view);
+    host.resize(700, 450);
+    host.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&host));
+    QVERIFY(drawnPixels(view->grabFramebuffer()) > 640 * 400 / 100);
+  }  // host and view destroyed here, the view's VTK resources released with its context
+
+ private:
+  ui::TrajectoryScene scene_;
+};
+
+int main(int argc, char** argv) {
+  // VTK's OpenGL2 backend needs a 3.2 core profile, set before the application.
+  QSurfaceFormat format;
+  format.setVersion(3, 2);
+  format.setProfile(QSurfaceFormat::CoreProfile);
+  format.setDepthBufferSize(24);
+  QSurfaceFormat::setDefaultFormat(format);
+  QApplication app(argc, argv);
+  TestVtkView test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_vtk_view.moc"

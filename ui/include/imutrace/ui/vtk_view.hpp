@@ -1,0 +1,44 @@
+#pragma once
+// The thin Qt 6 host of a VTK scene: a QOpenGLWidget that drives a vtkGenericOpenGLRenderWindow
+// in its own context (Debian's VTK Qt module is built for Qt 5), with the mouse and wheel
+// forwarded to a trackball-camera interactor. The design of VTK 9.1's QVTKOpenGLNativeWidget:
+// VTK renders into its own framebuffer, which paintGL blits into the widget's.
+
+#include <vtkSmartPointer.h>
+#include <QOpenGLWidget>
+
+class vtkGenericOpenGLRenderWindow;
+class vtkGenericRenderWindowInteractor;
+class vtkRenderer;
+
+namespace imutrace::ui {
+
+class VtkView : public QOpenGLWidget {
+  Q_OBJECT
+ public:
+  explicit VtkView(QWidget* parent = nullptr);
+  ~VtkView() override;
+
+  /// Shows `renderer` (owned by its scene) instead of the current one.
+  void setRenderer(vtkRenderer* renderer);
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int width, int height) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* event) override;
+  void mouseReleaseEvent(QMouseEvent* event) override;
+  void mouseMoveEvent(QMouseEvent* event) override;
+  void wheelEvent(QWheelEvent* event) override;
+
+ private:
+  /// Releases VTK's graphics resources while the context still exists.
+  void releaseGraphics();
+  void forwardMouse(QMouseEvent* event, unsigned long vtk_event);
+
+  vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
+  vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
+  vtkRenderer* renderer_ = nullptr;
+};
+
+}  // namespace imutrace::ui

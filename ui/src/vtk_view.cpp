@@ -1,0 +1,178 @@
+#include "imutrace/ui/vtk_view.hpp"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkGenericOpenGLRenderWindow.h>
+#include <vtkGenericRenderWindowInteractor.h>
+#include <vtkInteractorStyleTrackballCamera.h>
+#include <vtkNew.h>
+#include <vtkOpenGLState.h>
+#include <vtkRenderer.h>
+#include <QMouseEvent>
+#include <QOpenGLContext>
+#include <QWheelEvent>
+
+namespace imutrace::ui {
+namespace {
+
+/// VTK asks through events whether its context is current, to make it current, and what it
+/// supports; the answers come from the widget's context.
+void answerWindow(vtkObject*, unsigned long event, void* client, void* call_data) {
+  auto* view = static_cast<VtkView*>(client);
+  QOpenGLContext* context = view->context();
+  switch (event) {
+    case vtkCommand::WindowMakeCurrentEvent:
+      // The context's own makeCurrent: QOpenGLWidget::makeCurrent would rebind Qt's framebuffer
+      // behind VTK's state cache.
+      if (context != nullptr && QOpenGLContext::currentContext() != context) context->makeCurrent(context->surface());
+      break;
+    case vtkCommand::WindowIsCurrentEvent:
+      *static_cast<bool*>(call_data) = context != nullptr && QOpenGLContext::currentContext() == context;
+      break;
+    case vtkCommand::WindowSupportsOpenGLEvent:
+    case vtkCommand::WindowIsDirectEvent:
+      *static_cast<int*>(call_data) = 1;
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace
+
+VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent) {
+  window_ = vtkSmartPointer<vtkGenericOpenGLRenderWindow>::New();
+  window_->SetOwnContext(false);
+  window_->SetMultiSamples(0);  // ~4× faster under Mesa's llvmpipe
+  window_->SetFrameBlitModeToNoBlit();
+  window_->SetReadyForRendering(false);
+  vtkNew<vtkCallbackCommand> answer;
+  answer->SetCallback(answerWindow);
+  answer->SetClientData(this);
+  for (const unsigned long event : {vtkCommand::WindowMakeCurrentEvent, vtkCommand::WindowIsCurrentEvent,
+                                    vtkCommand::WindowSupportsOpenGLEvent, vtkCommand::WindowIsDirectEvent}) {
+    window_->AddObserver(event, answer);
+  }
+  interactor_ = vtkSmartPointer<vtkGenericRenderWindowInteractor>::New();
+  interactor_->SetRenderWindow(window_);
+  vtkNew<vtkInteractorStyleTrackballCamera> style;
+  interactor_->SetInteractorStyle(style);
+  interactor_->EnableRenderOff();  // the widget renders, in paintGL
+  vtkNew<vtkCallbackCommand> repaint;
+  repaint->SetCallback([](vtkObject*, unsigned long, void* client, void*) { static_cast<VtkView*>(client)->update(); });
+  repaint->SetClientData(this);
+  interactor_->AddObserver(vtkCommand::RenderEvent, repaint);
+  interactor_->Initialize();
+  setMouseTracking(false);
+  setMinimumSize(200, 150);
+}
+
+VtkView::~VtkView() {
+  makeCurrent();
+  releaseGraphics();
+  doneCurrent();
+  window_->RemoveAllObservers();
+  interactor_->RemoveAllObservers();
+}
+
+void VtkView::setRenderer(vtkRenderer* renderer) {
+  if (renderer_ != nullptr) window_->RemoveRenderer(renderer_);
+  renderer_ = renderer;
+  if (renderer_ != nullptr) window_->AddRenderer(renderer_);
+  update();
+}
+
+void VtkView::releaseGraphics() {
+  if (context() == nullptr) return;
+  disconnect(context(), &QOpenGLContext::aboutToBeDestroyed, this, nullptr);
+  window_->Finalize();
+  window_->SetReadyForRendering(false);
+}
+
+void VtkView::initializeGL() {
+  // Re-parenting a QOpenGLWidget destroys its context and makes a new one: this runs again.
+  connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, [this] {
+    makeCurrent();
+    releaseGraphics();
+    doneCurrent();
+  });
+  window_->SetReadyForRendering(true);
+  window_->OpenGLInitContext();
+}
+
+void VtkView::resizeGL(int width, int height) {
+  const double ratio = devicePixelRatioF();
+  const int w = static_cast<int>(width * ratio), h = static_cast<int>(height * ratio);
+  window_->SetSize(w, h);
+  interactor_->UpdateSize(w, h);
+}
+
+void VtkView::paintGL() {
+  vtkOpenGLState* state = window_->GetState();
+  state->Reset();  // Qt changed the GL state since VTK last looked
+  window_->Render();
+  // VTK's image into the widget's framebuffer, then alpha to 1 (else grabs come out transparent).
+  const int* size = window_->GetSize();
+  state->vtkglBindFramebuffer(GL_DRAW_FRAMEBUFFER, defaultFramebufferObject());
+  window_->BlitDisplayFramebuffer(0, 0, 0, size[0], size[1], 0, 0, size[0], size[1], GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  state->vtkglColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+  state->vtkglClearColor(0, 0, 0, 1);
+  state->vtkglClear(GL_COLOR_BUFFER_BIT);
+  state->vtkglColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  state->Reset();
+}
+
+void VtkView::forwardMouse(QMouseEvent* event, unsigned long vtk_event) {
+  const double ratio = devicePixelRatioF();
+  const QPointF at = event->position();
+  interactor_->SetEventInformationFlipY(static_cast<int>(at.x() * ratio), static_cast<int>(at.y() * ratio),
+                                        (event->modifiers() & Qt::ControlModifier) ? 1 : 0,
+                                        (event->modifiers() & Qt::ShiftModifier) ? 1 : 0);
+  interactor_->InvokeEvent(vtk_event, event);
+}
+
+void VtkView::mousePressEvent(QMouseEvent* event) {
+  switch (event->button()) {
+    case Qt::LeftButton:
+      forwardMouse(event, vtkCommand::LeftButtonPressEvent);
+      break;
+    case Qt::MiddleButton:
+      forwardMouse(event, vtkCommand::MiddleButtonPressEvent);
+      break;
+    case Qt::RightButton:
+      forwardMouse(event, vtkCommand::RightButtonPressEvent);
+      break;
+    default:
+      break;
+  }
+}
+
+void VtkView::mouseReleaseEvent(QMouseEvent* event) {
+  switch (event->button()) {
+    case Qt::LeftButton:
+      forwardMouse(event, vtkCommand::LeftButtonReleaseEvent);
+      break;
+    case Qt::MiddleButton:
+      forwardMouse(event, vtkCommand::MiddleButtonReleaseEvent);
+      break;
+    case Qt::RightButton:
+      forwardMouse(event, vtkCommand::RightButtonReleaseEvent);
+      break;
+    default:
+      break;
+  }
+}
+
+void VtkView::mouseMoveEvent(QMouseEvent* event) {
+  forwardMouse(event, vtkCommand::MouseMoveEvent);
+}
+
+void VtkView::wheelEvent(QWheelEvent* event) {
+  const double ratio = devicePixelRatioF();
+  const QPointF at = event->position();
+  interactor_->SetEventInformationFlipY(static_cast<int>(at.x() * ratio), static_cast<int>(at.y() * ratio));
+  interactor_->InvokeEvent(
+      event->angleDelta().y() > 0 ? vtkCommand::MouseWheelForwardEvent : vtkCommand::MouseWheelBackwardEvent, event);
+}
+
+}  // namespace imutrace::ui
