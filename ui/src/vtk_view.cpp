@@ -38,6 +38,20 @@ void answerWindow(vtkObject*, unsigned long event, void* client, void* call_data
   }
 }
 
+/// VTK's event for a press or release of a mouse button; 0 for buttons VTK does not know.
+unsigned long buttonEvent(Qt::MouseButton button, bool press) {
+  switch (button) {
+    case Qt::LeftButton:
+      return press ? vtkCommand::LeftButtonPressEvent : vtkCommand::LeftButtonReleaseEvent;
+    case Qt::MiddleButton:
+      return press ? vtkCommand::MiddleButtonPressEvent : vtkCommand::MiddleButtonReleaseEvent;
+    case Qt::RightButton:
+      return press ? vtkCommand::RightButtonPressEvent : vtkCommand::RightButtonReleaseEvent;
+    default:
+      return 0;
+  }
+}
+
 }  // namespace
 
 VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent) {
@@ -132,35 +146,11 @@ void VtkView::forwardMouse(QMouseEvent* event, unsigned long vtk_event) {
 }
 
 void VtkView::mousePressEvent(QMouseEvent* event) {
-  switch (event->button()) {
-    case Qt::LeftButton:
-      forwardMouse(event, vtkCommand::LeftButtonPressEvent);
-      break;
-    case Qt::MiddleButton:
-      forwardMouse(event, vtkCommand::MiddleButtonPressEvent);
-      break;
-    case Qt::RightButton:
-      forwardMouse(event, vtkCommand::RightButtonPressEvent);
-      break;
-    default:
-      break;
-  }
+  if (const unsigned long e = buttonEvent(event->button(), true)) forwardMouse(event, e);
 }
 
 void VtkView::mouseReleaseEvent(QMouseEvent* event) {
-  switch (event->button()) {
-    case Qt::LeftButton:
-      forwardMouse(event, vtkCommand::LeftButtonReleaseEvent);
-      break;
-    case Qt::MiddleButton:
-      forwardMouse(event, vtkCommand::MiddleButtonReleaseEvent);
-      break;
-    case Qt::RightButton:
-      forwardMouse(event, vtkCommand::RightButtonReleaseEvent);
-      break;
-    default:
-      break;
-  }
+  if (const unsigned long e = buttonEvent(event->button(), false)) forwardMouse(event, e);
 }
 
 void VtkView::mouseMoveEvent(QMouseEvent* event) {
