@@ -3,6 +3,7 @@
 #include <iostream>
 #include <memory>
 
+#include "assignment.hpp"
 #include "commands.hpp"
 #include "imutrace/nav/process.hpp"
 #include "imutrace/nav/process_outputs.hpp"
@@ -33,14 +34,10 @@ int runProcess(const ProcessCommandOptions& o) {
   if (!file) return fail(file.error().str());
   auto settings = nav::settingsForTrial(*file);
   if (!settings) return fail(settings.error().str());
-  for (const std::string& set : o.sets) {
-    const auto eq = set.find('=');
-    char* end = nullptr;
-    const double value = eq == std::string::npos ? 0 : std::strtod(set.c_str() + eq + 1, &end);
-    if (eq == std::string::npos || end == set.c_str() + eq + 1 || *end != '\0') {
-      return fail("--set " + set + ": expected NAME=NUMBER");
-    }
-    if (auto error = nav::setSetting(*settings, set.substr(0, eq), value)) return fail("--set: " + error->message);
+  for (const std::string& s : o.sets) {
+    const auto set = parseAssignment(s);
+    if (!set) return fail("--set " + s + ": expected NAME=NUMBER");
+    if (auto error = nav::setSetting(*settings, set->first, set->second)) return fail("--set: " + error->message);
   }
   const auto trial = importTrial(*file);
   if (!trial) return fail(trial.error().str());

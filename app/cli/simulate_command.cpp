@@ -2,6 +2,7 @@
 #include <iostream>
 #include <memory>
 
+#include "assignment.hpp"
 #include "commands.hpp"
 #include "imutrace/sim/simulator.hpp"
 
@@ -35,19 +36,12 @@ int runSimulate(const SimulateOptions& o) {
   }
   sim::Parameters overrides;
   for (const auto& s : o.sets) {
-    const auto at = s.find('=');
-    std::size_t used = 0;
-    double value = 0;
-    try {
-      if (at != std::string::npos) value = std::stod(s.substr(at + 1), &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (at == std::string::npos || used == 0 || at + 1 + used != s.size()) {
+    const auto set = parseAssignment(s);
+    if (!set) {
       std::cerr << "--set " << s << ": expected NAME=NUMBER\n";
       return kExitBadInput;
     }
-    overrides[s.substr(0, at)] = value;
+    overrides[set->first] = set->second;
   }
   const auto simulation = sim::simulate(o.scenario, o.seed, overrides);
   if (!simulation) {

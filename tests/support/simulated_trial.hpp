@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "imutrace/calib/calibration.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "imutrace/trial_file.hpp"
 
@@ -22,8 +23,6 @@ inline Expected<Trial> throughExport(const sim::Simulation& simulation, const st
 }
 
 }  // namespace imutrace::test
-
-#include "imutrace/calib/calibration.hpp"
 
 namespace imutrace::test {
 

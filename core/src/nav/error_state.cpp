@@ -21,14 +21,14 @@ Transition::Transition() {
 Transition::Transition(const Quaternion& q, const IntervalMotion& m) : Transition() {
   h_ = m.h_s;
   const Eigen::Matrix3d R = q.toRotationMatrix();
-  const Eigen::Matrix3d R_mid = R * m.q_start_mid.toRotationMatrix();
+  const Eigen::Matrix3d R_global_mid = R * m.q_start_mid.toRotationMatrix();
   const Eigen::Matrix3d R_end = m.q_start_end.toRotationMatrix();
   b_[kRowPos][0] = -R * skew(m.delta_p_start_m);
   b_[kRowVel][0] = -R * skew(m.delta_v_start_mps);
   b_[kRowAtt][0] = R_end.transpose();
   // The accelerometer bias's blocks: Simpson's weights of the interval's turning, as integrated.
-  b_[kRowPos][1] = -(h_ * h_ / 6) * (R + 2 * R_mid);
-  b_[kRowVel][1] = -(h_ / 6) * (R + 4 * R_mid + R * R_end);
+  b_[kRowPos][1] = -(h_ * h_ / 6) * (R + 2 * R_global_mid);
+  b_[kRowVel][1] = -(h_ / 6) * (R + 4 * R_global_mid + R * R_end);
   // A rate error δω = −δb_g + diag(ω̄) δs_g turns the attitude by h δω and, within the interval,
   // the specific force: (h²/2) R[f̄]× per rad/s in velocity.
   const Eigen::Matrix3d force_turn = (0.5 * h_ * h_) * R * skew(m.mean_force_imu_mps2);

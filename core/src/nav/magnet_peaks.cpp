@@ -8,16 +8,16 @@
 
 namespace imutrace::nav {
 
-std::vector<double> magnetField(const SensorStream& mag, const std::function<Quaternion(double)>& q_at,
-                                const Eigen::Vector3d& earth) {
+namespace {
+
+/// |m_imu − q_imu_global · earth_global| at each magnetometer sample, tesla.
+std::vector<double> magnetField(const SensorStream& mag, const Trajectory& attitude, const Eigen::Vector3d& earth) {
   std::vector<double> out(mag.size());
   for (std::size_t i = 0; i < mag.size(); ++i) {
-    out[i] = (mag.vector3(i) - q_at(mag.time_s[i]).conjugate() * earth).norm();
+    out[i] = (mag.vector3(i) - attitudeAt(attitude, mag.time_s[i]).conjugate() * earth).norm();
   }
   return out;
 }
-
-namespace {
 
 /// The local maxima of field[first..last] that stand out by `prominence` above the lowest point
 /// between them and any higher maximum of the run (or its ends): one per pass, also when two
@@ -93,18 +93,17 @@ std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& t, const st
 }
 
 std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajectory& baseline, double rest_until_s) {
-  const auto q_at = [&](double t) { return attitudeAt(baseline, t); };
   Eigen::Vector3d earth = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
   std::size_t resting = 0;
   for (; resting < mag.size() && mag.time_s[resting] <= rest_until_s; ++resting) {
-    earth += q_at(mag.time_s[resting]) * mag.vector3(resting);
+    earth += attitudeAt(baseline, mag.time_s[resting]) * mag.vector3(resting);
     mean += mag.vector3(resting);
   }
   if (resting < 2) return std::nullopt;
   earth /= static_cast<double>(resting);
   mean /= static_cast<double>(resting);
   MagnetsField out;
-  out.field_T = magnetField(mag, q_at, earth);
+  out.field_T = magnetField(mag, baseline, earth);
   double noise_sq = 0;
   Eigen::Vector3d component_sq = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < resting; ++i) {

@@ -8,8 +8,8 @@
 /// δs_g (gyroscope scale, per axis: what a calibration leaves, which a spinning IMU turns into
 /// attitude error in proportion to the angle turned).
 /// The transition is that of the discrete propagation in strapdown.hpp, linearised:
-///   δp' = δp + h δv − R[Δp]× δθ − R R_mid h²/2 δb_a
-///   δv' = δv − R[Δv]× δθ − R R_mid h δb_a + (h²/2) R[f̄]× (δb_g − diag(ω̄) δs_g)
+///   δp' = δp + h δv − R[Δp]× δθ − R (I + 2 R_mid) h²/6 δb_a
+///   δv' = δv − R[Δv]× δθ − R (I + 4 R_mid + R_end) h/6 δb_a + (h²/2) R[f̄]× (δb_g − diag(ω̄) δs_g)
 ///   δθ' = R_endᵀ δθ − h δb_g + h diag(ω̄) δs_g
 /// with R the attitude at the interval's start, Δv, Δp the integrated specific force in that
 /// frame, R_mid, R_end the body's turn to the middle and the end of the interval and ω̄ its mean

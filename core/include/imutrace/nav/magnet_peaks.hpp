@@ -14,7 +14,6 @@
 /// seen in fewer than three samples is timed with the σ of a uniform position in its sample.
 
 #include <Eigen/Core>
-#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,11 +33,6 @@ struct MagnetPeak {
   double excess_T = 0;        ///< the magnets' field at the peak
   std::size_t samples = 0;    ///< magnetometer samples in the run above the threshold
 };
-
-/// |m_imu − q_imu_global · earth_global| at each magnetometer sample, tesla.
-[[nodiscard]] std::vector<double> magnetField(const SensorStream& magnetometer,
-                                              const std::function<Quaternion(double time_s)>& q_global_imu_at,
-                                              const Eigen::Vector3d& earth_field_global_T);
 
 /// The passes: runs of `field_T` above `threshold_T`.
 [[nodiscard]] std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& time_s,
