@@ -23,7 +23,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 
 add_subdirectory(core)
 if(IMUTRACE_BUILD_GUI)
-  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts OpenGL OpenGLWidgets Svg Test)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets Charts OpenGL OpenGLWidgets Svg Concurrent Test)
   # List the components: a bare find_package(VTK) pulls in Debian's Qt 5 module and fails.
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel FiltersCore FiltersSources RenderingCore RenderingOpenGL2

@@ -25,6 +25,7 @@ add_library(imutrace_core STATIC
   src/sim/motion.cpp
   src/sim/simulator.cpp
   src/phases.cpp
+  src/phase_edits.cpp
   src/session.cpp
   src/stream.cpp
   src/timing_report.cpp

@@ -35,6 +35,7 @@ target_compile_definitions(test_cli PRIVATE IMUTRACE_CLI="$<TARGET_FILE:imutrace
 add_dependencies(test_cli imutrace-cli)
 if(TARGET imutrace_ui)
   imutrace_add_test(test_main_window SOURCES ui/test_main_window.cpp LIBS imutrace::ui LABELS "ui")
+  imutrace_add_test(test_workbench SOURCES ui/test_workbench.cpp LIBS imutrace::ui LABELS "ui")
   imutrace_add_test(test_trajectory_scene SOURCES ui/test_trajectory_scene.cpp LIBS imutrace::ui Qt6::Gui ${VTK_LIBRARIES}
                     LABELS "ui")
   # VTK renders with GLX: the X server of the session (xvfb-run in CI), not Qt's offscreen platform.

@@ -10,6 +10,7 @@
 #include <cstdio>
 
 #include "imutrace/ui/main_window.hpp"
+#include "imutrace/ui/trial_document.hpp"
 
 int main(int argc, char** argv) {
   // VTK's OpenGL2 backend needs a 3.2 core profile; it must be the default before QApplication.
@@ -37,6 +38,7 @@ int main(int argc, char** argv) {
   parser.process(app);
 
   imutrace::ui::MainWindow window;
+  window.setInteractive(!parser.isSet(screenshot));
   const QStringList inputs = parser.positionalArguments();
   QString error;
   if (!inputs.isEmpty()) error = window.openInputs(inputs);
@@ -50,7 +52,8 @@ int main(int argc, char** argv) {
     }
     window.resize(wh[0].toInt(), wh[1].toInt());
     window.show();
-    QTimer::singleShot(200, &window, [&] {
+    window.document().waitForProcessing();
+    QTimer::singleShot(300, &window, [&] {
       const bool saved = window.grab().save(parser.value(screenshot));
       if (!saved) std::fprintf(stderr, "%s: cannot write the screenshot\n", qPrintable(parser.value(screenshot)));
       QApplication::exit(saved && error.isEmpty() ? 0 : 2);

@@ -313,12 +313,25 @@ std::string serializeTrialFile(const TrialFile& trial, const fs::path& location)
       phases.push_back({{"kind", std::string(phaseKindName(p.kind))}, {"start_s", p.start_s}, {"end_s", p.end_s}});
     }
     doc["phases"] = phases;
+  } else {
+    doc.erase("phases");  // back to detection
   }
   return doc.dump(2) + "\n";
 }
 
 std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const fs::path& location) {
   return writeFileAtomically(location.string(), serializeTrialFile(trial, location));
+}
+
+TrialFile trialFileOf(const Trial& trial) {
+  TrialFile file;
+  file.document = {{"format", "imutrace-trial"}, {"version", kTrialFileVersion}};
+  for (const SensorStream& s : trial.streams) {
+    if (s.provenance.format != "metabase") continue;
+    file.sensors.push_back({s.name, fs::absolute(s.provenance.file), std::nullopt});
+  }
+  if (!trial.calibration.empty()) file.calibration = fs::absolute(trial.calibration);
+  return file;
 }
 
 Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options) {

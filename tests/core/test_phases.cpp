@@ -1,6 +1,7 @@
 // Phase detection against the simulator's events and on real recordings.
 #include <QTest>
 
+#include "imutrace/phase_edits.hpp"
 #include "imutrace/phases.hpp"
 #include "imutrace/session.hpp"
 #include "imutrace/sim/simulator.hpp"
@@ -125,6 +126,49 @@ class TestPhases : public QObject {
                        "/x/trial.json");
     QVERIFY(!overlapping.ok());
     QVERIFY(overlapping.error().message.starts_with("phases: expected"));
+  }
+
+  void editsByHandMoveSplitRemoveAndRelabelPhases() {
+    const Simulated s = simulated("pipe", 3);
+    const auto detected = detectPhases(s.trial);
+    QVERIFY(detected.ok());
+    const Phase prior = phase(*detected, PhaseKind::PriorStatic);
+    const double start = prior.end_s;
+
+    // A shared boundary moves both phases, and the statistics follow.
+    const auto moved = moveBoundary(s.trial, *detected, start, start - 1.0);
+    QVERIFY(moved.ok());
+    QCOMPARE(moved->size(), detected->size());
+    QCOMPARE(moved->at(0).end_s, start - 1.0);
+    QCOMPARE(moved->at(1).start_s, start - 1.0);
+    QVERIFY(moved->at(0).manual && moved->at(1).manual);
+    QVERIFY(std::abs(moved->at(1).start_s - moved->at(1).end_s) > 1.0);
+    // The prior static phase lost only rest: its statistics barely change; the dynamic phase's
+    // mean specific force falls towards gravity as rest is added to it.
+    QVERIFY(std::abs(moved->at(0).accel_mean_mps2 - prior.accel_mean_mps2) < 0.01);
+    QVERIFY(moved->at(1).accel_std_mps2 < detected->at(1).accel_std_mps2);
+
+    // A boundary cannot pass the next edge: clamped kShortestPhase_s before it.
+    const auto far = moveBoundary(s.trial, *detected, start, 1e6);
+    QVERIFY(far.ok());
+    QCOMPARE(far->at(1).end_s - far->at(1).start_s, kShortestPhase_s);
+    QVERIFY(!moveBoundary(s.trial, *detected, start + 0.123, start).ok());
+
+    // Split, relabel, remove: back to the same cover of the trial.
+    const auto split = splitPhase(s.trial, *detected, start + 0.5);
+    QVERIFY(split.ok());
+    QCOMPARE(split->size(), detected->size() + 1);
+    QCOMPARE(split->at(1).end_s, start + 0.5);
+    QCOMPARE(split->at(2).start_s, start + 0.5);
+    const auto relabelled = setPhaseKind(s.trial, *split, 1, PhaseKind::Handling);
+    QVERIFY(relabelled.ok());
+    QVERIFY(relabelled->at(1).kind == PhaseKind::Handling);
+    const auto removed = removePhase(s.trial, *relabelled, 1);
+    QVERIFY(removed.ok());
+    QCOMPARE(removed->size(), detected->size());
+    QCOMPARE(removed->at(0).end_s, start + 0.5);  // the phase before grew over it
+    QVERIFY(!splitPhase(s.trial, *detected, -5).ok());
+    QVERIFY(!removePhase(s.trial, *detected, 99).ok());
   }
 
   void theXioRecordingStartsAtRest() {

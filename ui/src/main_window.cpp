@@ -2,76 +2,69 @@
 
 #include <QApplication>
 #include <QCloseEvent>
-#include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QGuiApplication>
-#include <QHeaderView>
-#include <QLabel>
-#include <QListWidget>
+#include <QInputDialog>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QProgressBar>
 #include <QSettings>
-#include <QSplitter>
 #include <QStatusBar>
-#include <QTableView>
-#include <QVBoxLayout>
-#include <cmath>
+#include <QToolBar>
 
-#include "imutrace/nav/process.hpp"
-#include "imutrace/session.hpp"
-#include "imutrace/timing_report.hpp"
-#include "imutrace/trial_file.hpp"
-#include "imutrace/ui/stream_health_model.hpp"
+#include "imutrace/atomic_file.hpp"
+#include "imutrace/nav/process_outputs.hpp"
+#include "imutrace/ui/calibration_panel.hpp"
+#include "imutrace/ui/filter_panel.hpp"
+#include "imutrace/ui/phase_panel.hpp"
+#include "imutrace/ui/results_panel.hpp"
+#include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/trajectory_scene.hpp"
+#include "imutrace/ui/trial_document.hpp"
+#include "imutrace/ui/trial_panel.hpp"
 #include "imutrace/ui/vtk_view.hpp"
 
 namespace imutrace::ui {
+namespace {
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), health_model_(new StreamHealthModel(this)) {
+constexpr int kRecentFiles = 8;
+constexpr int kLayoutVersion = 2;  ///< bump when the docks change: an old saved layout is then ignored
+const QSize kExportPixels(2400, 1000);
+constexpr int kExportDpi = 300;
+
+}  // namespace
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new TrialDocument(this)) {
   setWindowTitle("imutrace");
   setAcceptDrops(true);
-
-  auto* central = new QWidget(this);
-  auto* layout = new QVBoxLayout(central);
-  trial_choice_ = new QComboBox(central);
-  trial_choice_->setToolTip("The recordings found in what was opened");
-  trial_summary_ = new QLabel("Open a trial file, or drop MetaBase exports here.", central);
-  trial_summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
-  health_view_ = new QTableView(central);
-  health_view_->setModel(health_model_);
-  health_view_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  health_view_->verticalHeader()->hide();
-  health_view_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  warning_list_ = new QListWidget(central);
-  auto* splitter = new QSplitter(Qt::Vertical, central);
-  splitter->addWidget(health_view_);
-  splitter->addWidget(warning_list_);
-  splitter->setStretchFactor(0, 3);
-  splitter->setStretchFactor(1, 1);
-  layout->addWidget(trial_choice_);
-  layout->addWidget(trial_summary_);
-  layout->addWidget(new QLabel("<b>Timing health</b> (clock model per stream)", central));
-  layout->addWidget(splitter, 1);
-  setCentralWidget(central);
-  connect(trial_choice_, qOverload<int>(&QComboBox::currentIndexChanged), this, &MainWindow::showTrial);
-
-  if (QGuiApplication::platformName() != "offscreen") {
-    scene_ = std::make_unique<TrajectoryScene>();
-    auto* dock = new QDockWidget("3D", this);
-    dock->setObjectName("3d");
-    view_ = new VtkView(dock);
-    view_->setRenderer(scene_->renderer());
-    dock->setWidget(view_);
-    addDockWidget(Qt::BottomDockWidgetArea, dock);
-    resizeDocks({dock}, {420}, Qt::Vertical);
-  }
+  setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks | QMainWindow::AllowNestedDocks);
+  buildDocks();
   buildMenus();
+  busy_ = new QProgressBar(this);
+  busy_->setRange(0, 0);  // busy, without a known end
+  busy_->setMaximumWidth(120);
+  busy_->setVisible(false);
+  busy_->setToolTip("Processing in the background");
+  statusBar()->addPermanentWidget(busy_);
   statusBar()->showMessage("Ready");
-  restoreGeometry(QSettings().value("main_window/geometry").toByteArray());
+  connect(document_, &TrialDocument::processingStarted, this, [this] { busy_->setVisible(true); });
+  connect(document_, &TrialDocument::resultChanged, this, [this] {
+    busy_->setVisible(document_->isProcessing());
+    if (!document_->processingError().isEmpty()) statusBar()->showMessage(document_->processingError());
+    showResultIn3d();
+  });
+  connect(document_, &TrialDocument::modifiedChanged, this, &MainWindow::updateTitle);
+  connect(document_, &TrialDocument::trialChanged, this, &MainWindow::updateTitle);
+
+  QSettings settings;
+  restoreGeometry(settings.value("main_window/geometry").toByteArray());
+  restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
 }
 
 MainWindow::~MainWindow() {
@@ -79,16 +72,118 @@ MainWindow::~MainWindow() {
   delete view_;
 }
 
+void MainWindow::buildDocks() {
+  const auto dock = [this](const QString& title, const QString& name, QWidget* content, Qt::DockWidgetArea area) {
+    auto* d = new QDockWidget(title, this);
+    d->setObjectName(name);
+    content->setParent(d);
+    d->setWidget(content);
+    addDockWidget(area, d);
+    return d;
+  };
+  trial_panel_ = new TrialPanel(document_);
+  charts_ = new SignalCharts(document_);
+  phase_panel_ = new PhasePanel(document_);
+  filter_panel_ = new FilterPanel(document_);
+  results_panel_ = new ResultsPanel(document_);
+  calibration_panel_ = new CalibrationPanel(document_);
+  QDockWidget* trial = dock("Trial", "trial", trial_panel_, Qt::LeftDockWidgetArea);
+  QDockWidget* calibration = dock("Calibration", "calibration", calibration_panel_, Qt::LeftDockWidgetArea);
+  QDockWidget* filter = dock("Filter", "filter", filter_panel_, Qt::LeftDockWidgetArea);
+  QDockWidget* phases = dock("Phases", "phases", phase_panel_, Qt::LeftDockWidgetArea);
+  QDockWidget* signals_dock = dock("Signals", "signals", charts_, Qt::RightDockWidgetArea);
+  QDockWidget* results = dock("Results", "results", results_panel_, Qt::RightDockWidgetArea);
+  tabifyDockWidget(trial, calibration);
+  tabifyDockWidget(filter, phases);
+  trial->raise();
+  filter->raise();
+  if (QGuiApplication::platformName() != "offscreen") {
+    scene_ = std::make_unique<TrajectoryScene>();
+    view_ = new VtkView;
+    view_->setRenderer(scene_->renderer());
+    auto* holder = new QMainWindow;  // for the view's own toolbar
+    holder->setCentralWidget(view_);
+    QToolBar* views = holder->addToolBar("3D views");
+    const auto standard = [this](TrajectoryScene::View v) {
+      scene_->setView(v);
+      view_->update();
+    };
+    views->addAction("Side", this, [=] { standard(TrajectoryScene::View::Side); });
+    views->addAction("Top", this, [=] { standard(TrajectoryScene::View::Top); });
+    views->addAction("Along the path", this, [=] { standard(TrajectoryScene::View::AlongPath); });
+    QDockWidget* three_d = dock("3D", "3d", holder, Qt::RightDockWidgetArea);
+    splitDockWidget(signals_dock, three_d, Qt::Horizontal);
+    resizeDocks({signals_dock, three_d}, {800, 560}, Qt::Horizontal);
+    connect(charts_, &SignalCharts::timeCursorChanged, this, [this](double t) {
+      scene_->setTimeCursor(t);
+      view_->update();
+    });
+  }
+  splitDockWidget(signals_dock, results, Qt::Vertical);
+  resizeDocks({trial, signals_dock}, {420, 900}, Qt::Horizontal);
+  resizeDocks({signals_dock, results}, {700, 200}, Qt::Vertical);
+  connect(charts_, &SignalCharts::timeCursorChanged, phase_panel_, &PhasePanel::setTimeCursor);
+  connect(charts_, &SignalCharts::statusMessage, statusBar(),
+          [this](const QString& m) { statusBar()->showMessage(m); });
+  connect(phase_panel_, &PhasePanel::statusMessage, statusBar(),
+          [this](const QString& m) { statusBar()->showMessage(m); });
+}
+
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
   file->addAction("&Open trial or CSV…", QKeySequence::Open, this, [this] { openWithDialog(false); });
   file->addAction("&Import MetaBase folder…", this, [this] { openWithDialog(true); });
+  recent_menu_ = file->addMenu("Open &recent");
+  fillRecentMenu();
+  file->addSeparator();
+  file->addAction("&Save", QKeySequence::Save, this, [this] {
+    if (document_->filePath().isEmpty()) {
+      saveAs();
+    } else if (const QString error = document_->save(); !error.isEmpty()) {
+      QMessageBox::warning(this, "Cannot save", error);
+    }
+  });
+  file->addAction("Save &as…", QKeySequence::SaveAs, this, &MainWindow::saveAs);
+  file->addSeparator();
+  QMenu* exports = file->addMenu("&Export");
+  exports->addAction("Chart as PNG, SVG or PDF…", this, &MainWindow::exportChartWithDialog);
+  exports->addAction("Visible range as CSV…", this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, "Visible range", "trajectory-range.csv", "CSV (*.csv)");
+    if (path.isEmpty()) return;
+    if (const QString error = exportVisibleCsv(path); !error.isEmpty()) QMessageBox::warning(this, "Export", error);
+  });
+  exports->addAction("&All plots and CSV files…", this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, "Export all into");
+    if (dir.isEmpty()) return;
+    if (const QString error = exportAll(dir); !error.isEmpty()) {
+      QMessageBox::warning(this, "Export", error);
+    } else {
+      statusBar()->showMessage("Exported into " + dir);
+    }
+  });
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
+
+  QMenu* edit = menuBar()->addMenu("&Edit");
+  QAction* undo = document_->undoStack()->createUndoAction(this, "&Undo");
+  undo->setShortcut(QKeySequence::Undo);
+  QAction* redo = document_->undoStack()->createRedoAction(this, "&Redo");
+  redo->setShortcut(QKeySequence::Redo);
+  edit->addAction(undo);
+  edit->addAction(redo);
+  edit->addSeparator();
+  edit->addAction("Phases back to detection", document_, &TrialDocument::resetPhases);
+
+  view_menu_ = menuBar()->addMenu("&View");
+  view_menu_->addAction("Reset zoom", QKeySequence(Qt::Key_Home), charts_, &SignalCharts::resetTimeRange);
+  view_menu_->addSeparator();
+  for (QDockWidget* d : findChildren<QDockWidget*>()) view_menu_->addAction(d->toggleViewAction());
+
   QMenu* help = menuBar()->addMenu("&Help");
   help->addAction("&About imutrace", this, [this] {
     QMessageBox::about(this, "About imutrace",
-                       "imutrace: IMU logs to trustworthy 3D trajectories, for pneumatic-conveying studies.");
+                       "imutrace " IMUTRACE_VERSION
+                       ": IMU logs to trustworthy 3D trajectories, for pneumatic-conveying studies.");
   });
 }
 
@@ -106,85 +201,139 @@ void MainWindow::openWithDialog(bool folder) {
 }
 
 QString MainWindow::openInputs(const QStringList& paths) {
-  std::vector<std::string> inputs;
-  for (const auto& p : paths) inputs.push_back(p.toStdString());
+  if (!settleUnsavedEdits()) return "kept the current trial";
   QApplication::setOverrideCursor(Qt::WaitCursor);
-  auto imported = importInputs(inputs);
+  const QString error = document_->open(paths);
   QApplication::restoreOverrideCursor();
-  if (!imported) {
-    const QString message = QString::fromStdString(imported.error().str());
-    statusBar()->showMessage(message);
-    return message;
+  if (!error.isEmpty()) {
+    statusBar()->showMessage(error);
+    return error;
   }
-  trials_ = std::move(*imported);
-  const QSignalBlocker block(trial_choice_);
-  trial_choice_->clear();
-  for (const auto& t : trials_) trial_choice_->addItem(QString::fromStdString(t.name));
-  trial_choice_->setVisible(trials_.size() > 1);
-  showTrial(0);
   statusBar()->showMessage(QString("Opened %1 (%2 recording%3)")
                                .arg(paths.join(", "))
-                               .arg(trials_.size())
-                               .arg(trials_.size() == 1 ? "" : "s"));
-  if (paths.size() == 1 && paths.front().endsWith(".json")) showTrajectory(paths.front());
+                               .arg(document_->recordingCount())
+                               .arg(document_->recordingCount() == 1 ? "" : "s"));
+  for (const QString& p : paths) rememberRecent(QFileInfo(p).absoluteFilePath());
+  if (interactive_ && document_->hasRecoverableAutosave()) {
+    const auto answer = QMessageBox::question(
+        this, "Recover edits",
+        "Edits of this trial were autosaved but not saved (imutrace may have stopped unexpectedly). Recover them?");
+    if (answer == QMessageBox::Yes) {
+      if (const QString e = document_->recoverAutosave(); !e.isEmpty()) QMessageBox::warning(this, "Recover", e);
+    }
+  }
   return {};
 }
 
-void MainWindow::showTrajectory(const QString& trial_file) {
-  if (view_ == nullptr || trials_.empty()) return;
-  const auto file = loadTrialFile(trial_file.toStdString());
-  auto settings = file ? nav::settingsForTrial(*file) : Expected<nav::FilterSettings>(file.error());
-  if (!settings) {
-    statusBar()->showMessage(QString::fromStdString(settings.error().str()));
-    return;
+void MainWindow::rememberRecent(const QString& path) {
+  QSettings settings;
+  QStringList recent = settings.value("recent_files").toStringList();
+  recent.removeAll(path);
+  recent.prepend(path);
+  while (recent.size() > kRecentFiles) recent.removeLast();
+  settings.setValue("recent_files", recent);
+  fillRecentMenu();
+}
+
+void MainWindow::fillRecentMenu() {
+  recent_menu_->clear();
+  const QStringList recent = QSettings().value("recent_files").toStringList();
+  for (const QString& path : recent) {
+    recent_menu_->addAction(path, this, [this, path] {
+      if (const QString e = openInputs({path}); !e.isEmpty()) QMessageBox::warning(this, "Cannot open", e);
+    });
   }
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  const auto result = nav::processTrial(trials_.front(), *file, *settings);
-  QApplication::restoreOverrideCursor();
-  if (!result) {
-    statusBar()->showMessage("No trajectory: " + QString::fromStdString(result.error().message));
-    return;
+  recent_menu_->setEnabled(!recent.isEmpty());
+}
+
+bool MainWindow::saveAs() {
+  const QString start = document_->filePath().isEmpty() ? QDir::currentPath() + "/trial.json" : document_->filePath();
+  const QString path = QFileDialog::getSaveFileName(this, "Save trial file", start, "Trial files (*.json)");
+  if (path.isEmpty()) return false;
+  if (const QString error = document_->save(path); !error.isEmpty()) {
+    QMessageBox::warning(this, "Cannot save", error);
+    return false;
   }
-  scene_->show(*result, *file);
+  rememberRecent(path);
+  return true;
+}
+
+bool MainWindow::settleUnsavedEdits() {
+  if (!interactive_ || !document_->isModified()) return true;
+  const auto answer = QMessageBox::question(
+      this, "Unsaved edits", "The trial has edits (phases, filter settings) that are not saved. Save them?",
+      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (answer == QMessageBox::Cancel) return false;
+  if (answer == QMessageBox::Discard) return true;
+  if (document_->filePath().isEmpty()) return saveAs();
+  const QString error = document_->save();
+  if (!error.isEmpty()) QMessageBox::warning(this, "Cannot save", error);
+  return error.isEmpty();
+}
+
+void MainWindow::updateTitle() {
+  const Trial* trial = document_->trial();
+  setWindowTitle(
+      trial ? QString("imutrace — %1%2").arg(QString::fromStdString(trial->name), document_->isModified() ? " *" : "")
+            : QString("imutrace"));
+}
+
+void MainWindow::showResultIn3d() {
+  const auto result = document_->result();
+  if (view_ == nullptr || !result) return;
+  scene_->show(*result, document_->file());
   view_->update();
 }
 
-int MainWindow::currentTrial() const {
-  return trials_.empty() ? -1 : trial_choice_->currentIndex();
+void MainWindow::exportChartWithDialog() {
+  QStringList ids;
+  for (const QString& id : charts_->shownPlots()) ids << id;
+  if (ids.isEmpty()) return;
+  bool ok = false;
+  const QString id = QInputDialog::getItem(this, "Export chart", "Chart", ids, 0, false, &ok);
+  if (!ok) return;
+  const QString path =
+      QFileDialog::getSaveFileName(this, "Export chart", id + ".png", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
+  if (path.isEmpty()) return;
+  const int width = QInputDialog::getInt(this, "Export chart", "Width (pixels at the DPI)", kExportPixels.width(), 200,
+                                         20000, 100, &ok);
+  if (!ok) return;
+  const int dpi = QInputDialog::getInt(this, "Export chart", "DPI", kExportDpi, 30, 1200, 50, &ok);
+  if (!ok) return;
+  const QSize pixels(width, width * kExportPixels.height() / kExportPixels.width());
+  if (const QString error = charts_->exportPlot(id, path, pixels, dpi); !error.isEmpty())
+    QMessageBox::warning(this, "Export", error);
 }
 
-QStringList MainWindow::warnings() const {
-  QStringList out;
-  for (int i = 0; i < warning_list_->count(); ++i) out << warning_list_->item(i)->text();
-  return out;
-}
-
-void MainWindow::showTrial(int index) {
-  if (index < 0 || index >= static_cast<int>(trials_.size())) return;
-  const Trial& trial = trials_[static_cast<std::size_t>(index)];
-  setWindowTitle(QString("imutrace — %1").arg(QString::fromStdString(trial.name)));
-  const auto health = timingHealth(trial);
-  QString device;
-  for (const auto& s : trial.streams) {
-    if (!s.provenance.device_address.empty()) {
-      device =
-          QString(", device %1, firmware %2")
-              .arg(QString::fromStdString(s.provenance.device_address), QString::fromStdString(s.provenance.firmware));
-      break;
+QString MainWindow::exportAll(const QString& folder) {
+  document_->waitForProcessing();
+  const auto result = document_->result();
+  if (!result) return "nothing to export: " + document_->processingError();
+  if (!QDir().mkpath(folder)) return folder + ": cannot create the folder";
+  if (auto error = nav::writeProcessOutputs(*result, document_->file(), folder.toStdString()))
+    return QString::fromStdString(error->str());
+  // Every plot, those hidden too, shown for the export and hidden again.
+  const std::vector<QString> shown = charts_->shownPlots();
+  for (const QString& id : charts_->availablePlots()) charts_->setPlotShown(id, true);
+  QString error;
+  for (const QString& id : charts_->availablePlots()) {
+    for (const char* suffix : {".png", ".svg", ".pdf"}) {
+      if (error.isEmpty()) error = charts_->exportPlot(id, folder + "/" + id + suffix, kExportPixels, kExportDpi);
     }
   }
-  trial_summary_->setText(QString("<b>%1</b>: %2 streams; time 0 is the first accelerometer row, epoch %3 ms%4")
-                              .arg(QString::fromStdString(trial.name).toHtmlEscaped())
-                              .arg(trial.streams.size())
-                              .arg(std::llround(trial.origin_epoch_s * 1e3))
-                              .arg(device));
-  warning_list_->clear();
-  for (const auto& w : trial.warnings) warning_list_->addItem(QString::fromStdString(w.str()));
-  for (const auto& h : health) {
-    for (const auto& w : h.warnings) warning_list_->addItem(QString::fromStdString(h.sensor + ": " + w));
-  }
-  if (warning_list_->count() == 0) warning_list_->addItem("No timing problems found.");
-  health_model_->setHealth(health);
+  for (const QString& id : charts_->availablePlots())
+    charts_->setPlotShown(id, std::find(shown.begin(), shown.end(), id) != shown.end());
+  if (error.isEmpty() && scene_) error = scene_->renderToPng(folder + "/3d.png", 1600, 1000);
+  return error;
+}
+
+QString MainWindow::exportVisibleCsv(const QString& path) {
+  const auto result = document_->result();
+  if (!result) return "nothing to export: " + document_->processingError();
+  const nav::Trajectory& shown = result->estimate ? *result->estimate : result->baseline;
+  const auto [t0, t1] = charts_->timeRange();
+  const auto error = writeFileAtomically(path.toStdString(), nav::trajectoryCsv(nav::trajectoryBetween(shown, t0, t1)));
+  return error ? QString::fromStdString(error->str()) : QString();
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {
@@ -201,7 +350,13 @@ void MainWindow::dropEvent(QDropEvent* event) {
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {
-  QSettings().setValue("main_window/geometry", saveGeometry());
+  if (!settleUnsavedEdits()) {
+    event->ignore();
+    return;
+  }
+  QSettings settings;
+  settings.setValue("main_window/geometry", saveGeometry());
+  settings.setValue("main_window/state", saveState(kLayoutVersion));
   QMainWindow::closeEvent(event);
 }
 

@@ -4,6 +4,7 @@
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCubeAxesActor.h>
+#include <vtkCubeSource.h>
 #include <vtkCylinderSource.h>
 #include <vtkDoubleArray.h>
 #include <vtkLookupTable.h>
@@ -73,6 +74,9 @@ struct TrajectoryScene::Pipeline {
   vtkNew<vtkRenderer> renderer;
   double bounds[6] = {-1, 1, -1, 1, -1, 1};
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  nav::Trajectory shown;  ///< for the glyph: the trajectory drawn
+  vtkNew<vtkActor> glyph;
+  vtkNew<vtkTransform> glyph_pose;
 };
 
 TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
@@ -203,21 +207,62 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   axes->SetZLabelFormat("%.2f");
   axes->SetLabelOffset(12);
   ren->AddActor(axes);
-  viewFromSide();
+  // The IMU at the time cursor: a box of the MetaWear's proportions, long side along its X.
+  p_->shown.time_s.assign(shown.time_s.begin(), shown.time_s.end());
+  p_->shown.states.assign(shown.states.begin(), shown.states.end());
+  vtkNew<vtkCubeSource> box_source;
+  const double length = std::max(0.012, 1.2 * pipe_radius);
+  box_source->SetXLength(length);
+  box_source->SetYLength(0.6 * length);
+  box_source->SetZLength(0.3 * length);
+  vtkNew<vtkPolyDataMapper> glyph_mapper;
+  glyph_mapper->SetInputConnection(box_source->GetOutputPort());
+  p_->glyph->SetMapper(glyph_mapper);
+  p_->glyph->GetProperty()->SetColor(0.95, 0.75, 0.1);
+  p_->glyph->SetUserTransform(p_->glyph_pose);
+  p_->glyph->SetVisibility(false);
+  ren->AddActor(p_->glyph);
+  setView(View::Side);
 }
 
-void TrajectoryScene::viewFromSide() {
+void TrajectoryScene::setTimeCursor(double t_s) {
+  const nav::Trajectory& tr = p_->shown;
+  const bool inside = tr.size() > 1 && t_s >= tr.time_s.front() && t_s <= tr.time_s.back();
+  p_->glyph->SetVisibility(inside);
+  if (!inside) return;
+  const auto k =
+      static_cast<std::size_t>(std::lower_bound(tr.time_s.begin(), tr.time_s.end(), t_s) - tr.time_s.begin());
+  const Eigen::Vector3d& p = tr.states[std::min(k, tr.size() - 1)].p_global_m;
+  const Eigen::AngleAxisd attitude(nav::attitudeAt(tr, t_s));
+  p_->glyph_pose->Identity();
+  p_->glyph_pose->Translate(p.x(), p.y(), p.z());
+  p_->glyph_pose->RotateWXYZ(attitude.angle() * 180 / kPi, attitude.axis().x(), attitude.axis().y(),
+                             attitude.axis().z());
+}
+
+void TrajectoryScene::setView(View view) {
   vtkCamera* camera = p_->renderer->GetActiveCamera();
   const double* b = p_->bounds;
   const Eigen::Vector3d centre(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
-  // Perpendicular to the path, horizontal, a little from above.
   Eigen::Vector3d side = p_->direction.cross(Eigen::Vector3d::UnitZ());
   if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitX();
   side.normalize();
-  const Eigen::Vector3d eye = centre + side + Eigen::Vector3d(0, 0, 0.5);  // the path runs left to right
+  // Side: the path runs left to right.
+  Eigen::Vector3d eye = centre + side + Eigen::Vector3d(0, 0, 0.5), up = Eigen::Vector3d::UnitZ();
+  switch (view) {
+    case View::Side:
+      break;
+    case View::Top:
+      eye = centre + Eigen::Vector3d::UnitZ();
+      up = -side;  // the path runs left to right, seen from above
+      break;
+    case View::AlongPath:
+      eye = centre - p_->direction;
+      break;
+  }
   camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
   camera->SetPosition(eye.x(), eye.y(), eye.z());
-  camera->SetViewUp(0, 0, 1);
+  camera->SetViewUp(up.x(), up.y(), up.z());
   p_->renderer->ResetCamera(p_->bounds);
   camera->Zoom(1.1);
 }

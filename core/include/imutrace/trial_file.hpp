@@ -71,6 +71,11 @@ struct TrialFile {
 /// Writes atomically (see atomic_file.hpp).
 [[nodiscard]] std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const std::filesystem::path& location);
 
+/// A trial file (without location) naming the MetaBase files `trial` was imported from, so an
+/// imported session can be saved as a trial; streams from generic CSV files are left out (their
+/// format is the user's to state).
+[[nodiscard]] TrialFile trialFileOf(const Trial& trial);
+
 /// Reads the sensor files a trial file names and applies the calibration it names.
 [[nodiscard]] Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options = {});
 

@@ -65,6 +65,11 @@ class ForwardPass {
     epochs_.reserve(static_cast<std::size_t>(static_cast<double>(n) * period / p_.covariance_interval_s) + n / 8 + 16);
     records_.reserve(epochs_.capacity());
     for (std::size_t k = 0; k < n; ++k) {
+      constexpr std::size_t kCancelCheckEvery = 4096;
+      if (k % kCancelCheckEvery == 0 && p_.cancelled && p_.cancelled()) {
+        cancelled_ = true;
+        return;
+      }
       if (k == 0 || k + 1 == n || pending_.duration_s() >= p_.covariance_interval_s || noiseChangesAt(k) ||
           requested(k)) {
         ensureCovariance(k);
@@ -90,6 +95,7 @@ class ForwardPass {
     }
   }
 
+  bool cancelled() const { return cancelled_; }
   const std::vector<Epoch>& epochs() const { return epochs_; }
   /// The nominal state of every sample, before its updates; taken, to become the result in place.
   std::vector<FilterState> takeNominal() { return std::move(nominal_); }
@@ -116,6 +122,7 @@ class ForwardPass {
   Transition pending_;
   ProcessNoise pending_noise_;
   std::vector<Epoch> epochs_;
+  bool cancelled_ = false;
   std::vector<FilterState> nominal_;  ///< before the updates of each sample
   std::vector<UpdateRecord> records_;
   std::vector<ErrorCovariance> filtered_full_;
@@ -193,6 +200,11 @@ FilterResult runFilter(const FilterProblem& problem) {
   result.full_covariance.resize(problem.full_covariance_at.size());
   ForwardPass forward(problem);
   forward.run();
+  if (forward.cancelled()) {
+    FilterResult stopped;
+    stopped.cancelled = true;
+    return stopped;
+  }
   const auto& epochs = forward.epochs();
   const auto& records = forward.records();
   result.updates = records.size();

@@ -426,7 +426,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     ++result.filter_runs;
     return runFilter(problem);
   };
+  problem.cancelled = options.cancelled;
+  const auto stopped = [&] { return Diagnostic{trial.name, 0, std::string(kCancelled)}; };
+  if (options.cancelled && options.cancelled()) return stopped();
   FilterResult filtered = run();
+  if (filtered.cancelled) return stopped();
   // Passes the forward prediction could not place are placed again from the smoothed estimate,
   // which also knows what came after them; then the filter runs again, while that places more.
   constexpr int kAssociationRuns = 4;
@@ -449,6 +453,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     }
     if (!placed_more) break;
     filtered = run();
+    if (filtered.cancelled) return stopped();
   }
   result.updates = filtered.updates;
   result.estimate = trajectoryOf(samples, filtered, result.gravity_mps2);

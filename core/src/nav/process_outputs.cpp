@@ -82,6 +82,19 @@ nlohmann::json solutionJson(const ProcessResult& r, const Trajectory& t) {
 
 }  // namespace
 
+Trajectory trajectoryBetween(const Trajectory& t, double t0_s, double t1_s) {
+  const auto first =
+      static_cast<std::size_t>(std::lower_bound(t.time_s.begin(), t.time_s.end(), t0_s) - t.time_s.begin());
+  const auto last =
+      static_cast<std::size_t>(std::upper_bound(t.time_s.begin(), t.time_s.end(), t1_s) - t.time_s.begin());
+  const auto slice = [&](const auto& v) {
+    using V = std::decay_t<decltype(v)>;
+    return v.empty() ? V{}
+                     : V(v.begin() + static_cast<std::ptrdiff_t>(first), v.begin() + static_cast<std::ptrdiff_t>(last));
+  };
+  return {slice(t.time_s), slice(t.states), slice(t.accel_global_mps2), slice(t.sigma_position_m)};
+}
+
 std::string trajectoryCsv(const Trajectory& t) {
   std::string out =
       "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_"

@@ -84,6 +84,9 @@ struct FilterProblem {
   bool smooth = true;
   double covariance_interval_s = 0.1;           ///< longest stretch between covariance propagations
   std::vector<std::size_t> full_covariance_at;  ///< samples whose whole covariance is wanted
+  /// Asked now and then (every few thousand samples); true stops the run, which then returns
+  /// with `cancelled` set and nothing else.
+  std::function<bool()> cancelled;
 };
 
 struct FilterResult {
@@ -91,6 +94,7 @@ struct FilterResult {
   std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²
   std::vector<ErrorCovariance> full_covariance;      ///< at FilterProblem::full_covariance_at, same order
   std::size_t updates = 0;
+  bool cancelled = false;
 };
 
 [[nodiscard]] FilterResult runFilter(const FilterProblem& problem);

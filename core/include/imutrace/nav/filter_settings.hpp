@@ -59,6 +59,9 @@ struct SettingInfo {
   std::string_view name, unit, description;
   double minimum, maximum;
   bool logarithmic;  ///< the useful range spans decades
+
+  /// An on/off setting, stored as 0 or 1.
+  [[nodiscard]] bool isSwitch() const { return minimum == 0 && maximum == 1 && !logarithmic; }
 };
 
 /// Every setting, switches (0/1) included, in display order.

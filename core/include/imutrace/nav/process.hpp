@@ -6,8 +6,10 @@
 /// the workbench both call processTrial.
 
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "imutrace/diagnostic.hpp"
@@ -61,7 +63,13 @@ struct ProcessResult {
 
 struct ProcessOptions {
   bool baseline_only = false;
+  /// Asked between the stages and now and then inside the filter (the workbench recomputes in
+  /// the background and drops stale runs): true makes processTrial fail with kCancelled.
+  std::function<bool()> cancelled;
 };
+
+/// The message of a processTrial that was cancelled.
+inline constexpr std::string_view kCancelled = "cancelled";
 
 /// Defaults, then the trial's noise file, then its "filter" object.
 [[nodiscard]] Expected<FilterSettings> settingsForTrial(const TrialFile& file);

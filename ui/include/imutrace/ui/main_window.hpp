@@ -1,23 +1,26 @@
 #pragma once
-// The workbench's main window. For now: open a trial (a trial file, MetaBase files or folders,
-// CSV files; from the menu or dropped on the window), review its streams and timing health, and
-// for a trial file see its processed trajectory in 3D.
+// The workbench's main window: the panels as docks (Trial, Signals, Phases, Filter, Results, 3D,
+// Calibration; their layout remembered between runs) around one TrialDocument, the menus (open,
+// import, recent files, save, exports, undo and redo, views), drag and drop of files, and the
+// questions before unsaved edits are lost or when an autosave can be recovered.
 
 #include <QMainWindow>
 #include <QStringList>
 #include <memory>
-#include <vector>
 
-#include "imutrace/trial.hpp"
-
-class QComboBox;
 class QLabel;
-class QListWidget;
-class QTableView;
+class QProgressBar;
+class QPushButton;
 
 namespace imutrace::ui {
 
-class StreamHealthModel;
+class CalibrationPanel;
+class FilterPanel;
+class PhasePanel;
+class ResultsPanel;
+class SignalCharts;
+class TrialDocument;
+class TrialPanel;
 class TrajectoryScene;
 class VtkView;
 
@@ -27,14 +30,25 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// Imports what `paths` name (see core's importInputs) and shows it. On failure the message
-  /// ("FILE:LINE: what") is returned and shown in the status bar; the current trial stays.
+  /// Opens what `paths` name (a trial file, MetaBase files or folders, CSV files). On failure the
+  /// message ("FILE:LINE: what") is returned and shown in the status bar; the current trial stays.
   QString openInputs(const QStringList& paths);
 
-  [[nodiscard]] const std::vector<Trial>& trials() const { return trials_; }
-  [[nodiscard]] int currentTrial() const;
-  [[nodiscard]] const StreamHealthModel& healthModel() const { return *health_model_; }
-  [[nodiscard]] QStringList warnings() const;
+  /// Off for tests and screenshots: no questions asked (unsaved edits, autosaves).
+  void setInteractive(bool interactive) { interactive_ = interactive; }
+
+  /// Writes every chart (PNG, SVG, PDF), the 3D view (PNG, with a display) and the trial's CSV
+  /// files and summary into `folder`, named by what they hold; the message of what failed, or empty.
+  QString exportAll(const QString& folder);
+  /// The samples of the shown solution within the charts' time range, as trajectory.csv.
+  QString exportVisibleCsv(const QString& path);
+
+  [[nodiscard]] TrialDocument& document() { return *document_; }
+  [[nodiscard]] SignalCharts& charts() { return *charts_; }
+  [[nodiscard]] TrialPanel& trialPanel() { return *trial_panel_; }
+  [[nodiscard]] FilterPanel& filterPanel() { return *filter_panel_; }
+  [[nodiscard]] PhasePanel& phasePanel() { return *phase_panel_; }
+  [[nodiscard]] ResultsPanel& resultsPanel() { return *results_panel_; }
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -42,20 +56,31 @@ class MainWindow : public QMainWindow {
   void closeEvent(QCloseEvent* event) override;
 
  private:
+  void buildDocks();
   void buildMenus();
-  void showTrial(int index);
   void openWithDialog(bool folder);
-  /// Processes a trial file's trial and shows its trajectory in the 3D view.
-  void showTrajectory(const QString& trial_file);
+  void rememberRecent(const QString& path);
+  void fillRecentMenu();
+  bool saveAs();
+  /// Asks what to do with unsaved edits; false when the user cancels.
+  bool settleUnsavedEdits();
+  void exportChartWithDialog();
+  void showResultIn3d();
+  void updateTitle();
 
-  std::vector<Trial> trials_;
-  QComboBox* trial_choice_ = nullptr;
-  QLabel* trial_summary_ = nullptr;
-  QTableView* health_view_ = nullptr;
-  StreamHealthModel* health_model_ = nullptr;
-  QListWidget* warning_list_ = nullptr;
+  TrialDocument* document_ = nullptr;
+  TrialPanel* trial_panel_ = nullptr;
+  SignalCharts* charts_ = nullptr;
+  PhasePanel* phase_panel_ = nullptr;
+  FilterPanel* filter_panel_ = nullptr;
+  ResultsPanel* results_panel_ = nullptr;
+  CalibrationPanel* calibration_panel_ = nullptr;
   std::unique_ptr<TrajectoryScene> scene_;
   VtkView* view_ = nullptr;  ///< none on Qt's offscreen platform, which cannot show OpenGL widgets
+  QMenu* recent_menu_ = nullptr;
+  QMenu* view_menu_ = nullptr;
+  QProgressBar* busy_ = nullptr;
+  bool interactive_ = true;
 };
 
 }  // namespace imutrace::ui

@@ -2,8 +2,8 @@
 // The 3D scene of a processed trial, without any widget: the trajectory as a line coloured by
 // speed with its colour bar, the base algorithm's trajectory as a faint line, the path as a
 // translucent pipe of its inner diameter (a thin rod for a rail), the magnets, start, exit and
-// end markers, metre axes. Shown by the 3D view of the workbench and rendered offscreen for
-// exports and tests.
+// end markers, metre axes, and a box glyph of the IMU at the time cursor. Shown by the 3D view of the workbench and
+// rendered offscreen for exports and tests.
 
 #include <QString>
 #include <memory>
@@ -25,8 +25,17 @@ class TrajectoryScene {
   /// Replaces what the scene shows.
   void show(const nav::ProcessResult& result, const TrialFile& file);
 
-  /// Looks from the side of the path (perpendicular to it, horizontal), all of it in view.
-  void viewFromSide();
+  enum class View {
+    Side,       ///< perpendicular to the path, horizontal, a little from above
+    Top,        ///< down the Z axis, the path left to right
+    AlongPath,  ///< from behind the start, down the path
+  };
+  /// Looks at the whole trajectory and path from a standard direction.
+  void setView(View view);
+
+  /// Moves the IMU's box glyph to the shown trajectory's position and attitude at `t_s` (the
+  /// time cursor the charts share); hidden outside the trajectory.
+  void setTimeCursor(double t_s);
 
   [[nodiscard]] vtkRenderer* renderer() const;
 

@@ -1,0 +1,275 @@
+// The workbench on the bundled simulated pipe trial, offscreen: processing in the background,
+// phases edited (and undone) and used by processing, a slider that changes the result, exports
+// in every format, save and autosave recovery. The 3D view is test_vtk_view's (it needs GL).
+#include <QDir>
+#include <QImage>
+#include <QPdfWriter>
+#include <QSignalSpy>
+#include <QSlider>
+#include <QStandardPaths>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QXmlStreamReader>
+#include <filesystem>
+
+#include "imutrace/phase_edits.hpp"
+#include "imutrace/trial_file.hpp"
+#include "imutrace/ui/decimation.hpp"
+#include "imutrace/ui/filter_panel.hpp"
+#include "imutrace/ui/main_window.hpp"
+#include "imutrace/ui/signal_charts.hpp"
+#include "imutrace/ui/trial_document.hpp"
+
+using namespace imutrace;
+using imutrace::ui::MainWindow;
+
+namespace {
+
+/// A copy of the sample, so saving never touches the repository's files.
+QString sampleCopy(const QTemporaryDir& dir) {
+  const std::filesystem::path from = std::filesystem::path(IMUTRACE_SAMPLES_DIR) / "simulated-pipe";
+  std::filesystem::copy(from, dir.path().toStdString(), std::filesystem::copy_options::recursive);
+  return dir.filePath("trial.json");
+}
+
+const Phase& phaseOf(const std::vector<Phase>& phases, PhaseKind kind) {
+  for (const Phase& p : phases)
+    if (p.kind == kind) return p;
+  qFatal("no such phase");
+}
+
+int lines(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return -1;
+  return static_cast<int>(f.readAll().count('\n'));
+}
+
+}  // namespace
+
+class TestWorkbench : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+  void decimationKeepsEveryExtremeInFewPoints() {
+    // One hour at 100 Hz, a spike in the middle: 1000 columns draw it in at most 4002 points.
+    std::vector<double> t(360'000), y(t.size());
+    for (std::size_t k = 0; k < t.size(); ++k) t[k] = 0.01 * static_cast<double>(k), y[k] = std::sin(t[k]);
+    y[180'001] = 50;
+    y[90'000] = -7;
+    const QList<QPointF> points = ui::decimateForDisplay(t, y, 0, 3600, 1000);
+    QVERIFY(points.size() <= 4002);
+    QVERIFY(points.size() > 2000);
+    double high = -1e9, low = 1e9;
+    for (const QPointF& p : points) high = std::max(high, p.y()), low = std::min(low, p.y());
+    QCOMPARE(high, 50.0);
+    QCOMPARE(low, -7.0);
+    for (qsizetype i = 1; i < points.size(); ++i) QVERIFY(points[i].x() > points[i - 1].x());
+    // A short range comes back whole, with one sample beyond each end.
+    const QList<QPointF> whole = ui::decimateForDisplay(t, y, 10, 11, 1000);
+    QCOMPARE(whole.size(), 103);
+    QCOMPARE(whole.front().x(), 9.99);
+  }
+
+  void opensTheSampleProcessesItAndChartsIt() {
+    QTemporaryDir dir;
+    MainWindow window;
+    window.setInteractive(false);
+    window.resize(1600, 1000);
+    window.show();
+    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    window.document().waitForProcessing();
+    const auto result = window.document().result();
+    QVERIFY2(result, qPrintable(window.document().processingError()));
+    QVERIFY(result->estimate.has_value());
+    const std::vector<QString> available = window.charts().availablePlots();
+    QCOMPARE(available.size(), std::size_t{7});
+    const ui::Plot* position = window.charts().plot("position");
+    QVERIFY(position != nullptr);
+    QCOMPARE(position->bands.size(), std::size_t{3});
+    // The chart's data are the estimate's, every sample.
+    QCOMPARE(position->lines[1].y.size(), result->estimate->size());
+    QCOMPARE(position->lines[1].y.back(), result->estimate->states.back().p_global_m.y());
+    const ui::Plot* magnets = window.charts().plot("magnets");
+    QVERIFY(magnets != nullptr && !magnets->markers.empty());
+  }
+
+  void aMovedBoundaryIsWhatProcessingUsesAndUndoRestoresIt() {
+    QTemporaryDir dir;
+    MainWindow window;
+    window.setInteractive(false);
+    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    ui::TrialDocument& doc = window.document();
+    doc.waitForProcessing();
+    const auto before = doc.result();
+    QVERIFY(before);
+    const Phase prior = phaseOf(before->phases, PhaseKind::PriorStatic);
+    auto moved = moveBoundary(*doc.trial(), doc.phases(), prior.end_s, prior.end_s - 2.0);
+    QVERIFY(moved.ok());
+    doc.setManualPhases(*moved, "Move phase boundary");
+    QVERIFY(doc.isModified());
+    doc.waitForProcessing();
+    const auto after = doc.result();
+    QVERIFY(after && after != before);
+    const Phase moved_prior = phaseOf(after->phases, PhaseKind::PriorStatic);
+    QCOMPARE(moved_prior.end_s, prior.end_s - 2.0);
+    QVERIFY(moved_prior.manual);
+    QVERIFY(after->motion_start_sample < before->motion_start_sample);
+    // The phase table shows the moved phase as set by hand.
+    doc.undoStack()->undo();
+    QVERIFY(!doc.isModified());
+    doc.waitForProcessing();
+    const auto undone = doc.result();
+    QCOMPARE(phaseOf(undone->phases, PhaseKind::PriorStatic).end_s, prior.end_s);
+    QCOMPARE(undone->motion_start_sample, before->motion_start_sample);
+    QCOMPARE(undone->final_position_m->value, before->final_position_m->value);
+  }
+
+  void aBoundaryDraggedOnAChartIsOneUndoStep() {
+    QTemporaryDir dir;
+    MainWindow window;
+    window.setInteractive(false);
+    window.resize(1600, 1000);
+    window.show();
+    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    ui::TrialDocument& doc = window.document();
+    doc.waitForProcessing();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto* view = window.charts().findChild<ui::TimeChartView*>();
+    QVERIFY(view != nullptr);
+    const double boundary = phaseOf(doc.phases(), PhaseKind::PriorStatic).end_s;
+    const int y = view->height() / 2;
+    const int x = static_cast<int>(std::lround(view->xOf(boundary)));
+    QTest::mousePress(view->viewport(), Qt::LeftButton, {}, QPoint(x, y));
+    for (int dx = 5; dx <= 40; dx += 5) QTest::mouseMove(view->viewport(), QPoint(x - dx, y));
+    QTest::mouseRelease(view->viewport(), Qt::LeftButton, {}, QPoint(x - 40, y));
+    const double moved_to = phaseOf(doc.phases(), PhaseKind::PriorStatic).end_s;
+    QVERIFY2(moved_to < boundary - 0.1, qPrintable(QString("%1 -> %2").arg(boundary).arg(moved_to)));
+    QCOMPARE(std::abs(moved_to - view->timeAt(x - 40)) < 0.05, true);
+    QCOMPARE(doc.undoStack()->count(), 1);  // the moves merged
+    doc.undoStack()->undo();
+    QCOMPARE(phaseOf(doc.phases(), PhaseKind::PriorStatic).end_s, boundary);
+  }
+
+  void aSliderChangesTheResult() {
+    QTemporaryDir dir;
+    MainWindow window;
+    window.setInteractive(false);
+    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    ui::TrialDocument& doc = window.document();
+    doc.waitForProcessing();
+    const auto before = doc.result();
+    QSlider* slider = window.filterPanel().slider("exit_sigma_m");
+    QVERIFY(slider != nullptr);
+    QVERIFY(window.filterPanel().slider("use_exit") == nullptr);  // a switch
+    slider->setValue(slider->maximum());                          // 1 m: the exit says almost nothing
+    QCOMPARE(doc.edits().settings.exit_sigma_m, 1.0);
+    doc.waitForProcessing();
+    const auto after = doc.result();
+    QVERIFY(after != before);
+    QCOMPARE(after->settings.exit_sigma_m, 1.0);
+    // With its exit fix weakened the exit's position along the pipe is less certain (the magnet
+    // passes before it still hold it), and moves.
+    QVERIFY(after->exit_position_m->value.y() != before->exit_position_m->value.y());
+    QVERIFY2(
+        after->exit_position_m->sigma.y() > 1.03 * before->exit_position_m->sigma.y(),
+        qPrintable(QString("%1 vs %2").arg(after->exit_position_m->sigma.y()).arg(before->exit_position_m->sigma.y())));
+    doc.setSolution(ui::Solution::Baseline);
+    doc.waitForProcessing();
+    QVERIFY(!doc.result()->estimate.has_value());
+  }
+
+  void exportsEveryFormat() {
+    QTemporaryDir dir, out;
+    MainWindow window;
+    window.setInteractive(false);
+    window.resize(1600, 1000);
+    window.show();
+    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    window.document().waitForProcessing();
+    const QString error = window.exportAll(out.path());
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    for (const QString& id : window.charts().availablePlots()) {
+      const QImage png(out.filePath(id + ".png"));
+      QCOMPARE(png.size(), QSize(2400, 1000));
+      QCOMPARE(qRound(png.dotsPerMeterX() * 0.0254), 300);
+      // Not blank: the lines and bands are there.
+      QSet<QRgb> colours;
+      for (int x = 0; x < png.width(); x += 7)
+        for (int y = 0; y < png.height(); y += 7) colours.insert(png.pixel(x, y));
+      QVERIFY2(colours.size() > 20, qPrintable(id));
+      QFile svg(out.filePath(id + ".svg"));
+      QVERIFY(svg.open(QIODevice::ReadOnly));
+      QXmlStreamReader xml(&svg);
+      int paths = 0;
+      while (!xml.atEnd()) {
+        xml.readNext();
+        if (xml.isStartElement() && (xml.name() == u"path" || xml.name() == u"polyline")) ++paths;
+      }
+      QVERIFY2(!xml.hasError(), qPrintable(xml.errorString()));
+      QVERIFY(paths > 10);
+      QFile pdf(out.filePath(id + ".pdf"));
+      QVERIFY(pdf.open(QIODevice::ReadOnly));
+      const QByteArray bytes = pdf.readAll();
+      QVERIFY(bytes.startsWith("%PDF-"));
+      QCOMPARE(bytes.count("/Type /Page\n") + bytes.count("/Type /Page\r") + bytes.count("/Type /Page "), 1);
+    }
+    // The CSVs are the CLI's, every sample.
+    const auto result = window.document().result();
+    QCOMPARE(lines(out.filePath("trajectory.csv")), static_cast<int>(result->estimate->size()) + 1);
+    QVERIFY(QFile::exists(out.filePath("summary.json")));
+    window.charts().setTimeRange(10, 12);
+    const QString range = out.filePath("range.csv");
+    QVERIFY(window.exportVisibleCsv(range).isEmpty());
+    QVERIFY(std::abs(lines(range) - 201) <= 2);
+    QFile csv(range);
+    QVERIFY(csv.open(QIODevice::ReadOnly));
+    QVERIFY(csv.readLine().startsWith("time_s,px_m,py_m,pz_m"));
+  }
+
+  void savesEditsAndRecoversAnAutosave() {
+    QTemporaryDir dir;
+    const QString path = sampleCopy(dir);
+    QByteArray raw_before;
+    {
+      QFile accel(dir.filePath(QDir(dir.path()).entryList({"*Accelerometer*"}).front()));
+      QVERIFY(accel.open(QIODevice::ReadOnly));
+      raw_before = accel.readAll();
+    }
+    {
+      ui::TrialDocument doc;
+      QVERIFY(doc.open({path}).isEmpty());
+      auto split = splitPhase(*doc.trial(), doc.phases(), 15.0);
+      QVERIFY(split.ok());
+      doc.setManualPhases(*split, "Split phase");
+      nav::FilterSettings s = doc.edits().settings;
+      s.magnet_sigma_m = 0.004;
+      doc.setSettings(s, "Set magnet_sigma_m");
+      doc.autosave();  // as the timer would, then "a crash": no save
+      QVERIFY(QFile::exists(path + ".autosave"));
+    }
+    ui::TrialDocument doc;
+    QVERIFY(doc.open({path}).isEmpty());
+    QVERIFY(doc.hasRecoverableAutosave());
+    QVERIFY(doc.edits().manual_phases.empty());
+    QVERIFY(doc.recoverAutosave().isEmpty());
+    QCOMPARE(doc.edits().settings.magnet_sigma_m, 0.004);
+    QVERIFY(doc.isModified());
+    const std::size_t phases = doc.phases().size();
+    QVERIFY(doc.save().isEmpty());
+    QVERIFY(!QFile::exists(path + ".autosave"));
+    QVERIFY(!doc.isModified());
+    const auto saved = loadTrialFile(path.toStdString());
+    QVERIFY(saved.ok());
+    QCOMPARE(saved->phases.size(), phases);
+    QCOMPARE(saved->document["filter"]["magnet_sigma_m"].get<double>(), 0.004);
+    QCOMPARE(saved->document["filter"].size(), std::size_t{1});  // only what differs from the defaults
+    QVERIFY(saved->path.has_value());                            // the rest of the file kept
+    QFile accel(dir.filePath(QDir(dir.path()).entryList({"*Accelerometer*"}).front()));
+    QVERIFY(accel.open(QIODevice::ReadOnly));
+    QCOMPARE(accel.readAll(), raw_before);  // raw data untouched
+  }
+};
+
+QTEST_MAIN(TestWorkbench)
+#include "test_workbench.moc"

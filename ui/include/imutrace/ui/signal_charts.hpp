@@ -1,0 +1,84 @@
+#pragma once
+// The Signals panel: the trial's plots (chart_data.hpp) stacked on one time axis, each a
+// TimeChartView with the phases as bands. Zoom, pan and reset act on all of them; A/B cursors
+// with a read-out of every shown line (values at A and B, their difference, and the mean,
+// σ, minimum and maximum between them); phase boundaries dragged on a chart, and the context
+// menu's split, remove and relabel, become undoable edits of the document. Lines are decimated
+// for display only; exports draw at the target's own resolution.
+
+#include <QWidget>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "imutrace/ui/chart_data.hpp"
+#include "imutrace/ui/time_chart_view.hpp"
+
+class QChart;
+class QSplitter;
+class QTableWidget;
+class QLabel;
+class QToolBar;
+class QValueAxis;
+class QXYSeries;
+
+namespace imutrace::ui {
+
+class TrialDocument;
+
+class SignalCharts : public QWidget {
+  Q_OBJECT
+ public:
+  explicit SignalCharts(TrialDocument* document, QWidget* parent = nullptr);
+  ~SignalCharts() override;
+
+  [[nodiscard]] std::vector<QString> shownPlots() const;
+  [[nodiscard]] std::vector<QString> availablePlots() const;
+  void setPlotShown(const QString& id, bool shown);
+  [[nodiscard]] const Plot* plot(const QString& id) const;
+
+  void setTimeRange(double t0_s, double t1_s);
+  [[nodiscard]] std::pair<double, double> timeRange() const { return range_; }
+  void resetTimeRange();
+
+  [[nodiscard]] const ChartCursors& cursors() const { return cursors_; }
+  void setCursorA(std::optional<double> t_s);
+  void setCursorB(std::optional<double> t_s);
+  void setTimeCursor(double t_s);
+
+  /// Draws plot `id` into `path` (.png, .svg or .pdf by its suffix): `pixels` is the PNG's size
+  /// (and, at `dpi`, the physical size of all three). The message of what failed, or empty.
+  QString exportPlot(const QString& id, const QString& path, QSize pixels, int dpi) const;
+
+  /// The read-out table (tests).
+  [[nodiscard]] const QTableWidget* readout() const { return readout_; }
+
+ signals:
+  void timeCursorChanged(double t_s);
+  void statusMessage(const QString& message);
+
+ private:
+  struct Chart;
+  void rebuild();
+  void refreshLines(Chart& chart, int columns) const;
+  void refreshAll();
+  void updateReadout();
+  void onBoundaryDragged(double from_s, double to_s, bool finished);
+  void showContextMenu(const QString& id, double t_s, const QPoint& global);
+
+  TrialDocument* document_;
+  QToolBar* toolbar_ = nullptr;
+  QSplitter* splitter_ = nullptr;
+  QTableWidget* readout_ = nullptr;
+  QLabel* cursor_label_ = nullptr;
+  std::vector<Plot> plots_;
+  std::vector<std::unique_ptr<Chart>> charts_;
+  std::map<QString, bool> shown_;  ///< the user's choice, kept across trials
+  ChartCursors cursors_;
+  std::vector<Phase> drawn_phases_;  ///< what the bands show (during a drag: ahead of the document)
+  std::pair<double, double> range_{0, 1}, full_range_{0, 1};
+  std::vector<Phase> drag_start_phases_;
+  int drag_serial_ = 0;
+};
+
+}  // namespace imutrace::ui

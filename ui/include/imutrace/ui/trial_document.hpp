@@ -1,0 +1,135 @@
+#pragma once
+// The trial under review in the workbench: the recording, its trial file (phases, filter
+// settings, path, landmarks), the edits made to it and the latest processing of it. Every edit
+// of the phases or the filter settings is an undoable command; each one asks for processing,
+// which runs in the background (debounced; a stale run is cancelled and its result dropped).
+// The panels read the document and ask it for changes. It holds no algorithm: processing is
+// core's processTrial, as for the CLI.
+
+#include <QFutureWatcher>
+#include <QObject>
+#include <QString>
+#include <QStringList>
+#include <QTimer>
+#include <QUndoStack>
+#include <atomic>
+#include <memory>
+#include <vector>
+
+#include "imutrace/nav/process.hpp"
+#include "imutrace/trial.hpp"
+#include "imutrace/trial_file.hpp"
+
+namespace imutrace::ui {
+
+/// Which solution processing computes and the panels show.
+enum class Solution { Smoothed, Filtered, Baseline };
+
+/// What the user edits (and undoes): the phases set by hand and the processing settings.
+struct TrialEdits {
+  std::vector<Phase> manual_phases;  ///< empty: the detected phases are used
+  nav::FilterSettings settings;      ///< its `smoother` switch tells smoothed from filtered
+  bool baseline_only = false;
+
+  [[nodiscard]] Solution solution() const {
+    return baseline_only ? Solution::Baseline : settings.smoother ? Solution::Smoothed : Solution::Filtered;
+  }
+};
+
+class TrialDocument : public QObject {
+  Q_OBJECT
+ public:
+  explicit TrialDocument(QObject* parent = nullptr);
+  ~TrialDocument() override;
+
+  /// Imports what `paths` name (core's importInputs; a trial file brings its phases, settings,
+  /// path and landmarks). On failure returns "FILE:LINE: what" and keeps the current trial.
+  QString open(const QStringList& paths);
+  [[nodiscard]] int recordingCount() const { return static_cast<int>(recordings_.size()); }
+  [[nodiscard]] const Trial& recording(int index) const { return *recordings_[static_cast<std::size_t>(index)]; }
+  [[nodiscard]] int currentRecording() const { return current_; }
+  /// Shows another recording of what was opened (a folder of sessions); its edits start afresh.
+  void selectRecording(int index);
+
+  [[nodiscard]] const Trial* trial() const;
+  [[nodiscard]] const TrialFile& file() const { return file_; }
+  [[nodiscard]] QString filePath() const;  ///< empty while it was never saved as a trial file
+  [[nodiscard]] bool isModified() const { return !undo_.isClean(); }
+  [[nodiscard]] QUndoStack* undoStack() { return &undo_; }
+
+  /// The phases in use (by hand or detected), measured.
+  [[nodiscard]] const std::vector<Phase>& phases() const { return phases_; }
+  [[nodiscard]] const TrialEdits& edits() const { return edits_; }
+  /// Replaces the phases by hand (an undoable edit named `what`). Consecutive edits with the
+  /// same merge_id (≥ 0) are one step of the undo history, as a boundary dragged in many moves.
+  void setManualPhases(std::vector<Phase> phases, const QString& what, int merge_id = -1);
+  /// Back to the detected phases (undoable).
+  void resetPhases();
+  /// The settings the trial file gives (defaults, its noise file, its "filter" object).
+  [[nodiscard]] const nav::FilterSettings& trialSettings() const { return trial_settings_; }
+  void setSettings(const nav::FilterSettings& settings, const QString& what, int merge_id = -1);
+  /// Undoable too: the base algorithm alone, the forward filter, or the filter and smoother.
+  void setSolution(Solution solution);
+
+  /// The newest finished processing of the current inputs; null before the first one or when it
+  /// failed (processingError() says why).
+  [[nodiscard]] std::shared_ptr<const nav::ProcessResult> result() const { return result_; }
+  [[nodiscard]] QString processingError() const { return processing_error_; }
+  [[nodiscard]] bool isProcessing() const { return debounce_.isActive() || running_; }
+  /// Runs the event loop until the newest request has its result (tests, screenshots, exports).
+  void waitForProcessing();
+
+  /// Saves the trial file atomically to `path` (or where it came from) and forgets the autosave;
+  /// the message of what failed, or empty. Raw sensor files are never written.
+  QString save(const QString& path = {});
+  /// The side file that autosave writes while there are unsaved edits.
+  [[nodiscard]] QString autosavePath() const;
+  /// Writes the side file now, when there are unsaved edits (a timer does it every 20 s).
+  void autosave();
+  /// True when the trial file has an autosave newer than itself (a crash left edits behind).
+  [[nodiscard]] bool hasRecoverableAutosave() const;
+  /// Takes the autosave's phases and settings as unsaved edits.
+  QString recoverAutosave();
+
+ signals:
+  void trialChanged();  ///< a new recording: everything changed
+  void phasesChanged();
+  void settingsChanged();
+  void processingStarted();
+  void resultChanged();  ///< result() or processingError() changed
+  void modifiedChanged(bool modified);
+
+ private:
+  friend class EditCommand;
+  /// Applies edits (from a command's redo or undo).
+  void apply(const TrialEdits& edits);
+  void pushEdit(TrialEdits after, const QString& what, int merge_id);
+  void loadRecording(int index, const TrialFile& file);
+  void requestProcessing();
+  void startRun();
+  void runFinished();
+  /// The trial file with the edits: phases by hand and the settings that differ from the trial's.
+  [[nodiscard]] TrialFile editedFile() const;
+
+  std::vector<std::shared_ptr<const Trial>> recordings_;
+  int current_ = -1;
+  TrialFile opened_file_;  ///< as opened (for a session: naming its files)
+  TrialFile file_;         ///< with the edits applied
+  nav::FilterSettings trial_settings_;
+  nav::FilterSettings noise_settings_;  ///< the defaults and the noise file: what "filter" overrides
+  TrialEdits edits_;
+  std::vector<Phase> phases_;
+  QUndoStack undo_;
+
+  struct Outcome;
+  QTimer debounce_;
+  QTimer autosave_timer_;
+  QFutureWatcher<std::shared_ptr<Outcome>> watcher_;
+  std::shared_ptr<std::atomic<bool>> cancel_;  ///< of the run in progress
+  bool running_ = false;
+  unsigned requested_ = 0, started_ = 0;  ///< generations of the inputs
+  std::shared_ptr<const nav::ProcessResult> result_;
+  QString processing_error_;
+};
+
+}  // namespace imutrace::ui

@@ -1,0 +1,123 @@
+#include "imutrace/ui/chart_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace imutrace::ui {
+namespace {
+
+const QColor kAxisColors[3] = {QColor(214, 39, 40), QColor(44, 160, 44), QColor(31, 119, 180)};
+const QColor kMagnitudeColor(30, 30, 30);
+const char* const kAxisNames[3] = {"x", "y", "z"};
+
+/// Lines x, y, z (and the magnitude) of a three-axis stream, values times `scale`.
+std::vector<PlotLine> streamLines(const SensorStream& s, double scale, bool magnitude) {
+  std::vector<PlotLine> lines(magnitude ? 4 : 3);
+  for (int a = 0; a < 3; ++a) lines[a] = {kAxisNames[a], kAxisColors[a], Qt::SolidLine, s.time_s, {}};
+  if (magnitude) lines[3] = {"|·|", kMagnitudeColor, Qt::SolidLine, s.time_s, {}};
+  for (PlotLine& l : lines) l.y.reserve(s.size());
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    const Eigen::Vector3d v = s.vector3(k) * scale;
+    for (int a = 0; a < 3; ++a) lines[a].y.push_back(v[a]);
+    if (magnitude) lines[3].y.push_back(v.norm());
+  }
+  return lines;
+}
+
+/// Lines of a trajectory's vectors (picked by `of`) per axis, with a name suffix and style.
+template <typename Of>
+std::vector<PlotLine> trajectoryLines(const nav::Trajectory& tr, Of&& of, const QString& suffix, Qt::PenStyle style,
+                                      int alpha) {
+  std::vector<PlotLine> lines(3);
+  for (int a = 0; a < 3; ++a) {
+    QColor c = kAxisColors[a];
+    c.setAlpha(alpha);
+    lines[a] = {QString(kAxisNames[a]) + suffix, c, style, tr.time_s, {}};
+    lines[a].y.reserve(tr.size());
+  }
+  for (std::size_t k = 0; k < tr.size(); ++k) {
+    const Eigen::Vector3d v = of(k);
+    for (int a = 0; a < 3; ++a) lines[a].y.push_back(v[a]);
+  }
+  return lines;
+}
+
+double interpolate(const std::vector<double>& t, const std::vector<double>& y, double at) {
+  const auto it = std::lower_bound(t.begin(), t.end(), at);
+  if (it == t.begin()) return y.front();
+  if (it == t.end()) return y.back();
+  const std::size_t k = static_cast<std::size_t>(it - t.begin());
+  const double u = (at - t[k - 1]) / (t[k] - t[k - 1]);
+  return y[k - 1] + u * (y[k] - y[k - 1]);
+}
+
+void append(std::vector<PlotLine>& to, std::vector<PlotLine> lines) {
+  for (PlotLine& l : lines) to.push_back(std::move(l));
+}
+
+}  // namespace
+
+const std::vector<QString>& plotIds() {
+  static const std::vector<QString> ids{"accelerometer", "gyroscope", "magnetometer", "magnets",
+                                        "acceleration",  "velocity",  "position"};
+  return ids;
+}
+
+std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) {
+  std::vector<Plot> plots;
+  const SensorStream* accel = trial.find(SensorKind::Accelerometer);
+  const SensorStream* gyro = trial.find(SensorKind::Gyroscope);
+  const SensorStream* mag = trial.find(SensorKind::Magnetometer);
+  if (accel) plots.push_back({"accelerometer", "Accelerometer (IMU frame)", "m/s²", streamLines(*accel, 1, true)});
+  if (gyro) plots.push_back({"gyroscope", "Gyroscope (IMU frame)", "rad/s", streamLines(*gyro, 1, false)});
+  if (mag) plots.push_back({"magnetometer", "Magnetometer (IMU frame)", "µT", streamLines(*mag, 1e6, true)});
+  if (result == nullptr) return plots;
+
+  if (mag && !result->landmarks.empty()) {
+    Plot magnets{"magnets", "Magnet passes on the magnetometer's magnitude", "µT"};
+    magnets.lines.push_back(std::move(streamLines(*mag, 1e6, true)[3]));
+    const PlotLine& magnitude = magnets.lines.front();
+    for (const nav::LandmarkFix& fix : result->landmarks) {
+      PlotMarker m{fix.peak.time_s, interpolate(magnitude.t_s, magnitude.y, fix.peak.time_s), {}, fix.used};
+      m.label = fix.distance_m ? QString::number(*fix.distance_m, 'f', 3) + " m" : QString("–");
+      magnets.markers.push_back(m);
+    }
+    plots.push_back(std::move(magnets));
+  }
+
+  const nav::Trajectory* estimate = result->estimate ? &*result->estimate : nullptr;
+  const nav::Trajectory& base = result->baseline;
+  const auto add = [&](const QString& id, const QString& title, const QString& unit, auto&& of) {
+    Plot p{id, title, unit};
+    if (estimate)
+      append(p.lines, trajectoryLines(
+                          *estimate, [&](std::size_t k) { return of(*estimate, k); }, "", Qt::SolidLine, 255));
+    append(p.lines, trajectoryLines(
+                        base, [&](std::size_t k) { return of(base, k); }, " base",
+                        estimate ? Qt::DashLine : Qt::SolidLine, estimate ? 150 : 255));
+    plots.push_back(std::move(p));
+  };
+  add("acceleration", "Acceleration (global frame, gravity removed)", "m/s²",
+      [](const nav::Trajectory& tr, std::size_t k) { return tr.accel_global_mps2[k]; });
+  add("velocity", "Velocity (global frame)", "m/s",
+      [](const nav::Trajectory& tr, std::size_t k) { return tr.states[k].v_global_mps; });
+  add("position", "Position (global frame)", "m",
+      [](const nav::Trajectory& tr, std::size_t k) { return tr.states[k].p_global_m; });
+  if (estimate && !estimate->sigma_position_m.empty()) {
+    Plot& position = plots.back();
+    for (int a = 0; a < 3; ++a) {
+      QColor c = kAxisColors[a];
+      c.setAlpha(50);
+      PlotBand band{QString("%1 ±σ").arg(kAxisNames[a]), c, estimate->time_s, {}, {}};
+      for (std::size_t k = 0; k < estimate->size(); ++k) {
+        const double p = estimate->states[k].p_global_m[a], s = estimate->sigma_position_m[k][a];
+        band.lower.push_back(p - s);
+        band.upper.push_back(p + s);
+      }
+      position.bands.push_back(std::move(band));
+    }
+  }
+  return plots;
+}
+
+}  // namespace imutrace::ui

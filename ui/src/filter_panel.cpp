@@ -1,0 +1,161 @@
+#include "imutrace/ui/filter_panel.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleValidator>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QSlider>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "imutrace/nav/filter_settings.hpp"
+#include "imutrace/ui/trial_document.hpp"
+
+namespace imutrace::ui {
+namespace {
+
+constexpr int kSliderSteps = 1000;
+
+/// Slider position of a value in the setting's range, and back.
+int positionOf(const nav::SettingInfo& info, double v) {
+  const double u = info.logarithmic
+                       ? std::log(std::max(v, info.minimum) / info.minimum) / std::log(info.maximum / info.minimum)
+                       : (v - info.minimum) / (info.maximum - info.minimum);
+  return static_cast<int>(std::lround(std::clamp(u, 0.0, 1.0) * kSliderSteps));
+}
+
+double valueOf(const nav::SettingInfo& info, int position) {
+  const double u = static_cast<double>(position) / kSliderSteps;
+  const double v = info.logarithmic ? info.minimum * std::pow(info.maximum / info.minimum, u)
+                                    : info.minimum + u * (info.maximum - info.minimum);
+  // Three significant digits: what a slider step means, and what reads well.
+  return std::stod(QString::number(v, 'g', 3).toStdString());
+}
+
+/// The setting the solution chooser stands for.
+constexpr std::string_view kSmoother = "smoother";
+
+}  // namespace
+
+FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
+  auto* outer = new QVBoxLayout(this);
+  auto* top = new QHBoxLayout;
+  solution_ = new QComboBox(this);
+  solution_->addItems({"Filter and smoother", "Forward filter", "Base algorithm only"});
+  solution_->setToolTip("What processing computes and the charts show (the base algorithm is always drawn beside)");
+  top->addWidget(new QLabel("Solution", this));
+  top->addWidget(solution_, 1);
+  outer->addLayout(top);
+
+  auto* scroll = new QScrollArea(this);
+  scroll->setWidgetResizable(true);
+  auto* inner = new QWidget(scroll);
+  auto* form = new QFormLayout(inner);
+  form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  for (const nav::SettingInfo& info : nav::filterSettingInfos()) {
+    if (info.name == kSmoother) continue;
+    const std::string name(info.name);
+    Row row;
+    auto* label = new QLabel(QString::fromStdString(std::string(info.description)), inner);
+    label->setToolTip(QString::fromStdString(name));
+    if (info.isSwitch()) {
+      row.toggle = new QCheckBox(inner);
+      row.toggle->setObjectName(QString::fromStdString("switch-" + name));
+      connect(row.toggle, &QCheckBox::toggled, this, [this, name](bool on) { change(name, on ? 1 : 0); });
+      form->addRow(label, row.toggle);
+    } else {
+      auto* line = new QHBoxLayout;
+      row.slider = new QSlider(Qt::Horizontal, inner);
+      row.slider->setObjectName(QString::fromStdString("slider-" + name));
+      row.slider->setRange(0, kSliderSteps);
+      row.slider->setToolTip(QString("%1 … %2 %3%4")
+                                 .arg(info.minimum)
+                                 .arg(info.maximum)
+                                 .arg(QString::fromStdString(std::string(info.unit)))
+                                 .arg(info.logarithmic ? " (logarithmic)" : ""));
+      row.value = new QLineEdit(inner);
+      row.value->setValidator(new QDoubleValidator(info.minimum, info.maximum, 12, row.value));
+      row.value->setMaximumWidth(90);
+      line->addWidget(row.slider, 1);
+      line->addWidget(row.value);
+      line->addWidget(new QLabel(QString::fromStdString(std::string(info.unit)), inner));
+      connect(row.slider, &QSlider::valueChanged, this, [this, info, name](int position) {
+        if (!refreshing_) change(name, valueOf(info, position));
+      });
+      connect(row.value, &QLineEdit::editingFinished, this, [this, name, edit = row.value] {
+        bool ok = false;
+        const double v = edit->text().toDouble(&ok);
+        if (ok) change(name, v);
+      });
+      form->addRow(label, line);
+    }
+    rows_[name] = row;
+  }
+  scroll->setWidget(inner);
+  outer->addWidget(scroll, 1);
+  auto* buttons = new QHBoxLayout;
+  auto* defaults = new QPushButton("Defaults", this);
+  defaults->setToolTip("The datasheet values of the BMI160 and imutrace's measurement σ");
+  auto* trial = new QPushButton("Trial's values", this);
+  trial->setToolTip("The trial file's: its noise file (Allan deviation) and its \"filter\" object");
+  buttons->addWidget(defaults);
+  buttons->addWidget(trial);
+  buttons->addStretch(1);
+  outer->addLayout(buttons);
+
+  connect(solution_, &QComboBox::activated, this,
+          [this](int index) { document_->setSolution(static_cast<Solution>(index)); });
+  connect(defaults, &QPushButton::clicked, this,
+          [this] { document_->setSettings(nav::FilterSettings{}, "Filter settings: defaults"); });
+  connect(trial, &QPushButton::clicked, this,
+          [this] { document_->setSettings(document_->trialSettings(), "Filter settings: the trial's"); });
+  connect(document_, &TrialDocument::settingsChanged, this, &FilterPanel::refresh);
+  connect(document_, &TrialDocument::trialChanged, this, &FilterPanel::refresh);
+  refresh();
+}
+
+QSlider* FilterPanel::slider(const std::string& name) const {
+  const auto it = rows_.find(name);
+  return it == rows_.end() ? nullptr : it->second.slider;
+}
+
+void FilterPanel::refresh() {
+  refreshing_ = true;
+  const nav::FilterSettings& s = document_->edits().settings;
+  solution_->setCurrentIndex(static_cast<int>(document_->edits().solution()));
+  for (const nav::SettingInfo& info : nav::filterSettingInfos()) {
+    const auto it = rows_.find(info.name);
+    if (it == rows_.end()) continue;
+    const double v = *nav::settingValue(s, info.name);
+    const Row& row = it->second;
+    if (row.toggle) {
+      const QSignalBlocker block(row.toggle);
+      row.toggle->setChecked(v != 0);
+    } else {
+      row.slider->setValue(positionOf(info, v));
+      row.value->setText(QString::number(v, 'g', 4));
+    }
+  }
+  refreshing_ = false;
+}
+
+void FilterPanel::change(const std::string& name, double value) {
+  if (refreshing_) return;
+  nav::FilterSettings s = document_->edits().settings;
+  if (auto error = nav::setSetting(s, name, value)) {
+    refresh();
+    return;
+  }
+  // One undo step per setting while it is being dragged.
+  const auto& infos = nav::filterSettingInfos();
+  const auto index =
+      std::find_if(infos.begin(), infos.end(), [&](const auto& i) { return i.name == name; }) - infos.begin();
+  document_->setSettings(s, QString::fromStdString("Set " + name), static_cast<int>(index));
+}
+
+}  // namespace imutrace::ui

@@ -1,0 +1,88 @@
+#include "imutrace/ui/results_panel.hpp"
+
+#include <QTextBrowser>
+#include <QVBoxLayout>
+
+#include "imutrace/ui/trial_document.hpp"
+
+namespace imutrace::ui {
+namespace {
+
+/// A row of a vector estimate in `scale`d units with its σ.
+QString estimateRow(const QString& what, const nav::Estimate3& e, double scale, const QString& unit, int decimals) {
+  QString row = "<tr><td>" + what + "</td>";
+  for (int a = 0; a < 3; ++a) {
+    row += QString("<td align=right>%1 ± %2</td>")
+               .arg(e.value[a] * scale, 0, 'f', decimals)
+               .arg(e.sigma[a] * scale, 0, 'f', decimals);
+  }
+  return row + "<td>" + unit + "</td></tr>";
+}
+
+}  // namespace
+
+ResultsPanel::ResultsPanel(TrialDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  view_ = new QTextBrowser(this);
+  layout->addWidget(view_);
+  connect(document_, &TrialDocument::resultChanged, this, &ResultsPanel::refresh);
+  connect(document_, &TrialDocument::processingStarted, this, &ResultsPanel::refresh);
+  connect(document_, &TrialDocument::trialChanged, this, &ResultsPanel::refresh);
+}
+
+QString ResultsPanel::text() const {
+  return view_->toPlainText();
+}
+
+void ResultsPanel::refresh() {
+  QString html;
+  if (document_->isProcessing()) html += "<p><i>Processing…</i></p>";
+  const auto result = document_->result();
+  if (!result) {
+    const QString error = document_->processingError();
+    html += error.isEmpty() ? "<p>No result yet.</p>" : "<p><b>Not processed:</b> " + error.toHtmlEscaped() + "</p>";
+    view_->setHtml(html);
+    return;
+  }
+  const char* solution[] = {"filter and smoother", "forward filter", "base algorithm only"};
+  html += QString("<p><b>Solution:</b> %1; gravity %2 m/s²</p>")
+              .arg(solution[static_cast<int>(document_->edits().solution())])
+              .arg(result->gravity_mps2, 0, 'f', 4);
+  html += "<table cellspacing=6><tr><th></th><th>X</th><th>Y</th><th>Z</th><th></th></tr>";
+  if (result->final_position_m) html += estimateRow("Final position", *result->final_position_m, 1e3, "mm", 1);
+  if (result->exit_position_m) html += estimateRow("Exit position", *result->exit_position_m, 1e3, "mm", 1);
+  const auto& reference = document_->file().reference_final_position_m;
+  if (reference && result->final_position_m) {
+    nav::Estimate3 error = *result->final_position_m;
+    error.value -= *reference;
+    html += estimateRow("Final − reference", error, 1e3, "mm", 1);
+  }
+  if (result->estimate == std::nullopt) {
+    const Eigen::Vector3d& end = result->baseline.states[result->final_sample].p_global_m;
+    html += QString(
+                "<tr><td>Final position (base)</td><td align=right>%1</td><td align=right>%2</td>"
+                "<td align=right>%3</td><td>mm</td></tr>")
+                .arg(end.x() * 1e3, 0, 'f', 1)
+                .arg(end.y() * 1e3, 0, 'f', 1)
+                .arg(end.z() * 1e3, 0, 'f', 1);
+  }
+  if (result->accel_bias_mps2) html += estimateRow("Accelerometer bias", *result->accel_bias_mps2, 1e3, "mm/s²", 2);
+  if (result->gyro_bias_radps) html += estimateRow("Gyroscope bias", *result->gyro_bias_radps, 180e3 / kPi, "m°/s", 1);
+  if (result->gyro_scale) html += estimateRow("Gyroscope scale error", *result->gyro_scale, 1e6, "ppm", 0);
+  html += "</table>";
+  int used = 0;
+  for (const auto& fix : result->landmarks) used += fix.used ? 1 : 0;
+  html += QString("<p>Magnet passes: %1 detected, %2 used. Measurement updates: %3 in %4 run%5.</p>")
+              .arg(result->landmarks.size())
+              .arg(used)
+              .arg(result->updates)
+              .arg(result->filter_runs)
+              .arg(result->filter_runs == 1 ? "" : "s");
+  html += "<p><b>Notes</b></p><ul>";
+  for (const std::string& note : result->notes) html += "<li>" + QString::fromStdString(note).toHtmlEscaped() + "</li>";
+  html += "</ul>";
+  view_->setHtml(html);
+}
+
+}  // namespace imutrace::ui

@@ -1,0 +1,190 @@
+#include "imutrace/ui/time_chart_view.hpp"
+
+#include <QContextMenuEvent>
+#include <QMouseEvent>
+#include <QValueAxis>
+#include <QWheelEvent>
+#include <cmath>
+
+#include "imutrace/ui/chart_data.hpp"
+
+namespace imutrace::ui {
+namespace {
+
+constexpr double kGrabPixels = 5;   ///< how near a boundary a press grabs it
+constexpr double kClickPixels = 3;  ///< a press and release closer than this are a click
+constexpr double kWheelZoom = 0.8;  ///< range factor per wheel step
+
+}  // namespace
+
+QColor phaseColor(PhaseKind kind) {
+  switch (kind) {
+    case PhaseKind::PriorStatic:
+      return {46, 139, 87, 45};  // sea green
+    case PhaseKind::Dynamic:
+      return {70, 130, 180, 30};  // steel blue
+    case PhaseKind::FreeFall:
+      return {255, 140, 0, 60};  // orange
+    case PhaseKind::Impact:
+      return {220, 20, 60, 70};  // crimson
+    case PhaseKind::PosteriorStatic:
+      return {128, 128, 0, 45};  // olive
+    case PhaseKind::Handling:
+      return {128, 128, 128, 45};  // grey
+  }
+  return {0, 0, 0, 30};
+}
+
+TimeChartView::TimeChartView(QChart* chart, const std::vector<Phase>* phases, const ChartCursors* cursors,
+                             QWidget* parent)
+    : QChartView(chart, parent), phases_(phases), cursors_(cursors) {
+  setRenderHint(QPainter::Antialiasing);
+  setRubberBand(QChartView::NoRubberBand);
+  setMouseTracking(true);
+}
+
+double TimeChartView::timeAt(double x) const {
+  const QPointF scene = mapToScene(QPoint(static_cast<int>(x), 0));
+  return chart()->mapToValue(chart()->mapFromScene(scene)).x();
+}
+
+double TimeChartView::xOf(double time_s) const {
+  const QPointF in_chart = chart()->mapToPosition(QPointF(time_s, 0));
+  return mapFromScene(chart()->mapToScene(in_chart)).x();
+}
+
+std::pair<double, double> TimeChartView::visibleRange() const {
+  const auto axes = chart()->axes(Qt::Horizontal);
+  if (axes.isEmpty()) return {0, 1};
+  const auto* axis = static_cast<const QValueAxis*>(axes.front());
+  return {axis->min(), axis->max()};
+}
+
+std::optional<double> TimeChartView::boundaryNear(double x) const {
+  std::optional<double> best;
+  double best_distance = kGrabPixels;
+  for (const Phase& p : *phases_) {
+    for (const double edge : {p.start_s, p.end_s}) {
+      const double d = std::abs(xOf(edge) - x);
+      if (d <= best_distance) best = edge, best_distance = d;
+    }
+  }
+  return best;
+}
+
+void TimeChartView::drawForeground(QPainter* painter, const QRectF& rect) {
+  QChartView::drawForeground(painter, rect);
+  // Painted in scene coordinates: the plot area's.
+  const QRectF plot = chart()->mapToScene(chart()->plotArea()).boundingRect();
+  const auto sceneX = [&](double t) { return chart()->mapToScene(chart()->mapToPosition(QPointF(t, 0))).x(); };
+  painter->save();
+  painter->setClipRect(plot);
+  for (const Phase& p : *phases_) {
+    const double x0 = sceneX(p.start_s), x1 = sceneX(p.end_s);
+    painter->fillRect(QRectF(QPointF(x0, plot.top()), QPointF(x1, plot.bottom())), phaseColor(p.kind));
+    QColor edge = phaseColor(p.kind);
+    edge.setAlpha(160);
+    painter->setPen(QPen(edge, 1, Qt::DashLine));
+    painter->drawLine(QPointF(x0, plot.top()), QPointF(x0, plot.bottom()));
+  }
+  const auto cursorLine = [&](const std::optional<double>& t, const QColor& color, const QString& label) {
+    if (!t) return;
+    const double x = sceneX(*t);
+    painter->setPen(QPen(color, 1.5));
+    painter->drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
+    if (!label.isEmpty()) painter->drawText(QPointF(x + 3, plot.top() + 12), label);
+  };
+  cursorLine(cursors_->a_s, QColor(200, 0, 0), "A");
+  cursorLine(cursors_->b_s, QColor(0, 0, 200), "B");
+  cursorLine(cursors_->time_s, QColor(40, 40, 40), "");
+  if (markers_ != nullptr) {
+    painter->setPen(QColor(60, 60, 60));
+    for (const PlotMarker& m : *markers_) {
+      const QPointF at = chart()->mapToScene(chart()->mapToPosition(QPointF(m.t_s, m.y)));
+      painter->drawText(at + QPointF(4, -6), m.label);
+    }
+  }
+  if (drag_ == Drag::Zoom) {
+    const double x0 = mapToScene(QPoint(static_cast<int>(press_x_), 0)).x();
+    const double x1 = mapToScene(QPoint(static_cast<int>(current_x_), 0)).x();
+    painter->fillRect(QRectF(QPointF(std::min(x0, x1), plot.top()), QPointF(std::max(x0, x1), plot.bottom())),
+                      QColor(0, 0, 0, 40));
+  }
+  painter->restore();
+}
+
+void TimeChartView::mousePressEvent(QMouseEvent* event) {
+  press_x_ = current_x_ = event->position().x();
+  press_range_ = visibleRange();
+  const bool pan = event->button() == Qt::MiddleButton ||
+                   (event->button() == Qt::LeftButton && (event->modifiers() & Qt::ShiftModifier));
+  if (pan) {
+    drag_ = Drag::Pan;
+  } else if (event->button() == Qt::LeftButton) {
+    const auto boundary = boundaryNear(press_x_);
+    drag_ = boundary ? Drag::Boundary : Drag::Zoom;
+    if (boundary) boundary_from_s_ = *boundary;
+  } else {
+    QChartView::mousePressEvent(event);
+    return;
+  }
+  event->accept();
+}
+
+void TimeChartView::mouseMoveEvent(QMouseEvent* event) {
+  current_x_ = event->position().x();
+  switch (drag_) {
+    case Drag::None:
+      setCursor(boundaryNear(current_x_) ? Qt::SizeHorCursor : Qt::ArrowCursor);
+      break;
+    case Drag::Zoom:
+      viewport()->update();
+      break;
+    case Drag::Pan: {
+      const double width = std::max(1.0, static_cast<double>(chart()->plotArea().width()));
+      const double shift = (press_x_ - current_x_) / width * (press_range_.second - press_range_.first);
+      emit rangeRequested(press_range_.first + shift, press_range_.second + shift);
+      break;
+    }
+    case Drag::Boundary:
+      emit boundaryDragged(boundary_from_s_, timeAt(current_x_), false);
+      break;
+  }
+  event->accept();
+}
+
+void TimeChartView::mouseReleaseEvent(QMouseEvent* event) {
+  const Drag drag = std::exchange(drag_, Drag::None);
+  const bool click = std::abs(event->position().x() - press_x_) < kClickPixels;
+  if (drag == Drag::Zoom) {
+    if (click) {
+      emit timeClicked(timeAt(press_x_));
+    } else {
+      const double t0 = timeAt(press_x_), t1 = timeAt(event->position().x());
+      emit rangeRequested(std::min(t0, t1), std::max(t0, t1));
+    }
+    viewport()->update();
+  } else if (drag == Drag::Boundary && !click) {
+    emit boundaryDragged(boundary_from_s_, timeAt(event->position().x()), true);
+  } else if (drag == Drag::None) {
+    QChartView::mouseReleaseEvent(event);
+    return;
+  }
+  event->accept();
+}
+
+void TimeChartView::wheelEvent(QWheelEvent* event) {
+  const auto [t0, t1] = visibleRange();
+  const double at = timeAt(event->position().x());
+  const double steps = event->angleDelta().y() / 120.0;
+  const double factor = std::pow(kWheelZoom, steps);
+  emit rangeRequested(at - (at - t0) * factor, at + (t1 - at) * factor);
+  event->accept();
+}
+
+void TimeChartView::contextMenuEvent(QContextMenuEvent* event) {
+  emit contextMenuRequested(timeAt(event->pos().x()), event->globalPos());
+  event->accept();
+}
+
+}  // namespace imutrace::ui

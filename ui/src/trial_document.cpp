@@ -1,0 +1,308 @@
+#include "imutrace/ui/trial_document.hpp"
+
+#include <QCoreApplication>
+#include <QFileInfo>
+#include <QThread>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include "imutrace/atomic_file.hpp"
+#include "imutrace/session.hpp"
+
+namespace imutrace::ui {
+
+/// One undoable edit: the edits before and after it.
+class EditCommand : public QUndoCommand {
+ public:
+  EditCommand(TrialDocument& document, TrialEdits before, TrialEdits after, const QString& what, int merge_id)
+      : QUndoCommand(what),
+        document_(document),
+        before_(std::move(before)),
+        after_(std::move(after)),
+        merge_id_(merge_id) {}
+  void redo() override { document_.apply(after_); }
+  void undo() override { document_.apply(before_); }
+  [[nodiscard]] int id() const override { return merge_id_; }
+  bool mergeWith(const QUndoCommand* other) override {
+    after_ = static_cast<const EditCommand*>(other)->after_;
+    return true;
+  }
+
+ private:
+  TrialDocument& document_;
+  TrialEdits before_, after_;
+  int merge_id_;
+};
+
+struct TrialDocument::Outcome {
+  unsigned generation = 0;
+  std::shared_ptr<const nav::ProcessResult> result;
+  QString error;
+  bool cancelled = false;
+};
+
+namespace {
+
+// Long enough to gather a slider's burst of moves, short against the 150 ms an update may take.
+constexpr int kDebounceMs = 25;
+constexpr int kAutosaveMs = 20'000;
+
+QString message(const Diagnostic& d) {
+  return QString::fromStdString(d.str());
+}
+
+}  // namespace
+
+TrialDocument::TrialDocument(QObject* parent) : QObject(parent) {
+  debounce_.setSingleShot(true);
+  debounce_.setInterval(kDebounceMs);
+  connect(&debounce_, &QTimer::timeout, this, &TrialDocument::startRun);
+  connect(&watcher_, &QFutureWatcher<std::shared_ptr<Outcome>>::finished, this, &TrialDocument::runFinished);
+  connect(&undo_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit modifiedChanged(!clean); });
+  autosave_timer_.setInterval(kAutosaveMs);
+  connect(&autosave_timer_, &QTimer::timeout, this, &TrialDocument::autosave);
+  autosave_timer_.start();
+}
+
+TrialDocument::~TrialDocument() {
+  if (cancel_) cancel_->store(true);
+  watcher_.waitForFinished();
+}
+
+QString TrialDocument::open(const QStringList& paths) {
+  std::vector<std::string> inputs;
+  for (const QString& p : paths) inputs.push_back(p.toStdString());
+  std::optional<TrialFile> file;
+  if (inputs.size() == 1 && QFileInfo(paths.front()).suffix() == "json") {
+    auto loaded = loadTrialFile(inputs.front());
+    if (!loaded) return message(loaded.error());
+    file = std::move(*loaded);
+  }
+  auto imported = importInputs(inputs);
+  if (!imported) return message(imported.error());
+  if (file) {
+    // Checked before anything changes, so a bad file keeps the current trial.
+    if (auto settings = nav::settingsForTrial(*file); !settings) return message(settings.error());
+  }
+  recordings_.clear();
+  for (Trial& t : *imported) recordings_.push_back(std::make_shared<const Trial>(std::move(t)));
+  loadRecording(0, file ? *file : trialFileOf(*recordings_.front()));
+  return {};
+}
+
+void TrialDocument::selectRecording(int index) {
+  if (index < 0 || index >= recordingCount() || index == current_) return;
+  loadRecording(index, trialFileOf(*recordings_[static_cast<std::size_t>(index)]));
+}
+
+void TrialDocument::loadRecording(int index, const TrialFile& file) {
+  current_ = index;
+  opened_file_ = file;
+  TrialFile without_filter = file;
+  without_filter.document.erase("filter");
+  // open() refused a file whose settings do not read; the defaults stand in otherwise.
+  const auto settings_of = [](const TrialFile& f) {
+    auto s = nav::settingsForTrial(f);
+    return s ? *s : nav::FilterSettings{};
+  };
+  noise_settings_ = settings_of(without_filter);
+  trial_settings_ = settings_of(file);
+  undo_.clear();
+  edits_ = TrialEdits{file.phases, trial_settings_, false};
+  file_ = editedFile();
+  auto phases = trialPhases(*trial(), edits_.manual_phases);
+  phases_ = phases ? *phases : std::vector<Phase>{};
+  result_.reset();
+  processing_error_ = phases ? QString() : message(phases.error());
+  emit trialChanged();
+  emit phasesChanged();
+  emit settingsChanged();
+  emit modifiedChanged(false);
+  requestProcessing();
+}
+
+const Trial* TrialDocument::trial() const {
+  return current_ < 0 ? nullptr : recordings_[static_cast<std::size_t>(current_)].get();
+}
+
+QString TrialDocument::filePath() const {
+  return file_.location.empty() ? QString() : QString::fromStdString(file_.location.string());
+}
+
+void TrialDocument::setManualPhases(std::vector<Phase> phases, const QString& what, int merge_id) {
+  TrialEdits after = edits_;
+  after.manual_phases = std::move(phases);
+  pushEdit(std::move(after), what, merge_id);
+}
+
+void TrialDocument::resetPhases() {
+  setManualPhases({}, "Reset phases to detection");
+}
+
+void TrialDocument::setSettings(const nav::FilterSettings& settings, const QString& what, int merge_id) {
+  TrialEdits after = edits_;
+  after.settings = settings;
+  pushEdit(std::move(after), what, merge_id);
+}
+
+void TrialDocument::setSolution(Solution solution) {
+  if (solution == edits_.solution()) return;
+  TrialEdits after = edits_;
+  after.baseline_only = solution == Solution::Baseline;
+  if (solution != Solution::Baseline) after.settings.smoother = solution == Solution::Smoothed;
+  pushEdit(std::move(after), "Show another solution", -1);
+}
+
+void TrialDocument::pushEdit(TrialEdits after, const QString& what, int merge_id) {
+  if (trial() == nullptr) return;
+  undo_.push(new EditCommand(*this, edits_, std::move(after), what, merge_id));
+}
+
+void TrialDocument::apply(const TrialEdits& edits) {
+  const bool phases_differ = edits.manual_phases.size() != edits_.manual_phases.size() ||
+                             !std::equal(edits.manual_phases.begin(), edits.manual_phases.end(),
+                                         edits_.manual_phases.begin(), [](const Phase& a, const Phase& b) {
+                                           return a.kind == b.kind && a.start_s == b.start_s && a.end_s == b.end_s;
+                                         });
+  edits_ = edits;
+  file_ = editedFile();
+  if (phases_differ) {
+    auto phases = trialPhases(*trial(), edits_.manual_phases);
+    phases_ = phases ? *phases : std::vector<Phase>{};
+    emit phasesChanged();
+  } else {
+    emit settingsChanged();
+  }
+  requestProcessing();
+}
+
+TrialFile TrialDocument::editedFile() const {
+  TrialFile file = opened_file_;
+  file.phases = edits_.manual_phases;
+  nlohmann::json overrides = nlohmann::json::object();
+  for (const nav::SettingInfo& info : nav::filterSettingInfos()) {
+    const auto value = nav::settingValue(edits_.settings, info.name);
+    if (value != nav::settingValue(noise_settings_, info.name)) overrides[std::string(info.name)] = *value;
+  }
+  if (overrides.empty()) {
+    file.document.erase("filter");
+  } else {
+    file.document["filter"] = overrides;
+  }
+  return file;
+}
+
+void TrialDocument::requestProcessing() {
+  ++requested_;
+  debounce_.start();
+  emit processingStarted();
+}
+
+void TrialDocument::startRun() {
+  if (trial() == nullptr) return;
+  if (running_) {
+    // The run in progress computes stale inputs: stop it; its end starts the newest.
+    cancel_->store(true);
+    return;
+  }
+  running_ = true;
+  started_ = requested_;
+  cancel_ = std::make_shared<std::atomic<bool>>(false);
+  auto job = [trial = recordings_[static_cast<std::size_t>(current_)], file = file_, edits = edits_, cancel = cancel_,
+              generation = started_] {
+    auto outcome = std::make_shared<Outcome>();
+    outcome->generation = generation;
+    nav::ProcessOptions options;
+    options.baseline_only = edits.baseline_only;
+    options.cancelled = [cancel] { return cancel->load(std::memory_order_relaxed); };
+    auto result = nav::processTrial(*trial, file, edits.settings, options);
+    if (result) {
+      outcome->result = std::make_shared<const nav::ProcessResult>(std::move(*result));
+    } else {
+      outcome->cancelled = result.error().message == nav::kCancelled;
+      outcome->error = message(result.error());
+    }
+    return outcome;
+  };
+  watcher_.setFuture(QtConcurrent::run(job));
+}
+
+void TrialDocument::runFinished() {
+  running_ = false;
+  const std::shared_ptr<Outcome> outcome = watcher_.result();
+  if (outcome->generation != requested_) {
+    // Newer inputs arrived meanwhile: compute them, unless the debounce will.
+    if (!debounce_.isActive()) startRun();
+    return;
+  }
+  if (outcome->cancelled) return;
+  result_ = outcome->result;
+  processing_error_ = outcome->error;
+  emit resultChanged();
+}
+
+void TrialDocument::waitForProcessing() {
+  while (isProcessing()) {
+    QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+    QThread::msleep(1);
+  }
+  QCoreApplication::processEvents();
+}
+
+QString TrialDocument::save(const QString& path) {
+  if (trial() == nullptr) return "nothing to save";
+  const QString target = path.isEmpty() ? filePath() : path;
+  if (target.isEmpty()) return "choose where to save the trial file";
+  TrialFile file = editedFile();
+  if (file.sensors.size() < trial()->streams.size()) {
+    return target +
+           ": the trial has streams from generic CSV files, whose format a trial file must state (see the "
+           "README's trial file); write it by hand";
+  }
+  const QString old_autosave = autosavePath();
+  const std::filesystem::path location = std::filesystem::absolute(target.toStdString());
+  if (auto error = saveTrialFile(file, location)) return message(*error);
+  file.location = location;
+  opened_file_ = file;
+  file_ = editedFile();
+  trial_settings_ = edits_.settings;
+  undo_.setClean();
+  if (!old_autosave.isEmpty()) QFile::remove(old_autosave);
+  QFile::remove(autosavePath());
+  return {};
+}
+
+QString TrialDocument::autosavePath() const {
+  const QString path = filePath();
+  return path.isEmpty() ? QString() : path + ".autosave";
+}
+
+void TrialDocument::autosave() {
+  const QString side = autosavePath();
+  if (!isModified() || side.isEmpty()) return;
+  // Best effort: a failed autosave must not interrupt the user; the next tick tries again.
+  (void)writeFileAtomically(side.toStdString(), serializeTrialFile(editedFile(), file_.location));
+}
+
+bool TrialDocument::hasRecoverableAutosave() const {
+  const QFileInfo side(autosavePath());
+  return !autosavePath().isEmpty() && side.exists() && side.lastModified() >= QFileInfo(filePath()).lastModified();
+}
+
+QString TrialDocument::recoverAutosave() {
+  auto saved = parseTrialFile(
+      [&] {
+        QFile f(autosavePath());
+        return f.open(QIODevice::ReadOnly) ? f.readAll().toStdString() : std::string();
+      }(),
+      file_.location);
+  if (!saved) return message(saved.error());
+  auto settings = nav::settingsForTrial(*saved);
+  if (!settings) return message(settings.error());
+  TrialEdits recovered = edits_;
+  recovered.manual_phases = saved->phases;
+  recovered.settings = *settings;
+  pushEdit(std::move(recovered), "Recover autosaved edits", -1);
+  return {};
+}
+
+}  // namespace imutrace::ui
