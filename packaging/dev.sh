@@ -47,8 +47,13 @@ case "${1:-}" in
     ;;
   bench)
     build
+    # The workbench's figures need a display for the 3D view: xvfb-run (llvmpipe) without one.
+    gl=()
+    have_display || gl=(xvfb-run -a -s "-screen 0 1920x1200x24")
     for b in "$build_dir"/tests/bench/bench_*; do
-      if [ -f "$b" ] && [ -x "$b" ]; then "$b" --benchmark_counters_tabular=true; fi
+      if [ -f "$b" ] && [ -x "$b" ]; then
+        QT_XCB_GL_INTEGRATION=xcb_glx "${gl[@]}" "$b" --benchmark_counters_tabular=true
+      fi
     done
     ;;
   format)

@@ -10,10 +10,10 @@
 #include <QFileInfo>
 #include <QGuiApplication>
 #include <QInputDialog>
+#include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
-#include <QProgressBar>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
@@ -46,16 +46,17 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowTabbedDocks | QMainWindow::AllowNestedDocks);
   buildDocks();
   buildMenus();
-  busy_ = new QProgressBar(this);
-  busy_->setRange(0, 0);  // busy, without a known end
-  busy_->setMaximumWidth(120);
-  busy_->setVisible(false);
-  busy_->setToolTip("Processing in the background");
+  // A still label, always there: an animated busy bar would repaint the window continuously,
+  // and with the 3D view in it every repaint composes the whole window through OpenGL (under
+  // llvmpipe that took the GUI thread from the processing's result for ~60 ms per update).
+  busy_ = new QLabel(this);
+  busy_->setMinimumWidth(110);
+  busy_->setToolTip("Processing runs in the background; a newer change cancels a stale run");
   statusBar()->addPermanentWidget(busy_);
   statusBar()->showMessage("Ready");
-  connect(document_, &TrialDocument::processingStarted, this, [this] { busy_->setVisible(true); });
+  connect(document_, &TrialDocument::processingStarted, this, [this] { busy_->setText("processing…"); });
   connect(document_, &TrialDocument::resultChanged, this, [this] {
-    busy_->setVisible(document_->isProcessing());
+    if (!document_->isProcessing()) busy_->setText("up to date");
     if (!document_->processingError().isEmpty()) statusBar()->showMessage(document_->processingError());
     showResultIn3d();
   });

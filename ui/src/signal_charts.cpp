@@ -141,7 +141,7 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
     rebuild();
     resetTimeRange();
   });
-  connect(document_, &TrialDocument::resultChanged, this, &SignalCharts::rebuild);
+  connect(document_, &TrialDocument::resultChanged, this, &SignalCharts::showResult);
   connect(document_, &TrialDocument::phasesChanged, this, [this] {
     drawn_phases_ = document_->phases();
     for (auto& c : charts_) c->view->viewport()->update();
@@ -175,10 +175,47 @@ void SignalCharts::setPlotShown(const QString& id, bool shown) {
   rebuild();
 }
 
+void SignalCharts::showResult() {
+  const Trial* trial = document_->trial();
+  const auto result = document_->result();
+  std::vector<Plot> plots = trial ? plotsOf(*trial, result.get()) : std::vector<Plot>{};
+  // The same charts with the same lines (a new result of the same trial): new data in place,
+  // which is far cheaper than new charts.
+  const auto same_shape = [&](const Plot& a, const Plot& b) {
+    return a.id == b.id && a.lines.size() == b.lines.size() && a.bands.size() == b.bands.size() &&
+           a.markers.empty() == b.markers.empty();
+  };
+  if (plots.size() != plots_.size() || !std::equal(plots.begin(), plots.end(), plots_.begin(), same_shape)) {
+    plots_ = std::move(plots);
+    buildCharts();
+    return;
+  }
+  // Same shape, same order: a chart's plot keeps its index.
+  std::vector<std::size_t> index_of_chart;
+  for (const auto& c : charts_) index_of_chart.push_back(static_cast<std::size_t>(c->plot - plots_.data()));
+  plots_ = std::move(plots);
+  for (std::size_t i = 0; i < charts_.size(); ++i) {
+    Chart* c = charts_[i].get();
+    const auto it = plots_.begin() + static_cast<std::ptrdiff_t>(index_of_chart[i]);
+    c->plot = &*it;
+    c->view->setMarkers(&it->markers);
+    if (c->accepted) {
+      c->accepted->clear();
+      c->rejected->clear();
+      for (const PlotMarker& m : it->markers) (m.accepted ? c->accepted : c->rejected)->append(m.t_s, m.y);
+    }
+  }
+  refreshAll();
+}
+
 void SignalCharts::rebuild() {
   const Trial* trial = document_->trial();
   const auto result = document_->result();
   plots_ = trial ? plotsOf(*trial, result.get()) : std::vector<Plot>{};
+  buildCharts();
+}
+
+void SignalCharts::buildCharts() {
   drawn_phases_ = document_->phases();
   for (auto& c : charts_) delete c->view;
   charts_.clear();

@@ -33,6 +33,8 @@ namespace {
 
 /// A tube filter is slow past ~10,000 points: the drawn trajectory keeps at most this many.
 constexpr std::size_t kTubePoints = 4000;
+/// Points closer than this to the last one kept add nothing to the drawing (a rest, say).
+constexpr double kDrawnSpacing_m = 2e-4;
 
 vtkSmartPointer<vtkPolyData> polyline(const nav::Trajectory& t, std::size_t from, std::size_t to, bool with_speed) {
   auto points = vtkSmartPointer<vtkPoints>::New();
@@ -41,8 +43,11 @@ vtkSmartPointer<vtkPolyData> polyline(const nav::Trajectory& t, std::size_t from
   const std::size_t step = std::max<std::size_t>(1, (to - from) / kTubePoints);
   vtkNew<vtkCellArray> lines;
   std::vector<vtkIdType> ids;
+  Eigen::Vector3d last = t.states[from].p_global_m;
   for (std::size_t k = from; k <= to; k += step) {
     const Eigen::Vector3d& p = t.states[k].p_global_m;
+    if (k != from && k + step <= to && (p - last).norm() < kDrawnSpacing_m) continue;
+    last = p;
     ids.push_back(points->InsertNextPoint(p.x(), p.y(), p.z()));
     speed->InsertNextValue(t.states[k].v_global_mps.norm());
   }

@@ -193,17 +193,22 @@ TrialFile TrialDocument::editedFile() const {
 
 void TrialDocument::requestProcessing() {
   ++requested_;
-  debounce_.start();
   emit processingStarted();
+  // The first change starts at once (it runs while the window repaints); changes that follow
+  // within the debounce time gather into one run after it.
+  const bool idle = !running_ && !debounce_.isActive();
+  debounce_.start();
+  if (idle) startRun();
 }
 
 void TrialDocument::startRun() {
   if (trial() == nullptr) return;
   if (running_) {
     // The run in progress computes stale inputs: stop it; its end starts the newest.
-    cancel_->store(true);
+    if (started_ != requested_) cancel_->store(true);
     return;
   }
+  if (started_ == requested_ && (result_ || !processing_error_.isEmpty())) return;  // up to date
   running_ = true;
   started_ = requested_;
   cancel_ = std::make_shared<std::atomic<bool>>(false);

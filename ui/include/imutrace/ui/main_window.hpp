@@ -9,8 +9,6 @@
 #include <memory>
 
 class QLabel;
-class QProgressBar;
-class QPushButton;
 
 namespace imutrace::ui {
 
@@ -79,7 +77,7 @@ class MainWindow : public QMainWindow {
   VtkView* view_ = nullptr;  ///< none on Qt's offscreen platform, which cannot show OpenGL widgets
   QMenu* recent_menu_ = nullptr;
   QMenu* view_menu_ = nullptr;
-  QProgressBar* busy_ = nullptr;
+  QLabel* busy_ = nullptr;
   bool interactive_ = true;
 };
 

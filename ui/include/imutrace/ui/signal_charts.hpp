@@ -59,7 +59,12 @@ class SignalCharts : public QWidget {
 
  private:
   struct Chart;
+  /// New data for the charts: in place when the plots keep their shape, else rebuild().
+  void showResult();
+  /// New plots and new charts for those shown.
   void rebuild();
+  /// New charts for the plots shown.
+  void buildCharts();
   void refreshLines(Chart& chart, int columns) const;
   void refreshAll();
   void updateReadout();
