@@ -1,5 +1,6 @@
 // imutrace: the workbench.
-//   imutrace [INPUTS...] [--screenshot OUT.png [--size WxH]]
+//   imutrace [INPUTS...] [--export-all FOLDER] [--screenshot OUT.png [--size WxH] [--time-cursor S] [--time-range
+//   FROM:TO]]
 // INPUTS are what File > Open takes: a trial file, MetaBase files or folders, CSV files.
 // --screenshot opens the inputs, renders the whole window to OUT.png and exits (docs, tests).
 #include <QApplication>
@@ -10,6 +11,7 @@
 #include <cstdio>
 
 #include "imutrace/ui/main_window.hpp"
+#include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/trial_document.hpp"
 
 int main(int argc, char** argv) {
@@ -34,7 +36,14 @@ int main(int argc, char** argv) {
   parser.addPositionalArgument("inputs", "A trial file, MetaBase files or folders, or CSV files");
   const QCommandLineOption screenshot("screenshot", "Render the window to this PNG and exit.", "png");
   const QCommandLineOption size("size", "Window size for --screenshot, WxH.", "WxH", "1400x900");
-  parser.addOptions({screenshot, size});
+  const QCommandLineOption cursor("time-cursor", "Put the time cursor (and the 3D view's IMU) at this time, s.",
+                                  "seconds");
+  const QCommandLineOption range("time-range", "Show this time range on the charts, FROM:TO in s.", "from:to");
+  const QCommandLineOption export_all("export-all",
+                                      "Write every plot (PNG, SVG, PDF), the 3D view and the CSV files "
+                                      "into this folder and exit.",
+                                      "folder");
+  parser.addOptions({screenshot, size, cursor, range, export_all});
   parser.process(app);
 
   imutrace::ui::MainWindow window;
@@ -44,6 +53,14 @@ int main(int argc, char** argv) {
   if (!inputs.isEmpty()) error = window.openInputs(inputs);
   if (!error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(error));
 
+  if (parser.isSet(export_all)) {
+    window.setInteractive(false);
+    window.resize(1600, 1000);
+    window.show();
+    const QString failed = error.isEmpty() ? window.exportAll(parser.value(export_all)) : error;
+    if (!failed.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(failed));
+    return failed.isEmpty() ? 0 : 2;
+  }
   if (parser.isSet(screenshot)) {
     const QStringList wh = parser.value(size).split('x');
     if (wh.size() != 2 || wh[0].toInt() <= 0 || wh[1].toInt() <= 0) {
@@ -53,6 +70,14 @@ int main(int argc, char** argv) {
     window.resize(wh[0].toInt(), wh[1].toInt());
     window.show();
     window.document().waitForProcessing();
+    if (parser.isSet(cursor)) window.charts().setTimeCursor(parser.value(cursor).toDouble());
+    if (const QStringList r = parser.value(range).split(':'); parser.isSet(range)) {
+      if (r.size() != 2) {
+        std::fprintf(stderr, "--time-range: expected FROM:TO in seconds, e.g. 7.5:10\n");
+        return 2;
+      }
+      window.charts().setTimeRange(r[0].toDouble(), r[1].toDouble());
+    }
     QTimer::singleShot(300, &window, [&] {
       const bool saved = window.grab().save(parser.value(screenshot));
       if (!saved) std::fprintf(stderr, "%s: cannot write the screenshot\n", qPrintable(parser.value(screenshot)));

@@ -36,6 +36,33 @@ class TestTrajectoryScene : public QObject {
     qInfo("%d drawn pixels, %d in the speed colours", drawn, coloured);
     QVERIFY(drawn > 800 * 500 / 50);
     QVERIFY(coloured > 500);
+
+    // Stretched across the path the pipe (pale blue) covers far more of the picture; the IMU's
+    // glyph (magenta) appears at the time cursor inside the motion, and not after the trajectory.
+    const auto count = [&](const char* name, auto&& test) {
+      const QString path = QDir::temp().filePath(QString("imutrace-test-scene-%1.png").arg(name));
+      if (!scene.renderToPng(path, 800, 500).isEmpty()) return -1;
+      const QImage im(path);
+      int n = 0;
+      for (int y = 0; y < im.height(); ++y)
+        for (int x = 0; x < im.width(); ++x) n += test(im.pixelColor(x, y)) ? 1 : 0;
+      return n;
+    };
+    const auto pipe = [](const QColor& c) { return c.blue() > c.red() + 15 && c.hsvSaturation() < 120; };
+    const auto magenta = [](const QColor& c) { return c.red() > 120 && c.blue() > 100 && c.green() < 80; };
+    const int pipe_true = count("true", pipe);
+    scene.setAcrossPathScale(10);
+    const int pipe_stretched = count("stretched", pipe);
+    qInfo("pipe pixels: %d at true scale, %d stretched ×10", pipe_true, pipe_stretched);
+    QVERIFY(pipe_stretched > 3 * pipe_true);
+    const int magenta_before = count("no-glyph", magenta);
+    scene.setTimeCursor(0.5 * (result->estimate->time_s[result->motion_start_sample] + *result->exit_time_s));
+    const int magenta_glyph = count("glyph", magenta);
+    scene.setTimeCursor(1e6);
+    const int magenta_after = count("glyph-gone", magenta);
+    qInfo("magenta pixels: %d, %d with the glyph, %d after", magenta_before, magenta_glyph, magenta_after);
+    QVERIFY(magenta_glyph > magenta_before + 20);
+    QCOMPARE(magenta_after, magenta_before);
   }
 };
 

@@ -2,6 +2,7 @@
 
 #include <QApplication>
 #include <QCloseEvent>
+#include <QComboBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QDragEnterEvent>
@@ -17,6 +18,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
+#include <array>
 
 #include "imutrace/atomic_file.hpp"
 #include "imutrace/nav/process_outputs.hpp"
@@ -36,6 +38,8 @@ namespace {
 constexpr int kRecentFiles = 8;
 constexpr int kLayoutVersion = 2;  ///< bump when the docks change: an old saved layout is then ignored
 const QSize kExportPixels(2400, 1000);
+/// The 3D view's stretch across the path; a 2 cm pipe over metres shows nothing at true scale.
+constexpr std::array<double, 3> kAcrossScales{1, 10, 50};
 constexpr int kExportDpi = 300;
 
 }  // namespace
@@ -112,6 +116,17 @@ void MainWindow::buildDocks() {
     views->addAction("Side", this, [=] { standard(TrajectoryScene::View::Side); });
     views->addAction("Top", this, [=] { standard(TrajectoryScene::View::Top); });
     views->addAction("Along the path", this, [=] { standard(TrajectoryScene::View::AlongPath); });
+    views->addSeparator();
+    auto* across = new QComboBox(views);
+    for (const double f : kAcrossScales) across->addItem(QString("across ×%1").arg(f));
+    across->setCurrentIndex(1);
+    across->setToolTip("Stretch what lies across the path (the pipe's width), not along it");
+    views->addWidget(across);
+    connect(across, &QComboBox::activated, this, [this](int i) {
+      across_scale_ = kAcrossScales[static_cast<std::size_t>(i)];
+      scene_->setAcrossPathScale(across_scale_);
+      view_->update();
+    });
     QDockWidget* three_d = dock("3D", "3d", holder, Qt::RightDockWidgetArea);
     splitDockWidget(signals_dock, three_d, Qt::Horizontal);
     resizeDocks({signals_dock, three_d}, {800, 560}, Qt::Horizontal);
@@ -283,6 +298,7 @@ void MainWindow::showResultIn3d() {
   const auto result = document_->result();
   if (view_ == nullptr || !result) return;
   scene_->show(*result, document_->file());
+  scene_->setAcrossPathScale(across_scale_);
   view_->update();
 }
 

@@ -49,11 +49,12 @@ QString number(double v) {
   return QString::number(v, 'g', 6);
 }
 
-/// Ticks at multiples of 1, 2 or 5 × 10ⁿ, about `ticks` over the range.
+/// Ticks at multiples of 1, 2 or 5 × 10ⁿ, the step nearest (in ratio) to `ticks` intervals.
 void niceTicks(QValueAxis* axis, double low, double high, int ticks) {
   const double raw = (high - low) / ticks;
   const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
-  const double step = raw / magnitude < 2 ? magnitude : raw / magnitude < 5 ? 2 * magnitude : 5 * magnitude;
+  const double r = raw / magnitude;  // in [1, 10): nearest of 1, 2, 5, 10 by the geometric midpoints
+  const double step = (r < std::sqrt(2.0) ? 1 : r < std::sqrt(10.0) ? 2 : r < std::sqrt(50.0) ? 5 : 10) * magnitude;
   axis->setTickType(QValueAxis::TicksDynamic);
   axis->setTickAnchor(0);
   axis->setTickInterval(step);

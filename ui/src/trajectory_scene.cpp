@@ -1,6 +1,7 @@
 #include "imutrace/ui/trajectory_scene.hpp"
 
 #include <vtkActor.h>
+#include <vtkActorCollection.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCubeAxesActor.h>
@@ -8,6 +9,7 @@
 #include <vtkCylinderSource.h>
 #include <vtkDoubleArray.h>
 #include <vtkLookupTable.h>
+#include <vtkMatrix4x4.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkPointData.h>
@@ -79,9 +81,15 @@ struct TrajectoryScene::Pipeline {
   vtkNew<vtkRenderer> renderer;
   double bounds[6] = {-1, 1, -1, 1, -1, 1};
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  double across_factor = 1;
+  Eigen::Matrix3d across_scale = Eigen::Matrix3d::Identity();  ///< see setAcrossPathScale
+  View view = View::Side;
   nav::Trajectory shown;  ///< for the glyph: the trajectory drawn
   vtkNew<vtkActor> glyph;
   vtkNew<vtkTransform> glyph_pose;
+  double glyph_time_s = 0;
+  vtkNew<vtkTransform> stretch;  ///< of every drawn thing but the axes and the glyph's shape
+  vtkNew<vtkCubeAxesActor> axes;
 };
 
 TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
@@ -123,12 +131,12 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   ren->AddActor(trajectory);
   vtkNew<vtkScalarBarActor> bar;
   bar->SetLookupTable(colours);
-  bar->SetTitle("speed (m/s)");
+  bar->SetTitle("m/s");
   bar->SetNumberOfLabels(5);
   bar->GetTitleTextProperty()->SetColor(0, 0, 0);
   bar->GetLabelTextProperty()->SetColor(0, 0, 0);
   bar->SetMaximumWidthInPixels(80);
-  bar->SetPosition(0.90, 0.15);
+  bar->SetPosition(0.89, 0.15);
   bar->SetWidth(0.08);
   bar->SetHeight(0.7);
   bar->SetLabelFormat("%.1f");
@@ -193,7 +201,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   const Eigen::Vector3d low = box.min(), high = box.max();
   p_->bounds[0] = low.x(), p_->bounds[1] = high.x(), p_->bounds[2] = low.y(), p_->bounds[3] = high.y();
   p_->bounds[4] = low.z(), p_->bounds[5] = high.z();
-  vtkNew<vtkCubeAxesActor> axes;
+  vtkCubeAxesActor* axes = p_->axes;
   axes->SetBounds(p_->bounds);
   axes->SetCamera(ren->GetActiveCamera());
   axes->SetXTitle("X (m)");
@@ -216,39 +224,81 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   p_->shown.time_s.assign(shown.time_s.begin(), shown.time_s.end());
   p_->shown.states.assign(shown.states.begin(), shown.states.end());
   vtkNew<vtkCubeSource> box_source;
-  const double length = std::max(0.012, 1.2 * pipe_radius);
+  // Not to scale: large enough to show its attitude (3 % of the scene), in a colour no speed has.
+  const double length = std::max(1.2 * pipe_radius, 0.03 * (high - low).norm());
   box_source->SetXLength(length);
   box_source->SetYLength(0.6 * length);
   box_source->SetZLength(0.3 * length);
   vtkNew<vtkPolyDataMapper> glyph_mapper;
   glyph_mapper->SetInputConnection(box_source->GetOutputPort());
   p_->glyph->SetMapper(glyph_mapper);
-  p_->glyph->GetProperty()->SetColor(0.95, 0.75, 0.1);
+  p_->glyph->GetProperty()->SetColor(0.85, 0.1, 0.75);
   p_->glyph->SetUserTransform(p_->glyph_pose);
   p_->glyph->SetVisibility(false);
+  vtkActorCollection* actors = ren->GetActors();
+  actors->InitTraversal();
+  while (vtkActor* actor = actors->GetNextActor()) {
+    if (actor != p_->axes.GetPointer()) actor->SetUserTransform(p_->stretch);
+  }
   ren->AddActor(p_->glyph);
-  setView(View::Side);
+  p_->view = View::Side;
+  setAcrossPathScale(p_->across_factor);
 }
 
 void TrajectoryScene::setTimeCursor(double t_s) {
   const nav::Trajectory& tr = p_->shown;
   const bool inside = tr.size() > 1 && t_s >= tr.time_s.front() && t_s <= tr.time_s.back();
   p_->glyph->SetVisibility(inside);
+  p_->glyph_time_s = t_s;
   if (!inside) return;
   const auto k =
       static_cast<std::size_t>(std::lower_bound(tr.time_s.begin(), tr.time_s.end(), t_s) - tr.time_s.begin());
   const Eigen::Vector3d& p = tr.states[std::min(k, tr.size() - 1)].p_global_m;
   const Eigen::AngleAxisd attitude(nav::attitudeAt(tr, t_s));
+  // Placed where the stretched trajectory is, in its own shape.
+  const Eigen::Vector3d at = p_->across_scale * p;
   p_->glyph_pose->Identity();
-  p_->glyph_pose->Translate(p.x(), p.y(), p.z());
+  p_->glyph_pose->Translate(at.x(), at.y(), at.z());
   p_->glyph_pose->RotateWXYZ(attitude.angle() * 180 / kPi, attitude.axis().x(), attitude.axis().y(),
                              attitude.axis().z());
 }
 
-void TrajectoryScene::setView(View view) {
-  vtkCamera* camera = p_->renderer->GetActiveCamera();
+void TrajectoryScene::setAcrossPathScale(double factor) {
+  // In path coordinates (along, across, across) the scale is diag(1, f, f): I + (f − 1)(I − ddᵀ).
+  const Eigen::Vector3d& d = p_->direction;
+  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - d * d.transpose();
+  p_->across_factor = factor;
+  p_->across_scale = Eigen::Matrix3d::Identity() + (factor - 1) * across;
+  vtkNew<vtkMatrix4x4> matrix;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) matrix->SetElement(r, c, p_->across_scale(r, c));
+  p_->stretch->SetMatrix(matrix);
+  // The axes frame the stretched scene and label it in true metres (exact for a path along an axis).
   const double* b = p_->bounds;
-  const Eigen::Vector3d centre(0.5 * (b[0] + b[1]), 0.5 * (b[2] + b[3]), 0.5 * (b[4] + b[5]));
+  const Eigen::Vector3d low = p_->across_scale * Eigen::Vector3d(b[0], b[2], b[4]);
+  const Eigen::Vector3d high = p_->across_scale * Eigen::Vector3d(b[1], b[3], b[5]);
+  const Eigen::Vector3d lo = low.cwiseMin(high), hi = low.cwiseMax(high);
+  double stretched[6] = {lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z()};
+  p_->axes->SetBounds(stretched);
+  p_->axes->SetXAxisRange(b[0], b[1]);
+  p_->axes->SetYAxisRange(b[2], b[3]);
+  p_->axes->SetZAxisRange(b[4], b[5]);
+  if (p_->glyph->GetVisibility()) setTimeCursor(p_->glyph_time_s);
+  setView(p_->view);
+}
+
+void TrajectoryScene::setView(View view) {
+  p_->view = view;
+  vtkCamera* camera = p_->renderer->GetActiveCamera();
+  // The camera sees the scene through the across-path stretch: frame the stretched bounds.
+  const double* b = p_->bounds;
+  Eigen::AlignedBox3d seen;
+  for (int corner = 0; corner < 8; ++corner) {
+    seen.extend(p_->across_scale * Eigen::Vector3d(b[corner & 1], b[2 + ((corner >> 1) & 1)], b[4 + (corner >> 2)]));
+  }
+  double seen_bounds[6] = {seen.min().x(), seen.max().x(), seen.min().y(),
+                           seen.max().y(), seen.min().z(), seen.max().z()};
+  const Eigen::Vector3d centre = seen.center();
   Eigen::Vector3d side = p_->direction.cross(Eigen::Vector3d::UnitZ());
   if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitX();
   side.normalize();
@@ -268,7 +318,7 @@ void TrajectoryScene::setView(View view) {
   camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
   camera->SetPosition(eye.x(), eye.y(), eye.z());
   camera->SetViewUp(up.x(), up.y(), up.z());
-  p_->renderer->ResetCamera(p_->bounds);
+  p_->renderer->ResetCamera(seen_bounds);
   camera->Zoom(1.1);
 }
 

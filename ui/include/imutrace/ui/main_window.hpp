@@ -79,6 +79,7 @@ class MainWindow : public QMainWindow {
   QMenu* view_menu_ = nullptr;
   QLabel* busy_ = nullptr;
   bool interactive_ = true;
+  double across_scale_ = 10;  ///< of the 3D view
 };
 
 }  // namespace imutrace::ui

@@ -33,6 +33,10 @@ class TrajectoryScene {
   /// Looks at the whole trajectory and path from a standard direction.
   void setView(View view);
 
+  /// Stretches what lies across the path by `factor` (1: true scale): a 2 cm pipe over 3 m shows
+  /// the IMU's wander within it at 10× or more. The axes keep their true labels.
+  void setAcrossPathScale(double factor);
+
   /// Moves the IMU's box glyph to the shown trajectory's position and attitude at `t_s` (the
   /// time cursor the charts share); hidden outside the trajectory.
   void setTimeCursor(double t_s);

@@ -75,7 +75,7 @@ class TrialDocument : public QObject {
   /// failed (processingError() says why).
   [[nodiscard]] std::shared_ptr<const nav::ProcessResult> result() const { return result_; }
   [[nodiscard]] QString processingError() const { return processing_error_; }
-  [[nodiscard]] bool isProcessing() const { return debounce_.isActive() || running_; }
+  [[nodiscard]] bool isProcessing() const { return running_ || started_ != requested_; }
   /// Runs the event loop until the newest request has its result (tests, screenshots, exports).
   void waitForProcessing();
 
