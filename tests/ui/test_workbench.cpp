@@ -179,6 +179,41 @@ class TestWorkbench : public QObject {
     QVERIFY(!doc.result()->estimate.has_value());
   }
 
+  void processingAndImportCanBeCancelled() {
+    QTemporaryDir dir;
+    ui::TrialDocument doc;
+    QVERIFY(doc.open({sampleCopy(dir)}).isEmpty());
+    doc.waitForProcessing();
+    const auto before = doc.result();
+    QVERIFY(before);
+    nav::FilterSettings s = doc.edits().settings;
+    s.magnet_sigma_m = 0.01;
+    doc.setSettings(s, "Set magnet_sigma_m");
+    QVERIFY(doc.isProcessing());
+    doc.cancelProcessing();
+    QVERIFY(!doc.isProcessing());
+    doc.waitForProcessing();
+    QCOMPARE(doc.result(), before);  // the previous inputs' result stays, said to be so
+    QVERIFY(doc.processingError().startsWith("processing cancelled"));
+    s.magnet_sigma_m = 0.003;
+    doc.setSettings(s, "Set magnet_sigma_m");  // the next edit processes again
+    doc.waitForProcessing();
+    QVERIFY(doc.result() != before && doc.processingError().isEmpty());
+    QCOMPARE(doc.result()->settings.magnet_sigma_m, 0.003);
+
+    // A cancelled import keeps the trial; its result, when it comes, is dropped.
+    const std::string name = doc.trial()->name;
+    QSignalSpy opened(&doc, &ui::TrialDocument::opened);
+    doc.openInBackground({QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"});
+    QVERIFY(doc.isOpening());
+    doc.cancelOpen();
+    QCOMPARE(opened.count(), 1);
+    QCOMPARE(opened.front().front().toString(), QString("import cancelled"));
+    QTest::qWait(500);
+    QCOMPARE(opened.count(), 1);
+    QCOMPARE(doc.trial()->name, name);
+  }
+
   void exportsEveryFormat() {
     QTemporaryDir dir, out;
     MainWindow window;

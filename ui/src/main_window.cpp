@@ -7,6 +7,7 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
+#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGuiApplication>
@@ -18,6 +19,7 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
+#include <QToolButton>
 #include <array>
 
 #include "imutrace/atomic_file.hpp"
@@ -57,10 +59,28 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   busy_->setMinimumWidth(110);
   busy_->setToolTip("Processing runs in the background; a newer change cancels a stale run");
   statusBar()->addPermanentWidget(busy_);
+  cancel_ = new QToolButton(this);
+  cancel_->setText("Cancel");
+  cancel_->setToolTip("Stop the import or the processing in progress");
+  cancel_->setEnabled(false);
+  connect(cancel_, &QToolButton::clicked, this, [this] {
+    if (document_->isOpening()) {
+      document_->cancelOpen();
+    } else {
+      document_->cancelProcessing();
+    }
+  });
+  statusBar()->addPermanentWidget(cancel_);
   statusBar()->showMessage("Ready");
-  connect(document_, &TrialDocument::processingStarted, this, [this] { busy_->setText("processing…"); });
+  connect(document_, &TrialDocument::processingStarted, this, [this] {
+    busy_->setText("processing…");
+    cancel_->setEnabled(true);
+  });
   connect(document_, &TrialDocument::resultChanged, this, [this] {
-    if (!document_->isProcessing()) busy_->setText("up to date");
+    if (!document_->isProcessing()) {
+      busy_->setText(document_->processingError().isEmpty() ? "up to date" : "not up to date");
+      cancel_->setEnabled(false);
+    }
     if (!document_->processingError().isEmpty()) statusBar()->showMessage(document_->processingError());
     showResultIn3d();
   });
@@ -218,9 +238,21 @@ void MainWindow::openWithDialog(bool folder) {
 
 QString MainWindow::openInputs(const QStringList& paths) {
   if (!settleUnsavedEdits()) return "kept the current trial";
-  QApplication::setOverrideCursor(Qt::WaitCursor);
-  const QString error = document_->open(paths);
-  QApplication::restoreOverrideCursor();
+  // Imported in the background: the window stays live (and the import can be cancelled).
+  statusBar()->showMessage("Importing " + paths.join(", ") + "…");
+  busy_->setText("importing…");
+  cancel_->setEnabled(true);
+  QEventLoop wait;
+  QString error;
+  const auto done = connect(document_, &TrialDocument::opened, &wait, [&](const QString& e) {
+    error = e;
+    wait.quit();
+  });
+  document_->openInBackground(paths);
+  wait.exec();
+  disconnect(done);
+  busy_->setText(document_->isProcessing() ? "processing…" : "");
+  cancel_->setEnabled(document_->isProcessing());
   if (!error.isEmpty()) {
     statusBar()->showMessage(error);
     return error;

@@ -68,25 +68,74 @@ TrialDocument::~TrialDocument() {
   watcher_.waitForFinished();
 }
 
-QString TrialDocument::open(const QStringList& paths) {
+/// What an import read, made in any thread and adopted in the GUI thread.
+struct TrialDocument::Imported {
+  std::vector<Trial> trials;
+  std::optional<TrialFile> file;
+  QString error;
+};
+
+TrialDocument::Imported TrialDocument::importPaths(const QStringList& paths) {
+  Imported out;
+  const auto failed = [&out](const Diagnostic& d) {
+    out.error = message(d);
+    return out;
+  };
   std::vector<std::string> inputs;
   for (const QString& p : paths) inputs.push_back(p.toStdString());
-  std::optional<TrialFile> file;
   if (inputs.size() == 1 && QFileInfo(paths.front()).suffix() == "json") {
     auto loaded = loadTrialFile(inputs.front());
-    if (!loaded) return message(loaded.error());
-    file = std::move(*loaded);
+    if (!loaded) return failed(loaded.error());
+    // Checked before anything changes, so a bad file keeps the current trial.
+    if (auto settings = nav::settingsForTrial(*loaded); !settings) return failed(settings.error());
+    out.file = std::move(*loaded);
   }
   auto imported = importInputs(inputs);
-  if (!imported) return message(imported.error());
-  if (file) {
-    // Checked before anything changes, so a bad file keeps the current trial.
-    if (auto settings = nav::settingsForTrial(*file); !settings) return message(settings.error());
-  }
+  if (!imported) return failed(imported.error());
+  out.trials = std::move(*imported);
+  return out;
+}
+
+QString TrialDocument::adopt(Imported imported) {
+  if (!imported.error.isEmpty()) return imported.error;
   recordings_.clear();
-  for (Trial& t : *imported) recordings_.push_back(std::make_shared<const Trial>(std::move(t)));
-  loadRecording(0, file ? *file : trialFileOf(*recordings_.front()));
+  for (Trial& t : imported.trials) recordings_.push_back(std::make_shared<const Trial>(std::move(t)));
+  loadRecording(0, imported.file ? *imported.file : trialFileOf(*recordings_.front()));
   return {};
+}
+
+QString TrialDocument::open(const QStringList& paths) {
+  return adopt(importPaths(paths));
+}
+
+void TrialDocument::openInBackground(const QStringList& paths) {
+  const unsigned serial = ++open_serial_;
+  auto* watcher = new QFutureWatcher<std::shared_ptr<Imported>>(this);
+  connect(watcher, &QFutureWatcher<std::shared_ptr<Imported>>::finished, this, [this, watcher, serial] {
+    watcher->deleteLater();
+    if (serial != open_serial_) return;  // cancelled, or a newer open
+    opening_ = false;
+    emit opened(adopt(std::move(*watcher->result())));
+  });
+  opening_ = true;
+  watcher->setFuture(QtConcurrent::run([paths] { return std::make_shared<Imported>(importPaths(paths)); }));
+}
+
+void TrialDocument::cancelOpen() {
+  if (!opening_) return;
+  ++open_serial_;  // the import runs on; its result is dropped
+  opening_ = false;
+  emit opened("import cancelled");
+}
+
+void TrialDocument::cancelProcessing() {
+  if (!isProcessing()) return;
+  debounce_.stop();
+  if (cancel_) cancel_->store(true);
+  started_ = requested_;  // nothing newer is wanted
+  processing_error_ =
+      result_ ? "processing cancelled: what is shown belongs to the previous inputs" : "processing cancelled";
+  emit resultChanged();
 }
 
 void TrialDocument::selectRecording(int index) {

@@ -9,6 +9,7 @@
 #include <memory>
 
 class QLabel;
+class QToolButton;
 
 namespace imutrace::ui {
 
@@ -78,6 +79,7 @@ class MainWindow : public QMainWindow {
   QMenu* recent_menu_ = nullptr;
   QMenu* view_menu_ = nullptr;
   QLabel* busy_ = nullptr;
+  QToolButton* cancel_ = nullptr;
   bool interactive_ = true;
   double across_scale_ = 10;  ///< of the 3D view
 };

@@ -45,6 +45,11 @@ class TrialDocument : public QObject {
   /// Imports what `paths` name (core's importInputs; a trial file brings its phases, settings,
   /// path and landmarks). On failure returns "FILE:LINE: what" and keeps the current trial.
   QString open(const QStringList& paths);
+  /// The same in a background thread: opened() tells the outcome. A newer open, or
+  /// cancelOpen(), drops a running import's result (the import itself runs to its end).
+  void openInBackground(const QStringList& paths);
+  void cancelOpen();
+  [[nodiscard]] bool isOpening() const { return opening_; }
   [[nodiscard]] int recordingCount() const { return static_cast<int>(recordings_.size()); }
   [[nodiscard]] const Trial& recording(int index) const { return *recordings_[static_cast<std::size_t>(index)]; }
   [[nodiscard]] int currentRecording() const { return current_; }
@@ -78,6 +83,9 @@ class TrialDocument : public QObject {
   [[nodiscard]] bool isProcessing() const { return running_ || started_ != requested_; }
   /// Runs the event loop until the newest request has its result (tests, screenshots, exports).
   void waitForProcessing();
+  /// Stops the run in progress; the result shown stays that of the previous inputs, and
+  /// processingError() says so. The next edit processes again.
+  void cancelProcessing();
 
   /// Saves the trial file atomically to `path` (or where it came from) and forgets the autosave;
   /// the message of what failed, or empty. Raw sensor files are never written.
@@ -92,7 +100,8 @@ class TrialDocument : public QObject {
   QString recoverAutosave();
 
  signals:
-  void trialChanged();  ///< a new recording: everything changed
+  void opened(const QString& error);  ///< an openInBackground finished ("" on success)
+  void trialChanged();                ///< a new recording: everything changed
   void phasesChanged();
   void settingsChanged();
   void processingStarted();
@@ -101,6 +110,9 @@ class TrialDocument : public QObject {
 
  private:
   friend class EditCommand;
+  struct Imported;
+  [[nodiscard]] static Imported importPaths(const QStringList& paths);
+  QString adopt(Imported imported);
   /// Applies edits (from a command's redo or undo).
   void apply(const TrialEdits& edits);
   void pushEdit(TrialEdits after, const QString& what, int merge_id);
@@ -127,6 +139,8 @@ class TrialDocument : public QObject {
   QFutureWatcher<std::shared_ptr<Outcome>> watcher_;
   std::shared_ptr<std::atomic<bool>> cancel_;  ///< of the run in progress
   bool running_ = false;
+  bool opening_ = false;
+  unsigned open_serial_ = 0;
   unsigned requested_ = 0, started_ = 0;  ///< generations of the inputs
   std::shared_ptr<const nav::ProcessResult> result_;
   QString processing_error_;
