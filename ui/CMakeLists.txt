@@ -2,10 +2,12 @@
 set(CMAKE_AUTOMOC ON)
 add_library(imutrace_ui STATIC
   src/calibration_panel.cpp
+  src/calibration_scene.cpp
   src/chart_data.cpp
   src/decimation.cpp
   src/filter_panel.cpp
   src/main_window.cpp
+  src/offscreen_render.cpp
   src/phase_panel.cpp
   src/results_panel.cpp
   src/signal_charts.cpp
@@ -16,10 +18,12 @@ add_library(imutrace_ui STATIC
   src/trial_panel.cpp
   src/vtk_view.cpp
   include/imutrace/ui/calibration_panel.hpp
+  include/imutrace/ui/calibration_scene.hpp
   include/imutrace/ui/chart_data.hpp
   include/imutrace/ui/decimation.hpp
   include/imutrace/ui/filter_panel.hpp
   include/imutrace/ui/main_window.hpp
+  include/imutrace/ui/offscreen_render.hpp
   include/imutrace/ui/phase_panel.hpp
   include/imutrace/ui/results_panel.hpp
   include/imutrace/ui/signal_charts.hpp

@@ -4,6 +4,8 @@
 #include <QImage>
 #include <QTest>
 
+#include "imutrace/calib/calibration.hpp"
+#include "imutrace/ui/calibration_scene.hpp"
 #include "imutrace/ui/trajectory_scene.hpp"
 
 using namespace imutrace;
@@ -63,6 +65,32 @@ class TestTrajectoryScene : public QObject {
     qInfo("magenta pixels: %d, %d with the glyph, %d after", magenta_before, magenta_glyph, magenta_after);
     QVERIFY(magenta_glyph > magenta_before + 20);
     QCOMPARE(magenta_after, magenta_before);
+  }
+
+  void rendersACalibrationsPosesOnItsEllipsoid() {
+    const auto calibration = loadCalibration(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/calibration.json");
+    QVERIFY(calibration.ok());
+    std::vector<Eigen::Vector3d> raw;
+    for (const StaticPose& p : calibration->poses) raw.push_back(p.accel_mean);
+    QVERIFY(raw.size() >= 14);
+    ui::CalibrationScene scene;
+    scene.show(raw, calibration->accelerometer, calibration->inputs.gravity_mps2, 1, "m/s²");
+    const QString png = QDir::temp().filePath("imutrace-test-calibration.png");
+    QVERIFY(scene.renderToPng(png, 600, 600).isEmpty());
+    const QImage image(png);
+    // The ellipsoid's wireframe (pale blue) and the poses (coloured by misfit, saturated, left of
+    // the colour bar) are drawn.
+    int wire = 0, points = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        const QColor c = image.pixelColor(x, y);
+        if (c.blue() > c.red() + 20 && c.hsvSaturation() < 140 && c.lightness() < 245) ++wire;
+        if (c.hsvSaturation() > 150 && c.value() > 80 && x < image.width() * 0.85) ++points;  // not the bar
+      }
+    }
+    qInfo("%d wireframe pixels, %d pose pixels", wire, points);
+    QVERIFY(wire > 2000);
+    QVERIFY(points > 14 * 20);
   }
 };
 

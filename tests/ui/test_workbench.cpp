@@ -7,13 +7,16 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStandardPaths>
+#include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QXmlStreamReader>
 #include <filesystem>
 
 #include "imutrace/phase_edits.hpp"
+#include "imutrace/sim/simulator.hpp"
 #include "imutrace/trial_file.hpp"
+#include "imutrace/ui/calibration_panel.hpp"
 #include "imutrace/ui/decimation.hpp"
 #include "imutrace/ui/filter_panel.hpp"
 #include "imutrace/ui/main_window.hpp"
@@ -212,6 +215,36 @@ class TestWorkbench : public QObject {
     QTest::qWait(500);
     QCOMPARE(opened.count(), 1);
     QCOMPARE(doc.trial()->name, name);
+  }
+
+  void aCalibrationFittedInThePanelIsShownSavedAndApplied() {
+    QTemporaryDir dir, recording;
+    auto simulation = sim::simulate("calibration", 11);
+    QVERIFY(simulation.ok());
+    QVERIFY(!sim::writeSimulation(*simulation, recording.path().toStdString()));
+    MainWindow window;
+    window.setInteractive(false);
+    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    auto* panel = window.findChild<ui::CalibrationPanel*>();
+    QVERIFY(panel != nullptr);
+    // The sample's own calibration is applied: its poses are listed with their residuals.
+    QVERIFY(panel->poseTable()->rowCount() >= 14);
+    QVERIFY(panel->calibrateFrom({recording.path()}).isEmpty());
+    const QTableWidget* poses = panel->poseTable();
+    QVERIFY(poses->rowCount() >= 14);
+    for (int row = 0; row < poses->rowCount(); ++row) {
+      const double residual = poses->item(row, 3)->text().toDouble();
+      QVERIFY2(std::abs(residual) < 0.02, qPrintable(poses->item(row, 3)->text()));  // m/s², a well-fitted pose
+    }
+    const QString saved = dir.filePath("calibration-new.json");
+    QVERIFY(panel->saveAndApply(saved).isEmpty());
+    QCOMPARE(QString::fromStdString(window.document().trial()->calibration), saved);
+    QVERIFY(window.document().isModified());
+    window.document().waitForProcessing();
+    QVERIFY(window.document().result());
+    QVERIFY(window.document().save().isEmpty());
+    QCOMPARE(QString::fromStdString(loadTrialFile(dir.filePath("trial.json").toStdString())->calibration->string()),
+             saved);
   }
 
   void exportsEveryFormat() {

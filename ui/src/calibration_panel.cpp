@@ -1,22 +1,31 @@
 #include "imutrace/ui/calibration_panel.hpp"
 
+#include <QComboBox>
 #include <QFileDialog>
+#include <QGuiApplication>
 #include <QHBoxLayout>
+#include <QHeaderView>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSplitter>
+#include <QTableWidget>
 #include <QTextBrowser>
 #include <QVBoxLayout>
 
 #include "imutrace/session.hpp"
+#include "imutrace/ui/calibration_scene.hpp"
 #include "imutrace/ui/trial_document.hpp"
+#include "imutrace/ui/vtk_view.hpp"
 
 namespace imutrace::ui {
 namespace {
 
-QString sensorHtml(const QString& name, const SensorCalibration& s, double scale, const QString& unit) {
-  QString html = "<h4>" + name + "</h4>";
-  if (!s.fitted) return html + "<p>Not fitted: " + QString::fromStdString(s.verdict).toHtmlEscaped() + "</p>";
-  html += "<p>Verdict: " + QString::fromStdString(s.verdict).toHtmlEscaped() + "</p><table cellspacing=4>";
+enum Sensor { Accelerometer, Gyroscope, Magnetometer };
+
+QString sensorHtml(const SensorCalibration& s, double scale, const QString& unit) {
+  if (!s.fitted) return "<p>Not fitted: " + QString::fromStdString(s.verdict).toHtmlEscaped() + "</p>";
+  QString html =
+      "<p>Verdict: <b>" + QString::fromStdString(s.verdict).toHtmlEscaped() + "</b></p><table cellspacing=4>";
   for (int r = 0; r < 3; ++r) {
     html += "<tr><td>" + QString(r == 0 ? "M" : "") + "</td>";
     for (int c = 0; c < 3; ++c) html += QString("<td align=right>%1</td>").arg(s.matrix(r, c), 0, 'f', 5);
@@ -26,49 +35,82 @@ QString sensorHtml(const QString& name, const SensorCalibration& s, double scale
                 .arg(unit);
   }
   html += "</table><p>";
-  for (const auto& [key, value] : s.quality.items())
+  for (const auto& [key, value] : s.quality.items()) {
+    if (key == "pose_residuals_mps2") continue;  // in the table
     html += QString::fromStdString(key) + ": " + QString::fromStdString(value.dump()).toHtmlEscaped() + "<br>";
+  }
   return html + "</p>";
-}
-
-QString calibrationHtml(const Calibration& c) {
-  return QString("<p>From %1, %2 static poses; gravity %3 m/s², field %4 µT.</p>")
-             .arg(QString::fromStdString(c.source).toHtmlEscaped())
-             .arg(c.poses.size())
-             .arg(c.inputs.gravity_mps2)
-             .arg(c.inputs.field_T * 1e6) +
-         sensorHtml("Accelerometer", c.accelerometer, 1, "m/s²") + sensorHtml("Gyroscope", c.gyroscope, 1, "rad/s") +
-         sensorHtml("Magnetometer", c.magnetometer, 1e6, "µT");
 }
 
 }  // namespace
 
-CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
+CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
+    : QWidget(parent), document_(document), scene_(std::make_unique<CalibrationScene>()) {
   auto* layout = new QVBoxLayout(this);
-  view_ = new QTextBrowser(this);
+  auto* choice = new QHBoxLayout;
+  which_ = new QComboBox(this);
+  which_->addItems({"Applied to this trial", "Fitted from a recording"});
+  sensor_ = new QComboBox(this);
+  sensor_->addItems({"Accelerometer", "Gyroscope", "Magnetometer"});
+  choice->addWidget(which_, 1);
+  choice->addWidget(sensor_, 1);
+  layout->addLayout(choice);
+  auto* split = new QSplitter(Qt::Vertical, this);
+  if (QGuiApplication::platformName() != "offscreen") {
+    view_ = new VtkView(split);
+    view_->setRenderer(scene_->renderer());
+    view_->setMinimumHeight(220);
+    split->addWidget(view_);
+  }
+  text_ = new QTextBrowser(split);
+  poses_ = new QTableWidget(0, 4, split);
+  poses_->setHorizontalHeaderLabels({"Pose", "From (s)", "To (s)", "Residual (m/s²)"});
+  poses_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  poses_->verticalHeader()->hide();
+  poses_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  split->addWidget(text_);
+  split->addWidget(poses_);
+  layout->addWidget(split, 1);
   auto* buttons = new QHBoxLayout;
   auto* fit = new QPushButton("Calibrate from a recording…", this);
   fit->setToolTip("A recording of 14 or more still poses, turned by hand between them (see the README)");
-  auto* save = new QPushButton("Save fitted calibration…", this);
+  auto* apply = new QPushButton("Save and apply to the trial…", this);
+  apply->setToolTip("Saves the fitted calibration and imports the trial again through it");
   buttons->addWidget(fit);
-  buttons->addWidget(save);
+  buttons->addWidget(apply);
   buttons->addStretch(1);
-  layout->addWidget(view_, 1);
   layout->addLayout(buttons);
   connect(fit, &QPushButton::clicked, this, [this] {
     const QString dir = QFileDialog::getExistingDirectory(this, "Calibration recording (MetaBase folder)");
     if (dir.isEmpty()) return;
     if (const QString error = calibrateFrom({dir}); !error.isEmpty()) QMessageBox::warning(this, "Calibration", error);
   });
-  connect(save, &QPushButton::clicked, this, [this] {
+  connect(apply, &QPushButton::clicked, this, [this] {
     if (!fitted_) return;
     const QString path = QFileDialog::getSaveFileName(this, "Save calibration", "calibration.json", "JSON (*.json)");
     if (path.isEmpty()) return;
-    if (auto error = saveCalibration(*fitted_, path.toStdString()))
-      QMessageBox::warning(this, "Calibration", QString::fromStdString(error->str()));
+    if (const QString error = saveAndApply(path); !error.isEmpty()) QMessageBox::warning(this, "Calibration", error);
   });
-  connect(document_, &TrialDocument::trialChanged, this, &CalibrationPanel::refresh);
+  connect(which_, &QComboBox::activated, this, &CalibrationPanel::refresh);
+  connect(sensor_, &QComboBox::activated, this, &CalibrationPanel::refresh);
+  connect(document_, &TrialDocument::trialChanged, this, [this] {
+    const Trial* trial = document_->trial();
+    applied_.reset();
+    if (trial && !trial->calibration.empty()) {
+      if (auto c = loadCalibration(trial->calibration)) applied_ = std::move(*c);
+    }
+    refresh();
+  });
   refresh();
+}
+
+CalibrationPanel::~CalibrationPanel() {
+  delete view_;  // before the scene whose renderer it shows
+}
+
+const Calibration* CalibrationPanel::shown() const {
+  const std::optional<Calibration>& c = which_->currentIndex() == 0 ? applied_ : fitted_;
+  return c ? &*c : nullptr;
 }
 
 QString CalibrationPanel::calibrateFrom(const QStringList& paths) {
@@ -79,24 +121,64 @@ QString CalibrationPanel::calibrateFrom(const QStringList& paths) {
   auto fitted = calibrate(recordings->front());
   if (!fitted) return QString::fromStdString(fitted.error().str());
   fitted_ = std::move(*fitted);
+  recording_ = std::move(recordings->front());
+  which_->setCurrentIndex(1);
   refresh();
   return {};
 }
 
+QString CalibrationPanel::saveAndApply(const QString& path) {
+  if (!fitted_) return "no calibration fitted yet";
+  if (auto error = saveCalibration(*fitted_, path.toStdString())) return QString::fromStdString(error->str());
+  return document_->applyCalibration(path);
+}
+
 void CalibrationPanel::refresh() {
-  QString html = "<h3>Applied to this trial</h3>";
-  const Trial* trial = document_->trial();
-  if (trial == nullptr || trial->calibration.empty()) {
-    html +=
-        "<p>None: the values are as the sensors wrote them. Name a calibration in the trial file "
-        "(\"calibration\") to apply it at import.</p>";
-  } else if (auto c = loadCalibration(trial->calibration); c) {
-    html += calibrationHtml(*c);
-  } else {
-    html += "<p>" + QString::fromStdString(c.error().str()).toHtmlEscaped() + "</p>";
+  const Calibration* c = shown();
+  poses_->setRowCount(0);
+  if (c == nullptr) {
+    text_->setHtml(which_->currentIndex() == 0
+                       ? "<p>No calibration is applied: the values are as the sensors wrote them. Fit one from a "
+                         "recording of still poses, or name one in the trial file (\"calibration\").</p>"
+                       : "<p>Nothing fitted yet: <i>Calibrate from a recording…</i></p>");
+    scene_->show({}, {}, 1, 1, "");
+    if (view_) view_->update();
+    return;
   }
-  if (fitted_) html += "<h3>Fitted from a recording</h3>" + calibrationHtml(*fitted_);
-  view_->setHtml(html);
+  const Sensor sensor = static_cast<Sensor>(sensor_->currentIndex());
+  const SensorCalibration& s = sensor == Accelerometer ? c->accelerometer
+                               : sensor == Gyroscope   ? c->gyroscope
+                                                       : c->magnetometer;
+  const double scale = sensor == Magnetometer ? 1e6 : 1.0;
+  const QString unit = sensor == Accelerometer ? "m/s²" : sensor == Gyroscope ? "rad/s" : "µT";
+  text_->setHtml(QString("<p>From %1, %2 still poses; gravity %3 m/s², field %4 µT.</p>")
+                     .arg(QString::fromStdString(c->source).toHtmlEscaped())
+                     .arg(c->poses.size())
+                     .arg(c->inputs.gravity_mps2)
+                     .arg(c->inputs.field_T * 1e6) +
+                 sensorHtml(s, scale, unit));
+  // The raw readings the fit saw: the accelerometer's poses, the magnetometer's samples (of the
+  // recording fitted here), and nothing for the gyroscope (its fit uses the turns).
+  std::vector<Eigen::Vector3d> raw;
+  if (sensor == Accelerometer) {
+    for (const StaticPose& p : c->poses) raw.push_back(p.accel_mean);
+  } else if (sensor == Magnetometer && recording_ && c == &*fitted_) {
+    if (const SensorStream* mag = recording_->find(SensorKind::Magnetometer))
+      for (std::size_t k = 0; k < mag->size(); ++k) raw.push_back(mag->vector3(k));
+  }
+  scene_->show(raw, s, sensor == Accelerometer ? c->inputs.gravity_mps2 : c->inputs.field_T, scale, unit);
+  if (view_) view_->update();
+  if (sensor == Accelerometer && s.quality.contains("pose_residuals_mps2")) {
+    const auto& residuals = s.quality["pose_residuals_mps2"];
+    for (std::size_t i = 0; i < c->poses.size() && i < residuals.size(); ++i) {
+      const int row = poses_->rowCount();
+      poses_->insertRow(row);
+      const QStringList cells{QString::number(i + 1), QString::number(c->poses[i].start_s, 'f', 2),
+                              QString::number(c->poses[i].end_s, 'f', 2),
+                              QString::number(residuals[i].get<double>(), 'g', 3)};
+      for (int col = 0; col < cells.size(); ++col) poses_->setItem(row, col, new QTableWidgetItem(cells[col]));
+    }
+  }
 }
 
 }  // namespace imutrace::ui

@@ -11,13 +11,11 @@
 #include <vtkLookupTable.h>
 #include <vtkMatrix4x4.h>
 #include <vtkNew.h>
-#include <vtkPNGWriter.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
 #include <vtkProperty.h>
-#include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSphereSource.h>
@@ -25,10 +23,11 @@
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
 #include <vtkTubeFilter.h>
-#include <vtkWindowToImageFilter.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
+
+#include "imutrace/ui/offscreen_render.hpp"
 
 namespace imutrace::ui {
 namespace {
@@ -323,21 +322,7 @@ void TrajectoryScene::setView(View view) {
 }
 
 QString TrajectoryScene::renderToPng(const QString& path, int width, int height) const {
-  vtkNew<vtkRenderWindow> window;
-  window->SetShowWindow(false);
-  window->SetMultiSamples(0);
-  window->SetSize(width, height);
-  window->AddRenderer(p_->renderer);
-  window->Render();
-  vtkNew<vtkWindowToImageFilter> grab;
-  grab->SetInput(window);
-  grab->Update();
-  vtkNew<vtkPNGWriter> writer;
-  writer->SetFileName(path.toLocal8Bit().constData());
-  writer->SetInputConnection(grab->GetOutputPort());
-  writer->Write();
-  window->RemoveRenderer(p_->renderer);
-  return writer->GetErrorCode() == 0 ? QString() : QString("cannot write %1").arg(path);
+  return ui::renderToPng(p_->renderer, path, width, height);
 }
 
 }  // namespace imutrace::ui

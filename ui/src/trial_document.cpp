@@ -156,6 +156,7 @@ void TrialDocument::loadRecording(int index, const TrialFile& file) {
   noise_settings_ = settings_of(without_filter);
   trial_settings_ = settings_of(file);
   undo_.clear();
+  calibration_changed_ = false;
   edits_ = TrialEdits{file.phases, trial_settings_, false};
   file_ = editedFile();
   auto phases = trialPhases(*trial(), edits_.manual_phases);
@@ -175,6 +176,27 @@ const Trial* TrialDocument::trial() const {
 
 QString TrialDocument::filePath() const {
   return file_.location.empty() ? QString() : QString::fromStdString(file_.location.string());
+}
+
+QString TrialDocument::applyCalibration(const QString& path) {
+  if (trial() == nullptr) return "no trial to calibrate";
+  TrialFile file = opened_file_;
+  file.calibration = std::filesystem::absolute(path.toStdString());
+  if (file.sensors.size() < trial()->streams.size())
+    return "the trial has streams from generic CSV files: name the calibration in its trial file";
+  auto imported = importTrial(file);
+  if (!imported) return message(imported.error());
+  recordings_[static_cast<std::size_t>(current_)] = std::make_shared<const Trial>(std::move(*imported));
+  opened_file_.calibration = file.calibration;
+  file_ = editedFile();
+  auto phases = trialPhases(*trial(), edits_.manual_phases);
+  phases_ = phases ? *phases : std::vector<Phase>{};
+  calibration_changed_ = true;
+  emit trialChanged();
+  emit phasesChanged();
+  emit modifiedChanged(true);
+  requestProcessing();
+  return {};
 }
 
 void TrialDocument::setManualPhases(std::vector<Phase> phases, const QString& what, int merge_id) {
@@ -319,7 +341,9 @@ QString TrialDocument::save(const QString& path) {
   opened_file_ = file;
   file_ = editedFile();
   trial_settings_ = edits_.settings;
+  calibration_changed_ = false;
   undo_.setClean();
+  emit modifiedChanged(false);
   if (!old_autosave.isEmpty()) QFile::remove(old_autosave);
   QFile::remove(autosavePath());
   return {};

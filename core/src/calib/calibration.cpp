@@ -283,7 +283,15 @@ Expected<Calibration> calibrate(const Trial& recording, const CalibrationOptions
 
 nlohmann::json toJson(const Calibration& c) {
   nlohmann::json poses = nlohmann::json::array();
-  for (const auto& p : c.poses) poses.push_back({{"start_s", p.start_s}, {"end_s", p.end_s}, {"samples", p.samples}});
+  for (const auto& p : c.poses) {
+    const Eigen::Vector3d& a = p.accel_mean;
+    const Eigen::Vector3d& g = p.gyro_mean;
+    poses.push_back({{"start_s", p.start_s},
+                     {"end_s", p.end_s},
+                     {"samples", p.samples},
+                     {"accel_mean_mps2", {a.x(), a.y(), a.z()}},
+                     {"gyro_mean_radps", {g.x(), g.y(), g.z()}}});
+  }
   return {{"format", "imutrace-calibration"},
           {"version", kCalibrationFileVersion},
           {"model", "raw = matrix * (true + bias) + noise; bias in SI (m/s^2, rad/s, T); matrix row-major"},
@@ -322,6 +330,17 @@ Expected<Calibration> loadCalibration(const std::string& path) {
   for (const auto& [name, target] : {std::pair{"accelerometer", &c.accelerometer}, std::pair{"gyroscope", &c.gyroscope},
                                      std::pair{"magnetometer", &c.magnetometer}}) {
     if (auto error = sensorFromJson(j, name, path, *target)) return *error;
+  }
+  // The poses, for showing the fit (files of earlier versions have no means: left out).
+  const auto vector = [](const nlohmann::json& v) {
+    return Eigen::Vector3d(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>());
+  };
+  for (const auto& p : j.value("static_poses", nlohmann::json::array())) {
+    const auto a = p.find("accel_mean_mps2");
+    const auto g = p.find("gyro_mean_radps");
+    if (a == p.end() || !a->is_array() || a->size() != 3 || g == p.end() || !g->is_array() || g->size() != 3) break;
+    c.poses.push_back(
+        {p.value("start_s", 0.0), p.value("end_s", 0.0), p.value("samples", std::size_t{0}), vector(*a), vector(*g)});
   }
   return c;
 }

@@ -1,34 +1,55 @@
 #pragma once
-// The Calibration panel: the calibration applied to the trial (per sensor its matrix M, bias,
-// verdict and fit figures: residuals, coverage), and a calibration fitted from another
-// recording (the static poses of imutrace-cli calibrate), which can be saved for trial files.
+// The Calibration panel: a calibration (the one applied to the trial, or one fitted here from a
+// recording of still poses) per sensor: its raw readings with the fitted ellipsoid in 3D (the
+// accelerometer's poses, the magnetometer's samples), the residual of every pose, M, the bias,
+// the fit's figures (coverage, condition) and its verdict. A fitted calibration can be saved
+// and applied to the trial (which is then imported again through it).
 
 #include <QWidget>
+#include <memory>
 #include <optional>
 
 #include "imutrace/calib/calibration.hpp"
+#include "imutrace/trial.hpp"
 
+class QComboBox;
+class QTableWidget;
 class QTextBrowser;
 
 namespace imutrace::ui {
 
+class CalibrationScene;
 class TrialDocument;
+class VtkView;
 
 class CalibrationPanel : public QWidget {
   Q_OBJECT
  public:
   explicit CalibrationPanel(TrialDocument* document, QWidget* parent = nullptr);
+  ~CalibrationPanel() override;
 
   /// Fits a calibration to the recording `paths` name (what File > Open takes) and shows it;
   /// the message of what failed, or empty.
   QString calibrateFrom(const QStringList& paths);
+  /// Saves the fitted calibration and applies it to the trial; the message of what failed.
+  QString saveAndApply(const QString& path);
+
+  [[nodiscard]] const QTableWidget* poseTable() const { return poses_; }
+  [[nodiscard]] const CalibrationScene& scene() const { return *scene_; }
 
  private:
   void refresh();
+  [[nodiscard]] const Calibration* shown() const;
 
   TrialDocument* document_;
-  QTextBrowser* view_ = nullptr;
-  std::optional<Calibration> fitted_;
+  QComboBox* which_ = nullptr;   ///< applied or fitted
+  QComboBox* sensor_ = nullptr;  ///< accelerometer, gyroscope, magnetometer
+  QTextBrowser* text_ = nullptr;
+  QTableWidget* poses_ = nullptr;
+  std::unique_ptr<CalibrationScene> scene_;
+  VtkView* view_ = nullptr;  ///< none on Qt's offscreen platform
+  std::optional<Calibration> applied_, fitted_;
+  std::optional<Trial> recording_;  ///< the fitted calibration's recording (its magnetometer samples)
 };
 
 }  // namespace imutrace::ui

@@ -59,8 +59,12 @@ class TrialDocument : public QObject {
   [[nodiscard]] const Trial* trial() const;
   [[nodiscard]] const TrialFile& file() const { return file_; }
   [[nodiscard]] QString filePath() const;  ///< empty while it was never saved as a trial file
-  [[nodiscard]] bool isModified() const { return !undo_.isClean(); }
+  [[nodiscard]] bool isModified() const { return !undo_.isClean() || calibration_changed_; }
   [[nodiscard]] QUndoStack* undoStack() { return &undo_; }
+
+  /// Imports the trial again with the calibration file `path` applied, named in the trial file
+  /// (an unsaved change; the edits stay). The message of what failed, or empty.
+  QString applyCalibration(const QString& path);
 
   /// The phases in use (by hand or detected), measured.
   [[nodiscard]] const std::vector<Phase>& phases() const { return phases_; }
@@ -140,6 +144,7 @@ class TrialDocument : public QObject {
   std::shared_ptr<std::atomic<bool>> cancel_;  ///< of the run in progress
   bool running_ = false;
   bool opening_ = false;
+  bool calibration_changed_ = false;  ///< since the trial file was opened or saved
   unsigned open_serial_ = 0;
   unsigned requested_ = 0, started_ = 0;  ///< generations of the inputs
   std::shared_ptr<const nav::ProcessResult> result_;
