@@ -1,4 +1,5 @@
 // The workbench window on the bundled sample trial, offscreen.
+#include <QStandardPaths>
 #include <QTest>
 
 #include "imutrace/ui/main_window.hpp"
@@ -13,6 +14,8 @@ using imutrace::ui::StreamHealthModel;
 class TestMainWindow : public QObject {
   Q_OBJECT
  private slots:
+  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }  // recent files, layout: not the user's
+
   void opensTheSampleTrialAndShowsItsTimingHealth() {
     MainWindow window;
     window.show();

@@ -65,6 +65,14 @@ class TestTrajectoryScene : public QObject {
     qInfo("magenta pixels: %d, %d with the glyph, %d after", magenta_before, magenta_glyph, magenta_after);
     QVERIFY(magenta_glyph > magenta_before + 20);
     QCOMPARE(magenta_after, magenta_before);
+
+    // The σ tube covers more of the picture (the landing's σ is centimetres).
+    const auto tinted = [](const QColor& c) { return c.lightness() < 250; };
+    const int without_tube = count("no-tube", tinted);
+    scene.setSigmaTubeShown(true);
+    const int with_tube = count("tube", tinted);
+    qInfo("drawn pixels: %d without the σ tube, %d with it", without_tube, with_tube);
+    QVERIFY(with_tube > without_tube + 500);
   }
 
   void rendersACalibrationsPosesOnItsEllipsoid() {

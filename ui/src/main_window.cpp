@@ -137,6 +137,13 @@ void MainWindow::buildDocks() {
     views->addAction("Top", this, [=] { standard(TrajectoryScene::View::Top); });
     views->addAction("Along the path", this, [=] { standard(TrajectoryScene::View::AlongPath); });
     views->addSeparator();
+    QAction* sigma = views->addAction("σ tube");
+    sigma->setCheckable(true);
+    sigma->setToolTip("A translucent tube of the position's σ around the estimate");
+    connect(sigma, &QAction::toggled, this, [this](bool on) {
+      scene_->setSigmaTubeShown(on);
+      view_->update();
+    });
     auto* across = new QComboBox(views);
     for (const double f : kAcrossScales) across->addItem(QString("across ×%1").arg(f));
     across->setCurrentIndex(1);
@@ -183,6 +190,19 @@ void MainWindow::buildMenus() {
   file->addSeparator();
   QMenu* exports = file->addMenu("&Export");
   exports->addAction("Chart as PNG, SVG or PDF…", this, &MainWindow::exportChartWithDialog);
+  if (scene_) {
+    exports->addAction("3D view as PNG…", this, [this] {
+      const QString path = QFileDialog::getSaveFileName(this, "3D view", "3d.png", "PNG (*.png)");
+      if (path.isEmpty()) return;
+      bool ok = false;
+      const int width = QInputDialog::getInt(this, "3D view", "Width (pixels)", 2400, 200, 8000, 100, &ok);
+      if (!ok) return;
+      const int height = QInputDialog::getInt(this, "3D view", "Height (pixels)", 1500, 200, 8000, 100, &ok);
+      if (!ok) return;
+      if (const QString error = scene_->renderToPng(path, width, height); !error.isEmpty())
+        QMessageBox::warning(this, "Export", error);
+    });
+  }
   exports->addAction("Visible range as CSV…", this, [this] {
     const QString path = QFileDialog::getSaveFileName(this, "Visible range", "trajectory-range.csv", "CSV (*.csv)");
     if (path.isEmpty()) return;

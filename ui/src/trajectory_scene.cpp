@@ -37,10 +37,12 @@ constexpr std::size_t kTubePoints = 4000;
 /// Points closer than this to the last one kept add nothing to the drawing (a rest, say).
 constexpr double kDrawnSpacing_m = 2e-4;
 
-vtkSmartPointer<vtkPolyData> polyline(const nav::Trajectory& t, std::size_t from, std::size_t to, bool with_speed) {
+/// What a drawn line carries per point.
+enum class LineScalars { None, Speed, PositionSigma };
+
+vtkSmartPointer<vtkPolyData> polyline(const nav::Trajectory& t, std::size_t from, std::size_t to, LineScalars scalars) {
   auto points = vtkSmartPointer<vtkPoints>::New();
-  auto speed = vtkSmartPointer<vtkDoubleArray>::New();
-  speed->SetName("speed_mps");
+  auto values = vtkSmartPointer<vtkDoubleArray>::New();
   const std::size_t step = std::max<std::size_t>(1, (to - from) / kTubePoints);
   vtkNew<vtkCellArray> lines;
   std::vector<vtkIdType> ids;
@@ -50,19 +52,22 @@ vtkSmartPointer<vtkPolyData> polyline(const nav::Trajectory& t, std::size_t from
     if (k != from && k + step <= to && (p - last).norm() < kDrawnSpacing_m) continue;
     last = p;
     ids.push_back(points->InsertNextPoint(p.x(), p.y(), p.z()));
-    speed->InsertNextValue(t.states[k].v_global_mps.norm());
+    // The σ tube's radius: the largest axis σ (a conservative round tube).
+    values->InsertNextValue(scalars == LineScalars::PositionSigma ? t.sigma_position_m[k].maxCoeff()
+                                                                  : t.states[k].v_global_mps.norm());
   }
   lines->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
   auto data = vtkSmartPointer<vtkPolyData>::New();
   data->SetPoints(points);
   data->SetLines(lines);
-  if (with_speed) data->GetPointData()->SetScalars(speed);
+  if (scalars != LineScalars::None) data->GetPointData()->SetScalars(values);
   return data;
 }
 
-vtkSmartPointer<vtkActor> marker(const Eigen::Vector3d& at, double radius, double r, double g, double b) {
+/// A ball at the origin (placed by its actor's position, so a stretch moves it without
+/// deforming it).
+vtkSmartPointer<vtkActor> marker(double radius, double r, double g, double b) {
   vtkNew<vtkSphereSource> sphere;
-  sphere->SetCenter(at.x(), at.y(), at.z());
   sphere->SetRadius(radius);
   sphere->SetThetaResolution(24);
   sphere->SetPhiResolution(16);
@@ -89,10 +94,13 @@ struct TrajectoryScene::Pipeline {
   double glyph_time_s = 0;
   vtkNew<vtkTransform> stretch;  ///< of every drawn thing but the axes and the glyph's shape
   vtkNew<vtkCubeAxesActor> axes;
+  vtkNew<vtkActor> sigma_tube;
+  std::vector<std::pair<vtkSmartPointer<vtkActor>, Eigen::Vector3d>> markers;  ///< and where they are
 };
 
 TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
   p_->renderer->SetBackground(1, 1, 1);
+  p_->sigma_tube->SetVisibility(false);
 }
 
 TrajectoryScene::~TrajectoryScene() = default;
@@ -104,12 +112,17 @@ vtkRenderer* TrajectoryScene::renderer() const {
 void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file) {
   vtkRenderer* ren = p_->renderer;
   ren->RemoveAllViewProps();
+  p_->markers.clear();
+  const auto addMarker = [&](vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at) {
+    ren->AddActor(actor);
+    p_->markers.emplace_back(std::move(actor), at);
+  };
   const nav::Trajectory& shown = result.estimate ? *result.estimate : result.baseline;
   const std::size_t from = result.motion_start_sample > 50 ? result.motion_start_sample - 50 : 0;
   const std::size_t to = result.final_sample;
 
   // The trajectory, a tube coloured by speed, and its colour bar.
-  const auto line = polyline(shown, from, to, true);
+  const auto line = polyline(shown, from, to, LineScalars::Speed);
   vtkNew<vtkTubeFilter> tube;
   tube->SetInputData(line);
   const double pipe_radius = file.path && file.path->inner_diameter_m > 0 ? 0.5 * file.path->inner_diameter_m : 0.01;
@@ -144,10 +157,29 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   bar->GetLabelTextProperty()->SetFontSize(12);
   ren->AddViewProp(bar);
 
+  // The estimate's σ: a translucent tube of its radius (hidden until asked for).
+  if (!shown.sigma_position_m.empty()) {
+    vtkNew<vtkTubeFilter> sigma;
+    sigma->SetInputData(polyline(shown, from, to, LineScalars::PositionSigma));
+    sigma->SetVaryRadiusToVaryRadiusByAbsoluteScalar();
+    sigma->SetNumberOfSides(16);
+    vtkNew<vtkPolyDataMapper> sigma_mapper;
+    sigma_mapper->SetInputConnection(sigma->GetOutputPort());
+    sigma_mapper->ScalarVisibilityOff();
+    p_->sigma_tube->SetMapper(sigma_mapper);
+    p_->sigma_tube->GetProperty()->SetColor(0.5, 0.2, 0.7);
+    p_->sigma_tube->GetProperty()->SetOpacity(0.25);
+    // Unlit: where σ grows faster than the path advances (the landing) the tube's normals are
+    // meaningless, and shading would paint it black.
+    p_->sigma_tube->GetProperty()->SetAmbient(1);
+    p_->sigma_tube->GetProperty()->SetDiffuse(0);
+    ren->AddActor(p_->sigma_tube);
+  }
+
   // The base algorithm, faint, for comparison.
   if (result.estimate) {
     vtkNew<vtkPolyDataMapper> base_mapper;
-    base_mapper->SetInputData(polyline(result.baseline, from, to, false));
+    base_mapper->SetInputData(polyline(result.baseline, from, to, LineScalars::None));
     vtkNew<vtkActor> base;
     base->SetMapper(base_mapper);
     base->GetProperty()->SetColor(0.55, 0.55, 0.55);
@@ -187,14 +219,13 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     box.extend(path.length_m * path.direction_global);
     // Magnets, just below the path.
     for (const double d : file.landmark_distances_m) {
-      ren->AddActor(
-          marker(d * path.direction_global - Eigen::Vector3d(0, 0, pipe_radius + 0.004), 0.003, 0.6, 0.1, 0.1));
+      addMarker(marker(0.003, 0.6, 0.1, 0.1), d * path.direction_global - Eigen::Vector3d(0, 0, pipe_radius + 0.004));
     }
   }
   const double size = 0.25 * pipe_radius + 0.004;
-  ren->AddActor(marker(shown.states[result.motion_start_sample].p_global_m, size, 0.1, 0.6, 0.2));
-  if (result.exit_sample) ren->AddActor(marker(shown.states[*result.exit_sample].p_global_m, size, 0.95, 0.55, 0.1));
-  ren->AddActor(marker(shown.states[to].p_global_m, size, 0.1, 0.1, 0.1));
+  addMarker(marker(size, 0.1, 0.6, 0.2), shown.states[result.motion_start_sample].p_global_m);
+  if (result.exit_sample) addMarker(marker(size, 0.95, 0.55, 0.1), shown.states[*result.exit_sample].p_global_m);
+  addMarker(marker(size, 0.1, 0.1, 0.1), shown.states[to].p_global_m);
 
   // Axes in metres around it all.
   const Eigen::Vector3d low = box.min(), high = box.max();
@@ -237,7 +268,9 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   vtkActorCollection* actors = ren->GetActors();
   actors->InitTraversal();
   while (vtkActor* actor = actors->GetNextActor()) {
-    if (actor != p_->axes.GetPointer()) actor->SetUserTransform(p_->stretch);
+    const bool placed = std::any_of(p_->markers.begin(), p_->markers.end(),
+                                    [&](const auto& m) { return m.first.GetPointer() == actor; });
+    if (actor != p_->axes.GetPointer() && !placed) actor->SetUserTransform(p_->stretch);
   }
   ren->AddActor(p_->glyph);
   p_->view = View::Side;
@@ -262,6 +295,10 @@ void TrajectoryScene::setTimeCursor(double t_s) {
                              attitude.axis().z());
 }
 
+void TrajectoryScene::setSigmaTubeShown(bool shown) {
+  p_->sigma_tube->SetVisibility(shown);
+}
+
 void TrajectoryScene::setAcrossPathScale(double factor) {
   // In path coordinates (along, across, across) the scale is diag(1, f, f): I + (f − 1)(I − ddᵀ).
   const Eigen::Vector3d& d = p_->direction;
@@ -282,6 +319,10 @@ void TrajectoryScene::setAcrossPathScale(double factor) {
   p_->axes->SetXAxisRange(b[0], b[1]);
   p_->axes->SetYAxisRange(b[2], b[3]);
   p_->axes->SetZAxisRange(b[4], b[5]);
+  for (const auto& [actor, at] : p_->markers) {
+    const Eigen::Vector3d moved = p_->across_scale * at;
+    actor->SetPosition(moved.x(), moved.y(), moved.z());
+  }
   if (p_->glyph->GetVisibility()) setTimeCursor(p_->glyph_time_s);
   setView(p_->view);
 }

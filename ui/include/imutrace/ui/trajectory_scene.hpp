@@ -37,6 +37,10 @@ class TrajectoryScene {
   /// the IMU's wander within it at 10× or more. The axes keep their true labels.
   void setAcrossPathScale(double factor);
 
+  /// A translucent tube around the estimate of radius its position σ (the largest axis's);
+  /// hidden at first.
+  void setSigmaTubeShown(bool shown);
+
   /// Moves the IMU's box glyph to the shown trajectory's position and attitude at `t_s` (the
   /// time cursor the charts share); hidden outside the trajectory.
   void setTimeCursor(double t_s);
