@@ -19,6 +19,7 @@ add_library(imutrace_core STATIC
   src/nav/measurements.cpp
   src/nav/process.cpp
   src/nav/process_outputs.cpp
+  src/nav/study.cpp
   src/nav/strapdown.cpp
   src/sensor.cpp
   src/sim/epoch_stamping.cpp

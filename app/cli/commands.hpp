@@ -20,5 +20,7 @@ std::function<int()> addAllanCommand(CLI::App& app);
 std::function<int()> addCalibrateCommand(CLI::App& app);
 /// Registers `process`.
 std::function<int()> addProcessCommand(CLI::App& app);
+/// Registers `study`.
+std::function<int()> addStudyCommand(CLI::App& app);
 
 }  // namespace imutrace::cli

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   const auto run_allan = imutrace::cli::addAllanCommand(app);
   const auto run_calibrate = imutrace::cli::addCalibrateCommand(app);
   const auto run_process = imutrace::cli::addProcessCommand(app);
+  const auto run_study = imutrace::cli::addStudyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -28,5 +29,6 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("allan")) return run_allan();
   if (app.got_subcommand("calibrate")) return run_calibrate();
   if (app.got_subcommand("process")) return run_process();
+  if (app.got_subcommand("study")) return run_study();
   return imutrace::cli::kExitBadInput;
 }

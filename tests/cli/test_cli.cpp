@@ -124,6 +124,31 @@ class TestCli : public QObject {
     QVERIFY2(r.err.find("cannot process: no motion found") != std::string::npos, r.err.c_str());
   }
 
+  void studyWritesItsTable() {
+    const QString dir = QDir::temp().filePath("imutrace-test-cli-study");
+    QDir(dir).removeRecursively();
+    for (const char* seed : {"1", "2"}) {
+      QCOMPARE(runCli({"simulate", "rail-straight", "--seed", seed, "--out", dir + "/trials/run" + seed}).exit_code, 0);
+    }
+    const Run r = runCli({"study", dir + "/trials", "--out", dir + "/out"});
+    QCOMPARE(r.exit_code, 0);
+    QVERIFY2(r.out.find("2 trials, 2 processed, 2 with a reference position") != std::string::npos, r.out.c_str());
+    QFile table(dir + "/out/table.csv");
+    QVERIFY(table.open(QIODevice::ReadOnly));
+    const QList<QByteArray> lines = table.readAll().split('\n');
+    QCOMPARE(lines[0], QByteArray("solution,trials,mean_x_m,mean_y_m,mean_z_m,sd_x_m,sd_y_m,sd_z_m"));
+    QVERIFY(lines[1].startsWith("base algorithm,2,"));
+    QVERIFY(lines[2].startsWith("filter,2,"));
+    const QList<QByteArray> filter = lines[2].split(',');
+    for (int a = 2; a < 5; ++a) QVERIFY2(std::abs(filter[a].toDouble()) < 0.005, lines[2].constData());  // mm
+    QVERIFY(QFile::exists(dir + "/out/trials.csv"));
+    // A trial that cannot be processed is listed and makes the exit code 2.
+    const Run bad =
+        runCli({"study", dir + "/trials/run1/trial.json", QString(IMUTRACE_TEST_DATA_DIR) + "/bad/invalid-json.json"});
+    QCOMPARE(bad.exit_code, 2);
+    QVERIFY2(bad.out.find("invalid-json.json: not processed") != std::string::npos, bad.out.c_str());
+  }
+
   void badInputExitsTwoWithFileLineMessage() {
     const QString bad = QString(IMUTRACE_TEST_DATA_DIR) +
                         "/bad/unknown-unit_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Gyroscope_100.000Hz_1.4.5.csv";
