@@ -11,6 +11,7 @@ add_library(imutrace_ui STATIC
   src/phase_panel.cpp
   src/results_panel.cpp
   src/signal_charts.cpp
+  src/study_panel.cpp
   src/time_chart_view.cpp
   src/stream_health_model.cpp
   src/trajectory_scene.cpp
@@ -27,6 +28,7 @@ add_library(imutrace_ui STATIC
   include/imutrace/ui/phase_panel.hpp
   include/imutrace/ui/results_panel.hpp
   include/imutrace/ui/signal_charts.hpp
+  include/imutrace/ui/study_panel.hpp
   include/imutrace/ui/time_chart_view.hpp
   include/imutrace/ui/stream_health_model.hpp
   include/imutrace/ui/trajectory_scene.hpp

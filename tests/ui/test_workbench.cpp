@@ -21,6 +21,7 @@
 #include "imutrace/ui/filter_panel.hpp"
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/signal_charts.hpp"
+#include "imutrace/ui/study_panel.hpp"
 #include "imutrace/ui/trial_document.hpp"
 
 using namespace imutrace;
@@ -245,6 +246,35 @@ class TestWorkbench : public QObject {
     QVERIFY(window.document().save().isEmpty());
     QCOMPARE(QString::fromStdString(loadTrialFile(dir.filePath("trial.json").toStdString())->calibration->string()),
              saved);
+  }
+
+  void aStudyOfSimulatedTrialsGivesTheTable() {
+    QTemporaryDir dir;
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      auto s = sim::simulate("rail-straight", seed);
+      QVERIFY(s.ok());
+      QVERIFY(!sim::writeSimulation(*s, dir.filePath(QString("run%1").arg(seed)).toStdString()));
+    }
+    ui::StudyPanel panel;
+    QSignalSpy finished(&panel, &ui::StudyPanel::finished);
+    panel.process({dir.path()});
+    QVERIFY(panel.isRunning());
+    QVERIFY(finished.wait(60000));
+    QCOMPARE(panel.trials().size(), std::size_t{3});
+    QCOMPARE(panel.summary().estimate_error_m.count, std::size_t{3});
+    QVERIFY(panel.summary().estimate_error_m.mean.norm() < 0.005);
+    // The table shows the same numbers, in millimetres.
+    QCOMPARE(panel.table()->item(1, 1)->text(), QString("3"));
+    QCOMPARE(panel.table()->item(1, 2)->text().toDouble(),
+             std::round(panel.summary().estimate_error_m.mean.x() * 1e4) / 10);
+    QVERIFY(panel.exportTo(dir.filePath("out")).isEmpty());
+    QCOMPARE(lines(dir.filePath("out/trials.csv")), 4);
+    QCOMPARE(lines(dir.filePath("out/table.csv")), 3);
+    // Cancelled at once: it stops without processing them all.
+    panel.process({dir.path()});
+    panel.cancel();
+    QVERIFY(finished.wait(60000));
+    QVERIFY(panel.trials().size() < 3);
   }
 
   void exportsEveryFormat() {

@@ -29,6 +29,7 @@
 #include "imutrace/ui/phase_panel.hpp"
 #include "imutrace/ui/results_panel.hpp"
 #include "imutrace/ui/signal_charts.hpp"
+#include "imutrace/ui/study_panel.hpp"
 #include "imutrace/ui/trajectory_scene.hpp"
 #include "imutrace/ui/trial_document.hpp"
 #include "imutrace/ui/trial_panel.hpp"
@@ -38,7 +39,7 @@ namespace imutrace::ui {
 namespace {
 
 constexpr int kRecentFiles = 8;
-constexpr int kLayoutVersion = 2;  ///< bump when the docks change: an old saved layout is then ignored
+constexpr int kLayoutVersion = 3;  ///< bump when the docks change: an old saved layout is then ignored
 const QSize kExportPixels(2400, 1000);
 /// The 3D view's stretch across the path; a 2 cm pipe over metres shows nothing at true scale.
 constexpr std::array<double, 3> kAcrossScales{1, 10, 50};
@@ -112,12 +113,14 @@ void MainWindow::buildDocks() {
   filter_panel_ = new FilterPanel(document_);
   results_panel_ = new ResultsPanel(document_);
   calibration_panel_ = new CalibrationPanel(document_);
+  study_panel_ = new StudyPanel;
   QDockWidget* trial = dock("Trial", "trial", trial_panel_, Qt::LeftDockWidgetArea);
   QDockWidget* calibration = dock("Calibration", "calibration", calibration_panel_, Qt::LeftDockWidgetArea);
   QDockWidget* filter = dock("Filter", "filter", filter_panel_, Qt::LeftDockWidgetArea);
   QDockWidget* phases = dock("Phases", "phases", phase_panel_, Qt::LeftDockWidgetArea);
   QDockWidget* signals_dock = dock("Signals", "signals", charts_, Qt::RightDockWidgetArea);
   QDockWidget* results = dock("Results", "results", results_panel_, Qt::RightDockWidgetArea);
+  QDockWidget* study = dock("Study", "study", study_panel_, Qt::RightDockWidgetArea);
   tabifyDockWidget(trial, calibration);
   tabifyDockWidget(filter, phases);
   trial->raise();
@@ -163,6 +166,11 @@ void MainWindow::buildDocks() {
     });
   }
   splitDockWidget(signals_dock, results, Qt::Vertical);
+  tabifyDockWidget(results, study);
+  results->raise();
+  connect(study_panel_, &StudyPanel::openTrialRequested, this, [this](const QString& path) {
+    if (const QString e = openInputs({path}); !e.isEmpty()) QMessageBox::warning(this, "Cannot open", e);
+  });
   resizeDocks({trial, signals_dock}, {420, 900}, Qt::Horizontal);
   resizeDocks({signals_dock, results}, {700, 200}, Qt::Vertical);
   connect(charts_, &SignalCharts::timeCursorChanged, phase_panel_, &PhasePanel::setTimeCursor);
@@ -177,6 +185,13 @@ void MainWindow::buildMenus() {
   file->addAction("&Open trial or CSV…", QKeySequence::Open, this, [this] { openWithDialog(false); });
   file->addAction("&Import MetaBase folder…", this, [this] { openWithDialog(true); });
   recent_menu_ = file->addMenu("Open &recent");
+  file->addAction("Process a s&tudy (folder of trials)…", this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, "Study: a folder searched for trial.json files");
+    if (dir.isEmpty()) return;
+    study_panel_->parentWidget()->show();
+    study_panel_->parentWidget()->raise();
+    study_panel_->process({dir});
+  });
   fillRecentMenu();
   file->addSeparator();
   file->addAction("&Save", QKeySequence::Save, this, [this] {

@@ -1,8 +1,8 @@
 #pragma once
 // The workbench's main window: the panels as docks (Trial, Signals, Phases, Filter, Results, 3D,
-// Calibration; their layout remembered between runs) around one TrialDocument, the menus (open,
-// import, recent files, save, exports, undo and redo, views), drag and drop of files, and the
-// questions before unsaved edits are lost or when an autosave can be recovered.
+// Calibration, Study; their layout remembered between runs) around one TrialDocument, the menus
+// (open, import, recent files, save, exports, undo and redo, views), drag and drop of files, and
+// the questions before unsaved edits are lost or when an autosave can be recovered.
 
 #include <QMainWindow>
 #include <QStringList>
@@ -18,6 +18,7 @@ class FilterPanel;
 class PhasePanel;
 class ResultsPanel;
 class SignalCharts;
+class StudyPanel;
 class TrialDocument;
 class TrialPanel;
 class TrajectoryScene;
@@ -48,6 +49,7 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] FilterPanel& filterPanel() { return *filter_panel_; }
   [[nodiscard]] PhasePanel& phasePanel() { return *phase_panel_; }
   [[nodiscard]] ResultsPanel& resultsPanel() { return *results_panel_; }
+  [[nodiscard]] StudyPanel& studyPanel() { return *study_panel_; }
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -74,6 +76,7 @@ class MainWindow : public QMainWindow {
   FilterPanel* filter_panel_ = nullptr;
   ResultsPanel* results_panel_ = nullptr;
   CalibrationPanel* calibration_panel_ = nullptr;
+  StudyPanel* study_panel_ = nullptr;
   std::unique_ptr<TrajectoryScene> scene_;
   VtkView* view_ = nullptr;  ///< none on Qt's offscreen platform, which cannot show OpenGL widgets
   QMenu* recent_menu_ = nullptr;

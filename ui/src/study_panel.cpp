@@ -1,0 +1,160 @@
+#include "imutrace/ui/study_panel.hpp"
+
+#include <QDir>
+#include <QFileDialog>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMessageBox>
+#include <QMetaObject>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+#include <cmath>
+
+namespace imutrace::ui {
+namespace {
+
+QString millimetres(double metres) {
+  return std::isfinite(metres) ? QString::number(metres * 1e3, 'f', 1) : "–";
+}
+
+void setRow(QTableWidget* t, int row, const QStringList& cells) {
+  for (int c = 0; c < cells.size(); ++c) {
+    auto* item = new QTableWidgetItem(cells[c]);
+    if (c > 1) item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
+    t->setItem(row, c, item);
+  }
+}
+
+}  // namespace
+
+StudyPanel::StudyPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  auto* top = new QHBoxLayout;
+  auto* add = new QPushButton("Process trials…", this);
+  add->setToolTip("Trial files, or a folder searched for trial.json files");
+  cancel_ = new QPushButton("Cancel", this);
+  cancel_->setEnabled(false);
+  auto* save = new QPushButton("Export CSV…", this);
+  status_ = new QLabel("No study yet.", this);
+  top->addWidget(add);
+  top->addWidget(cancel_);
+  top->addWidget(save);
+  top->addWidget(status_, 1);
+  layout->addLayout(top);
+  rows_ = new QTableWidget(0, 8, this);
+  rows_->setHorizontalHeaderLabels(
+      {"Trial", "Status", "Error x (mm)", "Error y (mm)", "Error z (mm)", "σ x (mm)", "σ y (mm)", "σ z (mm)"});
+  table_ = new QTableWidget(0, 8, this);
+  table_->setHorizontalHeaderLabels({"Final-position error", "Trials", "Mean x (mm)", "Mean y (mm)", "Mean z (mm)",
+                                     "SD x (mm)", "SD y (mm)", "SD z (mm)"});
+  for (QTableWidget* t : {rows_, table_}) {
+    t->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+    t->verticalHeader()->hide();
+    t->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  }
+  table_->setMaximumHeight(90);
+  layout->addWidget(rows_, 1);
+  layout->addWidget(table_);
+  connect(add, &QPushButton::clicked, this, [this] {
+    const QStringList files =
+        QFileDialog::getOpenFileNames(this, "Trials of the study", {}, "Trial files (*.json);;All files (*)");
+    if (!files.isEmpty()) process(files);
+  });
+  connect(cancel_, &QPushButton::clicked, this, &StudyPanel::cancel);
+  connect(save, &QPushButton::clicked, this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, "Export the study into");
+    if (dir.isEmpty()) return;
+    if (const QString e = exportTo(dir); !e.isEmpty()) QMessageBox::warning(this, "Export", e);
+  });
+  connect(rows_, &QTableWidget::cellDoubleClicked, this, [this](int row, int) {
+    if (row >= 0 && row < static_cast<int>(trials_.size()))
+      emit openTrialRequested(QString::fromStdString(trials_[static_cast<std::size_t>(row)].trial_file));
+  });
+  connect(&watcher_, &QFutureWatcher<void>::finished, this, [this] {
+    cancel_->setEnabled(false);
+    refresh();
+    emit finished();
+  });
+}
+
+StudyPanel::~StudyPanel() {
+  cancel();
+  watcher_.waitForFinished();
+}
+
+void StudyPanel::process(const QStringList& inputs) {
+  if (isRunning()) return;
+  std::vector<std::string> paths;
+  for (const QString& p : inputs) paths.push_back(p.toStdString());
+  const std::vector<std::string> files = nav::studyTrialFiles(paths);
+  trials_.clear();
+  trials_.reserve(files.size());
+  cancelled_ = std::make_shared<std::atomic<bool>>(false);
+  cancel_->setEnabled(true);
+  status_->setText(QString("Processing %1 trials…").arg(files.size()));
+  // One trial after another in a worker; each finished row is handed to the GUI thread.
+  watcher_.setFuture(QtConcurrent::run([this, files, cancelled = cancelled_] {
+    nav::ProcessOptions options;
+    options.cancelled = [cancelled] { return cancelled->load(); };
+    for (const std::string& f : files) {
+      if (cancelled->load()) return;
+      nav::StudyTrial row = nav::processStudyTrial(f, {}, options);
+      if (cancelled->load()) return;
+      QMetaObject::invokeMethod(
+          this,
+          [this, row = std::move(row), total = files.size()] {
+            trials_.push_back(row);
+            status_->setText(QString("Processed %1 of %2 trials…").arg(trials_.size()).arg(total));
+            refresh();
+          },
+          Qt::QueuedConnection);
+    }
+  }));
+}
+
+void StudyPanel::cancel() {
+  if (cancelled_) cancelled_->store(true);
+}
+
+QString StudyPanel::exportTo(const QString& folder) const {
+  if (auto error = nav::writeStudyOutputs(trials_, summary_, folder.toStdString()))
+    return QString::fromStdString(error->str());
+  return {};
+}
+
+void StudyPanel::refresh() {
+  summary_ = nav::summarizeStudy(trials_);
+  rows_->setRowCount(static_cast<int>(trials_.size()));
+  for (int r = 0; r < rows_->rowCount(); ++r) {
+    const nav::StudyTrial& t = trials_[static_cast<std::size_t>(r)];
+    QStringList cells{QString::fromStdString(t.name.empty() ? t.trial_file : t.name),
+                      t.processed() ? (t.reference_m ? "ok" : "ok, no reference") : QString::fromStdString(t.error)};
+    for (int a = 0; a < 3; ++a) {
+      cells << (t.final_position_m && t.reference_m ? millimetres(t.final_position_m->value[a] - (*t.reference_m)[a])
+                                                    : "–");
+    }
+    for (int a = 0; a < 3; ++a) cells << (t.final_position_m ? millimetres(t.final_position_m->sigma[a]) : "–");
+    setRow(rows_, r, cells);
+    rows_->item(r, 0)->setToolTip(QString::fromStdString(t.trial_file));
+  }
+  table_->setRowCount(2);
+  const auto summaryRow = [&](int row, const char* name, const nav::AxisStatistics& s) {
+    QStringList cells{name, QString::number(s.count)};
+    for (int a = 0; a < 3; ++a) cells << (s.count ? millimetres(s.mean[a]) : "–");
+    for (int a = 0; a < 3; ++a) cells << (s.count > 1 ? millimetres(s.sd[a]) : "–");
+    setRow(table_, row, cells);
+  };
+  summaryRow(0, "base algorithm (w/o KF)", summary_.baseline_error_m);
+  summaryRow(1, "filter (w/ KF)", summary_.estimate_error_m);
+  if (!isRunning()) {
+    status_->setText(QString("%1 trials, %2 processed, %3 with a reference position")
+                         .arg(summary_.trials)
+                         .arg(summary_.processed)
+                         .arg(summary_.with_reference));
+  }
+}
+
+}  // namespace imutrace::ui
