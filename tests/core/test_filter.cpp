@@ -157,12 +157,29 @@ class TestFilter : public QObject {
   void smootherIsNeverLessCertainThanTheFilter() {
     const Processed smoothed = processed("rail-straight", 4, {{"round_trip", 0}});
     const Processed filtered = processed("rail-straight", 4, {{"round_trip", 0}}, {{"smoother", 0}});
-    const auto& a = smoothed.result.estimate->sigma_position_m;
-    const auto& b = filtered.result.estimate->sigma_position_m;
-    QCOMPARE(a.size(), b.size());
-    for (std::size_t k = 0; k < a.size(); ++k) QVERIFY((a[k].array() <= b[k].array() * (1 + 1e-3) + 1e-6).all());
-    // At the last sample both have seen everything.
-    QVERIFY((a.back() - b.back()).cwiseAbs().maxCoeff() < 1e-4);
+    for (const auto member : {&nav::Trajectory::sigma_position_m, &nav::Trajectory::sigma_velocity_mps}) {
+      const auto& a = *smoothed.result.estimate.*member;
+      const auto& b = *filtered.result.estimate.*member;
+      QCOMPARE(a.size(), b.size());
+      for (std::size_t k = 0; k < a.size(); ++k) QVERIFY((a[k].array() <= b[k].array() * (1 + 1e-3) + 1e-6).all());
+      // At the last sample both have seen everything.
+      QVERIFY((a.back() - b.back()).cwiseAbs().maxCoeff() < 1e-4);
+    }
+    // The velocity's σ is honest: the smoothed error against the truth is within 3σ at nearly
+    // every sample, and the σ is small at rest (zero velocity) and larger in motion.
+    const nav::Trajectory& e = *smoothed.result.estimate;
+    std::size_t within = 0;
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      const Eigen::Vector3d error = e.states[k].v_global_mps - truthAt(smoothed.run.truth, e.time_s[k]).v_global_mps;
+      within += (error.cwiseAbs().array() <= 3 * e.sigma_velocity_mps[k].array()).all() ? 1 : 0;
+    }
+    const double share = static_cast<double>(within) / static_cast<double>(e.size());
+    const double rest_sigma = e.sigma_velocity_mps.front().maxCoeff();
+    const double moving_sigma = e.sigma_velocity_mps[smoothed.result.motion_start_sample + 200].maxCoeff();
+    qInfo("velocity within 3σ at %.1f %% of samples; σ %.5f m/s at rest, %.5f m/s in motion", 100 * share, rest_sigma,
+          moving_sigma);
+    QVERIFY(share > 0.95);
+    QVERIFY(moving_sigma > rest_sigma);
   }
 
   void trialsThatCannotBeProcessedSayWhy() {

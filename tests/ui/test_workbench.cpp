@@ -91,6 +91,10 @@ class TestWorkbench : public QObject {
     const ui::Plot* position = window.charts().plot("position");
     QVERIFY(position != nullptr);
     QCOMPARE(position->bands.size(), std::size_t{3});
+    QCOMPARE(window.charts().plot("velocity")->bands.size(), std::size_t{3});
+    // A band is the estimate ± its σ.
+    const std::size_t k = result->final_sample;
+    QCOMPARE(position->bands[1].upper[k] - position->lines[1].y[k], result->estimate->sigma_position_m[k].y());
     // The chart's data are the estimate's, every sample.
     QCOMPARE(position->lines[1].y.size(), result->estimate->size());
     QCOMPARE(position->lines[1].y.back(), result->estimate->states.back().p_global_m.y());

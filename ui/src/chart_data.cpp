@@ -51,6 +51,22 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
   return y[k - 1] + u * (y[k] - y[k - 1]);
 }
 
+/// ±σ bands per axis around the estimate's `of` (velocity or position).
+template <typename Of>
+void addBands(Plot& plot, const nav::Trajectory& estimate, const std::vector<Eigen::Vector3d>& sigma, Of&& of) {
+  for (int a = 0; a < 3; ++a) {
+    QColor c = kAxisColors[a];
+    c.setAlpha(50);
+    PlotBand band{QString("%1 ±σ").arg(kAxisNames[a]), c, estimate.time_s, {}, {}};
+    for (std::size_t k = 0; k < estimate.size(); ++k) {
+      const double v = of(estimate.states[k])[a], s = sigma[k][a];
+      band.lower.push_back(v - s);
+      band.upper.push_back(v + s);
+    }
+    plot.bands.push_back(std::move(band));
+  }
+}
+
 void append(std::vector<PlotLine>& to, std::vector<PlotLine> lines) {
   for (PlotLine& l : lines) to.push_back(std::move(l));
 }
@@ -104,18 +120,9 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
   add("position", "Position (global frame)", "m",
       [](const nav::Trajectory& tr, std::size_t k) { return tr.states[k].p_global_m; });
   if (estimate && !estimate->sigma_position_m.empty()) {
-    Plot& position = plots.back();
-    for (int a = 0; a < 3; ++a) {
-      QColor c = kAxisColors[a];
-      c.setAlpha(50);
-      PlotBand band{QString("%1 ±σ").arg(kAxisNames[a]), c, estimate->time_s, {}, {}};
-      for (std::size_t k = 0; k < estimate->size(); ++k) {
-        const double p = estimate->states[k].p_global_m[a], s = estimate->sigma_position_m[k][a];
-        band.lower.push_back(p - s);
-        band.upper.push_back(p + s);
-      }
-      position.bands.push_back(std::move(band));
-    }
+    addBands(plots[plots.size() - 2], *estimate, estimate->sigma_velocity_mps,
+             [](const nav::NavState& s) { return s.v_global_mps; });
+    addBands(plots.back(), *estimate, estimate->sigma_position_m, [](const nav::NavState& s) { return s.p_global_m; });
   }
   return plots;
 }

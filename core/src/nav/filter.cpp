@@ -33,6 +33,7 @@ struct Epoch {
   PackedCovariance predicted_covariance;  ///< P⁻ at the sample, before its updates
   FilterState updated;                    ///< the nominal state after the updates (before: nominal())
   Eigen::Matrix3d updated_position_covariance = Eigen::Matrix3d::Zero();  ///< for the filter alone
+  Eigen::Vector3d updated_velocity_variance = Eigen::Vector3d::Zero();    ///< for the filter alone
   Transition to_next;                                                     ///< the stretch to the next epoch
   std::size_t first_update = 0, updates = 0;                              ///< its records
 };
@@ -82,6 +83,7 @@ class ForwardPass {
         e.updated = x_;
         e.updates = records_.size() - e.first_update;
         e.updated_position_covariance = P_.block<3, 3>(kPos, kPos);
+        e.updated_velocity_variance = P_.block<3, 3>(kVel, kVel).diagonal();
         for (std::size_t i = 0; i < p_.full_covariance_at.size(); ++i) {
           if (p_.full_covariance_at[i] == k) filtered_full_[i] = P_;
         }
@@ -136,12 +138,13 @@ void filteredResult(ForwardPass& f, FilterResult& r) {
   for (std::size_t e = 0; e < epochs.size(); ++e) {
     const std::size_t from = epochs[e].sample;
     const std::size_t to = e + 1 < epochs.size() ? epochs[e + 1].sample : from + 1;
-    const Eigen::Matrix3d& a = epochs[e].updated_position_covariance;
-    const Eigen::Matrix3d& b = e + 1 < epochs.size() ? epochs[e + 1].updated_position_covariance : a;
+    const Epoch& a = epochs[e];
+    const Epoch& b = e + 1 < epochs.size() ? epochs[e + 1] : a;
     for (std::size_t k = from; k < to; ++k) {
       if (k == from) r.states[k] = epochs[e].updated;
       const double u = static_cast<double>(k - from) / static_cast<double>(to - from);
-      r.position_covariance[k] = (1 - u) * a + u * b;
+      r.position_covariance[k] = (1 - u) * a.updated_position_covariance + u * b.updated_position_covariance;
+      r.velocity_variance[k] = (1 - u) * a.updated_velocity_variance + u * b.updated_velocity_variance;
     }
   }
   r.full_covariance = f.filteredFull();
@@ -197,6 +200,7 @@ FilterResult runFilter(const FilterProblem& problem) {
   const std::size_t n = problem.samples->size();
   FilterResult result;
   result.position_covariance.resize(n);
+  result.velocity_variance.resize(n);
   result.full_covariance.resize(problem.full_covariance_at.size());
   ForwardPass forward(problem);
   forward.run();
@@ -221,6 +225,7 @@ FilterResult runFilter(const FilterProblem& problem) {
   ErrorVector lambda = ErrorVector::Zero();
   ErrorCovariance Lambda = ErrorCovariance::Zero();
   Eigen::Matrix3d next_position_covariance = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d next_velocity_variance = Eigen::Vector3d::Zero();
   ErrorVector next_correction = ErrorVector::Zero();  ///< smoothed error at the next epoch, before its updates
   // The nominal states become the smoothed ones in place, from the end (a stretch reads only its own).
   result.states = forward.takeNominal();
@@ -260,14 +265,24 @@ FilterResult runFilter(const FilterProblem& problem) {
     const std::size_t to = e + 1 < epochs.size() ? epochs[e + 1].sample : epoch.sample + 1;
     result.states[epoch.sample] = smoothed;
     result.position_covariance[epoch.sample] = position_covariance;
+    const Eigen::Matrix<double, 3, kErrorStates> Pv = Pk.middleRows<3>(kVel);
+    const Eigen::Vector3d velocity_variance =
+        Pv.middleCols<3>(kVel).diagonal() - Pv.lazyProduct(Lambda).cwiseProduct(Pv).rowwise().sum();
+    result.velocity_variance[epoch.sample] = velocity_variance;
     const ErrorVector start = difference(smoothed, epoch.updated);
-    if (e + 1 == epochs.size()) next_position_covariance = position_covariance, next_correction = start;
+    if (e + 1 == epochs.size()) {
+      next_position_covariance = position_covariance;
+      next_velocity_variance = velocity_variance;
+      next_correction = start;
+    }
     for (std::size_t k = epoch.sample + 1; k < to; ++k) {
       const double u = static_cast<double>(k - epoch.sample) / static_cast<double>(to - epoch.sample);
       result.states[k] = inject(result.states[k], (1 - u) * start + u * next_correction);
       result.position_covariance[k] = (1 - u) * position_covariance + u * next_position_covariance;
+      result.velocity_variance[k] = (1 - u) * velocity_variance + u * next_velocity_variance;
     }
     next_position_covariance = position_covariance;
+    next_velocity_variance = velocity_variance;
     next_correction = correction;
   }
   return result;

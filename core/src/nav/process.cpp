@@ -172,6 +172,7 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
   t.states.resize(n);
   t.accel_global_mps2.resize(n);
   t.sigma_position_m.resize(n);
+  t.sigma_velocity_mps.resize(n);
   const Eigen::Vector3d g = gravity_global_mps2(gravity);
   for (std::size_t k = 0; k < n; ++k) {
     const FilterState& x = r.states[k];
@@ -179,6 +180,7 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
     t.states[k] = x.nav;
     t.accel_global_mps2[k] = x.nav.q_global_imu * (samples[k].specific_force_imu_mps2 - x.accel_bias_mps2) + g;
     t.sigma_position_m[k] = r.position_covariance[k].diagonal().cwiseMax(0.0).cwiseSqrt();
+    t.sigma_velocity_mps[k] = r.velocity_variance[k].cwiseMax(0.0).cwiseSqrt();
   }
   return t;
 }

@@ -19,8 +19,9 @@ namespace imutrace::nav {
 struct Trajectory {
   std::vector<double> time_s;
   std::vector<NavState> states;
-  std::vector<Eigen::Vector3d> accel_global_mps2;  ///< kinematic acceleration, gravity removed
-  std::vector<Eigen::Vector3d> sigma_position_m;   ///< per axis; empty when there is no uncertainty
+  std::vector<Eigen::Vector3d> accel_global_mps2;   ///< kinematic acceleration, gravity removed
+  std::vector<Eigen::Vector3d> sigma_position_m;    ///< per axis; empty when there is no uncertainty
+  std::vector<Eigen::Vector3d> sigma_velocity_mps;  ///< per axis; empty when there is no uncertainty
 
   [[nodiscard]] std::size_t size() const { return time_s.size(); }
 };

@@ -92,6 +92,7 @@ struct FilterProblem {
 struct FilterResult {
   std::vector<FilterState> states;                   ///< smoothed (or filtered, without smoothing), per sample
   std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²
+  std::vector<Eigen::Vector3d> velocity_variance;    ///< of `states`, per axis, (m/s)²
   std::vector<ErrorCovariance> full_covariance;      ///< at FilterProblem::full_covariance_at, same order
   std::size_t updates = 0;
   bool cancelled = false;

@@ -12,8 +12,8 @@
 
 namespace imutrace::nav {
 
-/// time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_m
-/// (σ empty for a trajectory without uncertainty).
+/// time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_m,
+/// sigma_vx_mps,sigma_vy_mps,sigma_vz_mps (σ empty for a trajectory without uncertainty).
 [[nodiscard]] std::string trajectoryCsv(const Trajectory& trajectory);
 /// The samples of `trajectory` within [t0_s, t1_s] (a visible range, exported).
 [[nodiscard]] Trajectory trajectoryBetween(const Trajectory& trajectory, double t0_s, double t1_s);

@@ -45,7 +45,7 @@ struct Plot {
 
 /// The raw streams: accelerometer, gyroscope, magnetometer (per axis and magnitude); and, with a
 /// result, the magnets' passes on the magnetometer's magnitude, the global-frame acceleration,
-/// velocity and position of the estimate (with ±σ) beside the base algorithm's. Plots without
+/// velocity and position of the estimate (both with ±σ bands) beside the base algorithm's. Plots without
 /// data are left out.
 [[nodiscard]] std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result);
 
