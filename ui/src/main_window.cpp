@@ -90,7 +90,23 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
 
   QSettings settings;
   restoreGeometry(settings.value("main_window/geometry").toByteArray());
-  restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
+  layout_restored_ = restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
+}
+
+void MainWindow::showEvent(QShowEvent* event) {
+  QMainWindow::showEvent(event);
+  if (layout_restored_) return;
+  // The first layout, at the size the window is shown at: panels, charts, 3D side by side.
+  layout_restored_ = true;
+  const int w = width(), h = height();
+  QList<QDockWidget*> across{findChild<QDockWidget*>("trial"), findChild<QDockWidget*>("signals")};
+  QList<int> widths{w * 22 / 100, w * 46 / 100};
+  if (auto* three_d = findChild<QDockWidget*>("3d")) across << three_d, widths << w * 32 / 100;
+  resizeDocks(across, widths, Qt::Horizontal);
+  resizeDocks({findChild<QDockWidget*>("signals"), findChild<QDockWidget*>("results")}, {h * 70 / 100, h * 30 / 100},
+              Qt::Vertical);
+  resizeDocks({findChild<QDockWidget*>("trial"), findChild<QDockWidget*>("filter")}, {h * 45 / 100, h * 55 / 100},
+              Qt::Vertical);
 }
 
 MainWindow::~MainWindow() {
@@ -159,7 +175,6 @@ void MainWindow::buildDocks() {
     });
     QDockWidget* three_d = dock("3D", "3d", holder, Qt::RightDockWidgetArea);
     splitDockWidget(signals_dock, three_d, Qt::Horizontal);
-    resizeDocks({signals_dock, three_d}, {800, 560}, Qt::Horizontal);
     connect(charts_, &SignalCharts::timeCursorChanged, this, [this](double t) {
       scene_->setTimeCursor(t);
       view_->update();
@@ -171,8 +186,6 @@ void MainWindow::buildDocks() {
   connect(study_panel_, &StudyPanel::openTrialRequested, this, [this](const QString& path) {
     if (const QString e = openInputs({path}); !e.isEmpty()) QMessageBox::warning(this, "Cannot open", e);
   });
-  resizeDocks({trial, signals_dock}, {420, 900}, Qt::Horizontal);
-  resizeDocks({signals_dock, results}, {700, 200}, Qt::Vertical);
   connect(charts_, &SignalCharts::timeCursorChanged, phase_panel_, &PhasePanel::setTimeCursor);
   connect(charts_, &SignalCharts::statusMessage, statusBar(),
           [this](const QString& m) { statusBar()->showMessage(m); });

@@ -267,6 +267,8 @@ void SignalCharts::buildCharts() {
       area->setColor(band.color);
       area->setBorderColor(Qt::transparent);
       attach(area);
+      // The band has its line's colour: its legend entry would only crowd out the lines'.
+      for (QLegendMarker* m : c->chart->legend()->markers(area)) m->setVisible(false);
       c->band_edges.emplace_back(lower, upper);
     }
     for (const PlotLine& line : plot.lines) {

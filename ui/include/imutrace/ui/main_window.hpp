@@ -55,6 +55,7 @@ class MainWindow : public QMainWindow {
   void dragEnterEvent(QDragEnterEvent* event) override;
   void dropEvent(QDropEvent* event) override;
   void closeEvent(QCloseEvent* event) override;
+  void showEvent(QShowEvent* event) override;
 
  private:
   void buildDocks();
@@ -84,7 +85,8 @@ class MainWindow : public QMainWindow {
   QLabel* busy_ = nullptr;
   QToolButton* cancel_ = nullptr;
   bool interactive_ = true;
-  double across_scale_ = 10;  ///< of the 3D view
+  double across_scale_ = 10;      ///< of the 3D view
+  bool layout_restored_ = false;  ///< the user's saved layout, or the first one made at first show
 };
 
 }  // namespace imutrace::ui
