@@ -8,6 +8,13 @@
 #include <QSurfaceFormat>
 #include <QTest>
 
+#include <vtkActor.h>
+#include <vtkActorCollection.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+
+#include <set>
+
 #include "imutrace/ui/trajectory_scene.hpp"
 #include "imutrace/ui/vtk_view.hpp"
 
@@ -55,6 +62,19 @@ class TestVtkView : public QObject {
     QTest::mouseRelease(view, Qt::LeftButton, {}, QPoint(420, 230));
     const QImage turned = view->grabFramebuffer();
     QVERIFY(turned != first);
+    // Keys reach the interactor's style: w draws every actor as wireframe, s as surfaces again.
+    const auto representations = [&] {
+      std::set<int> kinds;
+      vtkActorCollection* actors = scene_.renderer()->GetActors();
+      actors->InitTraversal();
+      while (vtkActor* a = actors->GetNextActor()) kinds.insert(a->GetProperty()->GetRepresentation());
+      return kinds;
+    };
+    QVERIFY(representations().count(VTK_SURFACE) == 1);
+    QTest::keyClick(view, Qt::Key_W);
+    QCOMPARE(representations(), std::set<int>{VTK_WIREFRAME});
+    QTest::keyClick(view, Qt::Key_S);
+    QCOMPARE(representations(), std::set<int>{VTK_SURFACE});
     // Re-parenting destroys the context and makes a new one.
     QMainWindow host;
     host.setCentralWidget(view);

@@ -2,6 +2,7 @@
 // phases edited (and undone) and used by processing, a slider that changes the result, exports
 // in every format, save and autosave recovery. The 3D view is test_vtk_view's (it needs GL).
 #include <QDir>
+#include <QDockWidget>
 #include <QImage>
 #include <QPdfWriter>
 #include <QSignalSpy>
@@ -289,6 +290,7 @@ class TestWorkbench : public QObject {
     window.show();
     QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
     window.document().waitForProcessing();
+    window.findChild<QDockWidget*>("signals")->close();  // exports do not need the charts on screen
     const QString error = window.exportAll(out.path());
     QVERIFY2(error.isEmpty(), qPrintable(error));
     for (const QString& id : window.charts().availablePlots()) {

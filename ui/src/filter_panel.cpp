@@ -34,7 +34,7 @@ double valueOf(const nav::SettingInfo& info, int position) {
   const double v = info.logarithmic ? info.minimum * std::pow(info.maximum / info.minimum, u)
                                     : info.minimum + u * (info.maximum - info.minimum);
   // Three significant digits: what a slider step means, and what reads well.
-  return std::stod(QString::number(v, 'g', 3).toStdString());
+  return QString::number(v, 'g', 3).toDouble();
 }
 
 /// The setting the solution chooser stands for.
@@ -79,7 +79,11 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
                                  .arg(QString::fromStdString(std::string(info.unit)))
                                  .arg(info.logarithmic ? " (logarithmic)" : ""));
       row.value = new QLineEdit(inner);
-      row.value->setValidator(new QDoubleValidator(info.minimum, info.maximum, 12, row.value));
+      // Numbers as the trial file and the CLI write them (a point, whatever the desktop's locale).
+      auto* validator = new QDoubleValidator(info.minimum, info.maximum, 12, row.value);
+      validator->setLocale(QLocale::c());
+      validator->setNotation(QDoubleValidator::ScientificNotation);
+      row.value->setValidator(validator);
       row.value->setMaximumWidth(90);
       line->addWidget(row.slider, 1);
       line->addWidget(row.value);

@@ -3,6 +3,7 @@
 #include <QAction>
 #include <QAreaSeries>
 #include <QChart>
+#include <QCoreApplication>
 #include <QFileInfo>
 #include <QHeaderView>
 #include <QLabel>
@@ -11,6 +12,7 @@
 #include <QMenu>
 #include <QPainter>
 #include <QPdfWriter>
+#include <QResizeEvent>
 #include <QScatterSeries>
 #include <QSplitter>
 #include <QSvgGenerator>
@@ -477,7 +479,14 @@ QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize p
   const double scale = dpi / kScreenDpi;
   const QSize logical(static_cast<int>(pixels.width() / scale), static_cast<int>(pixels.height() / scale));
   const QSize on_screen = c.view->size();
-  c.view->resize(logical);
+  const auto resizeNow = [&c](const QSize& to) {
+    const QSize from = c.view->size();
+    c.view->resize(to);
+    // A hidden view (a closed dock) defers its resize event: the chart must be laid out now.
+    QResizeEvent event(to, from);
+    QCoreApplication::sendEvent(c.view, &event);
+  };
+  resizeNow(logical);
   refreshLines(c, pixels.width());
   const QString suffix = QFileInfo(path).suffix().toLower();
   const auto draw = [&](QPainter& painter, const QRectF& target) { c.view->render(&painter, target, c.view->rect()); };
@@ -521,7 +530,7 @@ QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize p
   } else {
     error = path + ": export to .png, .svg or .pdf";
   }
-  c.view->resize(on_screen);
+  resizeNow(on_screen);
   refreshLines(c, std::max(200, on_screen.width()));
   return error;
 }

@@ -8,6 +8,8 @@
 #include <vtkNew.h>
 #include <vtkOpenGLState.h>
 #include <vtkRenderer.h>
+#include <QCursor>
+#include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QWheelEvent>
@@ -59,6 +61,7 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent) {
   window_->SetOwnContext(false);
   window_->SetMultiSamples(0);  // ~4× faster under Mesa's llvmpipe
   window_->SetFrameBlitModeToNoBlit();
+  setFocusPolicy(Qt::StrongFocus);  // keys go to the interactor
   window_->SetReadyForRendering(false);
   vtkNew<vtkCallbackCommand> answer;
   answer->SetCallback(answerWindow);
@@ -155,6 +158,36 @@ void VtkView::mouseReleaseEvent(QMouseEvent* event) {
 
 void VtkView::mouseMoveEvent(QMouseEvent* event) {
   forwardMouse(event, vtkCommand::MouseMoveEvent);
+}
+
+void VtkView::keyPressEvent(QKeyEvent* event) {
+  forwardKey(event, true);
+}
+
+void VtkView::keyReleaseEvent(QKeyEvent* event) {
+  forwardKey(event, false);
+}
+
+void VtkView::forwardKey(QKeyEvent* event, bool press) {
+  // Printable keys only: they are what VTK's interactor styles act on (as characters).
+  const QString text = event->text();
+  if (text.size() != 1 || !text.front().isPrint()) {
+    if (press) {
+      QOpenGLWidget::keyPressEvent(event);
+    } else {
+      QOpenGLWidget::keyReleaseEvent(event);
+    }
+    return;
+  }
+  const char key = text.front().toLatin1();
+  const char keysym[2] = {key, '\0'};
+  const QPoint at = mapFromGlobal(QCursor::pos());
+  interactor_->SetEventInformationFlipY(at.x(), at.y(), (event->modifiers() & Qt::ControlModifier) ? 1 : 0,
+                                        (event->modifiers() & Qt::ShiftModifier) ? 1 : 0, key,
+                                        event->isAutoRepeat() ? 1 : 0, keysym);
+  interactor_->InvokeEvent(press ? vtkCommand::KeyPressEvent : vtkCommand::KeyReleaseEvent, event);
+  if (press) interactor_->InvokeEvent(vtkCommand::CharEvent, event);
+  update();
 }
 
 void VtkView::wheelEvent(QWheelEvent* event) {

@@ -1,7 +1,8 @@
 #pragma once
 // The thin Qt 6 host of a VTK scene: a QOpenGLWidget that drives a vtkGenericOpenGLRenderWindow
-// in its own context (Debian's VTK Qt module is built for Qt 5), with the mouse and wheel
-// forwarded to a trackball-camera interactor. The design of VTK 9.1's QVTKOpenGLNativeWidget:
+// in its own context (Debian's VTK Qt module is built for Qt 5), with the mouse, wheel and keys
+// forwarded to a trackball-camera interactor (its keys: r resets the camera, w and s switch
+// wireframe and surface, f flies to the point under the pointer). The design of VTK 9.1's QVTKOpenGLNativeWidget:
 // VTK renders into its own framebuffer, which paintGL blits into the widget's.
 
 #include <vtkSmartPointer.h>
@@ -30,11 +31,14 @@ class VtkView : public QOpenGLWidget {
   void mouseReleaseEvent(QMouseEvent* event) override;
   void mouseMoveEvent(QMouseEvent* event) override;
   void wheelEvent(QWheelEvent* event) override;
+  void keyPressEvent(QKeyEvent* event) override;
+  void keyReleaseEvent(QKeyEvent* event) override;
 
  private:
   /// Releases VTK's graphics resources while the context still exists.
   void releaseGraphics();
   void forwardMouse(QMouseEvent* event, unsigned long vtk_event);
+  void forwardKey(QKeyEvent* event, bool press);
 
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
