@@ -43,6 +43,22 @@ const Phase& phaseOf(const std::vector<Phase>& phases, PhaseKind kind) {
   qFatal("no such phase");
 }
 
+enum class Shown { No, Yes };
+
+/// The workbench on a copy of the sample (its folder removed at the end).
+struct Workbench {
+  QTemporaryDir dir;
+  MainWindow window;
+  explicit Workbench(Shown shown) {
+    window.setInteractive(false);
+    if (shown == Shown::Yes) {
+      window.resize(1600, 1000);
+      window.show();
+    }
+    if (const QString error = window.openInputs({sampleCopy(dir)}); !error.isEmpty()) qFatal("%s", qPrintable(error));
+  }
+};
+
 int lines(const QString& path) {
   QFile f(path);
   if (!f.open(QIODevice::ReadOnly)) return -1;
@@ -77,12 +93,8 @@ class TestWorkbench : public QObject {
   }
 
   void opensTheSampleProcessesItAndChartsIt() {
-    QTemporaryDir dir;
-    MainWindow window;
-    window.setInteractive(false);
-    window.resize(1600, 1000);
-    window.show();
-    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
     window.document().waitForProcessing();
     const auto result = window.document().result();
     QVERIFY2(result, qPrintable(window.document().processingError()));
@@ -104,10 +116,8 @@ class TestWorkbench : public QObject {
   }
 
   void aMovedBoundaryIsWhatProcessingUsesAndUndoRestoresIt() {
-    QTemporaryDir dir;
-    MainWindow window;
-    window.setInteractive(false);
-    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
     ui::TrialDocument& doc = window.document();
     doc.waitForProcessing();
     const auto before = doc.result();
@@ -135,12 +145,8 @@ class TestWorkbench : public QObject {
   }
 
   void aBoundaryDraggedOnAChartIsOneUndoStep() {
-    QTemporaryDir dir;
-    MainWindow window;
-    window.setInteractive(false);
-    window.resize(1600, 1000);
-    window.show();
-    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
     ui::TrialDocument& doc = window.document();
     doc.waitForProcessing();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
@@ -161,10 +167,8 @@ class TestWorkbench : public QObject {
   }
 
   void aSliderChangesTheResult() {
-    QTemporaryDir dir;
-    MainWindow window;
-    window.setInteractive(false);
-    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
     ui::TrialDocument& doc = window.document();
     doc.waitForProcessing();
     const auto before = doc.result();
@@ -224,13 +228,13 @@ class TestWorkbench : public QObject {
   }
 
   void aCalibrationFittedInThePanelIsShownSavedAndApplied() {
-    QTemporaryDir dir, recording;
+    QTemporaryDir recording;
     auto simulation = sim::simulate("calibration", 11);
     QVERIFY(simulation.ok());
     QVERIFY(!sim::writeSimulation(*simulation, recording.path().toStdString()));
-    MainWindow window;
-    window.setInteractive(false);
-    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
+    const QTemporaryDir& dir = bench.dir;
     auto* panel = window.findChild<ui::CalibrationPanel*>();
     QVERIFY(panel != nullptr);
     // The sample's own calibration is applied: its poses are listed with their residuals.
@@ -283,12 +287,9 @@ class TestWorkbench : public QObject {
   }
 
   void exportsEveryFormat() {
-    QTemporaryDir dir, out;
-    MainWindow window;
-    window.setInteractive(false);
-    window.resize(1600, 1000);
-    window.show();
-    QVERIFY(window.openInputs({sampleCopy(dir)}).isEmpty());
+    QTemporaryDir out;
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
     window.document().waitForProcessing();
     window.findChild<QDockWidget*>("signals")->close();  // exports do not need the charts on screen
     const QString error = window.exportAll(out.path());
