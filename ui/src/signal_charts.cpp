@@ -146,7 +146,6 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
   });
   connect(document_, &TrialDocument::resultChanged, this, &SignalCharts::showResult);
   connect(document_, &TrialDocument::phasesChanged, this, [this] {
-    drawn_phases_ = document_->phases();
     for (auto& c : charts_) c->view->viewport()->update();
   });
 }
@@ -219,7 +218,6 @@ void SignalCharts::rebuild() {
 }
 
 void SignalCharts::buildCharts() {
-  drawn_phases_ = document_->phases();
   for (auto& c : charts_) delete c->view;
   charts_.clear();
   double t_first = std::numeric_limits<double>::infinity(), t_last = -t_first;
@@ -306,7 +304,7 @@ void SignalCharts::buildCharts() {
         updateReadout();
       });
     }
-    c->view = new TimeChartView(c->chart, &drawn_phases_, &cursors_, splitter_);
+    c->view = new TimeChartView(c->chart, &document_->phases(), &cursors_, splitter_);
     c->view->setMarkers(&plot.markers);
     c->view->setMinimumHeight(kMinimumChartHeight);
     connect(c->view, &TimeChartView::rangeRequested, this, &SignalCharts::setTimeRange);

@@ -80,7 +80,6 @@ class SignalCharts : public QWidget {
   std::vector<std::unique_ptr<Chart>> charts_;
   std::map<QString, bool> shown_;  ///< the user's choice, kept across trials
   ChartCursors cursors_;
-  std::vector<Phase> drawn_phases_;  ///< what the bands show (during a drag: ahead of the document)
   std::pair<double, double> range_{0, 1}, full_range_{0, 1};
   std::vector<Phase> drag_start_phases_;
   int drag_serial_ = 0;

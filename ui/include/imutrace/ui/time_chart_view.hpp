@@ -29,6 +29,7 @@ struct ChartCursors {
 class TimeChartView : public QChartView {
   Q_OBJECT
  public:
+  /// `phases` and `cursors` are read at every paint (the document's and the stack's).
   TimeChartView(QChart* chart, const std::vector<Phase>* phases, const ChartCursors* cursors,
                 QWidget* parent = nullptr);
 
