@@ -41,9 +41,9 @@ namespace {
 constexpr int kRecentFiles = 8;
 constexpr int kLayoutVersion = 3;  ///< bump when the docks change: an old saved layout is then ignored
 const QSize kExportPixels(2400, 1000);
+constexpr int kExportDpi = 300;
 /// The 3D view's stretch across the path; a 2 cm pipe over metres shows nothing at true scale.
 constexpr std::array<double, 3> kAcrossScales{1, 10, 50};
-constexpr int kExportDpi = 300;
 
 }  // namespace
 
@@ -90,14 +90,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
 
   QSettings settings;
   restoreGeometry(settings.value("main_window/geometry").toByteArray());
-  layout_restored_ = restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
+  layout_set_ = restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
 }
 
 void MainWindow::showEvent(QShowEvent* event) {
   QMainWindow::showEvent(event);
-  if (layout_restored_) return;
+  if (layout_set_) return;
   // The first layout, at the size the window is shown at: panels, charts, 3D side by side.
-  layout_restored_ = true;
+  layout_set_ = true;
   const int w = width(), h = height();
   QList<QDockWidget*> across{findChild<QDockWidget*>("trial"), findChild<QDockWidget*>("signals")};
   QList<int> widths{w * 22 / 100, w * 46 / 100};

@@ -85,8 +85,8 @@ class MainWindow : public QMainWindow {
   QLabel* busy_ = nullptr;
   QToolButton* cancel_ = nullptr;
   bool interactive_ = true;
-  double across_scale_ = 10;      ///< of the 3D view
-  bool layout_restored_ = false;  ///< the user's saved layout, or the first one made at first show
+  double across_scale_ = 10;  ///< of the 3D view
+  bool layout_set_ = false;   ///< the user's saved layout, or the first one made at first show
 };
 
 }  // namespace imutrace::ui
