@@ -355,10 +355,15 @@ bool MainWindow::saveAs() {
 }
 
 bool MainWindow::settleUnsavedEdits() {
-  if (!interactive_ || !document_->isModified()) return true;
-  const auto answer = QMessageBox::question(
-      this, "Unsaved edits", "The trial has edits (phases, filter settings) that are not saved. Save them?",
-      QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  const bool never_saved = document_->trial() != nullptr && document_->filePath().isEmpty();
+  if (!interactive_ || (!document_->isModified() && !never_saved)) return true;
+  const QString question =
+      document_->isModified()
+          ? "The trial has edits (phases, filter settings, calibration) that are not saved. Save them?"
+          : "This recording was never saved as a trial file (which keeps its phases, settings, path and "
+            "landmarks). Save it?";
+  const auto answer = QMessageBox::question(this, document_->isModified() ? "Unsaved edits" : "Never saved", question,
+                                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
   if (answer == QMessageBox::Cancel) return false;
   if (answer == QMessageBox::Discard) return true;
   if (document_->filePath().isEmpty()) return saveAs();

@@ -64,7 +64,8 @@ class MainWindow : public QMainWindow {
   void rememberRecent(const QString& path);
   void fillRecentMenu();
   bool saveAs();
-  /// Asks what to do with unsaved edits; false when the user cancels.
+  /// Asks what to do with unsaved edits, or with a recording never saved as a trial file; false
+  /// when the user cancels.
   bool settleUnsavedEdits();
   void exportChartWithDialog();
   void showResultIn3d();
