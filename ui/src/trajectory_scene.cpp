@@ -85,7 +85,8 @@ struct TrajectoryScene::Pipeline {
   vtkNew<vtkRenderer> renderer;
   double bounds[6] = {-1, 1, -1, 1, -1, 1};
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
-  double across_factor = 1;
+  bool has_path = false;
+  double across_factor = 1;                                    ///< as asked; applied only with a path
   Eigen::Matrix3d across_scale = Eigen::Matrix3d::Identity();  ///< see setAcrossPathScale
   View view = View::Side;
   nav::Trajectory shown;  ///< for the glyph: the trajectory drawn
@@ -113,6 +114,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   vtkRenderer* ren = p_->renderer;
   ren->RemoveAllViewProps();
   p_->markers.clear();
+  p_->has_path = false;
   const auto addMarker = [&](vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at) {
     ren->AddActor(actor);
     p_->markers.emplace_back(std::move(actor), at);
@@ -126,7 +128,16 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   vtkNew<vtkTubeFilter> tube;
   tube->SetInputData(line);
   const double pipe_radius = file.path && file.path->inner_diameter_m > 0 ? 0.5 * file.path->inner_diameter_m : 0.01;
-  tube->SetRadius(0.15 * pipe_radius);
+  // What is drawn around the trajectory keeps to its size: a motion of centimetres without a
+  // path is not buried under markers made for metres of pipe.
+  Eigen::AlignedBox3d box;
+  for (std::size_t k = from; k <= to; ++k) box.extend(shown.states[k].p_global_m);
+  if (file.path) {
+    box.extend(Eigen::Vector3d::Zero());
+    box.extend(file.path->length_m * file.path->direction_global);
+  }
+  const double extent = std::max(box.diagonal().norm(), 1e-3);
+  tube->SetRadius(std::min(0.15 * pipe_radius, 0.004 * extent));
   tube->SetNumberOfSides(12);
   double speed_range[2];
   line->GetPointData()->GetScalars()->GetRange(speed_range);
@@ -151,7 +162,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   bar->SetPosition(0.89, 0.15);
   bar->SetWidth(0.08);
   bar->SetHeight(0.7);
-  bar->SetLabelFormat("%.1f");
+  bar->SetLabelFormat("%.2g");
   bar->UnconstrainedFontSizeOn();
   bar->GetTitleTextProperty()->SetFontSize(14);
   bar->GetLabelTextProperty()->SetFontSize(12);
@@ -188,11 +199,10 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   }
 
   // The path: a translucent pipe of its inner diameter, or a thin rod for a rail.
-  Eigen::AlignedBox3d box;
-  for (std::size_t k = from; k <= to; ++k) box.extend(shown.states[k].p_global_m);
   if (file.path) {
     const PathSpec& path = *file.path;
     p_->direction = path.direction_global;
+    p_->has_path = true;
     vtkNew<vtkCylinderSource> cylinder;  // along Y, centred on the origin
     cylinder->SetRadius(path.inner_diameter_m > 0 ? pipe_radius : 0.002);
     cylinder->SetHeight(path.length_m);
@@ -215,14 +225,12 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     pipe->GetProperty()->SetColor(0.55, 0.75, 0.95);
     pipe->GetProperty()->SetOpacity(path.inner_diameter_m > 0 ? 0.25 : 0.6);
     ren->AddActor(pipe);
-    box.extend(Eigen::Vector3d::Zero());
-    box.extend(path.length_m * path.direction_global);
     // Magnets, just below the path.
     for (const double d : file.landmark_distances_m) {
       addMarker(marker(0.003, 0.6, 0.1, 0.1), d * path.direction_global - Eigen::Vector3d(0, 0, pipe_radius + 0.004));
     }
   }
-  const double size = 0.25 * pipe_radius + 0.004;
+  const double size = std::min(0.25 * pipe_radius + 0.004, 0.015 * extent);
   addMarker(marker(size, 0.1, 0.6, 0.2), shown.states[result.motion_start_sample].p_global_m);
   if (result.exit_sample) addMarker(marker(size, 0.95, 0.55, 0.1), shown.states[*result.exit_sample].p_global_m);
   addMarker(marker(size, 0.1, 0.1, 0.1), shown.states[to].p_global_m);
@@ -304,6 +312,7 @@ void TrajectoryScene::setAcrossPathScale(double factor) {
   const Eigen::Vector3d& d = p_->direction;
   const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - d * d.transpose();
   p_->across_factor = factor;
+  if (!p_->has_path) factor = 1;  // nothing lies across a path the trial does not have
   p_->across_scale = Eigen::Matrix3d::Identity() + (factor - 1) * across;
   vtkNew<vtkMatrix4x4> matrix;
   for (int r = 0; r < 3; ++r)

@@ -34,7 +34,8 @@ class TrajectoryScene {
   void setView(View view);
 
   /// Stretches what lies across the path by `factor` (1: true scale): a 2 cm pipe over 3 m shows
-  /// the IMU's wander within it at 10× or more. The axes keep their true labels.
+  /// the IMU's wander within it at 10× or more. The axes keep their true labels. Without a path
+  /// in the trial file nothing is stretched.
   void setAcrossPathScale(double factor);
 
   /// A translucent tube around the estimate of radius its position σ (the largest axis's);
