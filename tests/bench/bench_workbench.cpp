@@ -13,6 +13,7 @@
 #include <QSlider>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
+#include <QTimer>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -70,6 +71,39 @@ int sliderToUpdate() {
       "(result in, charts and 3D scene rebuilt: median %.1f ms); target 150 ms\n",
       duration, doc.trial()->streams.front().size(), median(latencies_ms),
       *std::max_element(latencies_ms.begin(), latencies_ms.end()), median(processing_ms));
+  return 0;
+}
+
+/// The longest the GUI thread goes without serving its event loop while a one-hour trial is
+/// opened, processed and charted (the bound: a tenth of a second).
+int longestStall() {
+  QTemporaryDir dir;
+  auto simulation = sim::simulate("pipe", 6, {{"prior_static_s", 1795}, {"posterior_static_s", 1795}});
+  if (!simulation) return std::fprintf(stderr, "%s\n", simulation.error().str().c_str()), 1;
+  if (sim::writeSimulation(*simulation, dir.path().toStdString())) return 1;
+  ui::MainWindow window;
+  window.setInteractive(false);
+  window.resize(1600, 1000);
+  window.show();
+  QElapsedTimer since_tick;
+  double longest_ms = 0;
+  QTimer tick;
+  tick.setInterval(5);
+  QObject::connect(&tick, &QTimer::timeout, [&] {
+    longest_ms = std::max(longest_ms, static_cast<double>(since_tick.nsecsElapsed()) * 1e-6);
+    since_tick.restart();
+  });
+  QElapsedTimer total;
+  total.start();
+  since_tick.start();
+  tick.start();
+  if (const QString e = window.openInputs({dir.filePath("trial.json")}); !e.isEmpty()) return 1;
+  window.document().waitForProcessing();
+  const double total_s = static_cast<double>(total.nsecsElapsed()) * 1e-9;
+  std::printf(
+      "one-hour trial (%zu samples) opened, processed and charted in %.1f s; longest GUI stall %.0f ms "
+      "(bound 100 ms)\n",
+      window.document().trial()->streams.front().size(), total_s, longest_ms);
   return 0;
 }
 
@@ -134,6 +168,7 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("imutrace-bench");
   if (const int failed = sliderToUpdate(); failed != 0) return failed;
+  if (const int failed = longestStall(); failed != 0) return failed;
   if (!with_gl) {
     std::printf("3D frame: no display (run under xvfb-run, as packaging/dev.sh bench does)\n");
     return 0;

@@ -152,6 +152,7 @@ class TestWorkbench : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     auto* view = window.charts().findChild<ui::TimeChartView*>();
     QVERIFY(view != nullptr);
+    QTRY_VERIFY(view->width() > 300);  // the charts made with the result are laid out
     const double boundary = phaseOf(doc.phases(), PhaseKind::PriorStatic).end_s;
     const int y = view->height() / 2;
     const int x = static_cast<int>(std::lround(view->xOf(boundary)));

@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "imutrace/phase_edits.hpp"
 #include "imutrace/ui/decimation.hpp"
@@ -141,8 +142,8 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
 
   connect(document_, &TrialDocument::trialChanged, this, [this] {
     cursors_ = {};
+    whole_range_pending_ = true;
     rebuild();
-    resetTimeRange();
   });
   connect(document_, &TrialDocument::resultChanged, this, &SignalCharts::showResult);
   connect(document_, &TrialDocument::phasesChanged, this, [this] {
@@ -154,7 +155,7 @@ SignalCharts::~SignalCharts() = default;
 
 std::vector<QString> SignalCharts::availablePlots() const {
   std::vector<QString> out;
-  for (const Plot& p : plots_) out.push_back(p.id);
+  for (const Plot& p : plots()) out.push_back(p.id);
   return out;
 }
 
@@ -165,7 +166,7 @@ std::vector<QString> SignalCharts::shownPlots() const {
 }
 
 const Plot* SignalCharts::plot(const QString& id) const {
-  for (const Plot& p : plots_)
+  for (const Plot& p : plots())
     if (p.id == id) return &p;
   return nullptr;
 }
@@ -177,28 +178,33 @@ void SignalCharts::setPlotShown(const QString& id, bool shown) {
   rebuild();
 }
 
+const std::vector<Plot>& SignalCharts::plots() const {
+  static const std::vector<Plot> none;
+  return plots_ ? *plots_ : none;
+}
+
 void SignalCharts::showResult() {
-  const Trial* trial = document_->trial();
-  const auto result = document_->result();
-  std::vector<Plot> plots = trial ? plotsOf(*trial, result.get()) : std::vector<Plot>{};
+  const std::shared_ptr<const std::vector<Plot>> fresh = document_->plots();
+  const std::vector<Plot>& plots = fresh ? *fresh : std::vector<Plot>{};
   // The same charts with the same lines (a new result of the same trial): new data in place,
   // which is far cheaper than new charts.
   const auto same_shape = [&](const Plot& a, const Plot& b) {
     return a.id == b.id && a.lines.size() == b.lines.size() && a.bands.size() == b.bands.size() &&
            a.markers.empty() == b.markers.empty();
   };
-  if (plots.size() != plots_.size() || !std::equal(plots.begin(), plots.end(), plots_.begin(), same_shape)) {
-    plots_ = std::move(plots);
+  const std::vector<Plot>& shown = this->plots();
+  if (!fresh || plots.size() != shown.size() || !std::equal(plots.begin(), plots.end(), shown.begin(), same_shape)) {
+    plots_ = fresh;
     buildCharts();
     return;
   }
   // Same shape, same order: a chart's plot keeps its index.
   std::vector<std::size_t> index_of_chart;
-  for (const auto& c : charts_) index_of_chart.push_back(static_cast<std::size_t>(c->plot - plots_.data()));
-  plots_ = std::move(plots);
+  for (const auto& c : charts_) index_of_chart.push_back(static_cast<std::size_t>(c->plot - shown.data()));
+  plots_ = fresh;
   for (std::size_t i = 0; i < charts_.size(); ++i) {
     Chart* c = charts_[i].get();
-    const auto it = plots_.begin() + static_cast<std::ptrdiff_t>(index_of_chart[i]);
+    const auto it = plots_->begin() + static_cast<std::ptrdiff_t>(index_of_chart[i]);
     c->plot = &*it;
     c->view->setMarkers(&it->markers);
     if (c->accepted) {
@@ -211,9 +217,7 @@ void SignalCharts::showResult() {
 }
 
 void SignalCharts::rebuild() {
-  const Trial* trial = document_->trial();
-  const auto result = document_->result();
-  plots_ = trial ? plotsOf(*trial, result.get()) : std::vector<Plot>{};
+  plots_ = document_->plots();
   buildCharts();
 }
 
@@ -221,7 +225,7 @@ void SignalCharts::buildCharts() {
   for (auto& c : charts_) delete c->view;
   charts_.clear();
   double t_first = std::numeric_limits<double>::infinity(), t_last = -t_first;
-  for (const Plot& plot : plots_) {
+  for (const Plot& plot : plots()) {
     for (const PlotLine& l : plot.lines) {
       if (l.t_s.empty()) continue;
       t_first = std::min(t_first, l.t_s.front()), t_last = std::max(t_last, l.t_s.back());
@@ -315,7 +319,11 @@ void SignalCharts::buildCharts() {
     splitter_->addWidget(c->view);
     charts_.push_back(std::move(c));
   }
-  if (t_first < t_last) full_range_ = {t_first, t_last};
+  if (t_first < t_last) {
+    full_range_ = {t_first, t_last};
+    // A new trial's first charts show all of it.
+    if (std::exchange(whole_range_pending_, false)) range_ = full_range_;
+  }
   setTimeRange(range_.first, range_.second);
 }
 

@@ -36,6 +36,7 @@ class EditCommand : public QUndoCommand {
 struct TrialDocument::Outcome {
   unsigned generation = 0;
   std::shared_ptr<const nav::ProcessResult> result;
+  std::shared_ptr<const std::vector<Plot>> plots;  ///< made here too: for an hour, ~0.6 s
   QString error;
   bool cancelled = false;
 };
@@ -162,6 +163,7 @@ void TrialDocument::loadRecording(int index, const TrialFile& file) {
   auto phases = trialPhases(*trial(), edits_.manual_phases);
   phases_ = phases ? *phases : std::vector<Phase>{};
   result_.reset();
+  plots_.reset();
   processing_error_ = phases ? QString() : message(phases.error());
   emit trialChanged();
   emit phasesChanged();
@@ -192,6 +194,8 @@ QString TrialDocument::applyCalibration(const QString& path) {
   auto phases = trialPhases(*trial(), edits_.manual_phases);
   phases_ = phases ? *phases : std::vector<Phase>{};
   calibration_changed_ = true;
+  result_.reset();  // of the old calibration
+  plots_.reset();
   emit trialChanged();
   emit phasesChanged();
   emit modifiedChanged(true);
@@ -297,6 +301,8 @@ void TrialDocument::startRun() {
       outcome->cancelled = result.error().message == nav::kCancelled;
       outcome->error = message(result.error());
     }
+    if (!outcome->cancelled)
+      outcome->plots = std::make_shared<const std::vector<Plot>>(plotsOf(*trial, outcome->result.get()));
     return outcome;
   };
   watcher_.setFuture(QtConcurrent::run(job));
@@ -312,6 +318,7 @@ void TrialDocument::runFinished() {
   }
   if (outcome->cancelled) return;
   result_ = outcome->result;
+  plots_ = outcome->plots;
   processing_error_ = outcome->error;
   emit resultChanged();
 }

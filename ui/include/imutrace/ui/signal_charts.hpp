@@ -59,6 +59,7 @@ class SignalCharts : public QWidget {
 
  private:
   struct Chart;
+  [[nodiscard]] const std::vector<Plot>& plots() const;
   /// New data for the charts: in place when the plots keep their shape, else rebuild().
   void showResult();
   /// New plots and new charts for those shown.
@@ -76,11 +77,12 @@ class SignalCharts : public QWidget {
   QSplitter* splitter_ = nullptr;
   QTableWidget* readout_ = nullptr;
   QLabel* cursor_label_ = nullptr;
-  std::vector<Plot> plots_;
+  std::shared_ptr<const std::vector<Plot>> plots_;  ///< the document's, made with its result
   std::vector<std::unique_ptr<Chart>> charts_;
   std::map<QString, bool> shown_;  ///< the user's choice, kept across trials
   ChartCursors cursors_;
   std::pair<double, double> range_{0, 1}, full_range_{0, 1};
+  bool whole_range_pending_ = false;  ///< a new trial: show all of it once its charts have data
   std::vector<Phase> drag_start_phases_;
   int drag_serial_ = 0;
 };

@@ -19,6 +19,7 @@
 #include "imutrace/nav/process.hpp"
 #include "imutrace/trial.hpp"
 #include "imutrace/trial_file.hpp"
+#include "imutrace/ui/chart_data.hpp"
 
 namespace imutrace::ui {
 
@@ -84,6 +85,9 @@ class TrialDocument : public QObject {
   /// failed (processingError() says why).
   [[nodiscard]] std::shared_ptr<const nav::ProcessResult> result() const { return result_; }
   [[nodiscard]] QString processingError() const { return processing_error_; }
+  /// What the charts show, made in the background with each result (the raw streams alone when
+  /// processing failed); null until the first run ends.
+  [[nodiscard]] std::shared_ptr<const std::vector<Plot>> plots() const { return plots_; }
   [[nodiscard]] bool isProcessing() const { return running_ || started_ != requested_; }
   /// Runs the event loop until the newest request has its result (tests, screenshots, exports).
   void waitForProcessing();
@@ -148,6 +152,7 @@ class TrialDocument : public QObject {
   unsigned open_serial_ = 0;
   unsigned requested_ = 0, started_ = 0;  ///< generations of the inputs
   std::shared_ptr<const nav::ProcessResult> result_;
+  std::shared_ptr<const std::vector<Plot>> plots_;
   QString processing_error_;
 };
 
