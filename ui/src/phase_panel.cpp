@@ -69,9 +69,8 @@ PhasePanel::PhasePanel(TrialDocument* document, QWidget* parent) : QWidget(paren
 }
 
 void PhasePanel::refresh() {
-  // Blocked, not only flagged: cellChanged is queued, and would arrive after the flag is down.
+  // Blocked: cellChanged is queued to cellEdited, which would take the refresh for an edit.
   const QSignalBlocker block(table_);
-  refreshing_ = true;
   const std::vector<Phase>& phases = document_->phases();
   const bool manual = !document_->edits().manual_phases.empty();
   origin_->setText(manual ? "Phases set by hand (saved in the trial file; processing uses them)."
@@ -115,11 +114,10 @@ void PhasePanel::refresh() {
     table_->setItem(row, Source, source);
   }
   if (selected >= 0 && selected < table_->rowCount()) table_->selectRow(selected);
-  refreshing_ = false;
 }
 
 void PhasePanel::cellEdited(int row, int column) {
-  if (refreshing_ || (column != Start && column != End)) return;
+  if (column != Start && column != End) return;
   const Trial* t = document_->trial();
   const std::vector<Phase>& phases = document_->phases();
   if (t == nullptr || row < 0 || row >= static_cast<int>(phases.size())) return;

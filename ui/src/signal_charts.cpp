@@ -185,7 +185,13 @@ const std::vector<Plot>& SignalCharts::plots() const {
 
 void SignalCharts::showResult() {
   const std::shared_ptr<const std::vector<Plot>> fresh = document_->plots();
-  const std::vector<Plot>& plots = fresh ? *fresh : std::vector<Plot>{};
+  if (!fresh) {
+    plots_ = nullptr;
+    buildCharts();
+    return;
+  }
+  // (A reference, not `fresh ? *fresh : {}`: that conditional would copy an hour's plots.)
+  const std::vector<Plot>& plots = *fresh;
   // The same charts with the same lines (a new result of the same trial): new data in place,
   // which is far cheaper than new charts.
   const auto same_shape = [&](const Plot& a, const Plot& b) {
@@ -193,7 +199,7 @@ void SignalCharts::showResult() {
            a.markers.empty() == b.markers.empty();
   };
   const std::vector<Plot>& shown = this->plots();
-  if (!fresh || plots.size() != shown.size() || !std::equal(plots.begin(), plots.end(), shown.begin(), same_shape)) {
+  if (plots.size() != shown.size() || !std::equal(plots.begin(), plots.end(), shown.begin(), same_shape)) {
     plots_ = fresh;
     buildCharts();
     return;

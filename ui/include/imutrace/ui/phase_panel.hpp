@@ -33,7 +33,6 @@ class PhasePanel : public QWidget {
   QTableWidget* table_ = nullptr;
   QLabel* origin_ = nullptr;
   double time_cursor_s_ = 0;
-  bool refreshing_ = false;
 };
 
 }  // namespace imutrace::ui
