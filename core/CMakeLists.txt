@@ -1,16 +1,20 @@
 # imutrace_core: the algorithms. Eigen, nlohmann/json and the standard library only; nothing of
 # Qt or VTK is reachable from here, so an include of theirs fails to compile.
 add_library(imutrace_core STATIC
-  src/atomic_file.cpp
   src/calib/allan.cpp
   src/calib/calibration.cpp
   src/calib/ellipsoid_fit.cpp
   src/calib/static_poses.cpp
-  src/clock_model.cpp
   src/diagnostic.cpp
-  src/generic_csv.cpp
-  src/line_reader.cpp
-  src/metabase.cpp
+  src/io/atomic_file.cpp
+  src/io/calibration_file.cpp
+  src/io/generic_csv.cpp
+  src/io/line_reader.cpp
+  src/io/metabase.cpp
+  src/io/recordings.cpp
+  src/io/simulation_files.cpp
+  src/io/study_outputs.cpp
+  src/io/trial_file.cpp
   src/nav/baseline.cpp
   src/nav/error_state.cpp
   src/nav/filter.cpp
@@ -18,20 +22,20 @@ add_library(imutrace_core STATIC
   src/nav/magnet_peaks.cpp
   src/nav/measurements.cpp
   src/nav/process.cpp
-  src/nav/process_outputs.cpp
-  src/nav/study.cpp
+  src/io/noise_file.cpp
+  src/io/process_outputs.cpp
   src/nav/strapdown.cpp
+  src/nav/study.cpp
+  src/phases/phase_edits.cpp
+  src/phases/phases.cpp
   src/sensor.cpp
   src/sim/epoch_stamping.cpp
   src/sim/motion.cpp
   src/sim/simulator.cpp
-  src/phases.cpp
-  src/phase_edits.cpp
-  src/session.cpp
   src/stream.cpp
-  src/timing_report.cpp
+  src/timing/clock_model.cpp
+  src/timing/timing_report.cpp
   src/trial.cpp
-  src/trial_file.cpp
   src/units.cpp
 )
 add_library(imutrace::core ALIAS imutrace_core)

@@ -5,9 +5,9 @@
 #include <memory>
 
 #include "commands.hpp"
-#include "imutrace/atomic_file.hpp"
-#include "imutrace/calib/allan.hpp"
-#include "imutrace/session.hpp"
+#include "imutrace/io/atomic_file.hpp"
+#include "imutrace/io/noise_file.hpp"
+#include "imutrace/io/recordings.hpp"
 
 namespace imutrace::cli {
 namespace {

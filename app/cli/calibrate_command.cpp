@@ -5,7 +5,8 @@
 
 #include "commands.hpp"
 #include "imutrace/calib/calibration.hpp"
-#include "imutrace/session.hpp"
+#include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/recordings.hpp"
 
 namespace imutrace::cli {
 namespace {

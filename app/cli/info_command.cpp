@@ -8,10 +8,10 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "imutrace/phases.hpp"
-#include "imutrace/session.hpp"
-#include "imutrace/timing_report.hpp"
-#include "imutrace/trial_file.hpp"
+#include "imutrace/io/recordings.hpp"
+#include "imutrace/io/trial_file.hpp"
+#include "imutrace/phases/phases.hpp"
+#include "imutrace/timing/timing_report.hpp"
 
 namespace imutrace::cli {
 namespace {

@@ -5,8 +5,8 @@
 
 #include "assignment.hpp"
 #include "commands.hpp"
+#include "imutrace/io/process_outputs.hpp"
 #include "imutrace/nav/process.hpp"
-#include "imutrace/nav/process_outputs.hpp"
 
 namespace imutrace::cli {
 namespace {

@@ -4,6 +4,7 @@
 
 #include "assignment.hpp"
 #include "commands.hpp"
+#include "imutrace/io/simulation_files.hpp"
 #include "imutrace/sim/simulator.hpp"
 
 namespace imutrace::cli {

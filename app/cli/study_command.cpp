@@ -6,6 +6,7 @@
 
 #include "assignment.hpp"
 #include "commands.hpp"
+#include "imutrace/io/study_outputs.hpp"
 #include "imutrace/nav/study.hpp"
 
 namespace imutrace::cli {

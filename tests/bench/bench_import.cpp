@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <random>
 
-#include "imutrace/metabase.hpp"
+#include "imutrace/io/metabase.hpp"
 #include "imutrace/sim/epoch_stamping.hpp"
 #include "imutrace/trial.hpp"
 

@@ -15,6 +15,8 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/simulation_files.hpp"
 #include "imutrace/nav/process.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "simulated_trial.hpp"

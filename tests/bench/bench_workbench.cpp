@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <vector>
 
+#include "imutrace/io/simulation_files.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "imutrace/ui/filter_panel.hpp"
 #include "imutrace/ui/main_window.hpp"

@@ -3,8 +3,8 @@
 #include <QTest>
 #include <random>
 
-#include "imutrace/calib/allan.hpp"
 #include "imutrace/conventions.hpp"
+#include "imutrace/io/noise_file.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "simulated_trial.hpp"
 #include "test_support.hpp"

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <random>
 
-#include "imutrace/session.hpp"
+#include "imutrace/io/recordings.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;

@@ -6,9 +6,10 @@
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/calib/ellipsoid_fit.hpp"
 #include "imutrace/conventions.hpp"
-#include "imutrace/generic_csv.hpp"
+#include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/generic_csv.hpp"
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/sim/simulator.hpp"
-#include "imutrace/trial_file.hpp"
 #include "simulated_trial.hpp"
 #include "test_support.hpp"
 

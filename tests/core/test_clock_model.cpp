@@ -2,8 +2,8 @@
 #include <QTest>
 #include <random>
 
-#include "imutrace/clock_model.hpp"
 #include "imutrace/sim/epoch_stamping.hpp"
+#include "imutrace/timing/clock_model.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;

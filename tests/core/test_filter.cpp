@@ -3,6 +3,7 @@
 // association of magnet passes, and the errors a user meets.
 #include <QTest>
 
+#include "imutrace/io/calibration_file.hpp"
 #include "imutrace/nav/process.hpp"
 #include "simulated_trial.hpp"
 #include "test_support.hpp"

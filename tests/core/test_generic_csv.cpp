@@ -2,8 +2,8 @@
 #include <QTest>
 
 #include "imutrace/conventions.hpp"
-#include "imutrace/generic_csv.hpp"
-#include "imutrace/session.hpp"
+#include "imutrace/io/generic_csv.hpp"
+#include "imutrace/io/recordings.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;

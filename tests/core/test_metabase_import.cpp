@@ -3,9 +3,9 @@
 #include <fstream>
 
 #include "imutrace/conventions.hpp"
-#include "imutrace/metabase.hpp"
-#include "imutrace/session.hpp"
-#include "imutrace/timing_report.hpp"
+#include "imutrace/io/metabase.hpp"
+#include "imutrace/io/recordings.hpp"
+#include "imutrace/timing/timing_report.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;

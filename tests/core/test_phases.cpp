@@ -1,11 +1,11 @@
 // Phase detection against the simulator's events and on real recordings.
 #include <QTest>
 
-#include "imutrace/phase_edits.hpp"
-#include "imutrace/phases.hpp"
-#include "imutrace/session.hpp"
+#include "imutrace/io/recordings.hpp"
+#include "imutrace/io/trial_file.hpp"
+#include "imutrace/phases/phase_edits.hpp"
+#include "imutrace/phases/phases.hpp"
 #include "imutrace/sim/simulator.hpp"
-#include "imutrace/trial_file.hpp"
 #include "simulated_trial.hpp"
 #include "test_support.hpp"
 

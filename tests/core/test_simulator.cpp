@@ -6,8 +6,9 @@
 #include <sstream>
 
 #include "imutrace/conventions.hpp"
+#include "imutrace/io/simulation_files.hpp"
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/sim/simulator.hpp"
-#include "imutrace/trial_file.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;

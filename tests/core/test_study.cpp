@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 
+#include "imutrace/io/simulation_files.hpp"
+#include "imutrace/io/study_outputs.hpp"
 #include "imutrace/nav/study.hpp"
 #include "imutrace/sim/simulator.hpp"
 

@@ -4,7 +4,7 @@
 #include <fstream>
 
 #include "imutrace/conventions.hpp"
-#include "imutrace/trial_file.hpp"
+#include "imutrace/io/trial_file.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;

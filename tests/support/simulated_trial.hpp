@@ -6,8 +6,9 @@
 #include <string>
 
 #include "imutrace/calib/calibration.hpp"
+#include "imutrace/io/simulation_files.hpp"
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/sim/simulator.hpp"
-#include "imutrace/trial_file.hpp"
 
 namespace imutrace::test {
 

@@ -5,6 +5,7 @@
 #include <QTest>
 
 #include "imutrace/calib/calibration.hpp"
+#include "imutrace/io/calibration_file.hpp"
 #include "imutrace/ui/calibration_scene.hpp"
 #include "imutrace/ui/trajectory_scene.hpp"
 

@@ -14,9 +14,10 @@
 #include <QXmlStreamReader>
 #include <filesystem>
 
-#include "imutrace/phase_edits.hpp"
+#include "imutrace/io/simulation_files.hpp"
+#include "imutrace/io/trial_file.hpp"
+#include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/sim/simulator.hpp"
-#include "imutrace/trial_file.hpp"
 #include "imutrace/ui/calibration_panel.hpp"
 #include "imutrace/ui/decimation.hpp"
 #include "imutrace/ui/filter_panel.hpp"

@@ -12,7 +12,8 @@
 #include <QTextBrowser>
 #include <QVBoxLayout>
 
-#include "imutrace/session.hpp"
+#include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/recordings.hpp"
 #include "imutrace/ui/calibration_scene.hpp"
 #include "imutrace/ui/trial_document.hpp"
 #include "imutrace/ui/vtk_view.hpp"

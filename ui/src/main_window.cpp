@@ -22,8 +22,8 @@
 #include <QToolButton>
 #include <array>
 
-#include "imutrace/atomic_file.hpp"
-#include "imutrace/nav/process_outputs.hpp"
+#include "imutrace/io/atomic_file.hpp"
+#include "imutrace/io/process_outputs.hpp"
 #include "imutrace/ui/calibration_panel.hpp"
 #include "imutrace/ui/filter_panel.hpp"
 #include "imutrace/ui/phase_panel.hpp"

@@ -9,7 +9,7 @@
 #include <QToolButton>
 #include <QVBoxLayout>
 
-#include "imutrace/phase_edits.hpp"
+#include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/ui/time_chart_view.hpp"
 #include "imutrace/ui/trial_document.hpp"
 

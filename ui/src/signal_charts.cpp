@@ -25,7 +25,7 @@
 #include <limits>
 #include <utility>
 
-#include "imutrace/phase_edits.hpp"
+#include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/ui/decimation.hpp"
 #include "imutrace/ui/trial_document.hpp"
 

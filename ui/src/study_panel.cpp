@@ -13,6 +13,8 @@
 #include <QtConcurrent/QtConcurrentRun>
 #include <cmath>
 
+#include "imutrace/io/study_outputs.hpp"
+
 namespace imutrace::ui {
 namespace {
 

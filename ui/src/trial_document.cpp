@@ -5,8 +5,8 @@
 #include <QThread>
 #include <QtConcurrent/QtConcurrentRun>
 
-#include "imutrace/atomic_file.hpp"
-#include "imutrace/session.hpp"
+#include "imutrace/io/atomic_file.hpp"
+#include "imutrace/io/recordings.hpp"
 
 namespace imutrace::ui {
 

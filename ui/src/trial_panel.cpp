@@ -9,7 +9,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 
-#include "imutrace/timing_report.hpp"
+#include "imutrace/timing/timing_report.hpp"
 #include "imutrace/ui/stream_health_model.hpp"
 #include "imutrace/ui/trial_document.hpp"
 

@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "imutrace/clock_model.hpp"
 #include "imutrace/diagnostic.hpp"
 #include "imutrace/sensor.hpp"
+#include "imutrace/timing/clock_model.hpp"
 
 namespace imutrace {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "imutrace/diagnostic.hpp"
-#include "imutrace/import_options.hpp"
+#include "imutrace/io/import_options.hpp"
 #include "imutrace/stream.hpp"
 
 namespace imutrace {

@@ -1,7 +1,6 @@
 #include "imutrace/nav/filter_settings.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <variant>
 
@@ -133,17 +132,6 @@ std::optional<Diagnostic> applyJson(FilterSettings& s, const nlohmann::json& obj
     if (auto error = setSetting(s, name, v)) return Diagnostic{where, 0, error->message};
   }
   return std::nullopt;
-}
-
-std::optional<Diagnostic> applyNoiseFile(FilterSettings& s, const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return Diagnostic{path, 0, "cannot open the noise file"};
-  const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object() || doc.value("format", "") != "imutrace-noise") {
-    return Diagnostic{path, 0, "expected an imutrace-noise document (from imutrace-cli allan)"};
-  }
-  if (!doc.contains("filter_settings")) return Diagnostic{path, 0, "the noise file has no \"filter_settings\""};
-  return applyJson(s, doc["filter_settings"], path);
 }
 
 }  // namespace imutrace::nav

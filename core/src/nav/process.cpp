@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "imutrace/io/noise_file.hpp"
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/measurements.hpp"
 

@@ -2,19 +2,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <nlohmann/json.hpp>
 #include <random>
 #include <stdexcept>
 
-#include "imutrace/atomic_file.hpp"
 #include "imutrace/sim/epoch_stamping.hpp"
-#include "imutrace/trial_file.hpp"
-
-namespace fs = std::filesystem;
 
 namespace imutrace::sim {
 namespace {
@@ -22,8 +15,6 @@ namespace {
 constexpr double kDeg = kPi / 180.0;
 constexpr double kMu0Over4Pi = 1e-7;            // T·m/A
 constexpr double kStartEpoch_s = 1767225600.0;  // 2026-01-01T00:00:00Z: simulation time 0
-constexpr const char* kDeviceAddress = "D5A1A2B3C4E5";
-constexpr const char* kFileStart = "2026-01-01T00.00.00.000";
 
 const Parameters& environmentDefaults() {
   static const Parameters p{
@@ -144,21 +135,6 @@ Eigen::Vector3d intervalMean(double t, double period, F&& truth) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (int i = 0; i < 4; ++i) sum += weights[i] * truth(t + 0.5 * period * nodes[i]);
   return 0.5 * sum;
-}
-
-/// "2026-01-01T00:00:08.123" for an epoch in ms (UTC; MetaBase writes local time).
-std::string localTime(long long epoch_ms) {
-  using namespace std::chrono;
-  const sys_time<milliseconds> t{milliseconds(epoch_ms)};
-  const auto day = floor<days>(t);
-  const year_month_day ymd{day};
-  const hh_mm_ss hms{t - day};
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%04d-%02u-%02uT%02lld:%02lld:%02lld.%03lld", static_cast<int>(ymd.year()),
-                static_cast<unsigned>(ymd.month()), static_cast<unsigned>(ymd.day()),
-                static_cast<long long>(hms.hours().count()), static_cast<long long>(hms.minutes().count()),
-                static_cast<long long>(hms.seconds().count()), static_cast<long long>(hms.subseconds().count()));
-  return buffer;
 }
 
 struct StreamPlan {
@@ -321,133 +297,6 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
     sim.events.push_back(e);
   }
   return sim;
-}
-
-namespace {
-
-std::string metabaseCsv(const SimulatedStream& s) {
-  const bool gyro = s.kind == SensorKind::Gyroscope, mag = s.kind == SensorKind::Magnetometer;
-  const char* unit = gyro ? "deg/s" : mag ? "T" : "g";
-  const double scale = gyro ? 1 / kDeg : mag ? 1.0 : 1 / kStandardGravity_mps2;
-  const char* format = mag ? ",%.9f,%.9f,%.9f\n" : ",%.3f,%.3f,%.3f\n";
-  std::string out = std::string("epoch (ms),time (+00:00),elapsed (s),x-axis (") + unit + "),y-axis (" + unit +
-                    "),z-axis (" + unit + ")\n";
-  char row[160];
-  const long long first = std::llround(s.epochs_s.front() * 1e3);
-  for (std::size_t i = 0; i < s.values.size(); ++i) {
-    const long long epoch = std::llround(s.epochs_s[i] * 1e3);
-    const Eigen::Vector3d v = scale * s.values[i];
-    int n = std::snprintf(row, sizeof row, "%lld,%s,%.3f", epoch, localTime(epoch).c_str(),
-                          static_cast<double>(epoch - first) * 1e-3);
-    n += std::snprintf(row + n, sizeof row - static_cast<std::size_t>(n), format, v.x(), v.y(), v.z());
-    out.append(row, static_cast<std::size_t>(n));
-  }
-  return out;
-}
-
-std::string fileName(const SimulatedStream& s) {
-  char rate[32];
-  std::snprintf(rate, sizeof rate, "%.3fHz", s.nominal_rate_hz);
-  std::string sensor(sensorKindName(s.kind));
-  sensor[0] = static_cast<char>(sensor[0] - 'a' + 'A');
-  return std::string("sim_MetaWear_") + kFileStart + "_" + kDeviceAddress + "_" + sensor + "_" + rate + "_1.4.5.csv";
-}
-
-std::string truthCsv(const Simulation& sim) {
-  std::string out = "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz\n";
-  char row[400];
-  for (const TruthSample& t : sim.truth) {
-    const MotionState& s = t.state;
-    const Eigen::Vector4d q = toWxyz(s.q_global_imu);
-    const int n = std::snprintf(
-        row, sizeof row, "%.6f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.9f,%.12f,%.12f,%.12f,%.12f\n", t.time_s,
-        s.p_global_m.x(), s.p_global_m.y(), s.p_global_m.z(), s.v_global_mps.x(), s.v_global_mps.y(),
-        s.v_global_mps.z(), s.a_global_mps2.x(), s.a_global_mps2.y(), s.a_global_mps2.z(), q[0], q[1], q[2], q[3]);
-    out.append(row, static_cast<std::size_t>(n));
-  }
-  return out;
-}
-
-nlohmann::json vectorJson(const Eigen::Vector3d& v) {
-  return {v.x(), v.y(), v.z()};
-}
-
-std::string truthJson(const Simulation& sim) {
-  nlohmann::json j;
-  j["format"] = "imutrace-truth";
-  j["version"] = 1;
-  j["scenario"] = sim.scenario;
-  j["seed"] = sim.seed;
-  j["parameters"] = sim.parameters;
-  j["time_base"] = "trial time: seconds since the epoch of the first accelerometer row";
-  j["events"] = nlohmann::json::array();
-  for (const auto& e : sim.events) j["events"].push_back({{"name", e.name}, {"time_s", e.time_s}});
-  j["gravity_mps2"] = sim.parameters.at("gravity_mps2");
-  j["magnet_distances_m"] = sim.magnet_distances_m;
-  for (const auto& s : sim.streams) {
-    nlohmann::json e;
-    e["initial_bias"] = vectorJson(s.errors.initial_bias);
-    e["final_bias"] = vectorJson(s.errors.final_bias);
-    e["matrix"] = std::vector<double>{s.errors.matrix(0, 0), s.errors.matrix(0, 1), s.errors.matrix(0, 2),
-                                      s.errors.matrix(1, 0), s.errors.matrix(1, 1), s.errors.matrix(1, 2),
-                                      s.errors.matrix(2, 0), s.errors.matrix(2, 1), s.errors.matrix(2, 2)};
-    e["clock_drift_ppm"] = s.errors.drift_ppm;
-    e["model"] = "raw = matrix * (true + bias) + noise; bias in SI units (m/s^2, rad/s, T)";
-    j["sensors"][std::string(sensorKindName(s.kind))] = e;
-  }
-  return j.dump(2) + "\n";
-}
-
-}  // namespace
-
-std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::string& folder) {
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  if (ec) return Diagnostic{folder, 0, "cannot create the folder: " + ec.message()};
-  TrialFile trial;
-  trial.location = fs::absolute(fs::path(folder) / "trial.json");
-  trial.document = nlohmann::json::object();
-  for (const auto& s : sim.streams) {
-    const fs::path file = fs::path(folder) / fileName(s);
-    if (auto error = writeFileAtomically(file.string(), metabaseCsv(s))) return error;
-    trial.sensors.push_back({std::string(sensorKindName(s.kind)), fs::absolute(file), std::nullopt});
-  }
-  if (sim.scenario.starts_with("rail") || sim.scenario == "pipe") {
-    const Parameters& p = sim.parameters;
-    PathSpec path;
-    path.direction_global = Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized();
-    path.length_m = p.at("length_m");
-    path.inner_diameter_m = sim.scenario == "pipe" ? p.at("inner_diameter_m") : 0.0;
-    // A straight rail holds its carriage on the axis (2 mm of play); a roll arm or a spin moves
-    // the IMU off it, by an amount no bound describes well (a ring of that radius).
-    if (sim.scenario.starts_with("rail") && p.at("roll_max_deg") == 0 && p.at("spin_rate_radps") == 0) {
-      path.axis_tolerance_m = 0.002;
-    }
-    if (sim.scenario.starts_with("rail")) {
-      // The rig's tolerances, as its user would enter them: the carriage at rest on the axis to
-      // 1 mm (or the spin's eccentricity), and still when it rests.
-      const double rest_offset_m = p.at("spin_rate_radps") != 0 ? p.at("spin_offset_m") : 0.001;
-      trial.document["filter"] = {{"rest_on_axis_sigma_m", std::max(0.001, rest_offset_m)},
-                                  {"zero_velocity_sigma_mps", 0.0005}};
-    }
-    path.exit_at_end = sim.scenario == "pipe";
-    trial.path = path;
-  }
-  trial.landmark_distances_m = sim.magnet_distances_m;
-  // The rest at the end: before the IMU is taken out, when the trial has handling.
-  if (!sim.truth.empty()) {
-    double rest_end_s = sim.truth.back().time_s;
-    for (const MotionEvent& e : sim.events) {
-      if (e.name == "handling_start") rest_end_s = e.time_s;
-    }
-    const auto at =
-        std::find_if(sim.truth.begin(), sim.truth.end(), [&](const TruthSample& s) { return s.time_s >= rest_end_s; });
-    trial.reference_final_position_m = (at == sim.truth.end() ? sim.truth.back() : *at).state.p_global_m;
-  }
-  trial.document["simulated"] = {{"scenario", sim.scenario}, {"seed", sim.seed}, {"truth", "truth.csv"}};
-  if (auto error = saveTrialFile(trial, trial.location)) return error;
-  if (auto error = writeFileAtomically((fs::path(folder) / "truth.csv").string(), truthCsv(sim))) return error;
-  return writeFileAtomically((fs::path(folder) / "truth.json").string(), truthJson(sim));
 }
 
 }  // namespace imutrace::sim

@@ -56,11 +56,4 @@ struct NoiseReport {
 /// and a warning says so when much of it is not motionless.
 [[nodiscard]] Expected<NoiseReport> identifyNoise(const Trial& trial);
 
-/// `imutrace-noise` version 1: per axis terms and the filter's noise settings (the RMS over
-/// the axes): accel_noise_density_mps2_per_rthz, accel_bias_walk_mps2_per_s_rthz,
-/// gyro_noise_density_radps_per_rthz, gyro_bias_walk_radps_per_s_rthz.
-[[nodiscard]] nlohmann::json toJson(const NoiseReport& report);
-/// tau_s and one column per sensor axis, e.g. accelerometer_x_mps2; empty where a curve ends.
-[[nodiscard]] std::string curvesCsv(const NoiseReport& report);
-
 }  // namespace imutrace

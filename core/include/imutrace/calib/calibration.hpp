@@ -1,6 +1,6 @@
 #pragma once
 /// \file calibration.hpp
-/// Sensor calibration from a calibration recording, and the calibration file.
+/// Sensor calibration from a calibration recording (its file: io/calibration_file.hpp).
 ///
 /// Model (thesis appendix A): raw = M · (true + bias) + noise, so true = M⁻¹ · raw − bias, per
 /// sensor, with bias in SI units (m/s², rad/s, T) and M a 3×3 scale-and-misalignment matrix.
@@ -24,8 +24,6 @@
 #include "imutrace/trial.hpp"
 
 namespace imutrace {
-
-inline constexpr int kCalibrationFileVersion = 1;
 
 struct SensorCalibration {
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< M
@@ -53,11 +51,6 @@ struct Calibration {
 
 /// Fits what the recording allows; an error only when it has no accelerometer.
 [[nodiscard]] Expected<Calibration> calibrate(const Trial& recording, const CalibrationOptions& options = {});
-
-/// `imutrace-calibration` version 1 (documented in the README).
-[[nodiscard]] nlohmann::json toJson(const Calibration& calibration);
-[[nodiscard]] Expected<Calibration> loadCalibration(const std::string& path);
-[[nodiscard]] std::optional<Diagnostic> saveCalibration(const Calibration& calibration, const std::string& path);
 
 /// Replaces the accelerometer, gyroscope and magnetometer values of `trial` by calibrated ones.
 void applyCalibration(const Calibration& calibration, Trial& trial);

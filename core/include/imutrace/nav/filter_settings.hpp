@@ -74,7 +74,4 @@ struct SettingInfo {
 /// Applies the keys of a JSON object ({"name": value}); `where` names it in messages.
 [[nodiscard]] std::optional<Diagnostic> applyJson(FilterSettings& settings, const nlohmann::json& object,
                                                   const std::string& where);
-/// Takes the process noise from an `imutrace-noise` document's "filter_settings".
-[[nodiscard]] std::optional<Diagnostic> applyNoiseFile(FilterSettings& settings, const std::string& path);
-
 }  // namespace imutrace::nav

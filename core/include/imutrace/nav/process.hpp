@@ -13,13 +13,13 @@
 #include <vector>
 
 #include "imutrace/diagnostic.hpp"
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/baseline.hpp"
 #include "imutrace/nav/error_state.hpp"
 #include "imutrace/nav/filter_settings.hpp"
 #include "imutrace/nav/magnet_peaks.hpp"
-#include "imutrace/phases.hpp"
+#include "imutrace/phases/phases.hpp"
 #include "imutrace/trial.hpp"
-#include "imutrace/trial_file.hpp"
 
 namespace imutrace::nav {
 

@@ -53,14 +53,4 @@ using SettingOverrides = std::vector<std::pair<std::string, double>>;
 [[nodiscard]] AxisStatistics axisStatistics(const std::vector<Eigen::Vector3d>& values);
 [[nodiscard]] StudySummary summarizeStudy(const std::vector<StudyTrial>& trials);
 
-/// trial_file,name,status,reference_{x,y,z}_m,baseline_final_{x,y,z}_m,final_{x,y,z}_m,
-/// sigma_final_{x,y,z}_m,baseline_error_{x,y,z}_m,error_{x,y,z}_m (empty where unknown).
-[[nodiscard]] std::string studyTrialsCsv(const std::vector<StudyTrial>& trials);
-/// The table: solution,trials,mean_{x,y,z}_m,sd_{x,y,z}_m for "base algorithm" and "filter".
-[[nodiscard]] std::string studyTableCsv(const StudySummary& summary);
-
-/// Writes trials.csv and table.csv into `folder` (created), each atomically.
-[[nodiscard]] std::optional<Diagnostic> writeStudyOutputs(const std::vector<StudyTrial>& trials,
-                                                          const StudySummary& summary, const std::string& folder);
-
 }  // namespace imutrace::nav

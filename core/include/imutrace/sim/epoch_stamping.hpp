@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "imutrace/clock_model.hpp"
+#include "imutrace/timing/clock_model.hpp"
 
 namespace imutrace::sim {
 

@@ -67,9 +67,4 @@ struct Simulation {
 [[nodiscard]] Expected<Simulation> simulate(const std::string& scenario, unsigned seed,
                                             const Parameters& overrides = {});
 
-/// Writes the simulation as a MetaBase export (one CSV per sensor, real names and headers, values
-/// rounded as MetaBase writes them), trial.json, truth.csv (100 Hz on the trial's time base) and
-/// truth.json (events, drawn errors, parameters) into `folder`, which is created.
-[[nodiscard]] std::optional<Diagnostic> writeSimulation(const Simulation& simulation, const std::string& folder);
-
 }  // namespace imutrace::sim

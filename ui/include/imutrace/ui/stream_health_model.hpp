@@ -4,7 +4,7 @@
 #include <QAbstractTableModel>
 #include <vector>
 
-#include "imutrace/timing_report.hpp"
+#include "imutrace/timing/timing_report.hpp"
 
 namespace imutrace::ui {
 

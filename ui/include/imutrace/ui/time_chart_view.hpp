@@ -12,7 +12,7 @@
 #include <optional>
 #include <vector>
 
-#include "imutrace/phases.hpp"
+#include "imutrace/phases/phases.hpp"
 #include "imutrace/ui/chart_data.hpp"
 
 namespace imutrace::ui {

@@ -8,8 +8,8 @@
 #include <QString>
 #include <memory>
 
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/process.hpp"
-#include "imutrace/trial_file.hpp"
 
 class vtkRenderer;
 

@@ -16,9 +16,9 @@
 #include <memory>
 #include <vector>
 
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/process.hpp"
 #include "imutrace/trial.hpp"
-#include "imutrace/trial_file.hpp"
 #include "imutrace/ui/chart_data.hpp"
 
 namespace imutrace::ui {

@@ -1,4 +1,4 @@
-#include "imutrace/phase_edits.hpp"
+#include "imutrace/phases/phase_edits.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "imutrace/diagnostic.hpp"
-#include "imutrace/generic_csv.hpp"
-#include "imutrace/import_options.hpp"
-#include "imutrace/phases.hpp"
+#include "imutrace/io/generic_csv.hpp"
+#include "imutrace/io/import_options.hpp"
+#include "imutrace/phases/phases.hpp"
 #include "imutrace/trial.hpp"
 
 namespace imutrace {

@@ -1,10 +1,10 @@
-#include "imutrace/nav/process_outputs.hpp"
+#include "imutrace/io/process_outputs.hpp"
 
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 
-#include "imutrace/atomic_file.hpp"
+#include "imutrace/io/atomic_file.hpp"
 
 namespace imutrace::nav {
 namespace {

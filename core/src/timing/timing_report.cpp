@@ -1,4 +1,4 @@
-#include "imutrace/timing_report.hpp"
+#include "imutrace/timing/timing_report.hpp"
 
 #include <cmath>
 #include <cstdio>

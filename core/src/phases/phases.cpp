@@ -1,10 +1,10 @@
-#include "imutrace/phases.hpp"
+#include "imutrace/phases/phases.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 
-#include "statistics.hpp"
+#include "../statistics.hpp"
 
 namespace imutrace {
 namespace {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "imutrace/diagnostic.hpp"
-#include "imutrace/phases.hpp"
+#include "imutrace/phases/phases.hpp"
 #include "imutrace/trial.hpp"
 
 namespace imutrace {

@@ -1,12 +1,13 @@
-#include "imutrace/trial_file.hpp"
+#include "imutrace/io/trial_file.hpp"
 
 #include <algorithm>
 #include <fstream>
 #include <sstream>
 
-#include "imutrace/atomic_file.hpp"
 #include "imutrace/calib/calibration.hpp"
-#include "imutrace/metabase.hpp"
+#include "imutrace/io/atomic_file.hpp"
+#include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/metabase.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;

@@ -1,4 +1,4 @@
-#include "imutrace/atomic_file.hpp"
+#include "imutrace/io/atomic_file.hpp"
 
 #include <filesystem>
 #include <fstream>

@@ -8,11 +8,13 @@
 /// every file) are not used.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "imutrace/diagnostic.hpp"
-#include "imutrace/import_options.hpp"
+#include "imutrace/io/import_options.hpp"
 #include "imutrace/sensor.hpp"
 #include "imutrace/stream.hpp"
 
@@ -45,5 +47,28 @@ struct MetaBaseFileName {
 /// Reads one MetaBase CSV: values converted to SI, raw epochs in seconds, provenance filled.
 /// The clock is not fitted here (assembleTrial does it for all streams of a trial together).
 [[nodiscard]] Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOptions& options = {});
+
+/// Writing MetaBase exports (the simulator, and tests that build files as the apps write them).
+enum class MetaBaseHeaderStyle {
+  Android,  ///< `epoch (ms),time (+00:00),elapsed (s),...`, local time `2026-01-01T00:00:08.123`
+  Ios,      ///< `epoc (ms),timestamp (+0000),elapsed (s),...`, local time `2026-01-01T00.00.08.123`
+};
+
+/// A value column as written: its header label and how SI values become the file's numbers.
+struct MetaBaseColumn {
+  std::string label;     ///< e.g. "x-axis (g)", "w (number)"
+  double from_si = 1.0;  ///< file value = from_si · SI value
+  int decimals = 3;      ///< digits after the point
+};
+
+/// The text of one export: epochs rounded to the millisecond, `values_si` row-major with one
+/// value per column and sample, the local time column in UTC.
+[[nodiscard]] std::string metabaseCsvText(std::span<const double> epochs_s, std::span<const double> values_si,
+                                          const std::vector<MetaBaseColumn>& columns,
+                                          MetaBaseHeaderStyle style = MetaBaseHeaderStyle::Android);
+
+/// The file name of an export: LABEL_[DEVICE_]START_MAC_SENSOR[_RATEHz][_FIRMWARE].csv, with the
+/// parts that are set (the inverse of parseMetaBaseFileName).
+[[nodiscard]] std::string metabaseFileName(const MetaBaseFileName& name);
 
 }  // namespace imutrace

@@ -1,4 +1,4 @@
-#include "imutrace/generic_csv.hpp"
+#include "imutrace/io/generic_csv.hpp"
 
 #include <algorithm>
 #include <array>

@@ -4,7 +4,7 @@
 
 #include <cstddef>
 
-#include "imutrace/clock_model.hpp"
+#include "imutrace/timing/clock_model.hpp"
 
 namespace imutrace {
 

@@ -1,12 +1,12 @@
-#include "imutrace/session.hpp"
+#include "imutrace/io/recordings.hpp"
 
 #include <algorithm>
 #include <filesystem>
 #include <map>
 
-#include "imutrace/generic_csv.hpp"
-#include "imutrace/metabase.hpp"
-#include "imutrace/trial_file.hpp"
+#include "imutrace/io/generic_csv.hpp"
+#include "imutrace/io/metabase.hpp"
+#include "imutrace/io/trial_file.hpp"
 
 namespace fs = std::filesystem;
 

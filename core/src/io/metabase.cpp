@@ -1,6 +1,9 @@
-#include "imutrace/metabase.hpp"
+#include "imutrace/io/metabase.hpp"
 
 #include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -287,6 +290,66 @@ Expected<SensorStream> readMetaBaseCsv(const std::string& path, const ImportOpti
     return Diagnostic{path, 0, message};
   }
   return stream;
+}
+
+namespace {
+
+/// "2026-01-01T00:00:08.123" (Android) or "2026-01-01T00.00.08.123" (iOS) for an epoch in ms, in
+/// UTC (MetaBase writes local time; the offset in its header is often wrong anyway).
+std::string localTime(long long epoch_ms, MetaBaseHeaderStyle style) {
+  using namespace std::chrono;
+  const sys_time<milliseconds> t{milliseconds(epoch_ms)};
+  const auto day = floor<days>(t);
+  const year_month_day ymd{day};
+  const hh_mm_ss hms{t - day};
+  const char* pattern = style == MetaBaseHeaderStyle::Ios ? "%04d-%02u-%02uT%02lld.%02lld.%02lld.%03lld"
+                                                          : "%04d-%02u-%02uT%02lld:%02lld:%02lld.%03lld";
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, pattern, static_cast<int>(ymd.year()), static_cast<unsigned>(ymd.month()),
+                static_cast<unsigned>(ymd.day()), static_cast<long long>(hms.hours().count()),
+                static_cast<long long>(hms.minutes().count()), static_cast<long long>(hms.seconds().count()),
+                static_cast<long long>(hms.subseconds().count()));
+  return buffer;
+}
+
+}  // namespace
+
+std::string metabaseCsvText(std::span<const double> epochs_s, std::span<const double> values_si,
+                            const std::vector<MetaBaseColumn>& columns, MetaBaseHeaderStyle style) {
+  const bool ios = style == MetaBaseHeaderStyle::Ios;
+  std::string out = ios ? "epoc (ms),timestamp (+0000),elapsed (s)" : "epoch (ms),time (+00:00),elapsed (s)";
+  for (const MetaBaseColumn& c : columns) out += "," + c.label;
+  out += "\n";
+  if (epochs_s.empty()) return out;
+  const std::size_t n = columns.size();
+  char cell[96];
+  const long long first = std::llround(epochs_s.front() * 1e3);
+  for (std::size_t i = 0; i < epochs_s.size(); ++i) {
+    const long long epoch = std::llround(epochs_s[i] * 1e3);
+    int length = std::snprintf(cell, sizeof cell, "%lld,%s,%.3f", epoch, localTime(epoch, style).c_str(),
+                               static_cast<double>(epoch - first) * 1e-3);
+    out.append(cell, static_cast<std::size_t>(length));
+    for (std::size_t c = 0; c < n; ++c) {
+      length =
+          std::snprintf(cell, sizeof cell, ",%.*f", columns[c].decimals, columns[c].from_si * values_si[i * n + c]);
+      out.append(cell, static_cast<std::size_t>(length));
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string metabaseFileName(const MetaBaseFileName& name) {
+  std::string out = name.label;
+  if (!name.device_name.empty()) out += (out.empty() ? "" : "_") + name.device_name;
+  out += "_" + name.start_local + "_" + name.device_address + "_" + name.sensor;
+  if (name.rate_hz > 0) {
+    char rate[32];
+    std::snprintf(rate, sizeof rate, "_%.3fHz", name.rate_hz);
+    out += rate;
+  }
+  if (!name.firmware.empty()) out += "_" + name.firmware;
+  return out + ".csv";
 }
 
 }  // namespace imutrace

@@ -1,11 +1,11 @@
-#include "imutrace/clock_model.hpp"
+#include "imutrace/timing/clock_model.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <deque>
 #include <limits>
 
-#include "statistics.hpp"
+#include "../statistics.hpp"
 
 namespace imutrace {
 namespace {

@@ -1,0 +1,116 @@
+#include "imutrace/io/calibration_file.hpp"
+
+#include <Eigen/LU>
+#include <fstream>
+#include <sstream>
+
+#include "imutrace/io/atomic_file.hpp"
+
+namespace imutrace {
+namespace {
+
+nlohmann::json sensorJson(const SensorCalibration& s) {
+  const Eigen::Matrix3d& m = s.matrix;
+  return {{"bias", {s.bias.x(), s.bias.y(), s.bias.z()}},
+          {"matrix", {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)}},
+          {"fitted", s.fitted},
+          {"verdict", s.verdict},
+          {"quality", s.quality}};
+}
+
+std::optional<Diagnostic> sensorFromJson(const nlohmann::json& j, const std::string& name, const std::string& file,
+                                         SensorCalibration& out) {
+  if (!j.contains(name)) return std::nullopt;  // identity
+  const auto& s = j[name];
+  const auto bad = [&](const std::string& what) { return Diagnostic{file, 0, name + "." + what}; };
+  if (!s.contains("bias") || !s["bias"].is_array() || s["bias"].size() != 3)
+    return bad("bias: expected three numbers (SI)");
+  if (!s.contains("matrix") || !s["matrix"].is_array() || s["matrix"].size() != 9) {
+    return bad("matrix: expected nine numbers (3x3, row-major)");
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!s["bias"][static_cast<std::size_t>(i)].is_number()) return bad("bias: expected three numbers (SI)");
+    out.bias[i] = s["bias"][static_cast<std::size_t>(i)].get<double>();
+  }
+  for (int i = 0; i < 9; ++i) {
+    if (!s["matrix"][static_cast<std::size_t>(i)].is_number()) return bad("matrix: expected nine numbers");
+    out.matrix(i / 3, i % 3) = s["matrix"][static_cast<std::size_t>(i)].get<double>();
+  }
+  if (std::abs(out.matrix.determinant()) < 1e-9) return bad("matrix: singular");
+  out.fitted = s.value("fitted", true);
+  out.verdict = s.value("verdict", std::string());
+  out.quality = s.value("quality", nlohmann::json::object());
+  return std::nullopt;
+}
+
+}  // namespace
+
+nlohmann::json toJson(const Calibration& c) {
+  nlohmann::json poses = nlohmann::json::array();
+  for (const auto& p : c.poses) {
+    const Eigen::Vector3d& a = p.accel_mean;
+    const Eigen::Vector3d& g = p.gyro_mean;
+    poses.push_back({{"start_s", p.start_s},
+                     {"end_s", p.end_s},
+                     {"samples", p.samples},
+                     {"accel_mean_mps2", {a.x(), a.y(), a.z()}},
+                     {"gyro_mean_radps", {g.x(), g.y(), g.z()}}});
+  }
+  return {{"format", "imutrace-calibration"},
+          {"version", kCalibrationFileVersion},
+          {"model", "raw = matrix * (true + bias) + noise; bias in SI (m/s^2, rad/s, T); matrix row-major"},
+          {"source", c.source},
+          {"inputs", {{"gravity_mps2", c.inputs.gravity_mps2}, {"field_T", c.inputs.field_T}}},
+          {"accelerometer", sensorJson(c.accelerometer)},
+          {"gyroscope", sensorJson(c.gyroscope)},
+          {"magnetometer", sensorJson(c.magnetometer)},
+          {"static_poses", poses}};
+}
+
+Expected<Calibration> loadCalibration(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Diagnostic{path, 0, "cannot open"};
+  std::ostringstream text;
+  text << in.rdbuf();
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    return Diagnostic{path, 0, std::string("not valid JSON: ") + e.what()};
+  }
+  if (!j.is_object() || j.value("format", std::string()) != "imutrace-calibration") {
+    return Diagnostic{path, 0, "expected \"format\": \"imutrace-calibration\""};
+  }
+  if (!j.contains("version") || !j["version"].is_number_integer() ||
+      j["version"].get<int>() > kCalibrationFileVersion) {
+    return Diagnostic{path, 0, "version: expected 1 (a newer file needs a newer imutrace)"};
+  }
+  Calibration c;
+  c.source = j.value("source", std::string());
+  if (j.contains("inputs")) {
+    c.inputs.gravity_mps2 = j["inputs"].value("gravity_mps2", c.inputs.gravity_mps2);
+    c.inputs.field_T = j["inputs"].value("field_T", c.inputs.field_T);
+  }
+  for (const auto& [name, target] : {std::pair{"accelerometer", &c.accelerometer}, std::pair{"gyroscope", &c.gyroscope},
+                                     std::pair{"magnetometer", &c.magnetometer}}) {
+    if (auto error = sensorFromJson(j, name, path, *target)) return *error;
+  }
+  // The poses, for showing the fit (files of earlier versions have no means: left out).
+  const auto vector = [](const nlohmann::json& v) {
+    return Eigen::Vector3d(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>());
+  };
+  for (const auto& p : j.value("static_poses", nlohmann::json::array())) {
+    const auto a = p.find("accel_mean_mps2");
+    const auto g = p.find("gyro_mean_radps");
+    if (a == p.end() || !a->is_array() || a->size() != 3 || g == p.end() || !g->is_array() || g->size() != 3) break;
+    c.poses.push_back(
+        {p.value("start_s", 0.0), p.value("end_s", 0.0), p.value("samples", std::size_t{0}), vector(*a), vector(*g)});
+  }
+  return c;
+}
+
+std::optional<Diagnostic> saveCalibration(const Calibration& calibration, const std::string& path) {
+  return writeFileAtomically(path, toJson(calibration).dump(2) + "\n");
+}
+
+}  // namespace imutrace
