@@ -28,6 +28,7 @@ add_library(imutrace_core STATIC
   src/nav/study.cpp
   src/phases/phase_edits.cpp
   src/phases/phases.cpp
+  src/phases/stillness.cpp
   src/sensor.cpp
   src/sim/epoch_stamping.cpp
   src/sim/motion.cpp

@@ -105,13 +105,10 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
   for (SensorStream& s : streams) {
     s.time_s.resize(s.size());
     // Subtract the origin first: epochs near 1.6e9 s leave only 0.2 µs of resolution in a double.
-    const double offset_s = s.clock.offset_epoch_s - trial.origin_epoch_s;
-    std::int64_t missing = 0;
-    auto next_drop = s.clock.drops.begin();
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      if (next_drop != s.clock.drops.end() && next_drop->before_sample == i) missing += (next_drop++)->missing;
-      s.time_s[i] = offset_s + static_cast<double>(static_cast<std::int64_t>(i) + missing) * s.clock.period_s;
-    }
+    ClockFit relative = s.clock;
+    relative.offset_epoch_s -= trial.origin_epoch_s;
+    const std::vector<std::int64_t> index = s.clock.sampleIndices(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) s.time_s[i] = relative.epochOf(static_cast<double>(index[i]));
     s.saturated = samplesAtRangeLimit(s);
   }
   trial.streams = std::move(streams);

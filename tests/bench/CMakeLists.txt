@@ -9,6 +9,7 @@ function(imutrace_add_bench name)
 endfunction()
 
 imutrace_add_bench(bench_import bench_import.cpp)
+imutrace_add_bench(bench_clock bench_clock.cpp)
 imutrace_add_bench(bench_calibration bench_calibration.cpp)
 imutrace_add_bench(bench_accuracy bench_accuracy.cpp)
 imutrace_add_bench(bench_process bench_process.cpp)

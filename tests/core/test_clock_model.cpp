@@ -2,6 +2,7 @@
 #include <QTest>
 #include <random>
 
+#include "clock_families.hpp"
 #include "imutrace/sim/epoch_stamping.hpp"
 #include "imutrace/timing/clock_model.hpp"
 #include "test_support.hpp"
@@ -174,6 +175,90 @@ class TestClockModel : public QObject {
     IMUTRACE_COMPARE_NEAR(fits[0].period_s / fits[1].period_s, 2.0, 0, 1e-12);
     IMUTRACE_COMPARE_NEAR(periodErrorPpm(fits[1], sg), 0.0, 10.0, 0);
     IMUTRACE_COMPARE_NEAR(fits[1].offset_epoch_s - fits[0].offset_epoch_s, -0.33, 1e-3, 0);
+    // 8¼ gyroscope periods apart: not on common ticks, and said so.
+    QVERIFY(!fits[1].on_shared_ticks);
+    IMUTRACE_COMPARE_NEAR(std::abs(fits[1].tick_offset_s), 0.01, 1e-3, 0);
+  }
+
+  // The bounds, over families of one-minute streams (bench_clock prints the figures).
+  void exactGridsWithLossUpTo30PercentKeepEveryDropAndTheRate() {
+    for (const double loss : {0.0, 0.1, 0.2, 0.3}) {
+      const test::ClockFamily family{.name = "grid", .loss_fraction = loss, .loss_run_max = 6, .drift_ppm_max = 0};
+      const test::ClockFigures r = test::runFamily(family, 8);
+      QVERIFY2(r.worst_rate_error <= 1e-6, test::describe(family, r).c_str());
+      QVERIFY2(r.exact == r.gaps && r.invented == 0 && r.wrong_index == 0, test::describe(family, r).c_str());
+      QVERIFY(loss == 0 || r.gaps > 100);
+    }
+  }
+
+  void noisyStampsWithPacketsAndLossGiveTheRateAndEveryGapsLength_data() {
+    QTest::addColumn<double>("noise_sigma_s");
+    QTest::addColumn<double>("latency_max_s");
+    QTest::addColumn<std::size_t>("packet");
+    for (const std::size_t packet : {1, 2, 4}) {
+      for (const double sigma : {0.5e-3, 2e-3})
+        QTest::addRow("symmetric %.1f ms, packets of %zu", sigma * 1e3, packet) << sigma << 0.0 << packet;
+    }
+    QTest::addRow("latency 2-18 ms, packets of 2") << 0.0 << 0.018 << std::size_t{2};
+    QTest::addRow("latency 2-18 ms, packets of 4") << 0.0 << 0.018 << std::size_t{4};
+    QTest::addRow("latency 2-30 ms, packets of 4") << 0.0 << 0.030 << std::size_t{4};
+  }
+  void noisyStampsWithPacketsAndLossGiveTheRateAndEveryGapsLength() {
+    QFETCH(double, noise_sigma_s);
+    QFETCH(double, latency_max_s);
+    QFETCH(std::size_t, packet);
+    for (const double loss : {0.0, 0.1}) {
+      const test::ClockFamily family{.name = QTest::currentDataTag(),
+                                     .packet = packet,
+                                     .latency_max_s = latency_max_s,
+                                     .latency_min_s = latency_max_s > 0 ? 0.002 : 0.0,
+                                     .noise_sigma_s = noise_sigma_s,
+                                     .loss_fraction = loss,
+                                     .loss_run_max = 3};
+      const test::ClockFigures r = test::runFamily(family, 6);
+      const std::string what = test::describe(family, r);
+      QVERIFY2(r.worst_rate_error <= 20e-6, what.c_str());
+      QVERIFY2(r.lengthShare() >= 0.99, what.c_str());
+      QVERIFY2(r.invented == 0, what.c_str());
+    }
+  }
+
+  void beyondTheBoundsTheWrongGapsAreMarkedAmbiguous() {
+    // σ 5 ms at 10 ms: a gap's length is often not in the epochs. More gaps are marked than
+    // are wrong, and few wrong ones go unmarked, so the timing report can say so.
+    const test::ClockFamily family{
+        .name = "symmetric 5 ms", .noise_sigma_s = 5e-3, .loss_fraction = 0.05, .loss_run_max = 3};
+    const test::ClockFigures r = test::runFamily(family, 4);
+    const std::size_t wrong = r.gaps - r.length_right;
+    QVERIFY2(wrong > 0 && r.ambiguous > wrong, test::describe(family, r).c_str());
+    QVERIFY2(r.wrong_unflagged * 20 < r.gaps, test::describe(family, r).c_str());
+  }
+
+  void accelerometerAndGyroscopeOfOneChipSitOnTheSameTicks() {
+    // One oscillator, both at 100 Hz, sampled together; each stream loses its own packets and
+    // is stamped with its own latency.
+    for (unsigned seed = 1; seed <= 5; ++seed) {
+      StampingSpec a, g;
+      a.drift_ppm = g.drift_ppm = 140;
+      a.samples = g.samples = 6000;
+      a.burst = g.burst = 4;
+      a.latency_min_s = g.latency_min_s = 0.002;
+      a.latency_max_s = g.latency_max_s = 0.018;
+      a.loss_fraction = g.loss_fraction = 0.02;
+      a.seed = seed, g.seed = seed + 100;
+      const auto sa = stampEpochs(a), sg = stampEpochs(g);
+      const std::span<const double> epochs[] = {sa.epochs_s, sg.epochs_s};
+      const ClockOptions options[2] = {{.nominal_rate_hz = 100}, {.nominal_rate_hz = 100}};
+      ClockFit fits[2];
+      fitSharedClock(epochs, options, fits);
+      QVERIFY(fits[0].on_shared_ticks && fits[1].on_shared_ticks);
+      QVERIFY(std::abs(fits[1].tick_offset_s) < 0.002);
+      // Samples of the same true instant get the same time (the clock index × one period).
+      IMUTRACE_COMPARE_NEAR(fits[1].offset_epoch_s - fits[0].offset_epoch_s, 0.0, 1e-9, 0);
+      QCOMPARE(fits[0].period_s, fits[1].period_s);
+      QVERIFY(fits[0].sampleIndices(sa.epochs_s.size()) == sa.clock_index);
+      QVERIFY(fits[1].sampleIndices(sg.epochs_s.size()) == sg.clock_index);
+    }
   }
 
   void tinyStreamsDoNotBreakIt() {

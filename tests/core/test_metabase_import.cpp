@@ -196,8 +196,14 @@ class TestMetaBaseImport : public QObject {
     const StreamHealth h = streamHealth(trial->streams.front());
     QCOMPARE(h.samples, std::size_t{52968});
     QCOMPARE(h.gaps, std::size_t{1});
-    IMUTRACE_COMPARE_NEAR(h.max_gap_s, 91.991, 0.01, 0);  // SOURCE.md: one epoch step of 91 991 ms
-    IMUTRACE_COMPARE_NEAR(static_cast<double>(h.dropped), 91.991 * h.rate_hz, 2, 0);
+    // SOURCE.md: one epoch step of 91 991 ms. The phone's clock wanders against the board's by
+    // ±40 ms over the recording (followed by the clock model), and over a minute and a half
+    // without samples by some 20 ms: a sample or two.
+    IMUTRACE_COMPARE_NEAR(h.max_gap_s, 91.991, 0.02, 0);
+    IMUTRACE_COMPARE_NEAR(static_cast<double>(h.dropped), 91.991 * h.rate_hz, 3, 0);
+    const ClockFit& clock = trial->streams.front().clock;
+    QVERIFY(!clock.wander_s.empty());
+    QVERIFY(h.jitter_ms < 2.0);  // about a straight line: 13 ms
   }
 
   void bothTimeStylesBomCrlfAndOneDecimalElapsedAreRead() {

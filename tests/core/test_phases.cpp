@@ -1,5 +1,7 @@
 // Phase detection against the simulator's events and on real recordings.
 #include <QTest>
+#include <algorithm>
+#include <random>
 
 #include "imutrace/io/recordings.hpp"
 #include "imutrace/io/trial_file.hpp"
@@ -64,7 +66,7 @@ class TestPhases : public QObject {
     QVERIFY2(phases.ok(), phases.ok() ? "" : phases.error().str().c_str());
     qInfo("%s", describe(*phases).c_str());
     QCOMPARE(phases->size(), std::size_t{5});
-    // 0.2 s windows: a boundary is found within one window of the truth.
+    // Boundaries to the sample; the start and end of a motion within the stillness window.
     IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::Dynamic).start_s, eventTime(s.truth, "motion_start"), 0.2, 0);
     IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::FreeFall).start_s, eventTime(s.truth, "pipe_exit"), 0.2, 0);
     IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::FreeFall).end_s, eventTime(s.truth, "landing"), 0.2, 0);
@@ -73,6 +75,32 @@ class TestPhases : public QObject {
     // within the drawn bias and scale errors).
     QVERIFY(phase(*phases, PhaseKind::FreeFall).accel_mean_mps2 < 2.0);
     IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::PriorStatic).accel_mean_mps2, 9.8017, 0.8, 0);
+  }
+
+  void everyFallOfATenthOfASecondOrMoreIsFoundToTheSample() {
+    // Falls of 0.1-0.6 s (drops of 5 cm to 1.8 m) at random offsets to any window: found, from
+    // within one sample of the exit to within 20 ms of the landing (and the clock's 2 ms: the
+    // simulated stamps' least latency, which no epoch shows).
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> offset(0, 0.2);
+    for (const double fall_s : {0.1, 0.15, 0.2, 0.29, 0.4, 0.6}) {
+      for (unsigned seed = 1; seed <= 3; ++seed) {
+        const double height = 0.5 * 9.8017 * fall_s * fall_s;
+        const Simulated s =
+            simulated("pipe", 40 + seed, {{"fall_height_m", height}, {"prior_static_s", 8 + offset(rng)}});
+        const auto phases = detectPhases(s.trial);
+        QVERIFY2(phases.ok(), phases.ok() ? "" : phases.error().str().c_str());
+        const std::string what = describe(*phases) + " fall " + std::to_string(fall_s) + " s, exit " +
+                                 std::to_string(eventTime(s.truth, "pipe_exit")) + ", landing " +
+                                 std::to_string(eventTime(s.truth, "landing"));
+        QVERIFY2(
+            std::any_of(phases->begin(), phases->end(), [](const Phase& p) { return p.kind == PhaseKind::FreeFall; }),
+            what.c_str());
+        const Phase& fall = phase(*phases, PhaseKind::FreeFall);
+        QVERIFY2(std::abs(fall.start_s - eventTime(s.truth, "pipe_exit")) <= 0.010 + 0.002, what.c_str());
+        QVERIFY2(std::abs(fall.end_s - eventTime(s.truth, "landing")) <= 0.020, what.c_str());
+      }
+    }
   }
 
   void aDwellDuringARoundTripStaysDynamic() {

@@ -172,7 +172,7 @@ class TestSimulator : public QObject {
   void theExportImportsBackWithItsClock() {
     const fs::path dir = fs::temp_directory_path() / "imutrace-sim-import";
     fs::remove_all(dir);
-    const Simulation s = run("rail-roll", 2, {{"imu_drift_ppm", 180}, {"lost_packets_per_min", 6}});
+    const Simulation s = run("rail-roll", 2, {{"imu_drift_ppm", 180}, {"lost_fraction", 0.004}});
     QVERIFY(!writeSimulation(s, dir.string()));
     auto file = loadTrialFile((dir / "trial.json").string());
     QVERIFY2(file.ok(), file.ok() ? "" : file.error().str().c_str());

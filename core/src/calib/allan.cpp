@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "imutrace/calib/static_poses.hpp"
+#include "imutrace/phases/stillness.hpp"
 
 namespace imutrace {
 namespace {
@@ -98,16 +98,19 @@ Expected<NoiseReport> identifyNoise(const Trial& trial) {
   NoiseReport report;
   report.source = trial.name;
   // The whole record is used: it must be motionless, or the curves describe the motion.
+  // Even a few short movements raise the long cluster times: a record is motionless when
+  // nearly every sample is still (phases/stillness.hpp).
   if (const SensorStream* accel = trial.find(SensorKind::Accelerometer)) {
-    const StaticDetection still = detectStaticPoses(*accel, trial.find(SensorKind::Gyroscope));
-    double static_s = 0;
-    for (const auto& pose : still.poses) static_s += pose.end_s - pose.start_s;
-    if (static_s < 0.9 * accel->duration_s()) {
-      char text[200];
-      std::snprintf(text, sizeof text,
-                    "only %.0f %% of the record looks motionless: the curves may describe motion, not noise",
-                    100 * static_s / std::max(accel->duration_s(), 1e-9));
-      report.warnings.emplace_back(text);
+    if (const auto stillness = analyseStillness(*accel, trial.find(SensorKind::Gyroscope))) {
+      const auto still = static_cast<double>(std::count(stillness->still.begin(), stillness->still.end(), true));
+      const double share = still / static_cast<double>(stillness->still.size());
+      if (share < 0.99) {
+        char text[200];
+        std::snprintf(text, sizeof text,
+                      "only %.1f %% of the record looks motionless: the curves may describe motion, not noise",
+                      100 * share);
+        report.warnings.emplace_back(text);
+      }
     }
   }
   for (const SensorKind kind : {SensorKind::Accelerometer, SensorKind::Gyroscope}) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "../statistics.hpp"
 #include "imutrace/io/noise_file.hpp"
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/measurements.hpp"
@@ -213,11 +214,18 @@ Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const
   };
   const std::size_t k = sampleAt(t_start + settings.yaw_alignment_s);
   const double t0 = e.time_s[k] - d.dot(e.states[k].p_global_m) / run.speed_mps;
+  // Only passes at the run's constant speed, not those of its ramps or its stop: within a
+  // tenth of the speed the run's estimate keeps over its passes (its median), which its own
+  // errors (a residual bias drifts it by some per cent) do not move as they move the speed itself.
+  std::vector<double> speeds;
+  for (const LandmarkFix& f : r->landmarks) {
+    if (f.peak.time_s > t_start) speeds.push_back(d.dot(e.states[sampleAt(f.peak.time_s)].v_global_mps));
+  }
+  const double cruise = speeds.empty() ? run.speed_mps : detail::median(std::move(speeds));
   std::vector<double> distances;
   for (const LandmarkFix& f : r->landmarks) {
-    // Only passes at the run's speed (within a tenth): not those of its ramps or its stop.
     const double speed = d.dot(e.states[sampleAt(f.peak.time_s)].v_global_mps);
-    if (f.peak.time_s > t_start && std::abs(speed - run.speed_mps) < 0.1 * run.speed_mps)
+    if (f.peak.time_s > t_start && std::abs(speed - cruise) < 0.1 * cruise)
       distances.push_back(run.start_m + run.speed_mps * (f.peak.time_s - t0));
   }
   if (distances.empty()) return Diagnostic{where, 0, "the reference run shows no magnet pass at its constant speed"};

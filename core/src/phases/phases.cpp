@@ -3,8 +3,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 
-#include "../statistics.hpp"
+#include "imutrace/phases/stillness.hpp"
 
 namespace imutrace {
 namespace {
@@ -16,30 +17,6 @@ constexpr std::array<std::pair<PhaseKind, std::string_view>, 6> kNames{
      {PhaseKind::Impact, "impact"},
      {PhaseKind::PosteriorStatic, "posterior_static"},
      {PhaseKind::Handling, "handling"}}};
-
-struct Window {
-  double start_s = 0, end_s = 0;
-  double accel_spread = 0, gyro_spread = 0, accel_norm = 0;
-  Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
-};
-
-/// Runs of consecutive windows for which `test` holds: [first, last] window indices.
-template <typename Test>
-std::vector<std::pair<std::size_t, std::size_t>> runs(const std::vector<Window>& w, std::size_t from, std::size_t to,
-                                                      Test&& test) {
-  std::vector<std::pair<std::size_t, std::size_t>> out;
-  for (std::size_t k = from; k < to;) {
-    if (!test(w[k])) {
-      ++k;
-      continue;
-    }
-    std::size_t last = k;
-    while (last + 1 < to && test(w[last + 1])) ++last;
-    out.emplace_back(k, last);
-    k = last + 1;
-  }
-  return out;
-}
 
 }  // namespace
 
@@ -81,154 +58,111 @@ void measurePhase(const Trial& trial, Phase& phase) {
 
 namespace {
 
-/// The detection windows of a trial and the tests derived from its measured noise.
-struct WindowAnalysis {
-  std::vector<Window> windows;
-  double a_noise = 0, g_noise = 0, gravity = 0, period = 0;
-  Eigen::Vector3d rest_rate = Eigen::Vector3d::Zero();
-  std::size_t min_static = 1;  ///< windows in the shortest static stretch
+/// Where phases can be set by hand, for the messages that refuse a detection.
+constexpr const char* kByHand = " (phases can be set by hand in the trial file)";
 
-  [[nodiscard]] bool isStill(const Window& w) const {
-    return w.accel_spread <= 4 * a_noise && w.gyro_spread <= 4 * g_noise &&
-           (w.gyro_mean - rest_rate).norm() <= 4 * g_noise;
-  }
-  [[nodiscard]] bool isFalling(const Window& w) const { return w.accel_norm < 0.25 * gravity; }
-};
-
-Expected<WindowAnalysis> analyseWindows(const Trial& trial, const PhaseOptions& options) {
+Expected<Stillness> trialStillness(const Trial& trial, const PhaseOptions& options) {
   const SensorStream* accel = trial.find(SensorKind::Accelerometer);
   const SensorStream* gyro = trial.find(SensorKind::Gyroscope);
   if (accel == nullptr || gyro == nullptr)
     return Diagnostic{trial.name, 0, "phases need an accelerometer and a gyroscope"};
-  WindowAnalysis out;
-  const double period = accel->clock.period_s > 0 ? accel->clock.period_s : 0.01;
-  out.period = period;
-  const std::size_t width = std::max<std::size_t>(4, static_cast<std::size_t>(std::lround(options.window_s / period)));
-  std::vector<Window>& windows = out.windows;
-  for (std::size_t begin = 0; begin + width <= accel->size(); begin += width) {
-    Window w;
-    w.start_s = accel->time_s[begin];
-    w.end_s = accel->time_s[begin + width - 1] + period;
-    Eigen::Vector3d a_mean = Eigen::Vector3d::Zero(), a_sq = Eigen::Vector3d::Zero();
-    for (std::size_t i = begin; i < begin + width; ++i) a_mean += accel->vector3(i);
-    a_mean /= static_cast<double>(width);
-    for (std::size_t i = begin; i < begin + width; ++i) a_sq += (accel->vector3(i) - a_mean).cwiseAbs2();
-    w.accel_spread = std::sqrt(a_sq.maxCoeff() / static_cast<double>(width));
-    double norm = 0;
-    for (std::size_t i = begin; i < begin + width; ++i) norm += accel->vector3(i).norm();
-    w.accel_norm = norm / static_cast<double>(width);
-    // The gyroscope samples of the same time span (its own clock).
-    const auto g0 = std::lower_bound(gyro->time_s.begin(), gyro->time_s.end(), w.start_s);
-    const auto g1 = std::lower_bound(g0, gyro->time_s.end(), w.end_s);
-    const auto n = static_cast<std::size_t>(g1 - g0);
-    if (n == 0) continue;
-    const auto first = static_cast<std::size_t>(g0 - gyro->time_s.begin());
-    Eigen::Vector3d g_sq = Eigen::Vector3d::Zero();
-    for (std::size_t i = first; i < first + n; ++i) w.gyro_mean += gyro->vector3(i);
-    w.gyro_mean /= static_cast<double>(n);
-    for (std::size_t i = first; i < first + n; ++i) g_sq += (gyro->vector3(i) - w.gyro_mean).cwiseAbs2();
-    w.gyro_spread = std::sqrt(g_sq.maxCoeff() / static_cast<double>(n));
-    windows.push_back(w);
-  }
-  if (windows.size() < 8) return Diagnostic{trial.name, 0, "too short for phases (under 8 windows)"};
+  auto stillness = analyseStillness(*accel, gyro, {.window_s = options.window_s});
+  if (!stillness) return Diagnostic{trial.name, 0, stillness.error().message + kByHand};
+  return stillness;
+}
 
-  std::vector<double> a_spread, g_spread;
-  for (const auto& w : windows) a_spread.push_back(w.accel_spread), g_spread.push_back(w.gyro_spread);
-  out.a_noise = detail::quantile(a_spread, 0.1);
-  out.g_noise = detail::quantile(g_spread, 0.1);
-  std::vector<double> still_norms;
-  for (const auto& w : windows) {
-    if (w.gyro_spread <= out.g_noise && w.accel_spread <= out.a_noise * 2)
-      out.rest_rate += w.gyro_mean, still_norms.push_back(w.accel_norm);
-  }
-  if (still_norms.empty()) return Diagnostic{trial.name, 0, "no still window: no static phase to start from"};
-  out.rest_rate /= static_cast<double>(still_norms.size());
-  out.gravity = detail::quantile(still_norms, 0.5);
-  out.min_static = std::max<std::size_t>(
-      1, static_cast<std::size_t>(std::ceil(options.min_static_s / (period * static_cast<double>(width)))));
-  return out;
+std::size_t samplesIn(const SensorStream& accel, double seconds) {
+  const double period = accel.clock.period_s > 0 ? accel.clock.period_s : 0.01;
+  return std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(seconds / period)));
 }
 
 }  // namespace
 
 std::vector<std::pair<double, double>> stillStretches(const Trial& trial, const PhaseOptions& options) {
-  const auto analysis = analyseWindows(trial, options);
-  if (!analysis) return {};
-  const auto& w = analysis->windows;
+  const auto stillness = trialStillness(trial, options);
+  if (!stillness) return {};
+  const SensorStream& accel = *trial.find(SensorKind::Accelerometer);
   std::vector<std::pair<double, double>> out;
-  for (const auto& [first, last] : runs(w, 0, w.size(), [&](const Window& x) { return analysis->isStill(x); })) {
-    if (last - first + 1 >= analysis->min_static) out.emplace_back(w[first].start_s, w[last].end_s);
+  for (const auto& [first, last] : runsOf(stillness->still, samplesIn(accel, options.min_static_s))) {
+    out.emplace_back(accel.time_s[first], last + 1 < accel.size() ? accel.time_s[last + 1] : accel.time_s[last]);
   }
   return out;
 }
 
 Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions& options) {
-  const auto analysis = analyseWindows(trial, options);
-  if (!analysis) return analysis.error();
-  const SensorStream* accel = trial.find(SensorKind::Accelerometer);
-  const std::vector<Window>& windows = analysis->windows;
-  const double period = analysis->period;
-  const std::size_t min_static = analysis->min_static;
-  const auto isStill = [&](const Window& w) { return analysis->isStill(w); };
-  const auto isFalling = [&](const Window& w) { return analysis->isFalling(w); };
+  const auto stillness = trialStillness(trial, options);
+  if (!stillness) return stillness.error();
+  const SensorStream& accel = *trial.find(SensorKind::Accelerometer);
+  const std::size_t n = accel.size();
+  const double period = accel.clock.period_s > 0 ? accel.clock.period_s : 0.01;
+  const std::size_t min_static = samplesIn(accel, options.min_static_s);
+  const auto at = [&](std::size_t k) { return k < n ? accel.time_s[k] : accel.time_s.back() + period; };
 
   std::vector<Phase> phases;
-  const auto add = [&](PhaseKind kind, double start, double end) {
-    if (end <= start) return;
+  const auto add = [&](PhaseKind kind, double start_s, double end_s) {
+    if (end_s <= start_s) return;
     Phase p;
     p.kind = kind;
-    p.start_s = start;
-    p.end_s = end;
+    p.start_s = start_s;
+    p.end_s = end_s;
     measurePhase(trial, p);
     phases.push_back(p);
   };
-  // Prior static: still from the first window on.
-  std::size_t motion = 0;
-  while (motion < windows.size() && isStill(windows[motion])) ++motion;
-  if (motion < min_static)
-    return Diagnostic{trial.name, 0, "no prior static phase: the recording does not start at rest"};
-  const double start = accel->time_s.front(), end = accel->time_s.back() + period;
-  if (motion == windows.size()) {
-    add(PhaseKind::PriorStatic, start, end);
+  // Prior static: still from the first sample to the first that moves.
+  const std::vector<bool>& still = stillness->still;
+  const auto first_motion = static_cast<std::size_t>(std::find(still.begin(), still.end(), false) - still.begin());
+  if (first_motion < min_static) {
+    return Diagnostic{trial.name, 0,
+                      std::string("no prior static phase: the recording does not start at rest") + kByHand};
+  }
+  if (first_motion == n) {
+    add(PhaseKind::PriorStatic, at(0), at(n));
     return phases;
   }
-  add(PhaseKind::PriorStatic, start, windows[motion].start_s);
+  add(PhaseKind::PriorStatic, at(0), at(first_motion));
+  // The longest free fall of a tenth of a second or more after the motion's start.
+  std::vector<bool> falling = stillness->falling;
+  std::fill(falling.begin(), falling.begin() + static_cast<std::ptrdiff_t>(first_motion), false);
+  const auto falls = runsOf(falling, samplesIn(accel, options.min_fall_s));
+  const auto longer = [](const auto& a, const auto& b) { return a.second - a.first < b.second - b.first; };
+  const auto fall = std::max_element(falls.begin(), falls.end(), longer);
   // Posterior static: after a free fall, the first still stretch that follows it (the bucket);
   // otherwise the still stretch that reaches the end of the recording, or failing that the
   // longest (then handling follows). An IMU moving at constant velocity feels nothing, so
   // "longest" alone could take a steady cruise for rest.
-  const auto longer = [](const auto& a, const auto& b) { return a.second - a.first < b.second - b.first; };
-  const auto falls = runs(windows, motion, windows.size(), isFalling);
-  const auto fall = std::max_element(falls.begin(), falls.end(), longer);
-  const std::size_t search_from = fall != falls.end() ? fall->second + 1 : motion;
-  auto still = runs(windows, search_from, windows.size(), isStill);
-  still.erase(
-      std::remove_if(still.begin(), still.end(), [&](const auto& r) { return r.second - r.first + 1 < min_static; }),
-      still.end());
-  const bool has_posterior = !still.empty();
-  std::pair<std::size_t, std::size_t> posterior{windows.size(), windows.size()};
-  if (has_posterior) {
+  std::vector<bool> still_after = still;
+  const std::size_t search_from = fall != falls.end() ? fall->second + 1 : first_motion;
+  std::fill(still_after.begin(), still_after.begin() + static_cast<std::ptrdiff_t>(search_from), false);
+  const auto rests = runsOf(still_after, min_static);
+  std::optional<std::pair<std::size_t, std::size_t>> posterior;
+  if (!rests.empty()) {
     if (fall != falls.end()) {
-      posterior = still.front();
-    } else if (still.back().second + 1 == windows.size()) {
-      posterior = still.back();
+      posterior = rests.front();
+    } else if (rests.back().second + 1 == n) {
+      posterior = rests.back();
     } else {
-      posterior = *std::max_element(still.begin(), still.end(), longer);
+      posterior = *std::max_element(rests.begin(), rests.end(), longer);
     }
   }
-  const std::size_t motion_end = posterior.first;
-  const double motion_end_s = has_posterior ? windows[motion_end].start_s : end;
+  const double motion_end_s = at(posterior ? posterior->first : n);
   if (fall != falls.end()) {
-    add(PhaseKind::Dynamic, windows[motion].start_s, windows[fall->first].start_s);
-    add(PhaseKind::FreeFall, windows[fall->first].start_s, windows[fall->second].end_s);
-    add(PhaseKind::Impact, windows[fall->second].end_s, motion_end_s);
+    // The fall from where the magnitude crosses half of gravity, between samples (the exit).
+    double fall_start_s = at(fall->first);
+    const double half_g = 0.5 * stillness->gravity_mps2;
+    if (fall->first > 0) {
+      const double a = accel.vector3(fall->first - 1).norm(), b = accel.vector3(fall->first).norm();
+      if (a > half_g && b < half_g)
+        fall_start_s = at(fall->first - 1) + (at(fall->first) - at(fall->first - 1)) * (a - half_g) / (a - b);
+    }
+    add(PhaseKind::Dynamic, at(first_motion), fall_start_s);
+    add(PhaseKind::FreeFall, fall_start_s, at(fall->second + 1));
+    add(PhaseKind::Impact, at(fall->second + 1), motion_end_s);
   } else {
-    add(PhaseKind::Dynamic, windows[motion].start_s, motion_end_s);
+    add(PhaseKind::Dynamic, at(first_motion), motion_end_s);
   }
-  if (!has_posterior) return phases;
-  add(PhaseKind::PosteriorStatic, windows[posterior.first].start_s,
-      posterior.second + 1 < windows.size() ? windows[posterior.second + 1].start_s : end);
-  if (posterior.second + 1 < windows.size()) add(PhaseKind::Handling, windows[posterior.second + 1].start_s, end);
+  if (!posterior) return phases;
+  add(PhaseKind::PosteriorStatic, at(posterior->first), at(posterior->second + 1));
+  add(PhaseKind::Handling, at(posterior->second + 1), at(n));
   return phases;
 }
 

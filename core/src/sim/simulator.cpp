@@ -34,10 +34,12 @@ const Parameters& environmentDefaults() {
       {"mag_rate_hz", 25},
       {"imu_drift_ppm", 150},
       {"mag_drift_ppm", -250},
-      {"packet_samples", 4},
-      {"latency_min_ms", 2},
+      {"packet_samples", 4},  // samples per Bluetooth packet, stamped together on arrival
+      {"latency_min_ms", 2},  // arrival after the packet's last sample (0 and 0: stamped on the clock)
       {"latency_max_ms", 18},
-      {"lost_packets_per_min", 0},
+      {"timestamp_noise_ms", 0},  // Gaussian noise on every stamp (symmetric, as software stamps have)
+      {"lost_fraction", 0},       // share of the samples lost, in runs of whole packets
+      {"lost_run_max_packets", 1},
       {"accel_noise_ug_per_rthz", 180},
       {"accel_bias_sigma_mg", 30},
       {"accel_bias_walk_ug_per_rts", 30},
@@ -182,14 +184,12 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
   stamping.burst = plan.burst;
   stamping.latency_min_s = perfect ? 0 : p.at("latency_min_ms") * 1e-3;
   stamping.latency_max_s = perfect ? 0 : p.at("latency_max_ms") * 1e-3;
+  stamping.jitter_s = perfect ? 0 : p.at("timestamp_noise_ms") * 1e-3;
+  stamping.loss_fraction = perfect ? 0 : p.at("lost_fraction");
+  stamping.loss_run_max = static_cast<std::size_t>(std::max(1.0, p.at("lost_run_max_packets")));
   stamping.seed = static_cast<unsigned>(rng());
   const double period = (1.0 / plan.rate_hz) * (1.0 + plan.drift_ppm * 1e-6);
   stamping.samples = static_cast<std::size_t>(std::floor((m.duration_s() - plan.first_sample_s) / period)) + 1;
-  const double lost_per_sample = perfect ? 0 : p.at("lost_packets_per_min") / 60.0 / plan.rate_hz;
-  std::bernoulli_distribution lost(std::clamp(lost_per_sample * static_cast<double>(plan.burst), 0.0, 1.0));
-  for (std::size_t k = 1; k + plan.burst < stamping.samples; k += plan.burst) {
-    if (lost(rng)) stamping.drop_runs.emplace_back(k - k % plan.burst, plan.burst);
-  }
   const StampedEpochs stamps = stampEpochs(stamping);
   stream.epochs_s = stamps.epochs_s;
 

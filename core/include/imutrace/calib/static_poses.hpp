@@ -1,9 +1,8 @@
 #pragma once
 /// \file static_poses.hpp
-/// Finding the motionless stretches of a recording. Windows of half a second are static when
-/// their accelerometer and gyroscope spread stay within three times the spread of the quietest
-/// tenth of all windows (the sensor's own noise, measured, not assumed) and their mean rate is
-/// that of the quiet windows; consecutive static windows form a pose.
+/// The motionless stretches of a calibration recording: the still samples of the detector the
+/// phases use (phases/stillness.hpp) in stretches of at least a pose's length, less a window at
+/// each end (the end or start of a turn).
 
 #include <Eigen/Core>
 #include <vector>
@@ -25,7 +24,7 @@ struct StaticDetection {
   double gyro_window_noise = 0;   ///< rad/s
 };
 
-/// `gyro` may be null (accelerometer-only recordings); both streams must share a clock.
+/// `gyro` may be null (accelerometer-only recordings); its samples are taken by time.
 [[nodiscard]] StaticDetection detectStaticPoses(const SensorStream& accel, const SensorStream* gyro,
                                                 double min_pose_s = 1.0);
 

@@ -3,11 +3,12 @@
 /// The phases of a trial (thesis ch. 5): prior static, dynamic (in the pipe), free fall,
 /// impact, posterior static (in the bucket) and handling (taking the IMU out, C–D).
 ///
-/// Detection works on 0.2 s windows of the accelerometer and gyroscope. A window is still when
-/// its spread is within four times that of the quietest tenth of the windows (the sensor's own
-/// noise, measured) and its mean rate is the quiet windows' rate; free fall is a mean specific
-/// force below a quarter of the gravity measured while still. Prior static runs from the start
-/// to the first motion; free fall is the longest free-falling run, followed by the impact;
+/// Detection is sample-wise (stillness.hpp): a sample is still when a 0.2 s window that holds it
+/// spreads within four times the quietest tenth of the windows (the sensor's own noise,
+/// measured), falling when the accelerometer reads under half of the gravity measured while
+/// still. Prior static runs from the start to the first sample that moves; free fall is the
+/// longest falling run of 0.08 s or more (so a fall of 0.1 s is never missed), from the sample the magnitude drops
+/// through half of gravity (the exit) to the first of the impact, which follows it;
 /// posterior static is the first still stretch after a free fall, or else the one that reaches
 /// the end of the recording, or else the longest (so a dwell during a round trip stays
 /// dynamic); what moves after the posterior static is handling. An IMU at constant velocity
@@ -41,7 +42,8 @@ struct Phase {
 
 struct PhaseOptions {
   double min_static_s = 1.0;  ///< shortest stretch that counts as static
-  double window_s = 0.2;      ///< detection window
+  double min_fall_s = 0.08;   ///< shortest free fall (one of 0.1 s loses a sample at each end to the averaging)
+  double window_s = 0.2;      ///< of the stillness statistics
 };
 
 /// Detected phases, in time order, covering the trial. Needs accelerometer and gyroscope.

@@ -18,10 +18,14 @@ struct StampingSpec {
   double start_epoch_s = 1.6e9;  ///< epoch of clock index 0 (before latency and rounding)
   std::size_t samples = 60000;   ///< on the clock, before drops
   bool round_to_ms = true;
-  std::size_t burst = 1;                                       ///< samples per packet, stamped on the packet's arrival
-  double latency_min_s = 0, latency_max_s = 0;                 ///< arrival after the packet's last sample
-  double jitter_s = 0;                                         ///< Gaussian noise on each stamp (before rounding)
+  std::size_t burst = 1;                        ///< samples per packet, stamped on the packet's arrival
+  double latency_min_s = 0, latency_max_s = 0;  ///< arrival after the packet's last sample
+  double jitter_s = 0;                          ///< Gaussian noise on each packet's stamp (before rounding)
   std::vector<std::pair<std::size_t, std::size_t>> drop_runs;  ///< (first clock index, length)
+  /// Random losses besides drop_runs: this share of the samples, in runs of 1 to loss_run_max
+  /// whole packets (uniform), never the first or the last packet.
+  double loss_fraction = 0;
+  std::size_t loss_run_max = 1;
   unsigned seed = 1;
 };
 
