@@ -103,7 +103,7 @@ int runInfo(const InfoOptions& o) {
                     p.manual ? " (set by hand)" : "");
       }
       std::cout << "\n";
-    } else if (trial.find(SensorKind::Accelerometer) && trial.find(SensorKind::Gyroscope)) {
+    } else if (trial.specificForce() && trial.angularRate()) {
       std::cout << "phases: " << phases.error().message << "\n";
     }
     std::cout << "\n";

@@ -15,6 +15,26 @@ const SensorStream* Trial::find(SensorKind kind) const {
   return nullptr;
 }
 
+const SensorStream* Trial::specificForce() const {
+  const SensorStream* raw = find(SensorKind::Accelerometer);
+  return raw ? raw : find(SensorKind::CorrectedAcceleration);
+}
+
+const SensorStream* Trial::angularRate() const {
+  const SensorStream* raw = find(SensorKind::Gyroscope);
+  return raw ? raw : find(SensorKind::CorrectedAngularVelocity);
+}
+
+const SensorStream* Trial::magneticField() const {
+  const SensorStream* raw = find(SensorKind::Magnetometer);
+  return raw ? raw : find(SensorKind::CorrectedMagneticField);
+}
+
+bool Trial::usesCorrectedStreams() const {
+  const SensorStream* a = specificForce();
+  return a != nullptr && a->kind == SensorKind::CorrectedAcceleration;
+}
+
 std::vector<std::size_t> samplesAtRangeLimit(const SensorStream& stream) {
   constexpr double g = kStandardGravity_mps2;
   constexpr double deg = kPi / 180.0;
@@ -92,8 +112,11 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
     for (std::size_t m = 0; m < members.size(); ++m) streams[members[m]].clock = std::move(fits[m]);
   }
 
-  const auto accel =
-      std::find_if(streams.begin(), streams.end(), [](const auto& s) { return s.kind == SensorKind::Accelerometer; });
+  const auto inertial = [&](SensorKind kind) {
+    return std::find_if(streams.begin(), streams.end(), [&](const auto& s) { return s.kind == kind; });
+  };
+  auto accel = inertial(SensorKind::Accelerometer);
+  if (accel == streams.end()) accel = inertial(SensorKind::CorrectedAcceleration);
   if (accel != streams.end()) {
     trial.origin_epoch_s = accel->raw_epoch_s.front();
   } else if (!streams.empty()) {

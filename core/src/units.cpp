@@ -50,6 +50,11 @@ const auto& knownUnits() {
       {"µs", {Q::Time, 1e-6, 0, "s"}},
       {"μs", {Q::Time, 1e-6, 0, "s"}},
       {"ns", {Q::Time, 1e-9, 0, "s"}},
+      {"deg", {Q::Angle, deg, 0, "rad"}},
+      {"°", {Q::Angle, deg, 0, "rad"}},
+      {"degrees", {Q::Angle, deg, 0, "rad"}},
+      {"rad", {Q::Angle, 1, 0, "rad"}},
+      {"number", {Q::Dimensionless, 1, 0, ""}},
   });
   return units;
 }
@@ -78,6 +83,10 @@ std::string_view quantityName(Quantity q) {
       return "temperature";
     case Quantity::Time:
       return "time";
+    case Quantity::Angle:
+      return "angle";
+    case Quantity::Dimensionless:
+      return "a pure number";
     case Quantity::Other:
       break;
   }

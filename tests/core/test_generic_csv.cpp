@@ -58,7 +58,7 @@ class TestGenericCsv : public QObject {
     QVERIFY(!streams.ok());
     QCOMPARE(streams.error().message,
              std::string("no sensor columns: name them in the header (e.g. 'Accelerometer X (g)') or map them, e.g. "
-                         "--accel-columns 2,3,4 --accel-unit g (columns: 4, no header row)"));
+                         "--accel-columns 2,3,4 --accel-unit g (4 columns, no header row)"));
   }
 
   void plainAxisColumnsTakeTheirKindFromTheUnit() {

@@ -40,6 +40,7 @@ struct StreamProvenance {
   double nominal_rate_hz = 0;                ///< from the file name; 0 when unknown
   std::string raw_unit;                      ///< unit label of the value columns as written in the file
   LineMap lines;                             ///< file line of every kept sample
+  std::vector<std::string> notes;            ///< what the importer inferred (a unit not stated, rows left out)
   std::size_t skipped_rows = 0;              ///< rows that could not be used
   std::vector<Diagnostic> skipped_examples;  ///< the first few of them, with their reasons
 };

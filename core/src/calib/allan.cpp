@@ -100,8 +100,8 @@ Expected<NoiseReport> identifyNoise(const Trial& trial) {
   // The whole record is used: it must be motionless, or the curves describe the motion.
   // Even a few short movements raise the long cluster times: a record is motionless when
   // nearly every sample is still (phases/stillness.hpp).
-  if (const SensorStream* accel = trial.find(SensorKind::Accelerometer)) {
-    if (const auto stillness = analyseStillness(*accel, trial.find(SensorKind::Gyroscope))) {
+  if (const SensorStream* accel = trial.specificForce()) {
+    if (const auto stillness = analyseStillness(*accel, trial.angularRate())) {
       const auto still = static_cast<double>(std::count(stillness->still.begin(), stillness->still.end(), true));
       const double share = still / static_cast<double>(stillness->still.size());
       if (share < 0.99) {

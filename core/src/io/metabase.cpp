@@ -49,7 +49,7 @@ constexpr std::size_t kMaxValueColumns = 8;
 }  // namespace
 
 SensorKind MetaBaseFileName::kind() const {
-  return sensorKindFromName(detail::lowercase(sensor)).value_or(SensorKind::Other);
+  return sensorKindOfLabel(sensor).value_or(SensorKind::Other);
 }
 
 std::string MetaBaseFileName::streamName() const {
@@ -57,30 +57,64 @@ std::string MetaBaseFileName::streamName() const {
   return k == SensorKind::Other ? kebabCase(sensor) : std::string(sensorKindName(k));
 }
 
+namespace {
+
+bool isFirmware(std::string_view s) {
+  return !s.empty() && s.find_first_not_of("0123456789.") == std::string_view::npos && isDigits(s.substr(0, 1));
+}
+
+/// Board names MetaBase writes before the start time when several boards record together.
+bool looksLikeBoard(std::string_view s) {
+  const std::string l = detail::lowercase(s);
+  for (const char* prefix : {"metawear", "metamotion", "metatracker", "metaenvironment", "mms", "mmr", "mmc"})
+    if (l.starts_with(prefix)) return true;
+  return false;
+}
+
+}  // namespace
+
 std::optional<MetaBaseFileName> parseMetaBaseFileName(std::string_view name) {
   if (name.size() < 4 || detail::lowercase(name.substr(name.size() - 4)) != ".csv") return std::nullopt;
   name.remove_suffix(4);
-  // Fields from the right: FIRMWARE, RATEHz, SENSOR, MAC, START; the rest is LABEL_DEVICE.
-  std::array<std::string_view, 5> right;
-  for (std::size_t i = 0; i < right.size(); ++i) {
-    const std::size_t at = name.rfind('_');
-    if (at == std::string_view::npos) return std::nullopt;
-    right[i] = name.substr(at + 1);
-    name = name.substr(0, at);
+  std::vector<std::string_view> tokens;
+  for (std::size_t at = 0;;) {
+    const std::size_t next = name.find('_', at);
+    tokens.push_back(name.substr(at, next == std::string_view::npos ? std::string_view::npos : next - at));
+    if (next == std::string_view::npos) break;
+    at = next + 1;
   }
-  const auto [firmware, rate, sensor, mac, start] = right;
-  if (!isStartTime(start) || !isMacAddress(mac) || rate.size() < 3 || rate.substr(rate.size() - 2) != "Hz") {
-    return std::nullopt;
+  // START_MAC, the last such pair: before it LABEL[_DEVICE], after it SENSOR[_RATEHz][_FIRMWARE].
+  std::size_t start = tokens.size();
+  for (std::size_t i = tokens.size(); i-- > 0;) {
+    if (i + 2 < tokens.size() && isStartTime(tokens[i]) && isMacAddress(tokens[i + 1])) {
+      start = i;
+      break;
+    }
   }
+  if (start == tokens.size()) return std::nullopt;
   MetaBaseFileName out;
-  if (!detail::parseNumber(rate.substr(0, rate.size() - 2), out.rate_hz) || out.rate_hz <= 0) return std::nullopt;
-  const std::size_t at = name.rfind('_');
-  out.device_name = std::string(at == std::string_view::npos ? name : name.substr(at + 1));
-  out.label = std::string(detail::trim(at == std::string_view::npos ? std::string_view{} : name.substr(0, at)));
-  out.start_local = std::string(start);
-  out.device_address = std::string(mac);
-  out.sensor = std::string(sensor);
-  out.firmware = std::string(firmware);
+  std::size_t k = start + 2;
+  out.sensor = std::string(detail::trim(tokens[k++]));
+  if (out.sensor.empty()) return std::nullopt;
+  if (k < tokens.size() && tokens[k].ends_with("Hz")) {
+    const std::string_view rate = tokens[k].substr(0, tokens[k].size() - 2);
+    if (!detail::parseNumber(rate, out.rate_hz) || out.rate_hz <= 0) return std::nullopt;
+    ++k;
+  }
+  if (k < tokens.size() && isFirmware(tokens[k])) out.firmware = std::string(tokens[k++]);
+  if (k != tokens.size()) return std::nullopt;
+  // The classic scheme (with a rate) always names the device; the others only when several
+  // boards record together.
+  std::size_t label_end = start;
+  if (start > 0 && (out.rate_hz > 0 || (start > 1 && looksLikeBoard(tokens[start - 1])))) {
+    out.device_name = std::string(detail::trim(tokens[start - 1]));
+    label_end = start - 1;
+  }
+  std::string label;
+  for (std::size_t i = 0; i < label_end; ++i) label += (i > 0 ? "_" : "") + std::string(tokens[i]);
+  out.label = std::string(detail::trim(label));
+  out.start_local = std::string(tokens[start]);
+  out.device_address = std::string(tokens[start + 1]);
   return out;
 }
 
@@ -97,6 +131,21 @@ struct HeaderLayout {
   std::vector<std::string> column_labels;
   double scale = 1.0, offset = 0.0;  ///< file unit to SI
 };
+
+/// The kind of a renamed export, from its columns: a quaternion's w x y z numbers, Euler angles'
+/// pitch, or the raw sensor its unit measures (an acceleration is taken for the accelerometer:
+/// a renamed linear acceleration or gravity cannot be told from it by the header).
+SensorKind renamedKind(const std::optional<UnitConversion>& unit, const std::vector<std::string>& channels) {
+  if (!unit) return SensorKind::Other;
+  if (unit->quantity == Quantity::Dimensionless && channels.size() == 4 && channels[0] == "w")
+    return SensorKind::OrientationQuaternion;
+  if (unit->quantity == Quantity::Angle && !channels.empty() && channels[0] == "pitch") return SensorKind::EulerAngles;
+  for (const SensorKind k : {SensorKind::Accelerometer, SensorKind::Gyroscope, SensorKind::Magnetometer,
+                             SensorKind::Pressure, SensorKind::Temperature}) {
+    if (sensorQuantity(k) == unit->quantity) return k;
+  }
+  return SensorKind::Other;
+}
 
 Expected<HeaderLayout> readHeader(const std::string& path, std::string_view header_line) {
   constexpr const char* kExpected =
@@ -126,21 +175,14 @@ Expected<HeaderLayout> readHeader(const std::string& path, std::string_view head
 
   const auto name = parseMetaBaseFileName(std::filesystem::path(path).filename().string());
   const auto conversion = unitConversion(raw_unit);
-  stream.kind = name ? name->kind() : SensorKind::Other;
-  if (!name && conversion) {
-    // A renamed file: the unit tells what it measured.
-    for (const SensorKind k : {SensorKind::Accelerometer, SensorKind::Gyroscope, SensorKind::Magnetometer,
-                               SensorKind::Pressure, SensorKind::Temperature}) {
-      if (sensorQuantity(k) == conversion->quantity) stream.kind = k;
-    }
-  }
+  stream.kind = name ? name->kind() : renamedKind(conversion, stream.channel_names);
   stream.name = name ? name->streamName() : std::string(sensorKindName(stream.kind));
   stream.unit = raw_unit;  // kept as written for other kinds of stream
   if (stream.kind != SensorKind::Other) {
     if (!conversion) {
       return Diagnostic{path, 1,
                         "unknown unit '" + raw_unit + "' for the " + std::string(sensorKindName(stream.kind)) +
-                            " (known: g, m/s^2, deg/s, rad/s, T, uT, Pa, hPa, C, K and others)"};
+                            " (known: g, m/s^2, deg/s, rad/s, T, uT, Pa, hPa, C, K, deg, number and others)"};
     }
     if (conversion->quantity != sensorQuantity(stream.kind)) {
       return Diagnostic{path, 1,

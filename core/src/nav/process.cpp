@@ -302,6 +302,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
                "or the trajectory carries their errors";
     result.notes.push_back(warning.str());
   }
+  if (trial.usesCorrectedStreams()) {
+    result.notes.push_back(
+        "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
+        "calibration is applied already)");
+  }
   result.motion_start_sample = nearestSample(samples, dynamic->start_s);
   result.final_sample = posterior ? nearestSample(samples, posterior->end_s) : samples.size() - 1;
   const std::optional<PathSpec>& path = file.path;
@@ -336,7 +341,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   result.notes.push_back(note.str());
 
   // The magnet passes (on a path), and what the trial says they are.
-  const SensorStream* mag = path ? trial.find(SensorKind::Magnetometer) : nullptr;
+  const SensorStream* mag = path ? trial.magneticField() : nullptr;
   const double window = PhaseOptions{}.window_s;
   const auto field = mag ? magnetsField(*mag, result.baseline, prior->end_s - window) : std::nullopt;
   const std::vector<MagnetPeak> peaks =
@@ -417,7 +422,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   P0.block<3, 3>(kGyroScale, kGyroScale).diagonal().setConstant(std::pow(settings.initial_gyro_scale_sigma, 2));
   problem.gravity_global_mps2 = gravity_global_mps2(result.gravity_mps2);
   std::vector<bool> clipped(samples.size(), false);
-  if (const SensorStream* accel = trial.find(SensorKind::Accelerometer)) {
+  if (const SensorStream* accel = trial.specificForce()) {
     for (const std::size_t k : accel->saturated) clipped[k] = true;
   }
   const ProcessNoise noise{settings.accel_noise_density_mps2_per_rthz, settings.gyro_noise_density_radps_per_rthz,

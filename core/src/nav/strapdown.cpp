@@ -6,10 +6,12 @@
 namespace imutrace::nav {
 
 Expected<std::vector<InertialSample>> inertialSamples(const Trial& trial) {
-  const SensorStream* accel = trial.find(SensorKind::Accelerometer);
-  const SensorStream* gyro = trial.find(SensorKind::Gyroscope);
+  const SensorStream* accel = trial.specificForce();
+  const SensorStream* gyro = trial.angularRate();
   if (accel == nullptr || gyro == nullptr || accel->size() < 2 || gyro->size() < 2) {
-    return Diagnostic{trial.name, 0, "processing needs an accelerometer and a gyroscope with two samples or more"};
+    return Diagnostic{trial.name, 0,
+                      "processing needs an accelerometer and a gyroscope (or a fusion recording's corrected "
+                      "acceleration and angular velocity) with two samples or more"};
   }
   std::vector<InertialSample> out(accel->size());
   std::size_t j = 0;

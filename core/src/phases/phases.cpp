@@ -41,7 +41,7 @@ void measurePhase(const Trial& trial, Phase& phase) {
   };
   double sum = 0, sum_sq = 0, count = 0;
   phase.accel_peak_mps2 = phase.gyro_peak_radps = 0;
-  over(trial.find(SensorKind::Accelerometer), [&](double a) {
+  over(trial.specificForce(), [&](double a) {
     sum += a, sum_sq += a * a, ++count;
     phase.accel_peak_mps2 = std::max(phase.accel_peak_mps2, a);
   });
@@ -49,7 +49,7 @@ void measurePhase(const Trial& trial, Phase& phase) {
   phase.accel_std_mps2 =
       count > 1 ? std::sqrt(std::max(0.0, sum_sq / count - phase.accel_mean_mps2 * phase.accel_mean_mps2)) : 0;
   double gyro_sum = 0, gyro_count = 0;
-  over(trial.find(SensorKind::Gyroscope), [&](double w) {
+  over(trial.angularRate(), [&](double w) {
     gyro_sum += w, ++gyro_count;
     phase.gyro_peak_radps = std::max(phase.gyro_peak_radps, w);
   });
@@ -62,8 +62,8 @@ namespace {
 constexpr const char* kByHand = " (phases can be set by hand in the trial file)";
 
 Expected<Stillness> trialStillness(const Trial& trial, const PhaseOptions& options) {
-  const SensorStream* accel = trial.find(SensorKind::Accelerometer);
-  const SensorStream* gyro = trial.find(SensorKind::Gyroscope);
+  const SensorStream* accel = trial.specificForce();
+  const SensorStream* gyro = trial.angularRate();
   if (accel == nullptr || gyro == nullptr)
     return Diagnostic{trial.name, 0, "phases need an accelerometer and a gyroscope"};
   auto stillness = analyseStillness(*accel, gyro, {.window_s = options.window_s});
@@ -81,7 +81,7 @@ std::size_t samplesIn(const SensorStream& accel, double seconds) {
 std::vector<std::pair<double, double>> stillStretches(const Trial& trial, const PhaseOptions& options) {
   const auto stillness = trialStillness(trial, options);
   if (!stillness) return {};
-  const SensorStream& accel = *trial.find(SensorKind::Accelerometer);
+  const SensorStream& accel = *trial.specificForce();
   std::vector<std::pair<double, double>> out;
   for (const auto& [first, last] : runsOf(stillness->still, samplesIn(accel, options.min_static_s))) {
     out.emplace_back(accel.time_s[first], last + 1 < accel.size() ? accel.time_s[last + 1] : accel.time_s[last]);
@@ -92,7 +92,7 @@ std::vector<std::pair<double, double>> stillStretches(const Trial& trial, const 
 Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions& options) {
   const auto stillness = trialStillness(trial, options);
   if (!stillness) return stillness.error();
-  const SensorStream& accel = *trial.find(SensorKind::Accelerometer);
+  const SensorStream& accel = *trial.specificForce();
   const std::size_t n = accel.size();
   const double period = accel.clock.period_s > 0 ? accel.clock.period_s : 0.01;
   const std::size_t min_static = samplesIn(accel, options.min_static_s);

@@ -4,6 +4,7 @@
 /// should worry about before integrating anything.
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,13 @@ struct StreamHealth {
   std::size_t skipped_rows = 0;
   std::vector<std::size_t> first_skipped_lines;
   std::size_t saturated = 0;
+  std::string timestamps;                ///< how the epochs scatter: "grid", "latency", "symmetric" (clock_model.hpp)
+  double timestamp_noise_ms = 0;         ///< its scale (ClockFit::noise_scale_s)
+  double offset_sigma_ms = 0;            ///< how well the stream's times are placed (ClockFit::offset_sigma_s)
+  std::size_t ambiguous_gaps = 0;        ///< gaps whose length the epochs do not settle
+  bool clock_wander = false;             ///< the clock's slow wander was followed
+  std::optional<double> tick_offset_ms;  ///< against the first stream of its chip (when fitted with it)
+  bool on_shared_ticks = false;
   std::vector<std::string> warnings;  ///< plain sentences
 };
 
