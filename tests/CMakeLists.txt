@@ -21,6 +21,7 @@ imutrace_add_test(test_conventions SOURCES core/test_conventions.cpp LABELS "cor
 imutrace_add_test(test_clock_model SOURCES core/test_clock_model.cpp LABELS "core;numeric")
 imutrace_add_test(test_metabase_import SOURCES core/test_metabase_import.cpp LABELS "core;io")
 imutrace_add_test(test_generic_csv SOURCES core/test_generic_csv.cpp LABELS "core;io")
+imutrace_add_test(test_real_exports SOURCES core/test_real_exports.cpp LABELS "core;io")
 imutrace_add_test(test_bad_input SOURCES core/test_bad_input.cpp LABELS "core;io")
 imutrace_add_test(test_trial_file SOURCES core/test_trial_file.cpp LABELS "core;io")
 imutrace_add_test(test_simulator SOURCES core/test_simulator.cpp LABELS "core;numeric")

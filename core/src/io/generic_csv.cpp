@@ -254,6 +254,7 @@ Expected<std::vector<MappedSensor>> mapSensors(const CsvLayout& layout, const Ge
   std::vector<MappedSensor> sensors;
   const Header& header = layout.header;
   for (const auto& s : format.sensors) {
+    if (sensor_column) break;  // a long format's mapping gives units only
     const std::string what = std::string(sensorKindName(s.kind));
     if (s.columns.size() != csvColumnsOf(s.kind))
       return layout.problem(what + ": expected " + std::to_string(csvColumnsOf(s.kind)) + " columns");
@@ -266,7 +267,7 @@ Expected<std::vector<MappedSensor>> mapSensors(const CsvLayout& layout, const Ge
     if (auto error = settleUnit(layout, m, s.unit)) return *error;
     sensors.push_back(m);
   }
-  if (!format.sensors.empty()) return sensors;
+  if (!format.sensors.empty() && !sensor_column) return sensors;
   if (sensor_column) {
     // Long format: every row's sensor in the same value columns, x y z by name or the three after
     // the sensor column; each kind then by the rows' names (mapped when read).
@@ -429,7 +430,7 @@ Expected<std::vector<SensorStream>> readGenericCsv(const std::string& path, cons
   if (!sensor_column) return sensor_column.error();
   const auto mapped = mapSensors(layout, format, *sensor_column);
   if (!mapped) return mapped.error();
-  const bool long_format = sensor_column->has_value() && format.sensors.empty();
+  const bool long_format = sensor_column->has_value();
 
   // The streams as read, in file units: in a long format one per sensor its rows name.
   struct Raw {

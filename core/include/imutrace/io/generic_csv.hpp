@@ -14,7 +14,8 @@
 ///
 /// A long format, with a column naming each row's sensor (`utc_iso,epoch_ms,sensor,x,y,z`, rows
 /// of `acc`, `gyro`, `mag` interleaved), is split into one stream per sensor (`sensor_column`, or
-/// a column named `sensor`, `type` or `kind` holding such names).
+/// a column named `sensor`, `type` or `kind`), its value columns those named x, y, z or else the
+/// three after it; the mapping then gives each sensor's unit only.
 ///
 /// An accelerometer without a stated unit is read in g or m/s² as its magnitude at rest says
 /// (near 1 or near 9.8), and a note says so; other sensors need their unit.
