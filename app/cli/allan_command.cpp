@@ -8,17 +8,18 @@
 #include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/noise_file.hpp"
 #include "imutrace/io/recordings.hpp"
+#include "input_options.hpp"
 
 namespace imutrace::cli {
 namespace {
 
 struct AllanOptions {
-  std::vector<std::string> inputs;
+  InputOptions input;
   std::string out;
 };
 
 int runAllan(const AllanOptions& o) {
-  const auto trials = importInputs(o.inputs);
+  const auto trials = o.input.importAll();
   if (!trials) {
     std::cerr << trials.error().str() << "\n";
     return kExitBadInput;
@@ -66,7 +67,7 @@ int runAllan(const AllanOptions& o) {
 std::function<int()> addAllanCommand(CLI::App& app) {
   auto options = std::make_shared<AllanOptions>();
   CLI::App* cmd = app.add_subcommand("allan", "Allan deviation of a static recording: noise terms and filter settings");
-  cmd->add_option("inputs", options->inputs, "A static recording: trial file, MetaBase files or folder")->required();
+  addInputOptions(*cmd, options->input, "A static recording: trial file, MetaBase files or folder");
   cmd->add_option("--out", options->out, "Folder for allan.csv (the curves) and noise.json (the terms)");
   return [options] { return runAllan(*options); };
 }

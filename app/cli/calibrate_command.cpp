@@ -7,12 +7,13 @@
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/io/calibration_file.hpp"
 #include "imutrace/io/recordings.hpp"
+#include "input_options.hpp"
 
 namespace imutrace::cli {
 namespace {
 
 struct CalibrateOptions {
-  std::vector<std::string> inputs;
+  InputOptions input;
   std::string out;
   double gravity_mps2 = 9.80665;
   double field_uT = 50;
@@ -32,7 +33,7 @@ void printSensor(const char* name, const SensorCalibration& c, const char* unit)
 }
 
 int runCalibrate(const CalibrateOptions& o) {
-  const auto trials = importInputs(o.inputs);
+  const auto trials = o.input.importAll();
   if (!trials) {
     std::cerr << trials.error().str() << "\n";
     return kExitBadInput;
@@ -73,8 +74,7 @@ std::function<int()> addCalibrateCommand(CLI::App& app) {
   auto options = std::make_shared<CalibrateOptions>();
   CLI::App* cmd =
       app.add_subcommand("calibrate", "Calibrate accelerometer, gyroscope and magnetometer from a recording");
-  cmd->add_option("inputs", options->inputs, "A calibration recording: trial file, MetaBase files or folder")
-      ->required();
+  addInputOptions(*cmd, options->input, "A calibration recording: trial file, MetaBase files or folder");
   cmd->add_option("--out", options->out, "The calibration file to write (imutrace-calibration JSON)");
   cmd->add_option("--gravity", options->gravity_mps2, "Local gravity, m/s^2")->capture_default_str();
   cmd->add_option("--field-uT", options->field_uT, "Local magnetic field magnitude, uT")->capture_default_str();

@@ -7,12 +7,13 @@
 #include "commands.hpp"
 #include "imutrace/io/process_outputs.hpp"
 #include "imutrace/nav/process.hpp"
+#include "input_options.hpp"
 
 namespace imutrace::cli {
 namespace {
 
 struct ProcessCommandOptions {
-  std::string trial;
+  InputOptions input;
   std::string out;
   std::vector<std::string> sets;
   bool baseline_only = false;
@@ -29,9 +30,37 @@ void printPosition(const char* what, const Eigen::Vector3d& p, const Eigen::Vect
   std::printf("\n");
 }
 
+/// The trial file named, or one for the single recording the inputs hold (no path, no
+/// landmarks: the IMU's own motion).
+Expected<std::pair<TrialFile, Trial>> trialOf(const InputOptions& input) {
+  const std::vector<std::string>& inputs = input.inputs;
+  if (inputs.size() == 1 && inputs.front().ends_with(".json")) {
+    auto file = loadTrialFile(inputs.front());
+    if (!file) return file.error();
+    auto trial = importTrial(*file, input.importOptions());
+    if (!trial) return trial.error();
+    return std::pair{std::move(*file), std::move(*trial)};
+  }
+  auto trials = input.importAll();
+  if (!trials) return trials.error();
+  if (trials->size() != 1) {
+    std::string names;
+    for (const auto& t : *trials) names += " '" + t.name + "'";
+    return Diagnostic{
+        inputs.front(), 0,
+        std::to_string(trials->size()) + " recordings:" + names + "; name one (its files, or its trial file)"};
+  }
+  TrialFile file = trialFileOf(trials->front());
+  file.location = std::filesystem::absolute(inputs.front()).lexically_normal();
+  return std::pair{std::move(file), std::move(trials->front())};
+}
+
 int runProcess(const ProcessCommandOptions& o) {
-  const auto file = loadTrialFile(o.trial);
-  if (!file) return fail(file.error().str());
+  const auto loaded = trialOf(o.input);
+  if (!loaded) return fail(loaded.error().str());
+  const TrialFile* file = &loaded->first;
+  const Trial* trial = &loaded->second;
+  const std::string& where = o.input.inputs.front();
   auto settings = nav::settingsForTrial(*file);
   if (!settings) return fail(settings.error().str());
   for (const std::string& s : o.sets) {
@@ -39,12 +68,10 @@ int runProcess(const ProcessCommandOptions& o) {
     if (!set) return fail("--set " + s + ": expected NAME=NUMBER");
     if (auto error = nav::setSetting(*settings, set->first, set->second)) return fail("--set: " + error->message);
   }
-  const auto trial = importTrial(*file);
-  if (!trial) return fail(trial.error().str());
   nav::ProcessOptions options;
   options.baseline_only = o.baseline_only;
   const auto result = nav::processTrial(*trial, *file, *settings, options);
-  if (!result) return fail(o.trial + ": cannot process: " + result.error().message);
+  if (!result) return fail(where + ": cannot process: " + result.error().message);
   for (const Phase& p : result->phases) {
     std::printf("%-17s %9.3f - %9.3f s%s\n", std::string(phaseKindName(p.kind)).c_str(), p.start_s, p.end_s,
                 p.manual ? "  (set by hand)" : "");
@@ -82,7 +109,7 @@ int runProcess(const ProcessCommandOptions& o) {
 std::function<int()> addProcessCommand(CLI::App& app) {
   auto options = std::make_shared<ProcessCommandOptions>();
   CLI::App* cmd = app.add_subcommand("process", "Reconstruct a trial's trajectory (base algorithm, filter, smoother)");
-  cmd->add_option("trial", options->trial, "The trial file (imutrace-trial JSON)")->required();
+  addInputOptions(*cmd, options->input, "The trial file (imutrace-trial JSON), or one recording's files or folder");
   cmd->add_option("--out", options->out,
                   "Folder for trajectory.csv, baseline.csv, phases.csv, landmarks.csv, "
                   "kinetics.csv and summary.json");

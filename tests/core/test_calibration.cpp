@@ -8,6 +8,8 @@
 #include "imutrace/conventions.hpp"
 #include "imutrace/io/calibration_file.hpp"
 #include "imutrace/io/generic_csv.hpp"
+#include "imutrace/io/recordings.hpp"
+#include "imutrace/io/simulation_files.hpp"
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "simulated_trial.hpp"
@@ -59,6 +61,56 @@ std::vector<Eigen::Vector3d> readVectors(const fs::path& file, char delimiter) {
 class TestCalibration : public QObject {
   Q_OBJECT
  private slots:
+  void eachBoardGetsItsLatestCalibrationFromAFolder() {
+    // A lab calibrates each board once: a folder of calibrations, the recording's board found by
+    // its MAC, the latest made before the trial (not one made after it, not another board's).
+    const auto sim = sim::simulate("static", 3, {{"duration_s", 20}, {"sensor_seed", 3}});
+    const fs::path dir = fs::temp_directory_path() / "imutrace-test-board-calibrations";
+    fs::remove_all(dir);
+    fs::create_directories(dir / "calibrations");
+    QVERIFY(!sim::writeSimulation(*sim, (dir / "trial").string()));
+    const double trial_epoch = 1767225600.0;  // the simulator's start
+    Calibration base;
+    base.device_address = "D5A1A2B3C4E5";
+    const auto save = [&](const char* name, const std::string& board, double days_before, double bias) {
+      Calibration c = base;
+      c.device_address = board;
+      c.recorded_epoch_s = trial_epoch - days_before * 86400;
+      c.accelerometer.bias = Eigen::Vector3d::Constant(bias);
+      c.accelerometer.fitted = true;
+      QVERIFY(!saveCalibration(c, (dir / "calibrations" / name).string()));
+    };
+    save("old.json", "D5A1A2B3C4E5", 30, 0.1);
+    save("latest.json", "D5A1A2B3C4E5", 2, 0.2);
+    save("after.json", "D5A1A2B3C4E5", -1, 0.3);
+    save("other-board.json", "AAAAAAAAAAAA", 1, 0.4);
+    std::ofstream(dir / "calibrations" / "notes.json") << "{\"not\": \"a calibration\"}";
+    ImportOptions options;
+    options.calibrations_folder = dir / "calibrations";
+    const auto trials =
+        importInputs({(dir / "trial").string() +
+                      "/sim_MetaWear_2026-01-01T00.00.00.000_D5A1A2B3C4E5_Accelerometer_100.000Hz_1.4.5.csv"},
+                     {}, options);
+    QVERIFY2(trials.ok(), trials.ok() ? "" : trials.error().str().c_str());
+    const Trial& t = trials->front();
+    QCOMPARE(fs::path(t.calibration).filename().string(), std::string("latest.json"));
+    QVERIFY(std::any_of(t.warnings.begin(), t.warnings.end(), [](const Diagnostic& d) {
+      return d.message.find("board D5A1A2B3C4E5 applied") != std::string::npos &&
+             d.message.find("2.0 days before") != std::string::npos;
+    }));
+    // The trial file can name the folder too; a calibration it names wins.
+    auto file = loadTrialFile((dir / "trial" / "trial.json").string());
+    file->calibrations_folder = dir / "calibrations";
+    QVERIFY(!saveTrialFile(*file, file->location));
+    auto again = loadTrialFile(file->location.string());
+    QCOMPARE(again->calibrations_folder->lexically_normal(), dir / "calibrations");
+    const auto imported = importTrial(*again);
+    QCOMPARE(fs::path(imported->calibration).filename().string(), std::string("latest.json"));
+    again->calibration = dir / "calibrations" / "old.json";
+    QCOMPARE(fs::path(importTrial(*again)->calibration).filename().string(), std::string("old.json"));
+    fs::remove_all(dir);
+  }
+
   void tenSimulatedRecordingsGiveTheDrawnErrors() {
     double worst_accel_bias = 0, worst_accel_shape = 0, worst_gyro_bias = 0, worst_gyro_matrix = 0, worst_hard_iron = 0,
            worst_soft_iron = 0;

@@ -129,7 +129,8 @@ class TestRealExports : public QObject {
     writeExport(dir / (stem + "Accelerometer.csv"), "epoc (ms),timestamp (+0200)," + axes, e, 3, 1.0, "\r\n");
     writeExport(dir / (stem + "Gravity.csv"), "epoc (ms),timestamp (+0200)," + axes, e, 3, 1.0, "\r\n");
     writeExport(dir / (stem + "Quaternion.csv"),
-                "epoc (ms),timestamp (+0300),elapsed (s),w (number),x (number),y (number),z (number)", e, 4, 1.0, "\r\n");
+                "epoc (ms),timestamp (+0300),elapsed (s),w (number),x (number),y (number),z (number)", e, 4, 1.0,
+                "\r\n");
     const auto trials = importInputs({dir.string()});
     QVERIFY2(trials.ok(), trials.ok() ? "" : trials.error().str().c_str());
     QCOMPARE(trials->size(), std::size_t{1});
@@ -150,8 +151,10 @@ class TestRealExports : public QObject {
     // Four boards streamed together: the label and start shared, board and MAC their own; the
     // epochs on an exact 10 ms grid; one board lost 17 % in 901 gaps of 1-5 samples.
     const fs::path dir = folder("boards");
-    const std::vector<std::pair<std::string, std::string>> boards{
-        {"MetaWear61", "E15561CB9161"}, {"MetaWear62", "E15561CB9162"}, {"MetaWear63", "F2A3B4C5D6E7"}, {"MetaWear64", "C0FFEE000064"}};
+    const std::vector<std::pair<std::string, std::string>> boards{{"MetaWear61", "E15561CB9161"},
+                                                                  {"MetaWear62", "E15561CB9162"},
+                                                                  {"MetaWear63", "F2A3B4C5D6E7"},
+                                                                  {"MetaWear64", "C0FFEE000064"}};
     std::size_t lost = 0, gaps = 0;
     for (std::size_t b = 0; b < boards.size(); ++b) {
       auto e = grid(1706112209677, 10, 18000);
@@ -204,7 +207,8 @@ class TestRealExports : public QObject {
     std::vector<long long> packets, stepped;
     for (std::size_t i = 0; i < 600; ++i) packets.push_back(1547832339908 + static_cast<long long>(i / 3) * 240);
     std::mt19937 rng(5);
-    for (std::size_t i = 0; i < 600; ++i) stepped.push_back(1547832339908 + static_cast<long long>(i) * 80 + static_cast<long long>(rng() % 3) - 1);
+    for (std::size_t i = 0; i < 600; ++i)
+      stepped.push_back(1547832339908 + static_cast<long long>(i) * 80 + static_cast<long long>(rng() % 3) - 1);
     writeExport(dir / "A_MetaWear_2019-01-18T18.25.39.908_C42732BE255C_Accelerometer_12.500Hz_1.4.4.csv",
                 "epoch (ms),time (01:00),elapsed (s),x-axis (g),y-axis (g),z-axis (g)", packets, 3);
     writeExport(dir / "B_MetaWear_2019-01-18T18.35.39.908_C42732BE255C_Accelerometer_12.500Hz_1.5.0.csv",
@@ -254,7 +258,8 @@ class TestRealExports : public QObject {
       std::ofstream out(dir / "sdk.csv");
       for (long long i = 0; i < 500; ++i) out << 1700000000000 + 10 * i << "," << 10 * i << ",1.5,-0.5,0.25\n";
     }
-    GenericCsvFormat f{.header = false, .time_column = "1", .sensors = {{SensorKind::Gyroscope, {"3", "4", "5"}, "deg/s"}}};
+    GenericCsvFormat f{
+        .header = false, .time_column = "1", .sensors = {{SensorKind::Gyroscope, {"3", "4", "5"}, "deg/s"}}};
     const auto sdk = importSingleCsv((dir / "sdk.csv").string(), f);
     QVERIFY2(sdk.ok(), sdk.ok() ? "" : sdk.error().str().c_str());
     IMUTRACE_COMPARE_NEAR(sdk->streams.front().clock.rate_hz(), 100.0, 0, 1e-9);
@@ -322,7 +327,8 @@ class TestRealExports : public QObject {
     const fs::path dir = folder("folders");
     fs::create_directories(dir / "session-1");
     writeExport(dir / "session-1" / "a_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Accelerometer_100.000Hz_1.4.5.csv",
-                "epoch (ms),time (-04:00),elapsed (s),x-axis (g),y-axis (g),z-axis (g)", grid(1568482903468, 10, 300), 3);
+                "epoch (ms),time (-04:00),elapsed (s),x-axis (g),y-axis (g),z-axis (g)", grid(1568482903468, 10, 300),
+                3);
     std::ofstream(dir / "session-1" / "a_MetaWear_2019-09-14T13.41.43.335_F1E55E2FE95F_Gyroscope_100.000Hz_1.4.5.csv");
     // Only a subfolder: said so, and found with recursion.
     const auto flat = importInputs({dir.string()});

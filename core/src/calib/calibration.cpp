@@ -227,6 +227,8 @@ Expected<Calibration> calibrate(const Trial& recording, const CalibrationOptions
   const SensorStream* mag = recording.find(SensorKind::Magnetometer);
   Calibration c;
   c.source = recording.name;
+  c.device_address = accel->provenance.device_address;
+  c.recorded_epoch_s = recording.origin_epoch_s;
   c.inputs = options;
   const StaticDetection detection = detectStaticPoses(*accel, gyro, options.min_pose_s);
   c.poses = detection.poses;

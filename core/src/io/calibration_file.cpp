@@ -1,6 +1,9 @@
 #include "imutrace/io/calibration_file.hpp"
 
 #include <Eigen/LU>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -60,6 +63,8 @@ nlohmann::json toJson(const Calibration& c) {
           {"version", kCalibrationFileVersion},
           {"model", "raw = matrix * (true + bias) + noise; bias in SI (m/s^2, rad/s, T); matrix row-major"},
           {"source", c.source},
+          {"device_address", c.device_address},
+          {"recorded_epoch_ms", std::llround(c.recorded_epoch_s * 1e3)},
           {"inputs", {{"gravity_mps2", c.inputs.gravity_mps2}, {"field_T", c.inputs.field_T}}},
           {"accelerometer", sensorJson(c.accelerometer)},
           {"gyroscope", sensorJson(c.gyroscope)},
@@ -87,6 +92,10 @@ Expected<Calibration> loadCalibration(const std::string& path) {
   }
   Calibration c;
   c.source = j.value("source", std::string());
+  if (j.contains("device_address") && j["device_address"].is_string())
+    c.device_address = j["device_address"].get<std::string>();
+  if (j.contains("recorded_epoch_ms") && j["recorded_epoch_ms"].is_number())
+    c.recorded_epoch_s = j["recorded_epoch_ms"].get<double>() * 1e-3;
   if (j.contains("inputs")) {
     c.inputs.gravity_mps2 = j["inputs"].value("gravity_mps2", c.inputs.gravity_mps2);
     c.inputs.field_T = j["inputs"].value("field_T", c.inputs.field_T);
@@ -111,6 +120,48 @@ Expected<Calibration> loadCalibration(const std::string& path) {
 
 std::optional<Diagnostic> saveCalibration(const Calibration& calibration, const std::string& path) {
   return writeFileAtomically(path, toJson(calibration).dump(2) + "\n");
+}
+
+Expected<FoundCalibration> findCalibration(const std::filesystem::path& folder, const std::string& device_address,
+                                           double epoch_s) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  std::optional<FoundCalibration> before, after;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (!entry.is_regular_file() || entry.path().extension() != ".json") continue;
+    auto c = loadCalibration(entry.path().string());
+    if (!c || c->device_address != device_address) continue;
+    // The latest recorded before the trial; failing that, the earliest after it.
+    auto& slot = c->recorded_epoch_s <= epoch_s ? before : after;
+    const bool better =
+        !slot || (c->recorded_epoch_s <= epoch_s ? c->recorded_epoch_s > slot->calibration.recorded_epoch_s
+                                                 : c->recorded_epoch_s < slot->calibration.recorded_epoch_s);
+    if (better) slot = FoundCalibration{entry.path(), std::move(*c)};
+  }
+  if (ec) return Diagnostic{folder.string(), 0, "cannot list the calibrations folder: " + ec.message()};
+  if (before) return *before;
+  if (after) return *after;
+  return Diagnostic{folder.string(), 0, "no calibration of board " + device_address + " in this folder"};
+}
+
+void applyBoardCalibration(Trial& trial, const std::filesystem::path& folder) {
+  const SensorStream* accel = trial.specificForce();
+  if (accel == nullptr || accel->provenance.device_address.empty()) return;
+  const std::string& board = accel->provenance.device_address;
+  auto found = findCalibration(folder, board, trial.origin_epoch_s);
+  if (!found) {
+    trial.warnings.push_back({folder.string(), 0, "no calibration of board " + board + ": the sensors are as read"});
+    return;
+  }
+  applyCalibration(found->calibration, trial);
+  trial.calibration = found->file.string();
+  const double days = (trial.origin_epoch_s - found->calibration.recorded_epoch_s) / 86400;
+  char when[96];
+  std::snprintf(when, sizeof when, "recorded %.1f days %s the trial", std::abs(days), days >= 0 ? "before" : "after");
+  trial.warnings.push_back({found->file.string(), 0,
+                            "calibration of board " + board + " applied (" +
+                                (found->calibration.recorded_epoch_s > 0 ? std::string(when) : "its date unknown") +
+                                ")"});
 }
 
 }  // namespace imutrace

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "imutrace/io/calibration_file.hpp"
 #include "imutrace/io/generic_csv.hpp"
 #include "imutrace/io/metabase.hpp"
 #include "imutrace/io/trial_file.hpp"
@@ -122,7 +123,9 @@ Expected<Trial> importMetaBaseSession(const MetaBaseSession& session, const Impo
     if (!stream) return stream.error();
     streams.push_back(std::move(*stream));
   }
-  return assembleTrial(session.name.empty() ? session.key : session.name, std::move(streams), options);
+  auto trial = assembleTrial(session.name.empty() ? session.key : session.name, std::move(streams), options);
+  if (trial && !options.calibrations_folder.empty()) applyBoardCalibration(*trial, options.calibrations_folder);
+  return trial;
 }
 
 Expected<Trial> importSingleCsv(const std::string& path, const std::optional<GenericCsvFormat>& csv,

@@ -58,8 +58,10 @@ std::optional<Diagnostic> readSensor(const Reader& r, const std::string& name, c
   const auto kind = sensorKindFromName(name);
   if (!kind || sensorQuantity(*kind) == Quantity::Pressure || sensorQuantity(*kind) == Quantity::Temperature) {
     return r.error(key,
-                   "a MetaBase file name: generic CSV columns are read for accelerometer, gyroscope, magnetometer");
+                   "a MetaBase file name: generic CSV columns are read for three-axis sensors (accelerometer, "
+                   "gyroscope, magnetometer, the fusion's) and orientations (quaternion, euler-angles)");
   }
+  const std::size_t column_count = csvColumnsOf(*kind);
   GenericCsvFormat format;
   if (j.contains("delimiter")) {
     const auto d = j["delimiter"];
@@ -87,23 +89,28 @@ std::optional<Diagnostic> readSensor(const Reader& r, const std::string& name, c
   };
   CsvSensorColumns columns;
   columns.kind = *kind;
-  for (const auto& [field, target] : {std::pair{"time_column", &format.time_column},
-                                      std::pair{"time_unit", &format.time_unit}, std::pair{"unit", &columns.unit}}) {
+  for (const auto& [field, target] :
+       {std::pair{"time_column", &format.time_column}, std::pair{"time_unit", &format.time_unit},
+        std::pair{"unit", &columns.unit}, std::pair{"sensor_column", &format.sensor_column}}) {
     if (auto e = text(field, *target)) return e;
   }
   if (j.contains("columns")) {
     const auto& c = j["columns"];
-    if (!c.is_array() || c.size() != 3) return r.error(key + ".columns", "three column names or numbers (x, y, z)");
+    const std::string expected = std::to_string(column_count) + " column names or numbers (" +
+                                 (column_count == 4 ? "w, x, y, z" : "x, y, z") + ")";
+    if (!c.is_array() || c.size() != column_count) return r.error(key + ".columns", expected);
     for (const auto& col : c) {
       if (col.is_number_integer()) {
         columns.columns.push_back(std::to_string(col.get<long long>()));
       } else if (col.is_string()) {
         columns.columns.push_back(col.get<std::string>());
       } else {
-        return r.error(key + ".columns", "three column names or numbers (x, y, z)");
+        return r.error(key + ".columns", expected);
       }
     }
     format.sensors.push_back(columns);
+  } else if (!format.sensor_column.empty()) {
+    format.sensors.push_back(columns);  // a long format: the unit of this sensor's rows
   }
   out.csv = format;
   return std::nullopt;
@@ -157,6 +164,11 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
   if (doc.contains("calibration")) {
     if (!doc["calibration"].is_string()) return r.error("calibration", "the calibration file's name");
     trial.calibration = folder / doc["calibration"].get<std::string>();
+  }
+  if (doc.contains("calibrations")) {
+    if (!doc["calibrations"].is_string())
+      return r.error("calibrations", "a folder of calibration files, searched for the recording's board");
+    trial.calibrations_folder = (folder / doc["calibrations"].get<std::string>()).lexically_normal();
   }
   if (doc.contains("noise")) {
     if (!doc["noise"].is_string()) return r.error("noise", "the noise file's name (from imutrace-cli allan)");
@@ -279,14 +291,16 @@ std::string serializeTrialFile(const TrialFile& trial, const fs::path& location)
     if (s.csv->header) entry["header"] = *s.csv->header;
     if (!s.csv->time_column.empty()) entry["time_column"] = s.csv->time_column;
     if (!s.csv->time_unit.empty()) entry["time_unit"] = s.csv->time_unit;
+    if (!s.csv->sensor_column.empty()) entry["sensor_column"] = s.csv->sensor_column;
     if (!s.csv->sensors.empty()) {
-      entry["columns"] = s.csv->sensors.front().columns;
+      if (!s.csv->sensors.front().columns.empty()) entry["columns"] = s.csv->sensors.front().columns;
       if (!s.csv->sensors.front().unit.empty()) entry["unit"] = s.csv->sensors.front().unit;
     }
     sensors[s.name] = entry;
   }
   doc["sensors"] = sensors;
   if (trial.calibration) doc["calibration"] = relativeTo(*trial.calibration, folder);
+  if (trial.calibrations_folder) doc["calibrations"] = relativeTo(*trial.calibrations_folder, folder);
   if (trial.noise) doc["noise"] = relativeTo(*trial.noise, folder);
   if (trial.imu_mass_kg) doc["imu_mass_kg"] = *trial.imu_mass_kg;
   if (trial.path) {
@@ -367,7 +381,13 @@ Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options
   const std::string stem = trial.location.stem().string();
   auto assembled = assembleTrial(stem == "trial" ? trial.location.parent_path().filename().string() : stem,
                                  std::move(streams), options);
-  if (!assembled || !trial.calibration) return assembled;
+  if (!assembled) return assembled;
+  if (!trial.calibration) {
+    // A folder of calibrations, searched for the board: the trial file's, else the importer's.
+    const fs::path folder = trial.calibrations_folder ? *trial.calibrations_folder : options.calibrations_folder;
+    if (!folder.empty()) applyBoardCalibration(*assembled, folder);
+    return assembled;
+  }
   const auto calibration = loadCalibration(trial.calibration->string());
   if (!calibration) return calibration.error();
   applyCalibration(*calibration, *assembled);

@@ -43,7 +43,9 @@ struct CalibrationOptions {
 };
 
 struct Calibration {
-  std::string source;  ///< the recording it came from
+  std::string source;           ///< the recording it came from
+  std::string device_address;   ///< the board's MAC (from its MetaBase file names), so it is found by board
+  double recorded_epoch_s = 0;  ///< when the recording started (Unix seconds); 0 when unknown
   CalibrationOptions inputs;
   SensorCalibration accelerometer, gyroscope, magnetometer;
   std::vector<StaticPose> poses;

@@ -3,6 +3,7 @@
 /// Settings shared by the importers.
 
 #include <cstddef>
+#include <filesystem>
 
 #include "imutrace/timing/clock_model.hpp"
 
@@ -14,6 +15,9 @@ struct ImportOptions {
   /// Skipped rows whose reason is kept, per stream (all are counted).
   std::size_t reported_rows = 10;
   ClockOptions clock;
+  /// A folder of calibration files searched for the recording's board (by its MAC) when the
+  /// recording names no calibration of its own; empty: none.
+  std::filesystem::path calibrations_folder;
 };
 
 }  // namespace imutrace

@@ -52,8 +52,11 @@ struct TrialFile {
   nlohmann::json document;         ///< everything read, including keys imutrace does not know
   std::vector<SensorSource> sensors;
   std::optional<std::filesystem::path> calibration;  ///< absolute
-  std::optional<std::filesystem::path> noise;        ///< imutrace-noise file for the filter, absolute
-  std::optional<double> imu_mass_kg;                 ///< for the forces in kinetics.csv
+  /// A folder of calibration files searched for the recording's board when `calibration` is not
+  /// given (absolute).
+  std::optional<std::filesystem::path> calibrations_folder;
+  std::optional<std::filesystem::path> noise;  ///< imutrace-noise file for the filter, absolute
+  std::optional<double> imu_mass_kg;           ///< for the forces in kinetics.csv
   std::optional<PathSpec> path;
   std::vector<double> landmark_distances_m;   ///< magnets, distances along the path
   std::optional<ReferenceRun> reference_run;  ///< or the run that gives them
