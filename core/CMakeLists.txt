@@ -16,6 +16,7 @@ add_library(imutrace_core STATIC
   src/io/study_outputs.cpp
   src/io/trial_file.cpp
   src/nav/baseline.cpp
+  src/nav/device_fusion.cpp
   src/nav/error_state.cpp
   src/nav/filter.cpp
   src/nav/filter_settings.cpp

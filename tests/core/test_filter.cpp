@@ -2,7 +2,9 @@
 // device, MetaBase export): accuracy against the truth, the smoother against the filter, the
 // association of magnet passes, and the errors a user meets.
 #include <QTest>
+#include <algorithm>
 
+#include "imutrace/conventions.hpp"
 #include "imutrace/io/calibration_file.hpp"
 #include "imutrace/nav/process.hpp"
 #include "simulated_trial.hpp"
@@ -153,6 +155,38 @@ class TestFilter : public QObject {
     QVERIFY(r.ok());
     const Eigen::Vector3d error = r->final_position_m->value - *p->file.reference_final_position_m;
     QVERIFY(error.cwiseAbs().maxCoeff() < 0.01);
+  }
+
+  void aFusionRecordingGivesTheBoardsSolutionBesideTheEstimate() {
+    // The board's fusion streams only (no raw sensors): processed from its corrected streams,
+    // with its own solution beside, compared at every sample.
+    const auto simulation = sim::simulate("rail-straight", 12, {{"fusion", 1}, {"round_trip", 0}});
+    QVERIFY(simulation.ok());
+    const auto trial = test::throughExport(*simulation, "imutrace-test-filter-fusion");
+    QVERIFY2(trial.ok(), trial.ok() ? "" : trial.error().str().c_str());
+    QVERIFY(trial->usesCorrectedStreams());
+    TrialFile file = trialFileOf(*trial);
+    file.path = PathSpec{};
+    file.path->length_m = 1.25;
+    const auto r = nav::processTrial(*trial, file, nav::FilterSettings{});
+    QVERIFY2(r.ok(), r.ok() ? "" : r.error().str().c_str());
+    QVERIFY(r->device_fusion.has_value());
+    const nav::DeviceFusion& fusion = *r->device_fusion;
+    QCOMPARE(fusion.trajectory.size(), r->estimate->size());
+    QVERIFY(std::any_of(r->notes.begin(), r->notes.end(), [](const std::string& n) { return n.find("corrected") != std::string::npos; }));
+    // Aligned where the motion starts: no tilt or heading between them there. The emulated board
+    // takes the specific force for gravity while it is near g, so the rail's ramps (0.04 g) tilt
+    // it by a degree, as a complementary filter does: within 2° of the estimate.
+    const std::size_t start = r->motion_start_sample;
+    IMUTRACE_COMPARE_NEAR(fusion.tilt_difference_rad[start], 0.0, 1e-9, 0);
+    const double worst_tilt = *std::max_element(fusion.tilt_difference_rad.begin() + static_cast<std::ptrdiff_t>(start),
+                                                fusion.tilt_difference_rad.end());
+    QVERIFY2(worst_tilt > 0.2 * kPi / 180 && worst_tilt < 2.0 * kPi / 180, std::to_string(worst_tilt).c_str());
+    // Its trajectory moves along the rail like the truth's, without the filter's help (so it
+    // drifts: within a tenth of the length here).
+    const Eigen::Vector3d end = fusion.trajectory.states[r->final_sample].p_global_m;
+    const Eigen::Vector3d truth = simulation->truth.back().state.p_global_m;
+    QVERIFY2((end - truth).norm() < 0.15, (std::to_string(end.x()) + " " + std::to_string(end.y())).c_str());
   }
 
   void smootherIsNeverLessCertainThanTheFilter() {

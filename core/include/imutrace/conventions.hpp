@@ -21,9 +21,10 @@
 ///   Trap: Eigen::Quaterniond(w, x, y, z) takes w first, but coeffs() stores (x, y, z, w).
 ///
 /// Time
-///   Times are seconds since the trial origin: the epoch of the first accelerometer row (if a
-///   trial has no accelerometer, the earliest first row of any stream). Raw epochs are kept as
-///   read, in seconds of their own time base (Unix time for MetaBase).
+///   Times are seconds since the trial origin: the epoch of the first accelerometer row (a fusion
+///   recording's corrected acceleration stands in for it; if a trial has neither, the earliest
+///   first row of any stream). Raw epochs are kept as read, in seconds of their own time base
+///   (Unix time for MetaBase).
 
 #include <Eigen/Geometry>
 

@@ -118,6 +118,26 @@ std::string trajectoryCsv(const Trajectory& t) {
   return out;
 }
 
+std::string deviceFusionCsv(const DeviceFusion& fusion) {
+  std::string out =
+      "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,tilt_difference_rad,"
+      "heading_difference_rad\n";
+  const Trajectory& t = fusion.trajectory;
+  const Eigen::Vector3d unknown = Eigen::Vector3d::Constant(NAN);
+  for (std::size_t k = 0; k < fusion.time_s.size(); ++k) {
+    const bool moved = k < t.size();
+    put(out, fusion.time_s[k]);
+    put3(out, moved ? t.states[k].p_global_m : unknown);
+    put3(out, moved ? t.states[k].v_global_mps : unknown);
+    put3(out, moved ? t.accel_global_mps2[k] : unknown);
+    const Eigen::Vector4d q = moved ? toWxyz(t.states[k].q_global_imu) : Eigen::Vector4d::Constant(NAN);
+    for (int i = 0; i < 4; ++i) put(out, q[i], ',', 9);
+    put(out, fusion.tilt_difference_rad[k], ',', 9);
+    put(out, fusion.heading_difference_rad[k], '\n', 9);
+  }
+  return out;
+}
+
 std::string phasesCsv(const std::vector<Phase>& phases) {
   std::string out =
       "kind,start_s,end_s,manual,accel_mean_mps2,accel_std_mps2,accel_peak_mps2,gyro_mean_radps,gyro_peak_radps\n";
@@ -187,6 +207,10 @@ nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
   if (r.exit_time_s) j["exit_time_s"] = *r.exit_time_s;
   j["final_time_s"] = r.baseline.time_s[r.final_sample];
   j["baseline"] = solutionJson(r, r.baseline);
+  if (r.device_fusion && r.device_fusion->trajectory.size() > 0) {
+    j["device_fusion"] = solutionJson(r, r.device_fusion->trajectory);
+    j["device_fusion"]["uncertainty"] = "none: the board gives none";
+  }
   if (r.estimate) {
     nlohmann::json e = solutionJson(r, *r.estimate);
     e["final_position_m"] = array3(r.final_position_m->value);
@@ -236,6 +260,9 @@ std::optional<Diagnostic> writeProcessOutputs(const ProcessResult& r, const Tria
     if (auto e = write("trajectory.csv", trajectoryCsv(*r.estimate))) return e;
   }
   if (auto e = write("baseline.csv", trajectoryCsv(r.baseline))) return e;
+  if (r.device_fusion) {
+    if (auto e = write("device_fusion.csv", deviceFusionCsv(*r.device_fusion))) return e;
+  }
   if (auto e = write("phases.csv", phasesCsv(r.phases))) return e;
   if (auto e = write("landmarks.csv", landmarksCsv(r.landmarks))) return e;
   if (auto e = write("kinetics.csv", kineticsCsv(best, file.imu_mass_kg.value_or(NAN), r.gravity_mps2))) return e;

@@ -18,23 +18,45 @@ namespace {
 constexpr const char* kDeviceAddress = "D5A1A2B3C4E5";
 constexpr const char* kFileStart = "2026-01-01T00.00.00.000";  // the simulator's epoch of simulation time 0
 
-/// The stream as MetaBase writes it: g, deg/s or T with the app's decimals.
+/// The stream as MetaBase writes it: g, deg/s or T with the app's decimals; a quaternion's
+/// components as numbers.
 std::string metabaseCsv(const SimulatedStream& s) {
-  const bool gyro = s.kind == SensorKind::Gyroscope, mag = s.kind == SensorKind::Magnetometer;
-  const std::string unit = gyro ? "deg/s" : mag ? "T" : "g";
-  const double from_si = gyro ? 180.0 / kPi : mag ? 1.0 : 1 / kStandardGravity_mps2;
   std::vector<MetaBaseColumn> columns;
-  for (const char* axis : {"x", "y", "z"})
-    columns.push_back({std::string(axis) + "-axis (" + unit + ")", from_si, mag ? 9 : 3});
   std::vector<double> values;
+  if (s.kind == SensorKind::OrientationQuaternion) {
+    for (const char* c : {"w", "x", "y", "z"}) columns.push_back({std::string(c) + " (number)", 1.0, 6});
+    for (const Eigen::Vector4d& q : s.orientation_wxyz) values.insert(values.end(), {q[0], q[1], q[2], q[3]});
+    return metabaseCsvText(s.epochs_s, values, columns);
+  }
+  const Quantity quantity = sensorQuantity(s.kind);
+  const bool rate = quantity == Quantity::AngularRate, field = quantity == Quantity::MagneticField;
+  const std::string unit = rate ? "deg/s" : field ? "T" : "g";
+  const double from_si = rate ? 180.0 / kPi : field ? 1.0 : 1 / kStandardGravity_mps2;
+  for (const char* axis : {"x", "y", "z"})
+    columns.push_back({std::string(axis) + "-axis (" + unit + ")", from_si, field ? 9 : 3});
   values.reserve(3 * s.values.size());
   for (const Eigen::Vector3d& v : s.values) values.insert(values.end(), {v.x(), v.y(), v.z()});
   return metabaseCsvText(s.epochs_s, values, columns);
 }
 
+/// The sensor as MetaBase names it in a file name: "Accelerometer", "Linear Acceleration".
+std::string sensorLabel(SensorKind kind) {
+  std::string label;
+  bool capital = true;
+  for (const char c : sensorKindName(kind)) {
+    if (c == '-') {
+      label += ' ';
+      capital = true;
+      continue;
+    }
+    label += capital ? static_cast<char>(c - 'a' + 'A') : c;
+    capital = false;
+  }
+  return kind == SensorKind::OrientationQuaternion ? "Quaternion" : label;
+}
+
 std::string fileName(const SimulatedStream& s) {
-  std::string sensor(sensorKindName(s.kind));
-  sensor[0] = static_cast<char>(sensor[0] - 'a' + 'A');
+  const std::string sensor = sensorLabel(s.kind);
   MetaBaseFileName name;
   name.label = "sim";
   name.device_name = "MetaWear";

@@ -152,9 +152,10 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
   if (!doc.contains("sensors") || !doc["sensors"].is_object() || doc["sensors"].empty()) {
     return r.error("sensors", "an object naming at least the accelerometer's file");
   }
-  if (!doc["sensors"].contains("accelerometer")) {
+  if (!doc["sensors"].contains("accelerometer") && !doc["sensors"].contains("corrected-acceleration")) {
     // Its first row is time 0 of the trial (conventions.hpp).
-    return Diagnostic{file, lineOfKey(text, "sensors"), "sensors: no accelerometer (required)"};
+    return Diagnostic{file, lineOfKey(text, "sensors"),
+                      "sensors: no accelerometer (required; a fusion recording's corrected-acceleration does too)"};
   }
   for (const auto& [name, value] : doc["sensors"].items()) {
     SensorSource source;

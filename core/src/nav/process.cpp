@@ -67,7 +67,10 @@ struct MeasurementPlan {
   std::optional<std::size_t> exit_at;
 
   std::optional<std::size_t> rests_on_axis_at;  ///< first still sample after the motion on a path without exit
-  double axis_limit_m = 0;                      ///< the pipe's inner radius or the rail's tolerance
+  /// How well the magnetometer's times are placed against the accelerometer's, as their clock
+  /// models measured it (besides the setting's allowance for what the epochs cannot show).
+  double stream_alignment_sigma_s = 0;
+  double axis_limit_m = 0;  ///< the pipe's inner radius or the rail's tolerance
 };
 
 class TrialObserver {
@@ -128,7 +131,8 @@ class TrialObserver {
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
     const double predicted = d.dot(x.nav.p_global_m + dt * x.nav.v_global_mps);
-    const double timing_s = std::hypot(fix.peak.timing_sigma_s, settings_.magnet_timing_sigma_s);
+    const double timing_s = std::hypot(fix.peak.timing_sigma_s,
+                                       std::hypot(settings_.magnet_timing_sigma_s, plan_.stream_alignment_sigma_s));
     fix.sigma_m = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
     if (plan_.assigned[index]) {
       fix.distance_m = plan_.assigned[index];
@@ -185,6 +189,17 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
     t.sigma_velocity_mps[k] = r.velocity_variance[k].cwiseMax(0.0).cwiseSqrt();
   }
   return t;
+}
+
+/// The board's own solution beside the one it is compared with, and a note saying what it is.
+void addDeviceFusion(const Trial& trial, const Trajectory& reference, ProcessResult& result) {
+  result.device_fusion = deviceFusion(trial, reference, result.motion_start_sample);
+  if (!result.device_fusion) return;
+  result.notes.push_back(
+      result.device_fusion->trajectory.size() > 0
+          ? "device fusion: the board's attitude and its linear acceleration integrated twice, its frame turned onto "
+            "the estimate's at the start of the motion; the board gives no uncertainty, so it has none"
+          : "device fusion: the board's attitude only (no linear acceleration in the recording); no uncertainty");
 }
 
 }  // namespace
@@ -349,6 +364,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   if (options.baseline_only) {
     for (const MagnetPeak& peak : peaks)
       result.landmarks.push_back({peak, std::nullopt, 0, 0, 0, false, "base algorithm only"});
+    addDeviceFusion(trial, result.baseline, result);
     return result;
   }
   if (file.reference_run && file.landmark_distances_m.empty()) {
@@ -361,6 +377,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     result.notes.push_back(run_note.str());
   } else {
     plan.landmarks = file.landmark_distances_m;
+  }
+  if (mag != nullptr) {
+    plan.stream_alignment_sigma_s = std::hypot(mag->clock.offset_sigma_s, trial.specificForce()->clock.offset_sigma_s);
   }
   if (!plan.landmarks.empty() && path && mag == nullptr) {
     result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
@@ -473,6 +492,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   }
   result.updates = filtered.updates;
   result.estimate = trajectoryOf(samples, filtered, result.gravity_mps2);
+  addDeviceFusion(trial, *result.estimate, result);
 
   const FilterState& final_state = filtered.states[result.final_sample];
   const ErrorCovariance& final_cov = filtered.full_covariance[0];

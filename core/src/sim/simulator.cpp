@@ -19,6 +19,8 @@ constexpr double kStartEpoch_s = 1767225600.0;  // 2026-01-01T00:00:00Z: simulat
 const Parameters& environmentDefaults() {
   static const Parameters p{
       {"perfect", 0},      // 1: no sensor errors, exact time stamps
+      {"fusion", 0},       // 1: the board's sensor fusion runs (IMUPlus): its corrected acceleration and angular
+                           // velocity, quaternion and linear acceleration instead of the raw sensors
       {"sensor_seed", 0},  // > 0: the sensors' fixed errors (biases, matrices) come from it, so
                            // one simulated device can be calibrated in one run and used in another
       {"gravity_mps2", 9.8017},
@@ -74,8 +76,19 @@ struct ErrorModel {
   double range = 0, lsb = 0;
 };
 
+/// The errors the board's own calibration leaves in its corrected streams: a twentieth of the
+/// raw biases, a tenth of the scale and misalignment.
+ErrorModel corrected(ErrorModel m) {
+  m.bias_sigma *= 0.05;
+  m.scale_sigma *= 0.1;
+  m.misalignment_sigma *= 0.1;
+  return m;
+}
+
 ErrorModel errorModel(const Parameters& p, SensorKind kind) {
   const double g = kStandardGravity_mps2;
+  if (kind == SensorKind::CorrectedAcceleration) return corrected(errorModel(p, SensorKind::Accelerometer));
+  if (kind == SensorKind::CorrectedAngularVelocity) return corrected(errorModel(p, SensorKind::Gyroscope));
   switch (kind) {
     case SensorKind::Accelerometer:
       return {p.at("accel_noise_ug_per_rthz") * 1e-6 * g,
@@ -209,8 +222,10 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
       const Quaternion q_imu_global = s.q_global_imu.conjugate();
       switch (plan.kind) {
         case SensorKind::Accelerometer:
+        case SensorKind::CorrectedAcceleration:
           return q_imu_global * (s.a_global_mps2 - env.gravity_global);
         case SensorKind::Gyroscope:
+        case SensorKind::CorrectedAngularVelocity:
           return s.omega_imu_radps;
         default:
           return q_imu_global * env.field.at(s.p_global_m);
@@ -228,6 +243,51 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
   }
   errors.final_bias = bias;
   return stream;
+}
+
+/// The board's sensor fusion (IMUPlus), emulated as a complementary filter on its corrected
+/// streams: the rate integrated, the tilt pulled towards the specific force while its magnitude
+/// is within a tenth of gravity (so it drifts in a push or a tumble, as the board's does), the
+/// heading its own (a random turn of its reference frame about Z). Outputs at the corrected
+/// acceleration's samples: the quaternion q_board_imu and the linear acceleration (specific
+/// force less the gravity the fusion believes in), both as the board streams them.
+void emulateFusion(Simulation& sim, const Environment& env, std::mt19937_64& rng) {
+  const SimulatedStream& accel = sim.stream(SensorKind::CorrectedAcceleration);
+  const SimulatedStream& gyro = sim.stream(SensorKind::CorrectedAngularVelocity);
+  const double g = -env.gravity_global.z();
+  const Quaternion q_board_global(
+      Eigen::AngleAxisd(std::uniform_real_distribution<double>(-kPi, kPi)(rng), Eigen::Vector3d::UnitZ()));
+  SimulatedStream quaternion = accel, linear = accel;
+  quaternion.kind = SensorKind::OrientationQuaternion;
+  linear.kind = SensorKind::LinearAcceleration;
+  quaternion.values.clear();
+  linear.values.clear();
+  constexpr double kGain = 0.02;  // of the tilt error removed a sample
+  Quaternion q = q_board_global * env.motion.state(accel.true_time_s.front()).q_global_imu;
+  for (std::size_t k = 0; k < accel.values.size(); ++k) {
+    const double t = accel.true_time_s[k];
+    if (k > 0) {
+      const double dt = t - accel.true_time_s[k - 1];
+      const Eigen::Vector3d omega = env.motion.state(t - 0.5 * dt).omega_imu_radps + gyro.errors.initial_bias;
+      q = (q * Quaternion(Eigen::AngleAxisd(omega.norm() * dt,
+                                            omega.norm() > 0 ? omega.normalized() : Eigen::Vector3d::UnitZ())))
+              .normalized();
+    }
+    const Eigen::Vector3d f = accel.values[k];
+    if (std::abs(f.norm() - g) < 0.1 * g) {
+      // Up in the IMU frame as the fusion believes it, turned towards the one the specific force
+      // shows: the IMU frame turns the other way (q ⊗ R moves up by R⁻¹).
+      const Eigen::Vector3d up = q.conjugate() * Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d error = up.cross(f.normalized());
+      q = (q * Quaternion(Eigen::AngleAxisd(-kGain * std::asin(std::min(1.0, error.norm())),
+                                            error.norm() > 0 ? error.normalized() : Eigen::Vector3d::UnitZ())))
+              .normalized();
+    }
+    quaternion.orientation_wxyz.push_back(toWxyz(q));
+    linear.values.push_back(f - q.conjugate() * Eigen::Vector3d(0, 0, g));
+  }
+  sim.streams.push_back(std::move(quaternion));
+  sim.streams.push_back(std::move(linear));
 }
 
 }  // namespace
@@ -282,14 +342,18 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
 
   std::mt19937_64 rng(seed);
   const std::size_t burst = perfect ? 1 : static_cast<std::size_t>(std::max(1.0, p.at("packet_samples")));
-  const StreamPlan plans[] = {
-      {SensorKind::Accelerometer, p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst},
-      {SensorKind::Gyroscope, p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst},
-      {SensorKind::Magnetometer, p.at("mag_rate_hz"), perfect ? 0 : p.at("mag_drift_ppm"), 0.0037, 1}};
+  const bool fusion = p.at("fusion") != 0;
+  std::vector<StreamPlan> plans{{fusion ? SensorKind::CorrectedAcceleration : SensorKind::Accelerometer,
+                                 p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst},
+                                {fusion ? SensorKind::CorrectedAngularVelocity : SensorKind::Gyroscope,
+                                 p.at("imu_rate_hz"), perfect ? 0 : p.at("imu_drift_ppm"), 0.0, burst}};
+  if (!fusion)
+    plans.push_back({SensorKind::Magnetometer, p.at("mag_rate_hz"), perfect ? 0 : p.at("mag_drift_ppm"), 0.0037, 1});
   const Environment environment{m, field, gravity_global, p, perfect};
   for (const StreamPlan& plan : plans) sim.streams.push_back(simulateStream(plan, environment, rng));
+  if (fusion) emulateFusion(sim, environment, rng);
 
-  const SimulatedStream& accel = sim.stream(SensorKind::Accelerometer);
+  const SimulatedStream& accel = sim.stream(fusion ? SensorKind::CorrectedAcceleration : SensorKind::Accelerometer);
   sim.sim_time_of_trial_origin_s = accel.epochs_s.front() - kStartEpoch_s;
   for (const double t : accel.true_time_s) sim.truth.push_back({t - sim.sim_time_of_trial_origin_s, m.state(t)});
   for (MotionEvent e : m.events()) {

@@ -1,7 +1,8 @@
 #pragma once
 /// \file process_outputs.hpp
 /// The files of `imutrace-cli process` (columns fixed, documented in the README; more may follow):
-/// trajectory.csv, baseline.csv, phases.csv, landmarks.csv, kinetics.csv and summary.json.
+/// trajectory.csv, baseline.csv, device_fusion.csv (for a fusion recording), phases.csv,
+/// landmarks.csv, kinetics.csv and summary.json.
 
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -17,6 +18,9 @@ namespace imutrace::nav {
 [[nodiscard]] std::string trajectoryCsv(const Trajectory& trajectory);
 /// The samples of `trajectory` within [t0_s, t1_s] (a visible range, exported).
 [[nodiscard]] Trajectory trajectoryBetween(const Trajectory& trajectory, double t0_s, double t1_s);
+/// time_s, the device fusion's px..qz (empty without its trajectory), tilt_difference_rad,
+/// heading_difference_rad: the board's own solution against the estimate.
+[[nodiscard]] std::string deviceFusionCsv(const DeviceFusion& fusion);
 [[nodiscard]] std::string phasesCsv(const std::vector<Phase>& phases);
 [[nodiscard]] std::string landmarksCsv(const std::vector<LandmarkFix>& fixes);
 /// time_s,speed_mps,fx_N,fy_N,fz_N,force_N,fx_with_gravity_N,fy_with_gravity_N,fz_with_gravity_N,force_with_gravity_N:

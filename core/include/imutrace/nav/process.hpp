@@ -15,6 +15,7 @@
 #include "imutrace/diagnostic.hpp"
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/baseline.hpp"
+#include "imutrace/nav/device_fusion.hpp"
 #include "imutrace/nav/error_state.hpp"
 #include "imutrace/nav/filter_settings.hpp"
 #include "imutrace/nav/magnet_peaks.hpp"
@@ -48,6 +49,9 @@ struct ProcessResult {
   std::optional<double> heading_correction_rad;  ///< turned about Z so the motion starts along the path
   Trajectory baseline;
   std::optional<Trajectory> estimate;  ///< smoothed (or filtered): absent with baseline_only
+  /// The board's own solution, for a recording of its sensor fusion (device_fusion.hpp), aligned
+  /// to and compared with the estimate (or the base algorithm without one); no σ.
+  std::optional<DeviceFusion> device_fusion;
   std::vector<LandmarkFix> landmarks;
   std::size_t motion_start_sample = 0;     ///< first sample after the prior static phase
   std::size_t final_sample = 0;            ///< end of the posterior static phase (or the last sample)

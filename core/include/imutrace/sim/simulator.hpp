@@ -34,9 +34,10 @@ struct DrawnErrors {
 struct SimulatedStream {
   SensorKind kind = SensorKind::Accelerometer;
   double nominal_rate_hz = 0;
-  std::vector<double> epochs_s;         ///< as MetaBase stamps them
-  std::vector<double> true_time_s;      ///< simulation time of each kept sample
-  std::vector<Eigen::Vector3d> values;  ///< SI, after quantisation and saturation
+  std::vector<double> epochs_s;                   ///< as MetaBase stamps them
+  std::vector<double> true_time_s;                ///< simulation time of each kept sample
+  std::vector<Eigen::Vector3d> values;            ///< SI, after quantisation and saturation
+  std::vector<Eigen::Vector4d> orientation_wxyz;  ///< for the fusion's quaternion instead of values
   DrawnErrors errors;
 };
 
@@ -50,13 +51,13 @@ struct Simulation {
   std::string scenario;
   unsigned seed = 0;
   Parameters parameters;                 ///< every parameter used, defaults filled in
-  std::vector<SimulatedStream> streams;  ///< accelerometer, gyroscope, magnetometer
+  std::vector<SimulatedStream> streams;  ///< accelerometer, gyroscope, magnetometer (or the fusion's streams)
   std::vector<TruthSample> truth;
   std::vector<MotionEvent> events;  ///< in trial time
   std::vector<double> magnet_distances_m;
   double sim_time_of_trial_origin_s = 0;  ///< simulation time at trial time 0
 
-  /// The stream of a sensor (every simulation has the three).
+  /// The stream of a sensor (throws for one the simulation has not).
   [[nodiscard]] const SimulatedStream& stream(SensorKind kind) const;
 };
 
