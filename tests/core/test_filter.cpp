@@ -6,6 +6,7 @@
 
 #include "imutrace/conventions.hpp"
 #include "imutrace/io/calibration_file.hpp"
+#include "imutrace/nav/device_fusion.hpp"
 #include "imutrace/nav/process.hpp"
 #include "simulated_trial.hpp"
 #include "test_support.hpp"
@@ -173,7 +174,8 @@ class TestFilter : public QObject {
     QVERIFY(r->device_fusion.has_value());
     const nav::DeviceFusion& fusion = *r->device_fusion;
     QCOMPARE(fusion.trajectory.size(), r->estimate->size());
-    QVERIFY(std::any_of(r->notes.begin(), r->notes.end(), [](const std::string& n) { return n.find("corrected") != std::string::npos; }));
+    QVERIFY(std::any_of(r->notes.begin(), r->notes.end(),
+                        [](const std::string& n) { return n.find("corrected") != std::string::npos; }));
     // Aligned where the motion starts: no tilt or heading between them there. The emulated board
     // takes the specific force for gravity while it is near g, so the rail's ramps (0.04 g) tilt
     // it by a degree, as a complementary filter does: within 2° of the estimate.
@@ -182,11 +184,49 @@ class TestFilter : public QObject {
     const double worst_tilt = *std::max_element(fusion.tilt_difference_rad.begin() + static_cast<std::ptrdiff_t>(start),
                                                 fusion.tilt_difference_rad.end());
     QVERIFY2(worst_tilt > 0.2 * kPi / 180 && worst_tilt < 2.0 * kPi / 180, std::to_string(worst_tilt).c_str());
-    // Its trajectory moves along the rail like the truth's, without the filter's help (so it
-    // drifts: within a tenth of the length here).
-    const Eigen::Vector3d end = fusion.trajectory.states[r->final_sample].p_global_m;
+    // Its trajectory drifts (a tenth of a degree of tilt is 17 mm/s² of false acceleration): the
+    // filter's end is the one within a few centimetres.
     const Eigen::Vector3d truth = simulation->truth.back().state.p_global_m;
-    QVERIFY2((end - truth).norm() < 0.15, (std::to_string(end.x()) + " " + std::to_string(end.y())).c_str());
+    QVERIFY((fusion.trajectory.states[r->final_sample].p_global_m - truth).norm() > 0.1);
+    QVERIFY((r->final_position_m->value - truth).norm() < 0.05);
+  }
+
+  void theDeviceFusionOfATrueAttitudeAndAccelerationIsTheTruth() {
+    // Closed case: a board whose quaternion and linear acceleration are the truth's (its frame
+    // turned by 40° about Z) integrates to the true trajectory, with no tilt or heading between.
+    const auto simulation = sim::simulate("rail-roll", 3, {{"perfect", 1}, {"round_trip", 0}});
+    QVERIFY(simulation.ok());
+    const Quaternion q_board_global(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
+    Trial trial;
+    SensorStream q, a;
+    q.kind = SensorKind::OrientationQuaternion, q.name = "quaternion", q.channel_names = {"w", "x", "y", "z"};
+    a.kind = SensorKind::LinearAcceleration, a.name = "linear-acceleration", a.channel_names = {"x", "y", "z"};
+    nav::Trajectory truth;
+    for (const auto& t : simulation->truth) {
+      const Eigen::Vector4d wxyz = toWxyz(q_board_global * t.state.q_global_imu);
+      q.time_s.push_back(t.time_s), a.time_s.push_back(t.time_s);
+      q.values.insert(q.values.end(), {wxyz[0], wxyz[1], wxyz[2], wxyz[3]});
+      const Eigen::Vector3d a_imu = t.state.q_global_imu.conjugate() * t.state.a_global_mps2;
+      a.values.insert(a.values.end(), {a_imu.x(), a_imu.y(), a_imu.z()});
+      truth.time_s.push_back(t.time_s);
+      truth.states.push_back({t.state.q_global_imu, t.state.p_global_m, t.state.v_global_mps});
+    }
+    q.raw_epoch_s = q.time_s, a.raw_epoch_s = a.time_s;
+    trial.streams = {q, a};
+    const auto start = static_cast<std::size_t>(
+        std::lower_bound(truth.time_s.begin(), truth.time_s.end(), eventTime(*simulation, "motion_start")) -
+        truth.time_s.begin());
+    const auto fusion = nav::deviceFusion(trial, truth, start);
+    QVERIFY(fusion.has_value());
+    double worst_position = 0, worst_tilt = 0, worst_heading = 0;
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      worst_position =
+          std::max(worst_position, (fusion->trajectory.states[k].p_global_m - truth.states[k].p_global_m).norm());
+      worst_tilt = std::max(worst_tilt, fusion->tilt_difference_rad[k]);
+      worst_heading = std::max(worst_heading, std::abs(fusion->heading_difference_rad[k]));
+    }
+    QVERIFY2(worst_position < 0.002, std::to_string(worst_position).c_str());  // the trapezoid at 100 Hz
+    QVERIFY(worst_tilt < 1e-6 && worst_heading < 1e-6);
   }
 
   void smootherIsNeverLessCertainThanTheFilter() {
