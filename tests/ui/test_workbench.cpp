@@ -101,7 +101,7 @@ class TestWorkbench : public QObject {
     QVERIFY2(result, qPrintable(window.document().processingError()));
     QVERIFY(result->estimate.has_value());
     const std::vector<QString> available = window.charts().availablePlots();
-    QCOMPARE(available.size(), std::size_t{7});
+    QCOMPARE(available.size(), std::size_t{7});  // the three sensors, magnets, acceleration, velocity, position
     const ui::Plot* position = window.charts().plot("position");
     QVERIFY(position != nullptr);
     QCOMPARE(position->bands.size(), std::size_t{3});
@@ -114,6 +114,50 @@ class TestWorkbench : public QObject {
     QCOMPARE(position->lines[1].y.back(), result->estimate->states.back().p_global_m.y());
     const ui::Plot* magnets = window.charts().plot("magnets");
     QVERIFY(magnets != nullptr && !magnets->markers.empty());
+  }
+
+  void aQuaternionOnlyRecordingPlotsItsQuaternionAndSaysWhyItIsNotProcessed() {
+    // A board streaming only its fusion's quaternion: nothing to integrate, everything to see.
+    QTemporaryDir dir;
+    const auto simulation = sim::simulate("rail-straight", 21, {{"fusion", 1}, {"round_trip", 0}});
+    QVERIFY(simulation.ok() && !sim::writeSimulation(*simulation, dir.path().toStdString()));
+    const QStringList quaternion = QDir(dir.path()).entryList({"*Quaternion*.csv"});
+    QCOMPARE(quaternion.size(), 1);
+    MainWindow window;
+    window.setInteractive(false);
+    QCOMPARE(window.openInputs({dir.filePath(quaternion.front())}), QString());
+    window.document().waitForProcessing();
+    QVERIFY(window.document().result() == nullptr);
+    QVERIFY2(window.document().processingError().contains("accelerometer"),
+             qPrintable(window.document().processingError()));
+    const ui::Plot* plot = window.charts().plot("quaternion");
+    QVERIFY(plot != nullptr);
+    QCOMPARE(plot->lines.size(), std::size_t{4});
+    QCOMPARE(plot->lines.front().name, QString("w"));
+    QCOMPARE(plot->lines.front().y.size(), simulation->truth.size());
+    QVERIFY(std::find(window.charts().shownPlots().begin(), window.charts().shownPlots().end(),
+                      QString("quaternion")) != window.charts().shownPlots().end());
+  }
+
+  void aFusionRecordingShowsTheBoardsSolutionBesideTheFilters() {
+    QTemporaryDir dir;
+    const auto simulation = sim::simulate("rail-straight", 22, {{"fusion", 1}, {"round_trip", 0}});
+    QVERIFY(simulation.ok() && !sim::writeSimulation(*simulation, dir.path().toStdString()));
+    MainWindow window;
+    window.setInteractive(false);
+    QCOMPARE(window.openInputs({dir.filePath("trial.json")}), QString());
+    window.document().waitForProcessing();
+    const auto result = window.document().result();
+    QVERIFY2(result && result->estimate && result->device_fusion, qPrintable(window.document().processingError()));
+    const ui::Plot* position = window.charts().plot("position");
+    const auto fusion_lines = std::count_if(position->lines.begin(), position->lines.end(),
+                                            [](const ui::PlotLine& l) { return l.name.endsWith(" fusion"); });
+    QCOMPARE(fusion_lines, 3);
+    QCOMPARE(position->bands.size(), std::size_t{3});  // the estimate's σ; the board's has none
+    const ui::Plot* attitude = window.charts().plot("attitude-difference");
+    QVERIFY(attitude != nullptr && attitude->lines.size() == 2);
+    QVERIFY(window.charts().plot("linear-acceleration") != nullptr);
+    QVERIFY(window.charts().plot("corrected-acceleration") != nullptr);
   }
 
   void aMovedBoundaryIsWhatProcessingUsesAndUndoRestoresIt() {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "imutrace/conventions.hpp"
+
 namespace imutrace::ui {
 namespace {
 
@@ -71,11 +73,67 @@ void append(std::vector<PlotLine>& to, std::vector<PlotLine> lines) {
   for (PlotLine& l : lines) to.push_back(std::move(l));
 }
 
+const QColor kFourthColor(148, 103, 189);
+
+/// How a stream other than the three raw sensors is shown: its title and the unit its values
+/// are drawn in (SI, but angles in degrees, pressure in hPa, temperature in °C).
+struct StreamView {
+  QString title, unit;
+  double scale = 1, offset = 0;
+};
+
+StreamView viewOf(const SensorStream& s) {
+  const QString name = QString::fromStdString(s.name);
+  switch (s.kind) {
+    case SensorKind::OrientationQuaternion:
+      return {"Board's orientation quaternion (fusion)", "", 1};
+    case SensorKind::EulerAngles:
+      return {"Board's Euler angles (fusion)", "°", 180 / kPi};
+    case SensorKind::LinearAcceleration:
+      return {"Board's linear acceleration (fusion, IMU frame)", "m/s²", 1};
+    case SensorKind::Gravity:
+      return {"Board's gravity (fusion, IMU frame)", "m/s²", 1};
+    case SensorKind::CorrectedAcceleration:
+      return {"Corrected acceleration (fusion, IMU frame)", "m/s²", 1};
+    case SensorKind::CorrectedAngularVelocity:
+      return {"Corrected angular velocity (fusion, IMU frame)", "rad/s", 1};
+    case SensorKind::CorrectedMagneticField:
+      return {"Corrected magnetic field (fusion, IMU frame)", "µT", 1e6};
+    case SensorKind::Pressure:
+      return {"Pressure", "hPa", 1e-2};
+    case SensorKind::Temperature:
+      return {"Temperature", "°C", 1, -273.15};
+    default:
+      return {name, QString::fromStdString(s.unit), 1};
+  }
+}
+
+/// A line per channel of any stream, in its view's unit.
+Plot streamPlot(const SensorStream& s) {
+  const StreamView view = viewOf(s);
+  Plot p{QString::fromStdString(s.name), view.title, view.unit};
+  const std::size_t channels = s.channels();
+  for (std::size_t c = 0; c < channels; ++c) {
+    const QColor color = channels == 1 ? kMagnitudeColor
+                         : c < 3       ? kAxisColors[channels == 4 && c > 0 ? c - 1 : c]
+                                       : kFourthColor;
+    PlotLine line{QString::fromStdString(s.channel_names[c]),
+                  channels == 4 && c == 0 ? kMagnitudeColor : color,
+                  Qt::SolidLine,
+                  s.time_s,
+                  {}};
+    line.y.reserve(s.size());
+    for (std::size_t k = 0; k < s.size(); ++k) line.y.push_back(view.scale * s.value(k, c) + view.offset);
+    p.lines.push_back(std::move(line));
+  }
+  return p;
+}
+
 }  // namespace
 
 const std::vector<QString>& plotIds() {
   static const std::vector<QString> ids{"accelerometer", "gyroscope", "magnetometer", "magnets",
-                                        "acceleration",  "velocity",  "position"};
+                                        "acceleration",  "velocity",  "position",     "attitude-difference"};
   return ids;
 }
 
@@ -87,6 +145,10 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
   if (accel) plots.push_back({"accelerometer", "Accelerometer (IMU frame)", "m/s²", streamLines(*accel, 1, true)});
   if (gyro) plots.push_back({"gyroscope", "Gyroscope (IMU frame)", "rad/s", streamLines(*gyro, 1, false)});
   if (mag) plots.push_back({"magnetometer", "Magnetometer (IMU frame)", "µT", streamLines(*mag, 1e6, true)});
+  // Every other stream in its own unit: the fusion's outputs, pressure, temperature, ...
+  for (const SensorStream& s : trial.streams) {
+    if (&s != accel && &s != gyro && &s != mag && s.size() > 0) plots.push_back(streamPlot(s));
+  }
   if (result == nullptr) return plots;
 
   if (mag && !result->landmarks.empty()) {
@@ -103,6 +165,9 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
 
   const nav::Trajectory* estimate = result->estimate ? &*result->estimate : nullptr;
   const nav::Trajectory& base = result->baseline;
+  const nav::Trajectory* fusion = result->device_fusion && result->device_fusion->trajectory.size() > 0
+                                      ? &result->device_fusion->trajectory
+                                      : nullptr;
   const auto add = [&](const QString& id, const QString& title, const QString& unit, auto&& of) {
     Plot p{id, title, unit};
     if (estimate)
@@ -111,6 +176,9 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
     append(p.lines, trajectoryLines(
                         base, [&](std::size_t k) { return of(base, k); }, " base",
                         estimate ? Qt::DashLine : Qt::SolidLine, estimate ? 150 : 255));
+    if (fusion)
+      append(p.lines, trajectoryLines(
+                          *fusion, [&](std::size_t k) { return of(*fusion, k); }, " fusion", Qt::DotLine, 200));
     plots.push_back(std::move(p));
   };
   add("acceleration", "Acceleration (global frame, gravity removed)", "m/s²",
@@ -123,6 +191,20 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
     addBands(plots[plots.size() - 2], *estimate, estimate->sigma_velocity_mps,
              [](const nav::NavState& s) { return s.v_global_mps; });
     addBands(plots.back(), *estimate, estimate->sigma_position_m, [](const nav::NavState& s) { return s.p_global_m; });
+  }
+  if (result->device_fusion) {
+    // The board's attitude against the estimate's (device_fusion.hpp).
+    const nav::DeviceFusion& f = *result->device_fusion;
+    Plot p{"attitude-difference",
+           "Board's attitude against the estimate's (heading relative to the motion's first second)", "°"};
+    PlotLine tilt{"tilt", kAxisColors[0], Qt::SolidLine, f.time_s, {}},
+        heading{"heading", kAxisColors[2], Qt::SolidLine, f.time_s, {}};
+    for (std::size_t k = 0; k < f.time_s.size(); ++k) {
+      tilt.y.push_back(f.tilt_difference_rad[k] * 180 / kPi);
+      heading.y.push_back(f.heading_difference_rad[k] * 180 / kPi);
+    }
+    p.lines = {std::move(tilt), std::move(heading)};
+    plots.push_back(std::move(p));
   }
   return plots;
 }

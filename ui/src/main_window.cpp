@@ -197,6 +197,14 @@ void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu("&File");
   file->addAction("&Open trial or CSV…", QKeySequence::Open, this, [this] { openWithDialog(false); });
   file->addAction("&Import MetaBase folder…", this, [this] { openWithDialog(true); });
+  file->addAction("Calibrations &folder…", this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(
+        this, "A folder of calibration files: each imported board gets its own (by MAC)",
+        TrialDocument::calibrationsFolder());
+    if (dir.isEmpty()) return;
+    TrialDocument::setCalibrationsFolder(dir);
+    statusBar()->showMessage("Calibrations of each board are taken from " + dir + " on import");
+  });
   recent_menu_ = file->addMenu("Open &recent");
   file->addAction("Process a s&tudy (folder of trials)…", this, [this] {
     const QString dir = QFileDialog::getExistingDirectory(this, "Study: a folder searched for trial.json files");

@@ -58,14 +58,20 @@ void ResultsPanel::refresh() {
     error.value -= *reference;
     html += estimateRow("Final − reference", error, 1e3, "mm", 1);
   }
-  if (result->estimate == std::nullopt) {
-    const Eigen::Vector3d& end = result->baseline.states[result->final_sample].p_global_m;
-    html += QString(
-                "<tr><td>Final position (base)</td><td align=right>%1</td><td align=right>%2</td>"
-                "<td align=right>%3</td><td>mm</td></tr>")
-                .arg(end.x() * 1e3, 0, 'f', 1)
-                .arg(end.y() * 1e3, 0, 'f', 1)
-                .arg(end.z() * 1e3, 0, 'f', 1);
+  const auto plainRow = [&](const QString& what, const Eigen::Vector3d& v) {
+    html +=
+        QString("<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td align=right>%4</td><td>mm</td></tr>")
+            .arg(what)
+            .arg(v.x() * 1e3, 0, 'f', 1)
+            .arg(v.y() * 1e3, 0, 'f', 1)
+            .arg(v.z() * 1e3, 0, 'f', 1);
+  };
+  if (result->estimate == std::nullopt)
+    plainRow("Final position (base)", result->baseline.states[result->final_sample].p_global_m);
+  if (result->device_fusion && result->device_fusion->trajectory.size() > 0) {
+    // The board gives no σ: none is shown.
+    plainRow("Final position (board's fusion, no σ)",
+             result->device_fusion->trajectory.states[result->final_sample].p_global_m);
   }
   if (result->accel_bias_mps2) html += estimateRow("Accelerometer bias", *result->accel_bias_mps2, 1e3, "mm/s²", 2);
   if (result->gyro_bias_radps) html += estimateRow("Gyroscope bias", *result->gyro_bias_radps, 180e3 / kPi, "m°/s", 1);

@@ -99,9 +99,6 @@ LineStats statsOf(const PlotLine& l, double a, double b) {
 }  // namespace
 
 SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
-  for (const QString& id : plotIds()) {
-    shown_[id] = std::find(kShownAtFirst.begin(), kShownAtFirst.end(), id) != kShownAtFirst.end();
-  }
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   toolbar_ = new QToolBar(this);
@@ -111,14 +108,6 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
     setCursorB(std::nullopt);
   });
   toolbar_->addSeparator();
-  for (const QString& id : plotIds()) {
-    QAction* a = toolbar_->addAction(id);
-    a->setObjectName("show-" + id);
-    a->setCheckable(true);
-    a->setChecked(shown_[id]);
-    a->setToolTip("Show the " + id + " chart");
-    connect(a, &QAction::toggled, this, [this, id](bool on) { setPlotShown(id, on); });
-  }
   layout->addWidget(toolbar_);
   auto* vertical = new QSplitter(Qt::Vertical, this);
   splitter_ = new QSplitter(Qt::Vertical, vertical);
@@ -169,6 +158,31 @@ const Plot* SignalCharts::plot(const QString& id) const {
   for (const Plot& p : plots())
     if (p.id == id) return &p;
   return nullptr;
+}
+
+void SignalCharts::updateToolbar() {
+  // A toggle for every plot the trial has (the streams vary: fusion outputs, pressure, ...),
+  // hidden for those it has not; a plot seen for the first time is shown when it is one of the
+  // usual four, the board's attitude, or, without an accelerometer, one of the trial's first.
+  const bool raw = plot("accelerometer") != nullptr;
+  int extra = 0;
+  for (const Plot& p : plots()) {
+    if (!shown_.contains(p.id)) {
+      const bool usual = std::find(kShownAtFirst.begin(), kShownAtFirst.end(), p.id) != kShownAtFirst.end();
+      shown_[p.id] = usual || p.id == "attitude-difference" || (!raw && extra < 3);
+    }
+    extra += std::find(plotIds().begin(), plotIds().end(), p.id) == plotIds().end() ? 1 : 0;
+    if (toolbar_->findChild<QAction*>("show-" + p.id) != nullptr) continue;
+    QAction* a = toolbar_->addAction(p.id);
+    a->setObjectName("show-" + p.id);
+    a->setCheckable(true);
+    a->setChecked(shown_[p.id]);
+    a->setToolTip("Show the chart: " + p.title);
+    connect(a, &QAction::toggled, this, [this, id = p.id](bool on) { setPlotShown(id, on); });
+  }
+  for (QAction* a : toolbar_->actions()) {
+    if (a->objectName().startsWith("show-")) a->setVisible(plot(a->objectName().mid(5)) != nullptr);
+  }
 }
 
 void SignalCharts::setPlotShown(const QString& id, bool shown) {
@@ -230,6 +244,7 @@ void SignalCharts::rebuild() {
 void SignalCharts::buildCharts() {
   for (auto& c : charts_) delete c->view;
   charts_.clear();
+  updateToolbar();
   double t_first = std::numeric_limits<double>::infinity(), t_last = -t_first;
   for (const Plot& plot : plots()) {
     for (const PlotLine& l : plot.lines) {

@@ -197,6 +197,16 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     base->GetProperty()->SetOpacity(0.5);
     ren->AddActor(base);
   }
+  // The board's own solution (a fusion recording), in orange: no σ, no colour by speed.
+  if (result.device_fusion && result.device_fusion->trajectory.size() == shown.size()) {
+    vtkNew<vtkPolyDataMapper> fusion_mapper;
+    fusion_mapper->SetInputData(polyline(result.device_fusion->trajectory, from, to, LineScalars::None));
+    vtkNew<vtkActor> fusion;
+    fusion->SetMapper(fusion_mapper);
+    fusion->GetProperty()->SetColor(0.95, 0.55, 0.1);
+    fusion->GetProperty()->SetLineWidth(2);
+    ren->AddActor(fusion);
+  }
 
   // The path: a translucent pipe of its inner diameter, or a thin rod for a rail.
   if (file.path) {

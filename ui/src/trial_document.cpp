@@ -2,6 +2,7 @@
 
 #include <QCoreApplication>
 #include <QFileInfo>
+#include <QSettings>
 #include <QThread>
 #include <QtConcurrent/QtConcurrentRun>
 
@@ -84,17 +85,32 @@ TrialDocument::Imported TrialDocument::importPaths(const QStringList& paths) {
   };
   std::vector<std::string> inputs;
   for (const QString& p : paths) inputs.push_back(p.toStdString());
-  if (inputs.size() == 1 && QFileInfo(paths.front()).suffix() == "json") {
+  // A folder that holds a trial file is that trial.
+  if (inputs.size() == 1 && QFileInfo(paths.front()).isDir() && QFileInfo::exists(paths.front() + "/trial.json"))
+    inputs.front() = (paths.front() + "/trial.json").toStdString();
+  if (inputs.size() == 1 && QFileInfo(QString::fromStdString(inputs.front())).suffix() == "json") {
     auto loaded = loadTrialFile(inputs.front());
     if (!loaded) return failed(loaded.error());
     // Checked before anything changes, so a bad file keeps the current trial.
     if (auto settings = nav::settingsForTrial(*loaded); !settings) return failed(settings.error());
     out.file = std::move(*loaded);
   }
-  auto imported = importInputs(inputs);
+  // Folders are searched down (a lab's exports sit in session folders); each board gets its
+  // calibration from the calibrations folder of the settings.
+  ImportOptions options;
+  options.calibrations_folder = calibrationsFolder().toStdString();
+  auto imported = importInputs(inputs, {}, options, {.recursive = true});
   if (!imported) return failed(imported.error());
   out.trials = std::move(*imported);
   return out;
+}
+
+QString TrialDocument::calibrationsFolder() {
+  return QSettings().value("import/calibrationsFolder").toString();
+}
+
+void TrialDocument::setCalibrationsFolder(const QString& folder) {
+  QSettings().setValue("import/calibrationsFolder", folder);
 }
 
 QString TrialDocument::adopt(Imported imported) {

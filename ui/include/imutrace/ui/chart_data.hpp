@@ -40,13 +40,16 @@ struct Plot {
   std::vector<PlotMarker> markers;
 };
 
-/// The ids of every plot the workbench offers, in display order.
+/// The ids of the plots every trial may have, in display order; a trial's other streams follow
+/// them, by their names ("quaternion", "pressure", ...).
 [[nodiscard]] const std::vector<QString>& plotIds();
 
-/// The raw streams: accelerometer, gyroscope, magnetometer (per axis and magnitude); and, with a
+/// The raw streams: accelerometer, gyroscope, magnetometer (per axis and magnitude), then every
+/// other stream in its unit (the fusion's outputs, pressure, temperature, ...); and, with a
 /// result, the magnets' passes on the magnetometer's magnitude, the global-frame acceleration,
-/// velocity and position of the estimate (both with ±σ bands) beside the base algorithm's. Plots without
-/// data are left out.
+/// velocity and position of the estimate (both with ±σ bands) beside the base algorithm's and
+/// the board's own (device fusion), and the board's attitude against the estimate's. Plots
+/// without data are left out.
 [[nodiscard]] std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result);
 
 }  // namespace imutrace::ui

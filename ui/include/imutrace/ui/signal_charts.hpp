@@ -66,6 +66,8 @@ class SignalCharts : public QWidget {
   void rebuild();
   /// New charts for the plots shown.
   void buildCharts();
+  /// A toggle for every plot the trial has.
+  void updateToolbar();
   void refreshLines(Chart& chart, int columns) const;
   void refreshAll();
   void updateReadout();

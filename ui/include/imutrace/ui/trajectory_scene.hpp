@@ -1,6 +1,7 @@
 #pragma once
 // The 3D scene of a processed trial, without any widget: the trajectory as a line coloured by
-// speed with its colour bar, the base algorithm's trajectory as a faint line, the path as a
+// speed with its colour bar, the base algorithm's trajectory as a faint line (and the board's own
+// solution in orange, for a fusion recording), the path as a
 // translucent pipe of its inner diameter (a thin rod for a rail), the magnets, start, exit and
 // end markers, metre axes, and a box glyph of the IMU at the time cursor. Shown by the 3D view of the workbench and
 // rendered offscreen for exports and tests.

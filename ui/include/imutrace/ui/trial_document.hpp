@@ -46,6 +46,10 @@ class TrialDocument : public QObject {
   /// Imports what `paths` name (core's importInputs; a trial file brings its phases, settings,
   /// path and landmarks). On failure returns "FILE:LINE: what" and keeps the current trial.
   QString open(const QStringList& paths);
+  /// The folder of calibration files each imported board's calibration is found in (settings;
+  /// empty: none).
+  [[nodiscard]] static QString calibrationsFolder();
+  static void setCalibrationsFolder(const QString& folder);
   /// The same in a background thread: opened() tells the outcome. A newer open, or
   /// cancelOpen(), drops a running import's result (the import itself runs to its end).
   void openInBackground(const QStringList& paths);
