@@ -107,6 +107,16 @@ int main(int argc, char** argv) {
       {"Exp 3, rail spin A-B-A", "rail-spin", {}, nullptr},
       {"pipe, 19 magnets", "pipe", {{"magnet_count", 19}}, nullptr},
       {"pipe, no magnets", "pipe", {}, nullptr},
+      // Software stamps (symmetric noise σ 2 ms, one sample a packet) and 2 % of the packets lost.
+      {"pipe, 19 magnets, lossy, symmetric stamps",
+       "pipe",
+       {{"magnet_count", 19},
+        {"packet_samples", 1},
+        {"latency_min_ms", 0},
+        {"latency_max_ms", 0},
+        {"timestamp_noise_ms", 2},
+        {"lost_fraction", 0.02}},
+       nullptr},
   };
   std::printf("Final-position error, m, per axis X Y Z: mean (standard deviation) over %u seeds.\n", seeds);
   std::printf("Thesis Table 7.2 (10 runs; its w/ KF columns repeat Table 6.2, treat as indicative) beside it.\n\n");
