@@ -20,6 +20,7 @@ add_library(imutrace_core STATIC
   src/nav/error_state.cpp
   src/nav/filter.cpp
   src/nav/filter_settings.cpp
+  src/nav/initial_state.cpp
   src/nav/magnet_peaks.cpp
   src/nav/measurements.cpp
   src/nav/process.cpp

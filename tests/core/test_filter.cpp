@@ -16,7 +16,7 @@ using namespace imutrace;
 namespace {
 
 struct Processed {
-  test::CalibratedRun run;
+  test::SimulatedRun run;
   nav::ProcessResult result;
 };
 
@@ -270,6 +270,28 @@ class TestFilter : public QObject {
     r = nav::processTrial(run->trial, file, nav::FilterSettings{});
     QVERIFY(!r.ok());
     QVERIFY2(r.error().message.find("no prior static phase") != std::string::npos, r.error().message.c_str());
+  }
+
+  void aDivergedRunFailsNamingItsTimeAndCause() {
+    // One accelerometer sample of 1e300 m/s² in the motion (a corrupt row): the covariance
+    // overflows; the run fails there rather than give an estimate of NaN.
+    auto run = test::calibratedRun("rail-straight", 2, {{"round_trip", 0}}, "imutrace-test-filter-diverges");
+    QVERIFY(run.ok());
+    const nav::ProcessResult good = *nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    SensorStream& accel = *std::find_if(run->trial.streams.begin(), run->trial.streams.end(),
+                                        [](const SensorStream& s) { return s.kind == SensorKind::Accelerometer; });
+    const std::size_t k = good.motion_start_sample + 150;
+    accel.values[3 * k] = 1e300;
+    run->file.phases = good.phases;  // as the user would set them: detection sees no rest in this
+    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    QVERIFY(!r.ok());
+    const std::string& message = r.error().message;
+    qInfo("%s", message.c_str());
+    QVERIFY2(message.find("the filter diverged at ") != std::string::npos, message.c_str());
+    QVERIFY2(message.find("not finite") != std::string::npos, message.c_str());
+    // At the first stretch after the corrupt sample (stretches are at most 0.1 s).
+    const double at = std::stod(message.substr(message.find("diverged at ") + 12));
+    QVERIFY(at > accel.time_s[k] && at <= accel.time_s[k] + 0.11);
   }
 
   void settingsAreCheckedByName() {

@@ -18,6 +18,7 @@ FilterState someState() {
   x.accel_bias_mps2 = {0.02, -0.01, 0.03};
   x.gyro_bias_radps = {0.001, 0.002, -0.003};
   x.gyro_scale = {0.001, -0.002, 0.0005};
+  x.gravity_mps2 = 9.79;
   return x;
 }
 
@@ -55,10 +56,34 @@ class TestMeasurements : public QObject {
     QVERIFY(jacobianError([](const FilterState& s) { return zeroRate(s, Eigen::Vector3d::Zero(), 0.01); }, x) < 1e-7);
     QVERIFY(jacobianError([&](const FilterState& s) { return alongPath(s, d, 0.013, 1.0, 0.01); }, x) < 1e-7);
     QVERIFY(jacobianError([&](const FilterState& s) { return onAxis(s, d, 0.01); }, x) < 1e-7);
+    QVERIFY(jacobianError([](const FilterState& s) { return gravityMagnitude(s, 9.8, 0.01); }, x) < 1e-7);
+    QVERIFY(jacobianError([&](const FilterState& s) { return *magnetPass(s, d, 0.013, 1.0, 0.01, 0.03); }, x) < 1e-7);
     // The wall: only near or beyond the radius (the state is 0.3 m off the axis, σ 1 cm).
     const ErrorCovariance P = 1e-4 * ErrorCovariance::Identity();
     QVERIFY(pipeWall(x, P, d, 1.0) == std::nullopt);
     QVERIFY(jacobianError([&](const FilterState& s) { return *pipeWall(s, P, d, 0.01); }, x) < 1e-7);
+  }
+
+  void theWallHoldsAnEstimateFarOutside() {
+    // The inverse Mills ratio: the two evaluations agree where they meet, and far out it is
+    // a + 1/a − 2/a³ + … (a = −α), where φ and Φ have underflowed.
+    const double below = inverseMillsRatio(-5.0 - 1e-9), above = inverseMillsRatio(-5.0 + 1e-9);
+    QVERIFY(std::abs(below - above) < 1e-9 * above);
+    QVERIFY(std::abs(inverseMillsRatio(0.0) - 2 * 0.3989422804014327) < 1e-15);
+    for (const double a : {8.0, 40.0, 1e3}) {
+      QVERIFY(std::abs(inverseMillsRatio(-a) - (a + 1 / a - 2 / std::pow(a, 3))) < 11 / std::pow(a, 5));
+    }
+    // An estimate 40 σ outside a 1 cm wall: finite, and it ends just inside the wall.
+    FilterState x = someState();
+    const Eigen::Vector3d d = Eigen::Vector3d::UnitX();
+    x.nav.p_global_m = {0.5, 0.05, 0.0};
+    const ErrorCovariance P = 1e-6 * ErrorCovariance::Identity();  // σ 1 mm
+    const auto o = pipeWall(x, P, d, 0.01);
+    QVERIFY(o.has_value());
+    QVERIFY(std::isfinite(o->measured[0]) && std::isfinite(o->sigma[0]) && o->sigma[0] > 0);
+    const double gain = 1e-6 / (1e-6 + o->sigma[0] * o->sigma[0]);
+    const double r_after = 0.05 + gain * (o->measured[0] - 0.05);
+    QVERIFY2(r_after < 0.01 && r_after > 0.01 - 1e-3 / 40 * 2, qPrintable(QString::number(r_after, 'g', 10)));
   }
 
   void onAxisMeasuresTheTwoComponentsAcross() {
@@ -71,32 +96,77 @@ class TestMeasurements : public QObject {
     QVERIFY((o.H.block<2, 3>(0, kPos).col(0).norm() < 1e-15));  // nothing along the path
   }
 
+  void magnetPassWidensWithTheMotionAcrossThePath() {
+    // Passing beside a magnet's line at offset r, a crossing velocity v⊥ shifts the field's
+    // peak along the path by up to r·|v⊥|/|v∥|: σ² = σ₀² + (r·|v⊥|/|v∥|)².
+    FilterState x = someState();
+    const Eigen::Vector3d d = Eigen::Vector3d::UnitY();
+    x.nav.v_global_mps = {0.3, 2.0, -0.4};
+    const auto o = magnetPass(x, d, 0.0, 1.0, 0.004, 0.03);
+    QVERIFY(o.has_value());
+    QCOMPARE(o->sigma[0], std::hypot(0.004, 0.03 * 0.5 / 2.0));
+    QCOMPARE(o->predicted[0], x.nav.p_global_m.y());
+    x.nav.v_global_mps = {1.5, -1.0, 0.8};  // more across than along: the peak says nothing of s
+    QVERIFY(!magnetPass(x, d, 0.0, 1.0, 0.004, 0.03).has_value());
+  }
+
   void transitionMatchesTheStrapdownStep() {
-    // δx' ≈ Φ δx: propagate x ⊕ δx and x through the same samples and compare x' ⊕ Φ δx.
+    // δx' ≈ Φ δx: propagate x ⊕ δx and x through the same samples and compare x' ⊕ Φ δx, block
+    // by block relative to the block's size, so that no block can be zero (or wrong) and pass.
     const FilterState x = someState();
     const InertialSample a{0.0, {0.3, -0.2, 9.9}, {1.5, -0.4, 2.0}}, b{0.01, {0.8, 0.1, 9.5}, {1.7, -0.2, 1.6}};
-    const Eigen::Vector3d g = gravity_global_mps2(9.81);
     const auto step = [&](const FilterState& s) {
       FilterState out = s;
-      out.nav = propagate(s.nav, intervalMotion(a, b, s.accel_bias_mps2, s.gyro_bias_radps, s.gyro_scale), g);
+      out.nav = propagate(s.nav, intervalMotion(a, b, s.accel_bias_mps2, s.gyro_bias_radps, s.gyro_scale),
+                          gravity_global_mps2(s.gravity_mps2));
       return out;
     };
     const ErrorCovariance F =
         Transition(x.nav.q_global_imu, intervalMotion(a, b, x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale))
             .dense();
     const FilterState next = step(x);
-    double worst = 0;
+    ErrorCovariance numeric;
     for (int i = 0; i < kErrorStates; ++i) {
       const double size = 1e-6;
-      const ErrorVector numeric =
+      numeric.col(i) =
           (difference(step(inject(x, unit(i, size))), next) - difference(step(inject(x, unit(i, -size))), next)) /
           (2 * size);
-      worst = std::max(worst, (numeric - F.col(i)).cwiseAbs().maxCoeff());
     }
-    qInfo("transition: largest difference to finite differences %.2g", worst);
-    // First order in h: the neglected terms are O(h²)·rate (e.g. the bias's effect through the
-    // interval's own turning).
-    QVERIFY(worst < 2e-4);
+    constexpr int kBlockStart[] = {kPos, kVel, kAtt, kAccelBias, kGyroBias, kGyroScale, kGravity, kErrorStates};
+    double worst = 0;
+    int nonzero_blocks = 0;
+    for (int r = 0; r < 7; ++r) {
+      for (int c = 0; c < 7; ++c) {
+        const int rows = kBlockStart[r + 1] - kBlockStart[r], cols = kBlockStart[c + 1] - kBlockStart[c];
+        const auto f = F.block(kBlockStart[r], kBlockStart[c], rows, cols);
+        const auto n = numeric.block(kBlockStart[r], kBlockStart[c], rows, cols);
+        const double size = std::max(f.cwiseAbs().maxCoeff(), n.cwiseAbs().maxCoeff());
+        if (size < 1e-12) continue;
+        ++nonzero_blocks;
+        worst = std::max(worst, (f - n).cwiseAbs().maxCoeff() / size);
+      }
+    }
+    qInfo("transition: %d non-zero blocks, largest difference to finite differences %.2g of the block", nonzero_blocks,
+          worst);
+    // p from everything; v from all but p; θ from θ, b_g and s_g; the biases, scales and gravity
+    // from themselves.
+    QCOMPARE(nonzero_blocks, 7 + 6 + 3 + 4);
+    // First order in h: the neglected terms are O(h·rate) of each block (2.5 rad/s over 10 ms).
+    QVERIFY(worst < 0.05);
+  }
+
+  void composedTransitionsEqualTheDenseProduct() {
+    const FilterState x = someState();
+    const InertialSample a{0.0, {0.3, -0.2, 9.9}, {1.5, -0.4, 2.0}}, b{0.01, {0.8, 0.1, 9.5}, {1.7, -0.2, 1.6}},
+        c{0.025, {-0.4, 0.6, 9.1}, {1.1, 0.3, 1.9}};
+    const IntervalMotion ab = intervalMotion(a, b, x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale);
+    const Transition first(x.nav.q_global_imu, ab);
+    const Quaternion q_b = x.nav.q_global_imu * ab.q_start_end;
+    const Transition second(q_b, intervalMotion(b, c, x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale));
+    const Transition both = first.then(second);
+    QCOMPARE(both.duration_s(), 0.025);
+    const ErrorCovariance product = second.dense() * first.dense();
+    QVERIFY((both.dense() - product).cwiseAbs().maxCoeff() < 1e-13 * product.cwiseAbs().maxCoeff());
   }
 
   void blockPropagationEqualsTheDenseProduct() {

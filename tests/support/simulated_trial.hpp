@@ -3,6 +3,7 @@
 // file (so the rounding, the stamps and the clock model are all in the way).
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "imutrace/calib/calibration.hpp"
@@ -28,13 +29,16 @@ inline Expected<Trial> throughExport(const sim::Simulation& simulation, const st
 namespace imutrace::test {
 
 /// A simulated trial as a lab records it: the device (its fixed errors drawn from `seed`) is
-/// first calibrated from a simulated calibration recording, then records the trial, which is
-/// exported, read back through its trial file and calibrated.
-struct CalibratedRun {
+/// first calibrated from a simulated calibration recording (unless Device::Uncalibrated: a user
+/// who has not calibrated yet), then records the trial, which is exported, read back through its
+/// trial file and calibrated.
+struct SimulatedRun {
   sim::Simulation truth;
   TrialFile file;
   Trial trial;
 };
+
+enum class Device { Calibrated, Uncalibrated };
 
 /// The calibration of the simulated device `seed` from its own simulated calibration recording.
 inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string& name) {
@@ -49,12 +53,15 @@ inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string&
   return calibrate(*calibration_trial, options);
 }
 
-inline Expected<CalibratedRun> calibratedRun(const std::string& scenario, unsigned seed, sim::Parameters overrides,
-                                             const std::string& name) {
+inline Expected<SimulatedRun> simulatedRun(const std::string& scenario, unsigned seed, sim::Parameters overrides,
+                                           const std::string& name, Device device = Device::Calibrated) {
   overrides["sensor_seed"] = seed;
-  const auto calibration = deviceCalibration(seed, name);
-  if (!calibration) return calibration.error();
-
+  std::optional<Calibration> calibration;
+  if (device == Device::Calibrated) {
+    auto fitted = deviceCalibration(seed, name);
+    if (!fitted) return fitted.error();
+    calibration = std::move(*fitted);
+  }
   auto simulation = sim::simulate(scenario, seed, overrides);
   if (!simulation) return simulation.error();
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
@@ -65,8 +72,16 @@ inline Expected<CalibratedRun> calibratedRun(const std::string& scenario, unsign
   auto trial = importTrial(*file);
   std::filesystem::remove_all(dir);
   if (!trial) return trial.error();
-  applyCalibration(*calibration, *trial);
-  return CalibratedRun{std::move(*simulation), std::move(*file), std::move(*trial)};
+  if (calibration) {
+    applyCalibration(*calibration, *trial);
+    trial->calibration = "simulated calibration recording of device " + std::to_string(seed);
+  }
+  return SimulatedRun{std::move(*simulation), std::move(*file), std::move(*trial)};
+}
+
+inline Expected<SimulatedRun> calibratedRun(const std::string& scenario, unsigned seed, sim::Parameters overrides,
+                                            const std::string& name) {
+  return simulatedRun(scenario, seed, std::move(overrides), name, Device::Calibrated);
 }
 
 }  // namespace imutrace::test

@@ -30,8 +30,10 @@ Transition::Transition(const Quaternion& q, const IntervalMotion& m) : Transitio
   b_[kRowPos][1] = -(h_ * h_ / 6) * (R + 2 * R_global_mid);
   b_[kRowVel][1] = -(h_ / 6) * (R + 4 * R_global_mid + R * R_end);
   // A rate error δω = −δb_g + diag(ω̄) δs_g turns the attitude by h δω and, within the interval,
-  // the specific force: (h²/2) R[f̄]× per rad/s in velocity.
+  // the specific force: (h²/2) R[f̄]× per rad/s in velocity, (h³/6) R[f̄]× in position.
   const Eigen::Matrix3d force_turn = (0.5 * h_ * h_) * R * skew(m.mean_force_imu_mps2);
+  b_[kRowPos][2] = (h_ / 3) * force_turn;
+  b_[kRowPos][3] = -b_[kRowPos][2] * m.mean_rate_imu_radps.asDiagonal();
   b_[kRowVel][2] = force_turn;
   b_[kRowVel][3] = -force_turn * m.mean_rate_imu_radps.asDiagonal();
   b_[kRowAtt][2] = -h_ * Eigen::Matrix3d::Identity();
@@ -67,6 +69,8 @@ void Transition::propagateCovariance(ErrorCovariance& P, const ProcessNoise& n) 
     M.middleRows<3>(kPos) += b_[kRowPos][c] * P.middleRows<3>(kColumns[c]);
     M.middleRows<3>(kVel) += b_[kRowVel][c] * P.middleRows<3>(kColumns[c]);
   }
+  M.row(kPos + 2) -= (0.5 * h_ * h_) * P.row(kGravity);
+  M.row(kVel + 2) -= h_ * P.row(kGravity);
   M.middleRows<3>(kAtt) = b_[kRowAtt][0] * P.middleRows<3>(kAtt);
   for (int c = 2; c < 4; ++c) M.middleRows<3>(kAtt) += b_[kRowAtt][c] * P.middleRows<3>(kColumns[c]);
   // Columns: P = M Φᵀ.
@@ -76,6 +80,8 @@ void Transition::propagateCovariance(ErrorCovariance& P, const ProcessNoise& n) 
     P.middleCols<3>(kPos) += M.middleCols<3>(kColumns[c]) * b_[kRowPos][c].transpose();
     P.middleCols<3>(kVel) += M.middleCols<3>(kColumns[c]) * b_[kRowVel][c].transpose();
   }
+  P.col(kPos + 2) -= (0.5 * h_ * h_) * M.col(kGravity);
+  P.col(kVel + 2) -= h_ * M.col(kGravity);
   P.middleCols<3>(kAtt) = M.middleCols<3>(kAtt) * b_[kRowAtt][0].transpose();
   for (int c = 2; c < 4; ++c) P.middleCols<3>(kAtt) += M.middleCols<3>(kColumns[c]) * b_[kRowAtt][c].transpose();
   // Q: white specific-force noise integrated twice (Van Loan), rate noise once, bias walks.
@@ -103,6 +109,7 @@ void Transition::backPropagateInformation(ErrorCovariance& L) const {
         b_[kRowPos][c].transpose() * L.middleRows<3>(kPos) + b_[kRowVel][c].transpose() * L.middleRows<3>(kVel);
   }
   for (int c = 2; c < 4; ++c) M.middleRows<3>(kColumns[c]) += b_[kRowAtt][c].transpose() * L.middleRows<3>(kAtt);
+  M.row(kGravity) -= (0.5 * h_ * h_) * L.row(kPos + 2) + h_ * L.row(kVel + 2);
   // Columns: Λ = M Φ.
   L = M;
   L.middleCols<3>(kVel) += h_ * M.middleCols<3>(kPos);
@@ -111,6 +118,7 @@ void Transition::backPropagateInformation(ErrorCovariance& L) const {
     L.middleCols<3>(kColumns[c]) += M.middleCols<3>(kPos) * b_[kRowPos][c] + M.middleCols<3>(kVel) * b_[kRowVel][c];
   }
   for (int c = 2; c < 4; ++c) L.middleCols<3>(kColumns[c]) += M.middleCols<3>(kAtt) * b_[kRowAtt][c];
+  L.col(kGravity) -= (0.5 * h_ * h_) * M.col(kPos + 2) + h_ * M.col(kVel + 2);
   L = 0.5 * (L + L.transpose()).eval();
 }
 
@@ -123,6 +131,7 @@ ErrorVector Transition::transposeTimes(const ErrorVector& l) const {
         b_[kRowPos][c].transpose() * l.segment<3>(kPos) + b_[kRowVel][c].transpose() * l.segment<3>(kVel);
   }
   for (int c = 2; c < 4; ++c) out.segment<3>(kColumns[c]) += b_[kRowAtt][c].transpose() * l.segment<3>(kAtt);
+  out[kGravity] -= 0.5 * h_ * h_ * l[kPos + 2] + h_ * l[kVel + 2];
   return out;
 }
 
@@ -134,6 +143,8 @@ ErrorCovariance Transition::dense() const {
     F.block<3, 3>(kVel, kColumns[c]) = b_[kRowVel][c];
     F.block<3, 3>(kAtt, kColumns[c]) = b_[kRowAtt][c];
   }
+  F(kPos + 2, kGravity) = -0.5 * h_ * h_;
+  F(kVel + 2, kGravity) = -h_;
   return F;
 }
 
@@ -145,6 +156,7 @@ FilterState inject(const FilterState& x, const ErrorVector& dx) {
   out.accel_bias_mps2 += dx.segment<3>(kAccelBias);
   out.gyro_bias_radps += dx.segment<3>(kGyroBias);
   out.gyro_scale += dx.segment<3>(kGyroScale);
+  out.gravity_mps2 += dx[kGravity];
   return out;
 }
 
@@ -157,6 +169,7 @@ ErrorVector difference(const FilterState& x, const FilterState& y) {
   dx.segment<3>(kAccelBias) = x.accel_bias_mps2 - y.accel_bias_mps2;
   dx.segment<3>(kGyroBias) = x.gyro_bias_radps - y.gyro_bias_radps;
   dx.segment<3>(kGyroScale) = x.gyro_scale - y.gyro_scale;
+  dx[kGravity] = x.gravity_mps2 - y.gravity_mps2;
   return dx;
 }
 

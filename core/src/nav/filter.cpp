@@ -2,6 +2,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <cmath>
 
 namespace imutrace::nav {
 namespace {
@@ -37,6 +38,28 @@ struct Epoch {
   Transition to_next;                                                     ///< the stretch to the next epoch
   std::size_t first_update = 0, updates = 0;                              ///< its records
 };
+
+const char* blockName(int i) {
+  static constexpr const char* kNames[] = {"position",       "velocity",        "attitude", "accelerometer bias",
+                                           "gyroscope bias", "gyroscope scale", "gravity"};
+  return kNames[i < kGravity ? i / 3 : 6];
+}
+
+/// The smoothed state of an epoch and its position covariance: finite, and the variance not
+/// below zero by more than the single precision the smoother reads P⁻ in can explain.
+std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::Matrix3d& position_covariance,
+                                             const Eigen::Matrix3d& predicted_position_covariance) {
+  if (!x.nav.p_global_m.allFinite() || !x.nav.v_global_mps.allFinite() || !x.nav.q_global_imu.coeffs().allFinite()) {
+    return "the smoothed state is not finite";
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!std::isfinite(position_covariance(i, i)) ||
+        position_covariance(i, i) < -1e-5 * predicted_position_covariance(i, i)) {
+      return "the smoothed variance of the position is negative (the forward run's covariance is inconsistent)";
+    }
+  }
+  return std::nullopt;
+}
 
 class ForwardPass {
  public:
@@ -79,6 +102,10 @@ class ForwardPass {
       Update update(x_, P_, records_, k, [this, k] { ensureCovariance(k); });
       if (p_.observer) p_.observer(k, update);
       if (epochs_.back().sample == k) {
+        if (auto cause = unhealthy(x_, P_)) {
+          diverged_ = Divergence{k, *cause};
+          return;
+        }
         Epoch& e = epochs_.back();
         e.updated = x_;
         e.updates = records_.size() - e.first_update;
@@ -93,11 +120,12 @@ class ForwardPass {
       const IntervalMotion motion =
           intervalMotion(s[k], s[k + 1], x_.accel_bias_mps2, x_.gyro_bias_radps, x_.gyro_scale);
       pending_ = pending_.then(Transition(x_.nav.q_global_imu, motion));
-      x_.nav = propagate(x_.nav, motion, p_.gravity_global_mps2);
+      x_.nav = propagate(x_.nav, motion, gravity_global_mps2(x_.gravity_mps2));
     }
   }
 
   bool cancelled() const { return cancelled_; }
+  const std::optional<Divergence>& diverged() const { return diverged_; }
   const std::vector<Epoch>& epochs() const { return epochs_; }
   /// The nominal state of every sample, before its updates; taken, to become the result in place.
   std::vector<FilterState> takeNominal() { return std::move(nominal_); }
@@ -125,6 +153,7 @@ class ForwardPass {
   ProcessNoise pending_noise_;
   std::vector<Epoch> epochs_;
   bool cancelled_ = false;
+  std::optional<Divergence> diverged_;
   std::vector<FilterState> nominal_;  ///< before the updates of each sample
   std::vector<UpdateRecord> records_;
   std::vector<ErrorCovariance> filtered_full_;
@@ -151,6 +180,19 @@ void filteredResult(ForwardPass& f, FilterResult& r) {
 }
 
 }  // namespace
+
+std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P) {
+  if (!x.nav.p_global_m.allFinite() || !x.nav.v_global_mps.allFinite() || !x.nav.q_global_imu.coeffs().allFinite() ||
+      !x.accel_bias_mps2.allFinite() || !x.gyro_bias_radps.allFinite() || !x.gyro_scale.allFinite() ||
+      !std::isfinite(x.gravity_mps2)) {
+    return "the state is not finite";
+  }
+  for (int i = 0; i < kErrorStates; ++i) {
+    if (!std::isfinite(P(i, i))) return std::string("the variance of the ") + blockName(i) + " is not finite";
+    if (P(i, i) < 0) return std::string("the variance of the ") + blockName(i) + " is negative";
+  }
+  return std::nullopt;
+}
 
 Eigen::Matrix3d Update::innovationCovariance(const Observation& o) const {
   ensure_();
@@ -204,9 +246,10 @@ FilterResult runFilter(const FilterProblem& problem) {
   result.full_covariance.resize(problem.full_covariance_at.size());
   ForwardPass forward(problem);
   forward.run();
-  if (forward.cancelled()) {
+  if (forward.cancelled() || forward.diverged()) {
     FilterResult stopped;
-    stopped.cancelled = true;
+    stopped.cancelled = forward.cancelled();
+    stopped.diverged = forward.diverged();
     return stopped;
   }
   const auto& epochs = forward.epochs();
@@ -258,6 +301,11 @@ FilterResult runFilter(const FilterProblem& problem) {
     const Eigen::Matrix<double, 3, kErrorStates> Pp = Pk.middleRows<3>(kPos);
     const Eigen::Matrix3d position_covariance =
         Pp.middleCols<3>(kPos) - Pp.lazyProduct(Lambda).lazyProduct(Pp.transpose());
+    if (auto cause = smoothedUnhealthy(smoothed, position_covariance, Pp.middleCols<3>(kPos))) {
+      FilterResult stopped;
+      stopped.diverged = Divergence{epoch.sample, *cause};
+      return stopped;
+    }
     for (std::size_t i = 0; i < problem.full_covariance_at.size(); ++i) {
       if (problem.full_covariance_at[i] == epoch.sample) result.full_covariance[i] = Pk - Pk * Lambda * Pk;
     }

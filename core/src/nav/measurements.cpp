@@ -26,6 +26,16 @@ Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate, dou
   return o;
 }
 
+Observation gravityMagnitude(const FilterState& x, double gravity, double sigma) {
+  Observation o;
+  o.rows = 1;
+  o.H(0, kGravity) = 1;
+  o.predicted[0] = x.gravity_mps2;
+  o.measured[0] = gravity;
+  o.sigma[0] = sigma;
+  return o;
+}
+
 Observation alongPath(const FilterState& x, const Eigen::Vector3d& d, double dt, double distance, double sigma) {
   Observation o;
   o.rows = 1;
@@ -34,6 +44,16 @@ Observation alongPath(const FilterState& x, const Eigen::Vector3d& d, double dt,
   o.predicted[0] = d.dot(x.nav.p_global_m + dt * x.nav.v_global_mps);
   o.measured[0] = distance;
   o.sigma[0] = sigma;
+  return o;
+}
+
+std::optional<Observation> magnetPass(const FilterState& x, const Eigen::Vector3d& d, double dt, double distance,
+                                      double sigma, double offset_sigma) {
+  const Eigen::Vector3d& v = x.nav.v_global_mps;
+  const double along = d.dot(v), across = (v - d * along).norm();
+  if (!(std::abs(along) > across)) return std::nullopt;
+  Observation o = alongPath(x, d, dt, distance, sigma);
+  o.sigma[0] = std::hypot(sigma, offset_sigma * across / std::abs(along));
   return o;
 }
 
@@ -50,6 +70,17 @@ Observation onAxis(const FilterState& x, const Eigen::Vector3d& d, double sigma)
   return o;
 }
 
+double inverseMillsRatio(double alpha) {
+  constexpr double kSqrt2 = 1.4142135623730951, kSqrt2Pi = 2.5066282746310002;
+  if (alpha > -5) return std::exp(-0.5 * alpha * alpha) / kSqrt2Pi / (0.5 * std::erfc(-alpha / kSqrt2));
+  // Far in the tail Φ(α) and φ(α) underflow together: Laplace's continued fraction of the Mills
+  // ratio Φ(α)/φ(α) = 1/(a + 1/(a + 2/(a + 3/(a + …)))), a = −α, converges fast for a ≥ 5.
+  const double a = -alpha;
+  double t = a;
+  for (int k = 40; k >= 1; --k) t = a + k / t;
+  return t;
+}
+
 std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance& P, const Eigen::Vector3d& d,
                                     double radius) {
   const Eigen::Vector3d& p = x.nav.p_global_m;
@@ -61,10 +92,8 @@ std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance&
   const double sigma = std::sqrt(variance);
   const double alpha = (radius - r) / sigma;  // the wall, in σ beyond the estimate
   if (!(sigma > 0) || alpha > 3) return std::nullopt;
-  // Moments of N(r, σ²) truncated to (−∞, radius]; the inverse Mills ratio by erfc, stable far out.
-  constexpr double kSqrt2 = 1.4142135623730951, kSqrt2Pi = 2.5066282746310002;
-  const double cdf = 0.5 * std::erfc(-alpha / kSqrt2);
-  const double ratio = cdf > 1e-300 ? std::exp(-0.5 * alpha * alpha) / kSqrt2Pi / cdf : -alpha;
+  // Moments of N(r, σ²) truncated to (−∞, radius]: λ = φ(α)/Φ(α), the inverse Mills ratio.
+  const double ratio = inverseMillsRatio(alpha);
   const double mean = r - sigma * ratio;
   const double truncated = variance * std::max(1e-6, 1 - alpha * ratio - ratio * ratio);
   // The scalar measurement of r that turns N(r, variance) into N(mean, truncated).

@@ -8,6 +8,7 @@
 #include "../statistics.hpp"
 #include "imutrace/io/noise_file.hpp"
 #include "imutrace/nav/filter.hpp"
+#include "imutrace/nav/initial_state.hpp"
 #include "imutrace/nav/measurements.hpp"
 
 namespace imutrace::nav {
@@ -70,7 +71,8 @@ struct MeasurementPlan {
   /// How well the magnetometer's times are placed against the accelerometer's, as their clock
   /// models measured it (besides the setting's allowance for what the epochs cannot show).
   double stream_alignment_sigma_s = 0;
-  double axis_limit_m = 0;  ///< the pipe's inner radius or the rail's tolerance
+  double axis_limit_m = 0;                          ///< the pipe's inner radius or the rail's tolerance
+  double gravity_mps2 = 0, gravity_sigma_mps2 = 0;  ///< what is known of the local gravity
 };
 
 class TrialObserver {
@@ -80,6 +82,7 @@ class TrialObserver {
       : s_(samples), file_(file), settings_(settings), plan_(plan), fixes_(fixes), exit_time_s_(exit_time_s) {}
 
   void operator()(std::size_t k, Update& u) {
+    if (k == 0) u.apply(gravityMagnitude(u.state(), plan_.gravity_mps2, plan_.gravity_sigma_mps2));
     stillUpdates(k, u);
     if (plan_.in_pipe && plan_.in_pipe->contains(k)) wallUpdate(k, u);
     for (; next_magnet_ < plan_.magnet_at.size() && plan_.magnet_at[next_magnet_].first == k; ++next_magnet_) {
@@ -130,22 +133,28 @@ class TrialObserver {
     const Eigen::Vector3d& d = file_.path->direction_global;
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
-    const double predicted = d.dot(x.nav.p_global_m + dt * x.nav.v_global_mps);
     const double timing_s = std::hypot(fix.peak.timing_sigma_s,
                                        std::hypot(settings_.magnet_timing_sigma_s, plan_.stream_alignment_sigma_s));
-    fix.sigma_m = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
+    const double sigma = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
+    const auto pass = [&](double distance) { return magnetPass(x, d, dt, distance, sigma, settings_.magnet_offset_m); };
+    const std::optional<Observation> probe = pass(0.0);
+    if (!probe) {
+      fix.reason = "moving across the path faster than along it";
+      return;
+    }
+    const double predicted = probe->predicted[0];
+    fix.sigma_m = probe->sigma[0];
     if (plan_.assigned[index]) {
       fix.distance_m = plan_.assigned[index];
     } else {
-      const Observation probe = alongPath(x, d, dt, predicted, fix.sigma_m);
-      const Association a = associate(plan_.landmarks, predicted, std::sqrt(u.innovationCovariance(probe)(0, 0)),
+      const Association a = associate(plan_.landmarks, predicted, std::sqrt(u.innovationCovariance(*probe)(0, 0)),
                                       settings_.magnet_gate_sigmas);
       fix.distance_m = a.distance_m;
       fix.reason = a.reason;
     }
     if (!fix.distance_m) return;
     fix.innovation_m = *fix.distance_m - predicted;
-    u.apply(alongPath(x, d, dt, *fix.distance_m, fix.sigma_m));
+    u.apply(*pass(*fix.distance_m));
     fix.used = true;
   }
 
@@ -171,7 +180,7 @@ class TrialObserver {
   double next_wall_s_ = -INFINITY;
 };
 
-Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const FilterResult& r, double gravity) {
+Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const FilterResult& r) {
   Trajectory t;
   const std::size_t n = samples.size();
   t.time_s.resize(n);
@@ -179,12 +188,12 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
   t.accel_global_mps2.resize(n);
   t.sigma_position_m.resize(n);
   t.sigma_velocity_mps.resize(n);
-  const Eigen::Vector3d g = gravity_global_mps2(gravity);
   for (std::size_t k = 0; k < n; ++k) {
     const FilterState& x = r.states[k];
     t.time_s[k] = samples[k].time_s;
     t.states[k] = x.nav;
-    t.accel_global_mps2[k] = x.nav.q_global_imu * (samples[k].specific_force_imu_mps2 - x.accel_bias_mps2) + g;
+    t.accel_global_mps2[k] = x.nav.q_global_imu * (samples[k].specific_force_imu_mps2 - x.accel_bias_mps2) +
+                             gravity_global_mps2(x.gravity_mps2);
     t.sigma_position_m[k] = r.position_covariance[k].diagonal().cwiseMax(0.0).cwiseSqrt();
     t.sigma_velocity_mps[k] = r.velocity_variance[k].cwiseMax(0.0).cwiseSqrt();
   }
@@ -310,13 +319,6 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     }
     result.gravity_mps2 = sum / static_cast<double>(count);
   }
-  if (std::abs(result.gravity_mps2 / kStandardGravity_mps2 - 1) > 0.005 && trial.calibration.empty()) {
-    std::ostringstream warning;
-    warning << "the static phases read " << result.gravity_mps2
-            << " m/s² of gravity and no calibration is applied: calibrate the sensors (imutrace-cli calibrate), "
-               "or the trajectory carries their errors";
-    result.notes.push_back(warning.str());
-  }
   if (trial.usesCorrectedStreams()) {
     result.notes.push_back(
         "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
@@ -422,24 +424,32 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     if (auto still = stillSamples(samples, *posterior)) plan.rests_on_axis_at = still->first;
   }
 
-  // The filter.
+  // The filter, from the prior static phase, with the uncertainty of a calibrated device or of
+  // one as it comes.
+  const bool calibrated = !trial.calibration.empty() || trial.usesCorrectedStreams();
+  InitialUncertainty sigma0;
+  sigma0.position_m = settings.initial_position_sigma_m;
+  sigma0.velocity_mps = settings.zero_velocity_sigma_mps;
+  sigma0.accel_bias_mps2 =
+      calibrated ? settings.initial_accel_bias_sigma_mps2 : settings.uncalibrated_accel_bias_sigma_mps2;
+  sigma0.gyro_bias_radps = settings.initial_gyro_bias_sigma_radps;
+  sigma0.gyro_scale = calibrated ? settings.initial_gyro_scale_sigma : settings.uncalibrated_gyro_scale_sigma;
+  sigma0.yaw_rad = settings.initial_yaw_sigma_rad;
+  if (!calibrated) {
+    std::ostringstream uncalibrated;
+    uncalibrated << "no calibration applied (the static phases read " << result.gravity_mps2
+                 << " m/s² of gravity): the filter allows an accelerometer bias of " << sigma0.accel_bias_mps2
+                 << " m/s² and a gyroscope scale error of " << 100 * sigma0.gyro_scale
+                 << " % (σ), so its σ are wide; calibrate the sensors (imutrace-cli calibrate) to narrow them";
+    result.notes.push_back(uncalibrated.str());
+  }
+  const InitialState start = initialState(mean_force, mean_rate, result.heading_correction_rad.value_or(0.0), sigma0);
   FilterProblem problem;
   problem.samples = &samples;
-  problem.initial.nav.q_global_imu = levelAttitude(mean_force, result.heading_correction_rad.value_or(0.0));
-  problem.initial.gyro_bias_radps = mean_rate;
-  ErrorCovariance& P0 = problem.initial_covariance;
-  P0.setZero();
-  P0.block<3, 3>(kPos, kPos).diagonal().setConstant(std::pow(settings.initial_position_sigma_m, 2));
-  P0.block<3, 3>(kVel, kVel).diagonal().setConstant(std::pow(settings.zero_velocity_sigma_mps, 2));
-  const double tilt = settings.initial_accel_bias_sigma_mps2 / result.gravity_mps2;
-  const Eigen::Matrix3d R0 = problem.initial.nav.q_global_imu.toRotationMatrix();
-  P0.block<3, 3>(kAtt, kAtt) =
-      R0.transpose() *
-      Eigen::Vector3d(tilt * tilt, tilt * tilt, std::pow(settings.initial_yaw_sigma_rad, 2)).asDiagonal() * R0;
-  P0.block<3, 3>(kAccelBias, kAccelBias).diagonal().setConstant(std::pow(settings.initial_accel_bias_sigma_mps2, 2));
-  P0.block<3, 3>(kGyroBias, kGyroBias).diagonal().setConstant(std::pow(settings.initial_gyro_bias_sigma_radps, 2));
-  P0.block<3, 3>(kGyroScale, kGyroScale).diagonal().setConstant(std::pow(settings.initial_gyro_scale_sigma, 2));
-  problem.gravity_global_mps2 = gravity_global_mps2(result.gravity_mps2);
+  problem.initial = start.state;
+  problem.initial_covariance = start.covariance;
+  plan.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : kEarthGravity_mps2;
+  plan.gravity_sigma_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_sigma_mps2 : kEarthGravitySigma_mps2;
   std::vector<bool> clipped(samples.size(), false);
   if (const SensorStream* accel = trial.specificForce()) {
     for (const std::size_t k : accel->saturated) clipped[k] = true;
@@ -463,9 +473,18 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   };
   problem.cancelled = options.cancelled;
   const auto stopped = [&] { return Diagnostic{trial.name, 0, std::string(kCancelled)}; };
+  // A run that was cancelled or diverged gives no estimate at all.
+  const auto unusable = [&](const FilterResult& r) -> std::optional<Diagnostic> {
+    if (r.cancelled) return stopped();
+    if (!r.diverged) return std::nullopt;
+    std::ostringstream why;
+    why << "the filter diverged at " << samples[r.diverged->sample].time_s << " s: " << r.diverged->cause
+        << "; no estimate is given (check the calibration, the phases and the filter settings)";
+    return Diagnostic{trial.name, 0, why.str()};
+  };
   if (options.cancelled && options.cancelled()) return stopped();
   FilterResult filtered = run();
-  if (filtered.cancelled) return stopped();
+  if (auto failure = unusable(filtered)) return *failure;
   // Passes the forward prediction could not place are placed again from the smoothed estimate,
   // which also knows what came after them; then the filter runs again, while that places more.
   constexpr int kAssociationRuns = 4;
@@ -477,21 +496,23 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         plan.assigned[i] = fix.distance_m;
         continue;
       }
-      const Eigen::Vector3d& d = path->direction_global;
-      const NavState& x = filtered.states[k].nav;
-      const double predicted = d.dot(x.p_global_m + (fix.peak.time_s - samples[k].time_s) * x.v_global_mps);
-      const double sigma = std::sqrt(d.dot(filtered.position_covariance[k] * d) + fix.sigma_m * fix.sigma_m);
-      if (auto a = associate(plan.landmarks, predicted, sigma, settings.magnet_gate_sigmas); a.distance_m) {
+      // fix.sigma_m holds the pass's own σ (the magnet's offset included) from the forward run.
+      const auto probe = magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s,
+                                    0.0, fix.sigma_m, 0.0);
+      if (!probe) continue;
+      const Eigen::Vector3d h_p = probe->H.block<1, 3>(0, kPos).transpose();
+      const double sigma = std::sqrt(h_p.dot(filtered.position_covariance[k] * h_p) + fix.sigma_m * fix.sigma_m);
+      if (auto a = associate(plan.landmarks, probe->predicted[0], sigma, settings.magnet_gate_sigmas); a.distance_m) {
         plan.assigned[i] = a.distance_m;
         placed_more = true;
       }
     }
     if (!placed_more) break;
     filtered = run();
-    if (filtered.cancelled) return stopped();
+    if (auto failure = unusable(filtered)) return *failure;
   }
   result.updates = filtered.updates;
-  result.estimate = trajectoryOf(samples, filtered, result.gravity_mps2);
+  result.estimate = trajectoryOf(samples, filtered);
   addDeviceFusion(trial, *result.estimate, result);
 
   const FilterState& final_state = filtered.states[result.final_sample];
@@ -510,9 +531,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     for (LandmarkFix& fix : result.landmarks) {
       if (!fix.distance_m) continue;
       const std::size_t k = nearestSample(samples, fix.peak.time_s);
-      const NavState& s = result.estimate->states[k];
-      const double dt = fix.peak.time_s - samples[k].time_s;
-      fix.residual_m = path->direction_global.dot(s.p_global_m + dt * s.v_global_mps) - *fix.distance_m;
+      const auto at_peak =
+          magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s, 0.0, 0.0, 0.0);
+      if (at_peak) fix.residual_m = at_peak->predicted[0] - *fix.distance_m;
     }
   }
   return result;

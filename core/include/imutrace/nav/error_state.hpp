@@ -1,15 +1,17 @@
 #pragma once
 /// \file error_state.hpp
-/// The 18-dimensional error state of the filter and its transition over one sample interval
+/// The 19-dimensional error state of the filter and its transition over one sample interval
 /// (Solà, "Quaternion kinematics for the error-state Kalman filter", 2017, §5 and §7, with the
 /// attitude error local: q = q̂ ⊗ Exp(δθ)).
 ///
 /// Order: δp (global, m), δv (global, m/s), δθ (IMU frame, rad), δb_a (m/s²), δb_g (rad/s),
 /// δs_g (gyroscope scale, per axis: what a calibration leaves, which a spinning IMU turns into
-/// attitude error in proportion to the angle turned).
+/// attitude error in proportion to the angle turned), δg (the local gravity's magnitude, m/s²:
+/// at rest the accelerometer reads gravity plus its bias along it, and only a turn tells the
+/// two apart, so an uncalibrated bias is not taken for gravity).
 /// The transition is that of the discrete propagation in strapdown.hpp, linearised:
-///   δp' = δp + h δv − R[Δp]× δθ − R (I + 2 R_mid) h²/6 δb_a
-///   δv' = δv − R[Δv]× δθ − R (I + 4 R_mid + R_end) h/6 δb_a + (h²/2) R[f̄]× (δb_g − diag(ω̄) δs_g)
+///   δp' = δp + h δv − R[Δp]× δθ − R (I + 2 R_mid) h²/6 δb_a − (h²/2) e_z δg
+///   δv' = δv − R[Δv]× δθ − R (I + 4 R_mid + R_end) h/6 δb_a + (h²/2) R[f̄]× (δb_g − diag(ω̄) δs_g) − h e_z δg
 ///   δθ' = R_endᵀ δθ − h δb_g + h diag(ω̄) δs_g
 /// with R the attitude at the interval's start, Δv, Δp the integrated specific force in that
 /// frame, R_mid, R_end the body's turn to the middle and the end of the interval and ω̄ its mean
@@ -22,12 +24,12 @@
 
 namespace imutrace::nav {
 
-inline constexpr int kErrorStates = 18;
+inline constexpr int kErrorStates = 19;
 using ErrorVector = Eigen::Matrix<double, kErrorStates, 1>;
 using ErrorCovariance = Eigen::Matrix<double, kErrorStates, kErrorStates>;
 
 /// First index of each block in the error state.
-enum ErrorBlock : int { kPos = 0, kVel = 3, kAtt = 6, kAccelBias = 9, kGyroBias = 12, kGyroScale = 15 };
+enum ErrorBlock : int { kPos = 0, kVel = 3, kAtt = 6, kAccelBias = 9, kGyroBias = 12, kGyroScale = 15, kGravity = 18 };
 
 /// White-noise densities of the process (continuous time, SI).
 struct ProcessNoise {
@@ -38,10 +40,10 @@ struct ProcessNoise {
 };
 
 /// The transition of the error state over one interval or several in a row, kept as its blocks:
-/// rows p, v, θ against columns θ, b_a, b_g, s_g, plus p's dependence on v (the duration). The
-/// biases and scales map to themselves and θ never depends on b_a, so the product of two
-/// transitions has the same form; the filter composes the samples of a short stretch this way and
-/// propagates the covariance once for the stretch.
+/// rows p, v, θ against columns θ, b_a, b_g, s_g, plus p's dependence on v and on g (the
+/// duration alone). The biases, scales and gravity map to themselves and θ never depends on b_a
+/// or g, so the product of two transitions has the same form; the filter composes the samples of a short stretch this
+/// way and propagates the covariance once for the stretch.
 class Transition {
  public:
   /// The identity (no time).
@@ -74,6 +76,7 @@ struct FilterState {
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();  ///< rate = (1 + s) ⊙ (measured − bias)
+  double gravity_mps2 = kStandardGravity_mps2;           ///< the local gravity's magnitude
 };
 
 /// x ⊕ δx: the nominal state corrected by an error estimate.

@@ -16,6 +16,8 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "imutrace/nav/error_state.hpp"
@@ -78,7 +80,6 @@ struct FilterProblem {
   const std::vector<InertialSample>* samples = nullptr;
   FilterState initial;
   ErrorCovariance initial_covariance = ErrorCovariance::Identity();
-  Eigen::Vector3d gravity_global_mps2 = Eigen::Vector3d::Zero();
   NoiseOfInterval noise;
   Observer observer;
   bool smooth = true;
@@ -89,6 +90,17 @@ struct FilterProblem {
   std::function<bool()> cancelled;
 };
 
+/// Where and why a run stopped being an estimate: a state or a variance that is not a finite
+/// number, a variance below zero, or an innovation no honest σ explains.
+struct Divergence {
+  std::size_t sample = 0;
+  std::string cause;
+};
+
+/// Checks the state and the covariance at a stretch's start (after its updates); the cause
+/// names the block, e.g. "the variance of the velocity is not finite".
+[[nodiscard]] std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P);
+
 struct FilterResult {
   std::vector<FilterState> states;                   ///< smoothed (or filtered, without smoothing), per sample
   std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²
@@ -96,6 +108,8 @@ struct FilterResult {
   std::vector<ErrorCovariance> full_covariance;      ///< at FilterProblem::full_covariance_at, same order
   std::size_t updates = 0;
   bool cancelled = false;
+  /// Set when the run diverged; nothing else is then set.
+  std::optional<Divergence> diverged;
 };
 
 [[nodiscard]] FilterResult runFilter(const FilterProblem& problem);

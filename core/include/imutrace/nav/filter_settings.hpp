@@ -16,6 +16,11 @@
 
 namespace imutrace::nav {
 
+/// Gravity on the Earth's surface: 9.780 m/s² at the equator to 9.832 m/s² at the poles, less
+/// 3 mm/s² per kilometre of height; a lab that gives no local gravity is somewhere in there.
+inline constexpr double kEarthGravity_mps2 = 9.806;
+inline constexpr double kEarthGravitySigma_mps2 = 0.02;
+
 struct FilterSettings {
   // Process noise.
   double accel_noise_density_mps2_per_rthz = 180e-6 * 9.80665;  ///< BMI160: 180 µg/√Hz
@@ -24,10 +29,14 @@ struct FilterSettings {
   double gyro_bias_walk_radps_per_s_rthz = 3.5e-5;
   /// Across clipped accelerometer samples (a hard landing): the reading says little.
   double clipped_accel_noise_density_mps2_per_rthz = 10;
-  // Initial uncertainty.
+  // Initial uncertainty: what a calibration leaves.
   double initial_accel_bias_sigma_mps2 = 0.02;
   double initial_gyro_bias_sigma_radps = 0.002;
-  double initial_gyro_scale_sigma = 0.001;  ///< what a calibration leaves (0.3 % uncalibrated)
+  double initial_gyro_scale_sigma = 0.001;
+  // Initial uncertainty of a device without calibration (a BMI160 as it comes: zero-g offset
+  // ±40 mg, sensitivity within ±1 %); its gyroscope's bias is still the rate at rest.
+  double uncalibrated_accel_bias_sigma_mps2 = 0.35;
+  double uncalibrated_gyro_scale_sigma = 0.005;
   double initial_yaw_sigma_rad = 0.05;
   double initial_position_sigma_m = 0.001;
   // Measurements.
@@ -36,6 +45,9 @@ struct FilterSettings {
   double zero_velocity_interval_s = 0.1;  ///< one update per interval (the rate over it averaged)
   bool use_magnets = true;
   double magnet_sigma_m = 0.002;
+  /// How far the magnets are from the path's axis, in a direction not known: an IMU that moves
+  /// across the path as it passes one meets its field's peak off abreast (measurements.hpp).
+  double magnet_offset_m = 0.03;
   double magnet_gate_sigmas = 4;  ///< a peak farther than this from its predicted landmark is rejected
   /// How well the magnetometer's clock is aligned with the accelerometer's (each stream's time
   /// comes from its own clock model, and Bluetooth delays them differently): at 3 m/s, 4 ms is
@@ -45,8 +57,11 @@ struct FilterSettings {
   bool use_exit = true;  ///< the free fall starts at the path's end (with exit_at_end)
   double exit_sigma_m = 0.005;
   // Alignment and output.
-  double gravity_mps2 = 0;       ///< 0: measured in the static phases
-  double yaw_alignment_s = 1.0;  ///< motion that sets the heading along the path (thesis ch. 5)
+  /// The local gravity, from a gravity map (0: unknown, the Earth's range kEarthGravity_mps2 ±
+  /// kEarthGravitySigma_mps2); the filter estimates it from the motion as well.
+  double gravity_mps2 = 0;
+  double gravity_sigma_mps2 = 0.001;  ///< of a given gravity_mps2
+  double yaw_alignment_s = 1.0;       ///< motion that sets the heading along the path (thesis ch. 5)
   /// On a path without an exit (a rail) the IMU comes to rest on its axis: a measurement of the
   /// two components across the path, which gives the heading over the whole motion.
   bool use_rest_on_axis = true;

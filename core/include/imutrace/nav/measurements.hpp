@@ -17,15 +17,34 @@ namespace imutrace::nav {
 [[nodiscard]] Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate_imu_radps,
                                    double sigma_radps);
 
+/// The local gravity's magnitude, known from elsewhere (a gravity map, or the Earth's range).
+[[nodiscard]] Observation gravityMagnitude(const FilterState& x, double gravity_mps2, double sigma_mps2);
+
 /// Distance along a straight path through the origin at a time `dt_s` after the state's time:
 /// dᵀ(p + v·dt) = distance (a magnet passed, the pipe's exit). The velocity term carries a fix
 /// timed between two samples to the sample it is applied at.
 [[nodiscard]] Observation alongPath(const FilterState& x, const Eigen::Vector3d& direction_global, double dt_s,
                                     double distance_m, double sigma_m);
 
+/// A magnet passed, `dt_s` after the state's time: the position along the path then, dᵀp, is the
+/// magnet's `distance_m`. The field peaks where the IMU comes closest to the magnet, which for
+/// an IMU moving across the path as well (a rolling rail, a pipe's lateral swing) at r from the
+/// magnet's line is up to r·|v⊥|/|dᵀv| before or after it is abreast; that shift, with r
+/// `offset_sigma_m`, widens `sigma_m`. The shift is not modelled as a function of p⊥: the
+/// magnet's own offset is unknown, and on 30-seed rolling-rail families the modelled shift
+/// coupled the (poorly known) position across the path into the fix and made both worse.
+/// Nothing when the IMU moves across the path faster than along it.
+[[nodiscard]] std::optional<Observation> magnetPass(const FilterState& x, const Eigen::Vector3d& direction_global,
+                                                    double dt_s, double distance_m, double sigma_m,
+                                                    double offset_sigma_m);
+
 /// On the path's axis: the two components of the position across the path are zero (an IMU at
 /// rest on a rail).
 [[nodiscard]] Observation onAxis(const FilterState& x, const Eigen::Vector3d& direction_global, double sigma_m);
+
+/// φ(α)/Φ(α) of the standard normal, accurate from the centre to far in the lower tail (where
+/// both underflow): the mean shift, in σ, of a Gaussian truncated α σ above its mean.
+[[nodiscard]] double inverseMillsRatio(double alpha);
 
 /// The pipe's wall, a bound: the distance r from the path's axis is at most `radius_m`. Applied
 /// by truncating the estimate's distribution of r at the wall (Simon, "Kalman filtering with

@@ -1,0 +1,42 @@
+#pragma once
+/// \file initial_state.hpp
+/// The filter's state and covariance at the first sample, from the mean specific force f̄ and
+/// rate ω̄ of the prior static phase.
+///
+/// The attitude is levelled on f̄ and the gravity's magnitude set to |f̄|, so the state explains
+/// the rest exactly whatever the accelerometer's bias b: with q = q̂ ⊗ Exp(δθ) and the truth at
+/// rest R (f̄ − b) = g e_z, to first order
+///   δθ = [f̄]× b / |f̄|² + û δψ,   δg = −ûᵀ b,   û = f̄ / |f̄|,
+/// i.e. a bias across gravity is a tilt of the levelled attitude and a bias along it is a
+/// difference in gravity, each known only with the other. The covariance carries exactly that
+/// correlation (a bias σ of 0.3 m/s², an uncalibrated BMI160's, is then no acceleration error at
+/// the start, only one that appears when the IMU turns); without it an independent tilt would
+/// claim a horizontal acceleration error of √2 σ at rest, and a bias along gravity learnt at rest
+/// would be taken as known.
+
+#include <Eigen/Core>
+
+#include "imutrace/nav/error_state.hpp"
+
+namespace imutrace::nav {
+
+/// σ of what the prior static phase cannot tell.
+struct InitialUncertainty {
+  double position_m = 0;
+  double velocity_mps = 0;
+  double accel_bias_mps2 = 0;
+  double gyro_bias_radps = 0;  ///< about the mean rate at rest
+  double gyro_scale = 0;
+  double yaw_rad = 0;  ///< about gravity
+};
+
+struct InitialState {
+  FilterState state;
+  ErrorCovariance covariance = ErrorCovariance::Zero();
+};
+
+[[nodiscard]] InitialState initialState(const Eigen::Vector3d& mean_force_imu_mps2,
+                                        const Eigen::Vector3d& mean_rate_imu_radps, double yaw_rad,
+                                        const InitialUncertainty& sigma);
+
+}  // namespace imutrace::nav

@@ -1,0 +1,297 @@
+// Whether the estimate's σ is a promise: families of simulated trials per rig, each with a
+// calibrated device and with an uncalibrated one (the state a user is in before calibrating),
+// processed as a user would (MetaBase export, trial file, `process`). Per family and axis: the
+// end point's error (mean, sd) against its σ, the RMS error over the motion, the share of motion
+// samples whose error lies within 1σ, 2σ and 3σ (a Gaussian gives 68.3, 95.4 and 99.7 %), and the
+// end point's NEES against its 95 % bounds; runs that failed (a detected divergence is a failure)
+// and NaN are counted, never skipped silently; magnet passes found, false and wrongly fixed.
+// A harness printing figures, not a timing benchmark.
+//
+//   bench_coverage [SEEDS] [FAMILY-SUBSTRING] [calibrated|uncalibrated] [verbose] [sim:PARAMETER=VALUE...]
+//   [SETTING=VALUE...]
+// (simulator parameters for every family, filter settings over the trial's)
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "imutrace/nav/process.hpp"
+#include "simulated_trial.hpp"
+
+using namespace imutrace;
+
+namespace {
+
+struct Family {
+  const char* label;
+  const char* scenario;
+  sim::Parameters overrides;
+};
+
+/// What one run gives.
+struct RunFigures {
+  bool ok = false, nan = false;
+  std::string failure;
+  Eigen::Vector3d end_error = Eigen::Vector3d::Zero(), end_sigma = Eigen::Vector3d::Zero();
+  double end_nees = 0;
+  Eigen::Vector3d squared_error_sum = Eigen::Vector3d::Zero();
+  Eigen::Array3i within[3] = {Eigen::Array3i::Zero(), Eigen::Array3i::Zero(), Eigen::Array3i::Zero()};
+  int motion_samples = 0;
+  int passes_true = 0, passes_found = 0, passes_false = 0, fixes_used = 0, fixes_wrong = 0;
+  double worst_sigmas = 0;  ///< the largest |error|/σ over the motion, any axis
+  double worst_at_s = 0;
+};
+
+double eventTime(const sim::Simulation& s, const char* name) {
+  for (const auto& e : s.events) {
+    if (e.name == name) return e.time_s;
+  }
+  return NAN;
+}
+
+/// Along-path distance of the truth at trial time t (linear between its samples).
+double truthAlong(const sim::Simulation& s, const Eigen::Vector3d& d, double t) {
+  const auto& truth = s.truth;
+  const auto it =
+      std::lower_bound(truth.begin(), truth.end(), t, [](const sim::TruthSample& a, double v) { return a.time_s < v; });
+  const std::size_t i = std::clamp<std::size_t>(static_cast<std::size_t>(it - truth.begin()), 1, truth.size() - 1);
+  const double u = std::clamp((t - truth[i - 1].time_s) / (truth[i].time_s - truth[i - 1].time_s), 0.0, 1.0);
+  return d.dot((1 - u) * truth[i - 1].state.p_global_m + u * truth[i].state.p_global_m);
+}
+
+/// The magnets' passes by the truth: each time the along-path distance crosses a magnet.
+int truePasses(const sim::Simulation& s, const Eigen::Vector3d& d) {
+  int passes = 0;
+  for (const double m : s.magnet_distances_m) {
+    for (std::size_t k = 1; k < s.truth.size(); ++k) {
+      const double a = d.dot(s.truth[k - 1].state.p_global_m) - m, b = d.dot(s.truth[k].state.p_global_m) - m;
+      if ((a < 0) != (b < 0)) ++passes;
+    }
+  }
+  return passes;
+}
+
+/// What the command line changes: simulator parameters and filter settings.
+struct Overrides {
+  sim::Parameters simulation;
+  std::vector<std::pair<std::string, double>> settings;
+};
+
+RunFigures runOnce(const Family& f, unsigned seed, test::Device device, const Overrides& overrides) {
+  RunFigures out;
+  const std::string name = std::string("imutrace-bench-coverage-") + f.scenario + "-" + std::to_string(seed) +
+                           (device == test::Device::Calibrated ? "-c" : "-u");
+  sim::Parameters parameters = f.overrides;
+  for (const auto& [key, value] : overrides.simulation) parameters[key] = value;
+  auto run = test::simulatedRun(f.scenario, seed, parameters, name, device);
+  if (!run) {
+    out.failure = "simulation: " + run.error().str();
+    return out;
+  }
+  auto settings = nav::settingsForTrial(run->file);
+  for (const auto& [key, value] : overrides.settings) {
+    if (auto error = nav::setSetting(*settings, key, value)) {
+      out.failure = error->message;
+      return out;
+    }
+  }
+  const auto r = nav::processTrial(run->trial, run->file, *settings);
+  if (!r) {
+    out.failure = r.error().message;
+    return out;
+  }
+  out.ok = true;
+  const Eigen::Vector3d truth_final = *run->file.reference_final_position_m;
+  out.end_error = r->final_position_m->value - truth_final;
+  out.end_sigma = r->final_position_m->sigma;
+  out.end_nees = out.end_error.dot(r->final_position_m->covariance.ldlt().solve(out.end_error));
+  const sim::Simulation& s = run->truth;
+  const double from = eventTime(s, "motion_start");
+  double to = eventTime(s, "motion_end");
+  if (std::isnan(to)) to = eventTime(s, "rest");
+  const nav::Trajectory& e = *r->estimate;
+  const std::size_t n = std::min(e.size(), s.truth.size());
+  for (std::size_t k = 0; k < n; ++k) {
+    const Eigen::Vector3d error = e.states[k].p_global_m - s.truth[k].state.p_global_m;
+    const Eigen::Vector3d sigma = e.sigma_position_m[k];
+    if (!error.allFinite() || !sigma.allFinite()) out.nan = true;
+    if (s.truth[k].time_s < from || s.truth[k].time_s > to) continue;
+    ++out.motion_samples;
+    out.squared_error_sum += error.cwiseAbs2();
+    for (int m = 0; m < 3; ++m) {
+      out.within[m] += (error.array().abs() <= (m + 1) * sigma.array()).cast<int>();
+    }
+    const double worst = (error.array().abs() / sigma.array().max(1e-12)).maxCoeff();
+    if (worst > out.worst_sigmas) out.worst_sigmas = worst, out.worst_at_s = s.truth[k].time_s;
+  }
+  if (!out.end_error.allFinite() || !out.end_sigma.allFinite()) out.nan = true;
+  if (run->file.path && !s.magnet_distances_m.empty()) {
+    const Eigen::Vector3d& d = run->file.path->direction_global;
+    out.passes_true = truePasses(s, d);
+    const double spacing = s.parameters.at("magnet_spacing_m");
+    for (const nav::LandmarkFix& fix : r->landmarks) {
+      ++out.passes_found;
+      const double along = truthAlong(s, d, fix.peak.time_s);
+      const auto nearest =
+          std::min_element(s.magnet_distances_m.begin(), s.magnet_distances_m.end(),
+                           [&](double a, double b) { return std::abs(a - along) < std::abs(b - along); });
+      if (std::abs(*nearest - along) > 0.02) ++out.passes_false;
+      if (!fix.used) continue;
+      ++out.fixes_used;
+      if (std::abs(*fix.distance_m - *nearest) > 0.25 * spacing) ++out.fixes_wrong;
+    }
+  }
+  return out;
+}
+
+/// χ² quantiles by the Wilson–Hilferty approximation (accurate to ~1 % for these dof).
+double chiSquareQuantile(double dof, double z) {
+  const double a = 2.0 / (9.0 * dof);
+  return dof * std::pow(1 - a + z * std::sqrt(a), 3);
+}
+
+void report(const Family& f, test::Device device, const std::vector<RunFigures>& runs) {
+  std::vector<const RunFigures*> ok;
+  std::map<std::string, int> failures;
+  int nan = 0;
+  for (const RunFigures& r : runs) {
+    if (r.nan) ++nan;
+    if (r.ok)
+      ok.push_back(&r);
+    else
+      ++failures[r.failure.substr(0, 90)];
+  }
+  std::printf("%s, %s device: %zu runs, %zu processed, %d with NaN\n", f.label,
+              device == test::Device::Calibrated ? "calibrated" : "uncalibrated", runs.size(), ok.size(), nan);
+  for (const auto& [why, count] : failures) std::printf("    failed %d×: %s\n", count, why.c_str());
+  if (ok.empty()) return;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sd = Eigen::Vector3d::Zero(), sigma = Eigen::Vector3d::Zero(),
+                  squared = Eigen::Vector3d::Zero();
+  Eigen::Array3d within[3] = {Eigen::Array3d::Zero(), Eigen::Array3d::Zero(), Eigen::Array3d::Zero()};
+  double nees = 0, samples = 0, worst = 0, worst_at = 0;
+  unsigned worst_seed = 0;
+  int passes_true = 0, found = 0, false_found = 0, used = 0, wrong = 0;
+  for (const RunFigures* r : ok) {
+    mean += r->end_error, sigma += r->end_sigma, nees += r->end_nees;
+    squared += r->squared_error_sum, samples += r->motion_samples;
+    for (int m = 0; m < 3; ++m) within[m] += r->within[m].cast<double>();
+    if (r->worst_sigmas > worst) {
+      worst = r->worst_sigmas, worst_at = r->worst_at_s;
+      worst_seed = static_cast<unsigned>(r - runs.data()) + 1;
+    }
+    passes_true += r->passes_true, found += r->passes_found, false_found += r->passes_false;
+    used += r->fixes_used, wrong += r->fixes_wrong;
+  }
+  const double n = static_cast<double>(ok.size());
+  mean /= n, sigma /= n;
+  for (const RunFigures* r : ok) sd += (r->end_error - mean).cwiseAbs2();
+  if (ok.size() > 1) sd = (sd / (n - 1)).cwiseSqrt();
+  const auto row = [](const char* what, const Eigen::Vector3d& a, const Eigen::Vector3d* b = nullptr) {
+    std::printf("    %-26s", what);
+    for (int i = 0; i < 3; ++i) {
+      if (b)
+        std::printf("  % .4f (%.4f)", a[i], (*b)[i]);
+      else
+        std::printf("  % .4f         ", a[i]);
+    }
+    std::printf("\n");
+  };
+  std::printf("    %-26s  %-16s  %-16s  %-16s\n", "", "X", "Y", "Z");
+  row("end error, m: mean (sd)", mean, &sd);
+  row("  its σ, m (mean)", sigma);
+  const Eigen::Vector3d rms = (squared / std::max(samples, 1.0)).cwiseSqrt();
+  row("RMS over the motion, m", rms);
+  const char* labels[3] = {"within 1σ, % (68.3)", "within 2σ, % (95.4)", "within 3σ, % (99.7)"};
+  for (int m = 0; m < 3; ++m) row(labels[m], (100.0 * within[m] / std::max(samples, 1.0)).matrix());
+  const double dof = 3.0 * n;
+  std::printf("    end NEES: mean %.2f, 95 %% bounds for the mean of %zu [%.2f, %.2f]\n", nees / n, ok.size(),
+              chiSquareQuantile(dof, -1.959964) / n, chiSquareQuantile(dof, 1.959964) / n);
+  std::printf("    worst over the motion: %.1f σ (seed %u at %.2f s)\n", worst, worst_seed, worst_at);
+  if (passes_true > 0) {
+    std::printf("    magnet passes: %d by the truth, %d found, %d false, %d fixes used, %d wrong\n", passes_true, found,
+                false_found, used, wrong);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  unsigned seeds = 30;
+  std::string only;
+  Overrides overrides;
+  bool verbose = false;
+  std::vector<test::Device> devices{test::Device::Calibrated, test::Device::Uncalibrated};
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.starts_with("-")) continue;  // Google Benchmark's options (dev.sh passes them to every bench)
+    const auto eq = arg.find('=');
+    if (eq != std::string::npos) {
+      const double value = std::atof(arg.c_str() + eq + 1);
+      if (arg.starts_with("sim:"))
+        overrides.simulation[arg.substr(4, eq - 4)] = value;
+      else
+        overrides.settings.emplace_back(arg.substr(0, eq), value);
+    } else if (arg == "verbose") {
+      verbose = true;
+    } else if (arg == "calibrated" || arg == "uncalibrated") {
+      devices = {arg == "calibrated" ? test::Device::Calibrated : test::Device::Uncalibrated};
+    } else if (std::all_of(arg.begin(), arg.end(), ::isdigit)) {
+      seeds = static_cast<unsigned>(std::max(1, std::atoi(arg.c_str())));
+    } else {
+      only = arg;
+    }
+  }
+  const std::vector<Family> families{
+      {"rail straight A-B-A", "rail-straight", {}},
+      {"rail roll A-B-A", "rail-roll", {}},
+      {"rail spin A-B-A", "rail-spin", {}},
+      {"pipe, 19 magnets", "pipe", {{"magnet_count", 19}}},
+      {"pipe, no magnets", "pipe", {}},
+      {"pipe, 19 magnets, lossy, symmetric stamps",
+       "pipe",
+       {{"magnet_count", 19},
+        {"packet_samples", 1},
+        {"latency_min_ms", 0},
+        {"latency_max_ms", 0},
+        {"timestamp_noise_ms", 2},
+        {"lost_fraction", 0.02}}},
+  };
+  const auto start = std::chrono::steady_clock::now();
+  std::printf("σ coverage over %u seeds per family and device (seed k: sensor_seed k).\n\n", seeds);
+  for (const Family& f : families) {
+    if (!only.empty() && std::string(f.label).find(only) == std::string::npos) continue;
+    for (const test::Device device : devices) {
+      std::vector<RunFigures> runs(seeds);
+      std::atomic<unsigned> next{0};
+      const auto work = [&] {
+        for (unsigned i; (i = next++) < seeds;) runs[i] = runOnce(f, i + 1, device, overrides);
+      };
+      std::thread helper(work);
+      work();
+      helper.join();
+      if (verbose) {
+        for (unsigned i = 0; i < seeds; ++i) {
+          const RunFigures& r = runs[i];
+          std::printf(
+              "  seed %2u: %s end error [% .4f % .4f % .4f] σ [%.4f %.4f %.4f], worst %.1f σ at %.2f s, %d/%d "
+              "fixes wrong %s\n",
+              i + 1, r.ok ? "ok" : "FAILED", r.end_error.x(), r.end_error.y(), r.end_error.z(), r.end_sigma.x(),
+              r.end_sigma.y(), r.end_sigma.z(), r.worst_sigmas, r.worst_at_s, r.fixes_wrong, r.fixes_used,
+              r.failure.c_str());
+        }
+      }
+      report(f, device, runs);
+      std::fflush(stdout);
+    }
+    std::printf("\n");
+  }
+  std::printf("%.1f s in all\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+}
