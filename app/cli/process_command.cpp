@@ -1,5 +1,6 @@
 // `imutrace-cli process`: a trial file to its trajectory, landmarks, kinetics and summary.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -34,8 +35,10 @@ void printPosition(const char* what, const Eigen::Vector3d& p, const Eigen::Vect
 /// landmarks: the IMU's own motion).
 Expected<std::pair<TrialFile, Trial>> trialOf(const InputOptions& input) {
   const std::vector<std::string>& inputs = input.inputs;
-  if (inputs.size() == 1 && inputs.front().ends_with(".json")) {
-    auto file = loadTrialFile(inputs.front());
+  // A folder with a trial file is that trial (as the workbench opens it).
+  const std::filesystem::path in_folder = std::filesystem::path(inputs.front()) / "trial.json";
+  if (inputs.size() == 1 && (inputs.front().ends_with(".json") || std::filesystem::is_regular_file(in_folder))) {
+    auto file = loadTrialFile(inputs.front().ends_with(".json") ? inputs.front() : in_folder.string());
     if (!file) return file.error();
     auto trial = importTrial(*file, input.importOptions());
     if (!trial) return trial.error();

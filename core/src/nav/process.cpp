@@ -180,6 +180,16 @@ class TrialObserver {
   double next_wall_s_ = -INFINITY;
 };
 
+/// A trajectory with a value that is not a finite number is no answer: said, with where.
+std::optional<Diagnostic> nonFinite(const Trial& trial, const char* what, const Trajectory& t) {
+  const auto at = t.firstNonFinite();
+  if (!at) return std::nullopt;
+  std::ostringstream why;
+  why << "the " << what << " is not a finite number from " << *at
+      << " s (a corrupt sample, or a value beyond the sensor's range?); no result is given";
+  return Diagnostic{trial.name, 0, why.str()};
+}
+
 Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const FilterResult& r) {
   Trajectory t;
   const std::size_t n = samples.size();
@@ -346,6 +356,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     result.heading_correction_rad =
         headingCorrection(result.baseline, result.motion_start_sample, aligned_at, path->direction_global);
   }
+  if (auto failure = nonFinite(trial, "base algorithm", result.baseline)) return *failure;
   std::ostringstream note;
   if (result.heading_correction_rad) {
     turnHeading(result.baseline, *result.heading_correction_rad);
@@ -513,6 +524,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   }
   result.updates = filtered.updates;
   result.estimate = trajectoryOf(samples, filtered);
+  if (auto failure = nonFinite(trial, "estimate", *result.estimate)) return *failure;
   addDeviceFusion(trial, *result.estimate, result);
 
   const FilterState& final_state = filtered.states[result.final_sample];

@@ -24,6 +24,8 @@ struct Trajectory {
   std::vector<Eigen::Vector3d> sigma_velocity_mps;  ///< per axis; empty when there is no uncertainty
 
   [[nodiscard]] std::size_t size() const { return time_s.size(); }
+  /// The time of the first sample with a value that is not a finite number, if any.
+  [[nodiscard]] std::optional<double> firstNonFinite() const;
 };
 
 /// The attitude that levels a mean specific force, with the given heading (rotation about Z).
