@@ -46,10 +46,7 @@ Trajectory integrateBaseline(const std::vector<InertialSample>& samples, std::si
   return t;
 }
 
-std::optional<double> headingCorrection(const Trajectory& t, std::size_t from, std::size_t to,
-                                        const Eigen::Vector3d& d) {
-  if (from >= t.size() || to >= t.size() || to <= from) return std::nullopt;
-  const Eigen::Vector3d moved = t.states[to].p_global_m - t.states[from].p_global_m;
+std::optional<double> headingCorrection(const Eigen::Vector3d& moved, const Eigen::Vector3d& d) {
   const Eigen::Vector2d moved_h = moved.head<2>(), path_h = d.head<2>();
   if (moved_h.norm() < 1e-3 || path_h.norm() < 0.1 * d.norm()) return std::nullopt;
   return std::remainder(std::atan2(path_h.y(), path_h.x()) - std::atan2(moved_h.y(), moved_h.x()), 2 * kPi);

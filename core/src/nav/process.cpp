@@ -350,11 +350,17 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // for a while, and the speed gained then would be missed.
   result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic->start_s - 2 * PhaseOptions{}.window_s),
                                       level, mean_rate, result.gravity_mps2);
+  // The heading is set by the motion's first yaw_alignment_s: from the motion's start to here.
+  std::optional<std::pair<std::size_t, std::size_t>> heading_from;
   if (path) {
-    const std::size_t aligned_at =
-        nearestSample(samples, std::min(dynamic->start_s + settings.yaw_alignment_s, motion_end_s));
-    result.heading_correction_rad =
-        headingCorrection(result.baseline, result.motion_start_sample, aligned_at, path->direction_global);
+    heading_from =
+        std::pair{result.motion_start_sample,
+                  nearestSample(samples, std::min(dynamic->start_s + settings.yaw_alignment_s, motion_end_s))};
+    const auto [from, to] = *heading_from;
+    if (to > from) {
+      result.heading_correction_rad = headingCorrection(
+          result.baseline.states[to].p_global_m - result.baseline.states[from].p_global_m, path->direction_global);
+    }
   }
   if (auto failure = nonFinite(trial, "base algorithm", result.baseline)) return *failure;
   std::ostringstream note;
@@ -454,11 +460,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
                  << " % (σ), so its σ are wide; calibrate the sensors (imutrace-cli calibrate) to narrow them";
     result.notes.push_back(uncalibrated.str());
   }
-  const InitialState start = initialState(mean_force, mean_rate, result.heading_correction_rad.value_or(0.0), sigma0);
   FilterProblem problem;
   problem.samples = &samples;
-  problem.initial = start.state;
-  problem.initial_covariance = start.covariance;
   plan.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : kEarthGravity_mps2;
   plan.gravity_sigma_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_sigma_mps2 : kEarthGravitySigma_mps2;
   std::vector<bool> clipped(samples.size(), false);
@@ -473,7 +476,6 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   problem.smooth = settings.smoother;
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
-  plan.assigned.assign(result.landmarks.size(), std::nullopt);
   const std::vector<LandmarkFix> detected = result.landmarks;
   const auto run = [&] {
     result.landmarks = detected;
@@ -494,33 +496,55 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     return Diagnostic{trial.name, 0, why.str()};
   };
   if (options.cancelled && options.cancelled()) return stopped();
-  FilterResult filtered = run();
-  if (auto failure = unusable(filtered)) return *failure;
-  // Passes the forward prediction could not place are placed again from the smoothed estimate,
-  // which also knows what came after them; then the filter runs again, while that places more.
-  constexpr int kAssociationRuns = 4;
-  for (int again = 1; settings.smoother && again < kAssociationRuns; ++again) {
-    bool placed_more = false;
-    for (const auto& [k, i] : plan.magnet_at) {
-      const LandmarkFix& fix = result.landmarks[i];
-      if (fix.used) {
-        plan.assigned[i] = fix.distance_m;
-        continue;
-      }
-      // fix.sigma_m holds the pass's own σ (the magnet's offset included) from the forward run.
-      const auto probe = magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s,
-                                    0.0, fix.sigma_m, 0.0);
-      if (!probe) continue;
-      const Eigen::Vector3d h_p = probe->H.block<1, 3>(0, kPos).transpose();
-      const double sigma = std::sqrt(h_p.dot(filtered.position_covariance[k] * h_p) + fix.sigma_m * fix.sigma_m);
-      if (auto a = associate(plan.landmarks, probe->predicted[0], sigma, settings.magnet_gate_sigmas); a.distance_m) {
-        plan.assigned[i] = a.distance_m;
-        placed_more = true;
-      }
-    }
-    if (!placed_more) break;
+  // The heading from the base algorithm's first motion is off by about σ_b/|a| when an
+  // uncalibrated IMU turns as it starts (its bias, levelled into the tilt at rest, then shows as
+  // an acceleration). The smoothed estimate has learnt the biases: its own first motion gives
+  // the heading again, and the filter runs again from it while that turns it by more than its σ.
+  constexpr int kHeadingRounds = 3;
+  double heading_rad = result.heading_correction_rad.value_or(0.0);
+  FilterResult filtered;
+  for (int round = 1;; ++round) {
+    const InitialState start = initialState(mean_force, mean_rate, heading_rad, sigma0);
+    problem.initial = start.state;
+    problem.initial_covariance = start.covariance;
+    plan.assigned.assign(detected.size(), std::nullopt);
     filtered = run();
     if (auto failure = unusable(filtered)) return *failure;
+    // Passes the forward prediction could not place are placed again from the smoothed estimate,
+    // which also knows what came after them; then the filter runs again, while that places more.
+    constexpr int kAssociationRuns = 4;
+    for (int again = 1; settings.smoother && again < kAssociationRuns; ++again) {
+      bool placed_more = false;
+      for (const auto& [k, i] : plan.magnet_at) {
+        const LandmarkFix& fix = result.landmarks[i];
+        if (fix.used) {
+          plan.assigned[i] = fix.distance_m;
+          continue;
+        }
+        // fix.sigma_m holds the pass's own σ (the magnet's offset included) from the forward run.
+        const auto probe = magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s,
+                                      0.0, fix.sigma_m, 0.0);
+        if (!probe) continue;
+        const Eigen::Vector3d h_p = probe->H.block<1, 3>(0, kPos).transpose();
+        const double sigma = std::sqrt(h_p.dot(filtered.position_covariance[k] * h_p) + fix.sigma_m * fix.sigma_m);
+        if (auto a = associate(plan.landmarks, probe->predicted[0], sigma, settings.magnet_gate_sigmas); a.distance_m) {
+          plan.assigned[i] = a.distance_m;
+          placed_more = true;
+        }
+      }
+      if (!placed_more) break;
+      filtered = run();
+      if (auto failure = unusable(filtered)) return *failure;
+    }
+    if (round == kHeadingRounds || !settings.smoother || !result.heading_correction_rad) break;
+    const auto [from, to] = *heading_from;
+    const auto turn = headingCorrection(filtered.states[to].nav.p_global_m - filtered.states[from].nav.p_global_m,
+                                        path->direction_global);
+    if (!turn || std::abs(*turn) <= settings.initial_yaw_sigma_rad) break;
+    heading_rad += *turn;
+    std::ostringstream refined;
+    refined << "heading refined by " << *turn * 180 / kPi << "° from the estimate's own first motion";
+    result.notes.push_back(refined.str());
   }
   result.updates = filtered.updates;
   result.estimate = trajectoryOf(samples, filtered);

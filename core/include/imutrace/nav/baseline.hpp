@@ -38,10 +38,10 @@ struct Trajectory {
                                            const Quaternion& q_initial, const Eigen::Vector3d& gyro_bias_radps,
                                            double gravity_mps2);
 
-/// The heading correction (about Z) that turns the horizontal displacement between samples
-/// `from` and `to` onto the horizontal part of `direction_global`; none when either is too short
-/// to give a heading (under 1 mm, or a vertical path).
-[[nodiscard]] std::optional<double> headingCorrection(const Trajectory& trajectory, std::size_t from, std::size_t to,
+/// The heading correction (about Z) that turns the horizontal part of a displacement onto the
+/// horizontal part of `direction_global`; none when either is too short to give a heading
+/// (under 1 mm, or a vertical path).
+[[nodiscard]] std::optional<double> headingCorrection(const Eigen::Vector3d& displacement_global_m,
                                                       const Eigen::Vector3d& direction_global);
 
 /// The attitude of a trajectory at any time, between its samples by spherical interpolation.
