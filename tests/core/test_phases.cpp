@@ -86,10 +86,14 @@ class TestPhases : public QObject {
     for (const double fall_s : {0.1, 0.15, 0.2, 0.29, 0.4, 0.6}) {
       for (unsigned seed = 1; seed <= 3; ++seed) {
         const double height = 0.5 * 9.8017 * fall_s * fall_s;
-        const Simulated s =
-            simulated("pipe", 40 + seed, {{"fall_height_m", height}, {"prior_static_s", 8 + offset(rng)}});
+        const double prior_s = 8 + offset(rng);
+        const Simulated s = simulated("pipe", 40 + seed, {{"fall_height_m", height}, {"prior_static_s", prior_s}});
         const auto phases = detectPhases(s.trial);
-        QVERIFY2(phases.ok(), phases.ok() ? "" : phases.error().str().c_str());
+        QVERIFY2(phases.ok(), phases.ok()
+                                  ? ""
+                                  : (phases.error().str() + " (seed " + std::to_string(40 + seed) + ", prior static " +
+                                     std::to_string(prior_s) + " s, fall " + std::to_string(fall_s) + " s)")
+                                        .c_str());
         const std::string what = describe(*phases) + " fall " + std::to_string(fall_s) + " s, exit " +
                                  std::to_string(eventTime(s.truth, "pipe_exit")) + ", landing " +
                                  std::to_string(eventTime(s.truth, "landing"));

@@ -96,16 +96,18 @@ Expected<Stillness> analyseStillness(const SensorStream& accel, const SensorStre
     a_spread.push_back(windows[i].accel_spread), g_spread.push_back(windows[i].gyro_spread);
   out.accel_noise_mps2 = detail::quantile(a_spread, 0.1);
   out.gyro_noise_radps = detail::quantile(g_spread, 0.1);
-  std::vector<double> quiet_norms;
+  // What the quiet windows read: the median of each, not the mean, as a few quiet windows may
+  // not be at rest (a fall tumbling at a steady rate is as quiet as a rest).
+  std::vector<double> quiet_norms, quiet_rates[3];
   for (std::size_t i = 0; i < n; i += stride) {
     const Window& w = windows[i];
     if (w.gyro_spread <= out.gyro_noise_radps && w.accel_spread <= 2 * out.accel_noise_mps2) {
-      out.rest_rate_radps += w.gyro_mean;
+      for (int axis = 0; axis < 3; ++axis) quiet_rates[axis].push_back(w.gyro_mean[axis]);
       quiet_norms.push_back(w.accel_norm);
     }
   }
   if (quiet_norms.empty()) return Diagnostic{accel.provenance.file, 0, "no still window: the IMU never rests"};
-  out.rest_rate_radps /= static_cast<double>(quiet_norms.size());
+  for (int axis = 0; axis < 3; ++axis) out.rest_rate_radps[axis] = detail::median(std::move(quiet_rates[axis]));
   out.gravity_mps2 = detail::median(std::move(quiet_norms));
 
   // Still: held by a still window (the windows' centres dilated by half a window).

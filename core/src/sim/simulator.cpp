@@ -45,6 +45,7 @@ const Parameters& environmentDefaults() {
       {"accel_noise_ug_per_rthz", 180},
       {"accel_bias_sigma_mg", 30},
       {"accel_bias_walk_ug_per_rts", 30},
+      {"accel_turn_on_bias_mg", 1.5},  // σ of the bias's change at each power-up (what a calibration cannot keep)
       {"accel_scale_sigma", 0.005},
       {"accel_misalignment_sigma", 0.003},
       {"accel_range_g", 4},
@@ -52,6 +53,7 @@ const Parameters& environmentDefaults() {
       {"gyro_noise_dps_per_rthz", 0.008},
       {"gyro_bias_sigma_dps", 1.0},
       {"gyro_bias_walk_dps_per_rts", 0.002},
+      {"gyro_turn_on_bias_dps", 0.05},
       {"gyro_scale_sigma", 0.003},
       {"gyro_misalignment_sigma", 0.002},
       {"gyro_range_dps", 1000},
@@ -71,7 +73,8 @@ const Parameters& environmentDefaults() {
 struct ErrorModel {
   double noise_density = 0;  ///< per √Hz
   double bias_sigma = 0;
-  double bias_walk = 0;  ///< per √s
+  double bias_walk = 0;           ///< per √s
+  double turn_on_bias_sigma = 0;  ///< of the bias's change from one recording (power-up) to the next
   double scale_sigma = 0, misalignment_sigma = 0;
   double range = 0, lsb = 0;
 };
@@ -80,6 +83,7 @@ struct ErrorModel {
 /// raw biases, a tenth of the scale and misalignment.
 ErrorModel corrected(ErrorModel m) {
   m.bias_sigma *= 0.05;
+  m.turn_on_bias_sigma *= 0.05;
   m.scale_sigma *= 0.1;
   m.misalignment_sigma *= 0.1;
   return m;
@@ -94,6 +98,7 @@ ErrorModel errorModel(const Parameters& p, SensorKind kind) {
       return {p.at("accel_noise_ug_per_rthz") * 1e-6 * g,
               p.at("accel_bias_sigma_mg") * 1e-3 * g,
               p.at("accel_bias_walk_ug_per_rts") * 1e-6 * g,
+              p.at("accel_turn_on_bias_mg") * 1e-3 * g,
               p.at("accel_scale_sigma"),
               p.at("accel_misalignment_sigma"),
               p.at("accel_range_g") * g,
@@ -102,6 +107,7 @@ ErrorModel errorModel(const Parameters& p, SensorKind kind) {
       return {p.at("gyro_noise_dps_per_rthz") * kDeg,
               p.at("gyro_bias_sigma_dps") * kDeg,
               p.at("gyro_bias_walk_dps_per_rts") * kDeg,
+              p.at("gyro_turn_on_bias_dps") * kDeg,
               p.at("gyro_scale_sigma"),
               p.at("gyro_misalignment_sigma"),
               p.at("gyro_range_dps") * kDeg,
@@ -110,6 +116,7 @@ ErrorModel errorModel(const Parameters& p, SensorKind kind) {
       return {p.at("mag_noise_uT_per_rthz") * 1e-6,
               p.at("mag_hard_iron_sigma_uT") * 1e-6,
               p.at("mag_bias_walk_uT_per_rts") * 1e-6,
+              0.0,
               p.at("mag_soft_scale_sigma"),
               p.at("mag_soft_misalignment_sigma"),
               p.at("mag_range_uT") * 1e-6,
@@ -201,6 +208,11 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
   stamping.loss_fraction = perfect ? 0 : p.at("lost_fraction");
   stamping.loss_run_max = static_cast<std::size_t>(std::max(1.0, p.at("lost_run_max_packets")));
   stamping.seed = static_cast<unsigned>(rng());
+  if (!perfect) {
+    // This recording's power-up: its own generator, so that the streams' draws stay as they were.
+    std::mt19937_64 power_up(stamping.seed ^ 0x9e3779b97f4a7c15ull);
+    errors.initial_bias += normal3(power_up, model.turn_on_bias_sigma);
+  }
   const double period = (1.0 / plan.rate_hz) * (1.0 + plan.drift_ppm * 1e-6);
   stamping.samples = static_cast<std::size_t>(std::floor((m.duration_s() - plan.first_sample_s) / period)) + 1;
   const StampedEpochs stamps = stampEpochs(stamping);
