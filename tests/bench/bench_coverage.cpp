@@ -48,6 +48,7 @@ struct RunFigures {
   int passes_true = 0, passes_found = 0, passes_false = 0, fixes_used = 0, fixes_wrong = 0;
   double worst_sigmas = 0;  ///< the largest |error|/σ over the motion, any axis
   double worst_at_s = 0;
+  std::string trace;  ///< error and σ through the motion, every 50 ms (with `trace`)
 };
 
 double eventTime(const sim::Simulation& s, const char* name) {
@@ -128,6 +129,12 @@ RunFigures runOnce(const Family& f, unsigned seed, test::Device device, const Ov
     out.squared_error_sum += error.cwiseAbs2();
     for (int m = 0; m < 3; ++m) {
       out.within[m] += (error.array().abs() <= (m + 1) * sigma.array()).cast<int>();
+    }
+    if (k % 5 == 0) {
+      char line[160];
+      std::snprintf(line, sizeof line, "    %7.2f s  error [% .4f % .4f % .4f]  σ [%.4f %.4f %.4f] m\n",
+                    s.truth[k].time_s, error.x(), error.y(), error.z(), sigma.x(), sigma.y(), sigma.z());
+      out.trace += line;
     }
     const double worst = (error.array().abs() / sigma.array().max(1e-12)).maxCoeff();
     if (worst > out.worst_sigmas) out.worst_sigmas = worst, out.worst_at_s = s.truth[k].time_s;
@@ -227,7 +234,7 @@ int main(int argc, char** argv) {
   unsigned seeds = 30;
   std::string only;
   Overrides overrides;
-  bool verbose = false;
+  bool verbose = false, trace = false;
   std::vector<test::Device> devices{test::Device::Calibrated, test::Device::Uncalibrated};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -239,8 +246,9 @@ int main(int argc, char** argv) {
         overrides.simulation[arg.substr(4, eq - 4)] = value;
       else
         overrides.settings.emplace_back(arg.substr(0, eq), value);
-    } else if (arg == "verbose") {
+    } else if (arg == "verbose" || arg == "trace") {
       verbose = true;
+      trace = arg == "trace";
     } else if (arg == "calibrated" || arg == "uncalibrated") {
       devices = {arg == "calibrated" ? test::Device::Calibrated : test::Device::Uncalibrated};
     } else if (std::all_of(arg.begin(), arg.end(), ::isdigit)) {
@@ -286,6 +294,7 @@ int main(int argc, char** argv) {
               i + 1, r.ok ? "ok" : "FAILED", r.end_error.x(), r.end_error.y(), r.end_error.z(), r.end_sigma.x(),
               r.end_sigma.y(), r.end_sigma.z(), r.worst_sigmas, r.worst_at_s, r.fixes_wrong, r.fixes_used,
               r.failure.c_str());
+          if (trace) std::printf("%s", r.trace.c_str());
         }
       }
       report(f, device, runs);

@@ -253,7 +253,8 @@ class TestFilter : public QObject {
     const double moving_sigma = e.sigma_velocity_mps[smoothed.result.motion_start_sample + 200].maxCoeff();
     qInfo("velocity within 3σ at %.1f %% of samples; σ %.5f m/s at rest, %.5f m/s in motion", 100 * share, rest_sigma,
           moving_sigma);
-    QVERIFY(share > 0.95);
+    // 99.7 % for a Gaussian; 99 % leaves room for 4400 correlated samples of one trial.
+    QVERIFY(share > 0.99);
     QVERIFY(moving_sigma > rest_sigma);
   }
 
