@@ -17,8 +17,12 @@ class TestInitialState : public QObject {
     // BMI160's) in no particular direction.
     const Quaternion q_true(Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 0).normalized()));
     const double g = 9.79;
-    const Eigen::Vector3d b(0.25, -0.1, 0.12);
-    const Eigen::Vector3d f = q_true.conjugate() * Eigen::Vector3d(0, 0, g) + b;
+    const Eigen::Vector3d b(0.25, -0.1, 0.22);
+    Eigen::Matrix3d S;  // and a matrix error (scale, misalignment) of a few per mille
+    S << 0.004, -0.002, 0.003, 0.001, -0.005, 0.002, -0.003, 0.002, 0.006;
+    // The reading at rest: (I + S)(f − b) is the truth's.
+    const Eigen::Vector3d f =
+        (Eigen::Matrix3d::Identity() + S).inverse() * (q_true.conjugate() * Eigen::Vector3d(0, 0, g)) + b;
     InitialUncertainty sigma;
     sigma.accel_bias_mps2 = 0.3;
     sigma.yaw_rad = 0.1;
@@ -28,10 +32,13 @@ class TestInitialState : public QObject {
     // The start explains the rest: its attitude turns f̄ onto the vertical.
     QVERIFY(((x.nav.q_global_imu * f).normalized() - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
 
-    // Its error against the truth (the truth's yaw taken as the start's) is T z for z = b.
+    // Its error against the truth (the truth's yaw taken as the start's) is T z for z = (b, S):
+    // both act at rest as the bias b − S f̄.
     FilterState truth = x;
     const Eigen::Vector3d u = f.normalized();
     truth.accel_bias_mps2 = b;
+    truth.accel_matrix_error = S;
+    const Eigen::Vector3d b_at_rest = b - S * f;
     truth.gravity_mps2 = g;
     Quaternion q_level = q_true;  // the truth turned about the vertical onto the start's heading
     const Eigen::Vector3d heading_true = q_true * Eigen::Vector3d::UnitX(),
@@ -41,13 +48,35 @@ class TestInitialState : public QObject {
     q_level = Quaternion(Eigen::AngleAxisd(turn, Eigen::Vector3d::UnitZ())) * q_true;
     truth.nav.q_global_imu = q_level;
     const ErrorVector e = difference(truth, x);
-    const Eigen::Vector3d tilt_predicted = skew(f) * b / f.squaredNorm();
+    const Eigen::Vector3d tilt_predicted = skew(f) * b_at_rest / f.squaredNorm();
     const Eigen::Vector3d tilt = e.segment<3>(kAtt) - u * u.dot(e.segment<3>(kAtt));  // the yaw is free
-    QVERIFY2((tilt - tilt_predicted).norm() < 0.01 * tilt_predicted.norm(),
+    // First order: within |b|/g (3 %) of it.
+    QVERIFY2((tilt - tilt_predicted).norm() < b_at_rest.norm() / g * tilt_predicted.norm(),
              qPrintable(QString("tilt error %1 rad, predicted %2").arg(tilt.norm()).arg(tilt_predicted.norm())));
     // |f̄| = g + ûᵀb + |b⊥|²/2g + …: first order, so to within the second.
-    QVERIFY(std::abs(e[kGravity] + u.dot(b)) < b.squaredNorm() / g);
-    QVERIFY(std::abs(u.dot(b)) > 3 * b.squaredNorm() / g);  // and the first order matters
+    QVERIFY(std::abs(e[kGravity] + u.dot(b_at_rest)) < b_at_rest.squaredNorm() / g);
+    QVERIFY(std::abs(u.dot(b_at_rest)) > 3 * b_at_rest.squaredNorm() / g);  // and the first order matters
+    // The covariance says so: the start's error predicted from (b, S) by P's own regression.
+    InitialUncertainty with_matrix = sigma;
+    with_matrix.accel_matrix = 0.006;
+    const ErrorCovariance P_m = initialState(f, Eigen::Vector3d::Zero(), 0.0, with_matrix).covariance;
+    ErrorVector z = ErrorVector::Zero();
+    z.segment<3>(kAccelBias) = b;
+    Eigen::Map<Eigen::Matrix3d>(z.data() + kAccelMatrix) = S;
+    const Eigen::Matrix<double, 12, 12> P_zz = [&] {
+      Eigen::Matrix<double, 12, 12> m;
+      m << P_m.block<3, 3>(kAccelBias, kAccelBias), P_m.block<3, 9>(kAccelBias, kAccelMatrix),
+          P_m.block<9, 3>(kAccelMatrix, kAccelBias), P_m.block<9, 9>(kAccelMatrix, kAccelMatrix);
+      return m;
+    }();
+    Eigen::Matrix<double, 4, 12> P_ez;  // tilt and gravity against (b, S)
+    P_ez << P_m.block<3, 3>(kAtt, kAccelBias), P_m.block<3, 9>(kAtt, kAccelMatrix),
+        P_m.block<1, 3>(kGravity, kAccelBias), P_m.block<1, 9>(kGravity, kAccelMatrix);
+    Eigen::Matrix<double, 12, 1> zz;
+    zz << b, Eigen::Map<const Eigen::Matrix<double, 9, 1>>(S.data());
+    const Eigen::Vector4d regressed = P_ez * P_zz.ldlt().solve(zz);
+    QVERIFY((regressed.head<3>() - tilt_predicted).norm() < 1e-9);
+    QVERIFY(std::abs(regressed[3] + u.dot(b_at_rest)) < 1e-9);
 
     // The covariance: a tilt as uncertain as the bias across gravity (σ_b/g), carried by it
     // exactly (correlation −1 or +1), and gravity as uncertain as the bias along it.

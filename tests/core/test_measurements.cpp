@@ -17,7 +17,8 @@ FilterState someState() {
   x.nav.v_global_mps = {0.4, 2.5, -0.3};
   x.accel_bias_mps2 = {0.02, -0.01, 0.03};
   x.gyro_bias_radps = {0.001, 0.002, -0.003};
-  x.gyro_scale = {0.001, -0.002, 0.0005};
+  x.gyro_matrix_error << 0.001, 0.0003, -0.0002, -0.0004, -0.002, 0.0001, 0.0002, 0.0005, 0.0005;
+  x.accel_matrix_error << -0.002, 0.0004, 0.0003, 0.0001, 0.003, -0.0005, -0.0002, 0.0006, 0.001;
   x.gravity_mps2 = 9.79;
   return x;
 }
@@ -117,13 +118,10 @@ class TestMeasurements : public QObject {
     const InertialSample a{0.0, {0.3, -0.2, 9.9}, {1.5, -0.4, 2.0}}, b{0.01, {0.8, 0.1, 9.5}, {1.7, -0.2, 1.6}};
     const auto step = [&](const FilterState& s) {
       FilterState out = s;
-      out.nav = propagate(s.nav, intervalMotion(a, b, s.accel_bias_mps2, s.gyro_bias_radps, s.gyro_scale),
-                          gravity_global_mps2(s.gravity_mps2));
+      out.nav = propagate(s.nav, intervalMotion(a, b, s), gravity_global_mps2(s.gravity_mps2));
       return out;
     };
-    const ErrorCovariance F =
-        Transition(x.nav.q_global_imu, intervalMotion(a, b, x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale))
-            .dense();
+    const ErrorCovariance F = Transition(x.nav.q_global_imu, intervalMotion(a, b, x)).dense();
     const FilterState next = step(x);
     ErrorCovariance numeric;
     for (int i = 0; i < kErrorStates; ++i) {
@@ -132,11 +130,24 @@ class TestMeasurements : public QObject {
           (difference(step(inject(x, unit(i, size))), next) - difference(step(inject(x, unit(i, -size))), next)) /
           (2 * size);
     }
-    constexpr int kBlockStart[] = {kPos, kVel, kAtt, kAccelBias, kGyroBias, kGyroScale, kGravity, kErrorStates};
+    constexpr int kBlockStart[] = {kPos,
+                                   kVel,
+                                   kAtt,
+                                   kAccelBias,
+                                   kGyroBias,
+                                   kAccelMatrix,
+                                   kAccelMatrix + 3,
+                                   kAccelMatrix + 6,
+                                   kGyroMatrix,
+                                   kGyroMatrix + 3,
+                                   kGyroMatrix + 6,
+                                   kGravity,
+                                   kErrorStates};
+    constexpr int kBlocks = 12;
     double worst = 0;
     int nonzero_blocks = 0;
-    for (int r = 0; r < 7; ++r) {
-      for (int c = 0; c < 7; ++c) {
+    for (int r = 0; r < kBlocks; ++r) {
+      for (int c = 0; c < kBlocks; ++c) {
         const int rows = kBlockStart[r + 1] - kBlockStart[r], cols = kBlockStart[c + 1] - kBlockStart[c];
         const auto f = F.block(kBlockStart[r], kBlockStart[c], rows, cols);
         const auto n = numeric.block(kBlockStart[r], kBlockStart[c], rows, cols);
@@ -148,21 +159,22 @@ class TestMeasurements : public QObject {
     }
     qInfo("transition: %d non-zero blocks, largest difference to finite differences %.2g of the block", nonzero_blocks,
           worst);
-    // p from everything; v from all but p; θ from θ, b_g and s_g; the biases, scales and gravity
-    // from themselves.
-    QCOMPARE(nonzero_blocks, 7 + 6 + 3 + 4);
-    // First order in h: the neglected terms are O(h·rate) of each block (2.5 rad/s over 10 ms).
-    QVERIFY(worst < 0.05);
+    // p from everything (12 groups); v from all but p (11); θ from θ, b_g and S_g's columns (5);
+    // the sensor errors and gravity from themselves (9).
+    QCOMPARE(nonzero_blocks, 12 + 11 + 5 + 9);
+    // First order in h: the neglected terms are O(h·rate) of each block (2.5 rad/s over 10 ms:
+    // about 1 %).
+    QVERIFY(worst < 0.02);
   }
 
   void composedTransitionsEqualTheDenseProduct() {
     const FilterState x = someState();
     const InertialSample a{0.0, {0.3, -0.2, 9.9}, {1.5, -0.4, 2.0}}, b{0.01, {0.8, 0.1, 9.5}, {1.7, -0.2, 1.6}},
         c{0.025, {-0.4, 0.6, 9.1}, {1.1, 0.3, 1.9}};
-    const IntervalMotion ab = intervalMotion(a, b, x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale);
+    const IntervalMotion ab = intervalMotion(a, b, x);
     const Transition first(x.nav.q_global_imu, ab);
     const Quaternion q_b = x.nav.q_global_imu * ab.q_start_end;
-    const Transition second(q_b, intervalMotion(b, c, x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale));
+    const Transition second(q_b, intervalMotion(b, c, x));
     const Transition both = first.then(second);
     QCOMPARE(both.duration_s(), 0.025);
     const ErrorCovariance product = second.dense() * first.dense();
@@ -172,7 +184,7 @@ class TestMeasurements : public QObject {
   void blockPropagationEqualsTheDenseProduct() {
     const FilterState x = someState();
     const InertialSample a{0.0, {0.3, -0.2, 9.9}, {1.5, -0.4, 2.0}}, b{0.01, {0.8, 0.1, 9.5}, {1.7, -0.2, 1.6}};
-    const Transition t(x.nav.q_global_imu, intervalMotion(a, b, x.accel_bias_mps2, x.gyro_bias_radps, x.gyro_scale));
+    const Transition t(x.nav.q_global_imu, intervalMotion(a, b, x));
     ErrorCovariance P = ErrorCovariance::Random();
     P = (P * P.transpose()).eval();
     const ErrorCovariance F = t.dense();

@@ -75,6 +75,7 @@ void ResultsPanel::refresh() {
   }
   if (result->accel_bias_mps2) html += estimateRow("Accelerometer bias", *result->accel_bias_mps2, 1e3, "mm/s²", 2);
   if (result->gyro_bias_radps) html += estimateRow("Gyroscope bias", *result->gyro_bias_radps, 180e3 / kPi, "m°/s", 1);
+  if (result->accel_scale) html += estimateRow("Accelerometer scale error", *result->accel_scale, 1e6, "ppm", 0);
   if (result->gyro_scale) html += estimateRow("Gyroscope scale error", *result->gyro_scale, 1e6, "ppm", 0);
   html += "</table>";
   int used = 0;

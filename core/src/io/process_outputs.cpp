@@ -225,6 +225,8 @@ nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
     e["gyro_bias_sigma_radps"] = array3(r.gyro_bias_radps->sigma);
     e["gyro_scale_error"] = array3(r.gyro_scale->value);
     e["gyro_scale_error_sigma"] = array3(r.gyro_scale->sigma);
+    e["accel_scale_error"] = array3(r.accel_scale->value);
+    e["accel_scale_error_sigma"] = array3(r.accel_scale->sigma);
     e["updates"] = r.updates;
     e["filter_runs"] = r.filter_runs;
     std::size_t used = 0;

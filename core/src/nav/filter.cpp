@@ -117,8 +117,7 @@ class ForwardPass {
       }
       if (k + 1 == n) break;
       pending_noise_ = p_.noise(k);
-      const IntervalMotion motion =
-          intervalMotion(s[k], s[k + 1], x_.accel_bias_mps2, x_.gyro_bias_radps, x_.gyro_scale);
+      const IntervalMotion motion = intervalMotion(s[k], s[k + 1], x_);
       pending_ = pending_.then(Transition(x_.nav.q_global_imu, motion));
       x_.nav = propagate(x_.nav, motion, gravity_global_mps2(x_.gravity_mps2));
     }
@@ -183,8 +182,8 @@ void filteredResult(ForwardPass& f, FilterResult& r) {
 
 std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P) {
   if (!x.nav.p_global_m.allFinite() || !x.nav.v_global_mps.allFinite() || !x.nav.q_global_imu.coeffs().allFinite() ||
-      !x.accel_bias_mps2.allFinite() || !x.gyro_bias_radps.allFinite() || !x.gyro_scale.allFinite() ||
-      !std::isfinite(x.gravity_mps2)) {
+      !x.accel_bias_mps2.allFinite() || !x.gyro_bias_radps.allFinite() || !x.accel_matrix_error.allFinite() ||
+      !x.gyro_matrix_error.allFinite() || !std::isfinite(x.gravity_mps2)) {
     return "the state is not finite";
   }
   for (int i = 0; i < kErrorStates; ++i) {

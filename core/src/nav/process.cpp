@@ -450,14 +450,17 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   sigma0.accel_bias_mps2 =
       calibrated ? settings.initial_accel_bias_sigma_mps2 : settings.uncalibrated_accel_bias_sigma_mps2;
   sigma0.gyro_bias_radps = settings.initial_gyro_bias_sigma_radps;
-  sigma0.gyro_scale = calibrated ? settings.initial_gyro_scale_sigma : settings.uncalibrated_gyro_scale_sigma;
+  sigma0.accel_matrix = calibrated ? settings.initial_accel_matrix_sigma : settings.uncalibrated_accel_matrix_sigma;
+  sigma0.gyro_matrix = calibrated ? settings.initial_gyro_matrix_sigma : settings.uncalibrated_gyro_matrix_sigma;
   sigma0.yaw_rad = settings.initial_yaw_sigma_rad;
   if (!calibrated) {
     std::ostringstream uncalibrated;
-    uncalibrated << "no calibration applied (the static phases read " << result.gravity_mps2
-                 << " m/s² of gravity): the filter allows an accelerometer bias of " << sigma0.accel_bias_mps2
-                 << " m/s² and a gyroscope scale error of " << 100 * sigma0.gyro_scale
-                 << " % (σ), so its σ are wide; calibrate the sensors (imutrace-cli calibrate) to narrow them";
+    uncalibrated
+        << "no calibration applied (the static phases read " << result.gravity_mps2
+        << " m/s² of gravity): the filter allows an accelerometer bias of " << sigma0.accel_bias_mps2
+        << " m/s² and scale and misalignment errors of " << 100 * sigma0.accel_matrix << " % (accelerometer) and "
+        << 100 * sigma0.gyro_matrix
+        << " % (gyroscope) (σ), so its σ are wide; calibrate the sensors (imutrace-cli calibrate) to narrow them";
     result.notes.push_back(uncalibrated.str());
   }
   FilterProblem problem;
@@ -556,7 +559,16 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   result.final_position_m = estimate3(final_state.nav.p_global_m, final_cov.block<3, 3>(kPos, kPos));
   result.accel_bias_mps2 = estimate3(final_state.accel_bias_mps2, final_cov.block<3, 3>(kAccelBias, kAccelBias));
   result.gyro_bias_radps = estimate3(final_state.gyro_bias_radps, final_cov.block<3, 3>(kGyroBias, kGyroBias));
-  result.gyro_scale = estimate3(final_state.gyro_scale, final_cov.block<3, 3>(kGyroScale, kGyroScale));
+  // The scale errors: the matrices' diagonals (elements 0, 4 and 8 of each, column by column).
+  const auto diagonalOf = [&](const Eigen::Matrix3d& m, int block) {
+    Eigen::Matrix3d covariance;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) covariance(i, j) = final_cov(block + 4 * i, block + 4 * j);
+    }
+    return estimate3(m.diagonal(), covariance);
+  };
+  result.gyro_scale = diagonalOf(final_state.gyro_matrix_error, kGyroMatrix);
+  result.accel_scale = diagonalOf(final_state.accel_matrix_error, kAccelMatrix);
   if (result.exit_sample) {
     const FilterState& at_exit = filtered.states[*result.exit_sample];
     const double dt = *result.exit_time_s - samples[*result.exit_sample].time_s;

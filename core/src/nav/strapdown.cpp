@@ -44,14 +44,18 @@ Quaternion rotationFromVector(const Eigen::Vector3d& v) {
 }
 
 IntervalMotion intervalMotion(const InertialSample& a, const InertialSample& b, const Eigen::Vector3d& accel_bias,
-                              const Eigen::Vector3d& gyro_bias, const Eigen::Vector3d& gyro_scale) {
+                              const Eigen::Vector3d& gyro_bias, const Eigen::Matrix3d& gyro_matrix_error,
+                              const Eigen::Matrix3d& accel_matrix_error) {
   IntervalMotion m;
   const double h = b.time_s - a.time_s;
   m.h_s = h;
-  const Eigen::Vector3d scale = Eigen::Vector3d::Ones() + gyro_scale;
-  const Eigen::Vector3d w0 = scale.cwiseProduct(a.rate_imu_radps - gyro_bias);
-  const Eigen::Vector3d w1 = scale.cwiseProduct(b.rate_imu_radps - gyro_bias);
-  const Eigen::Vector3d f0 = a.specific_force_imu_mps2 - accel_bias, f1 = b.specific_force_imu_mps2 - accel_bias;
+  const Eigen::Matrix3d gyro_matrix = Eigen::Matrix3d::Identity() + gyro_matrix_error;
+  const Eigen::Matrix3d accel_matrix = Eigen::Matrix3d::Identity() + accel_matrix_error;
+  m.rate_start_imu_radps = a.rate_imu_radps - gyro_bias, m.rate_end_imu_radps = b.rate_imu_radps - gyro_bias;
+  m.force_start_imu_mps2 = a.specific_force_imu_mps2 - accel_bias;
+  m.force_end_imu_mps2 = b.specific_force_imu_mps2 - accel_bias;
+  const Eigen::Vector3d w0 = gyro_matrix * m.rate_start_imu_radps, w1 = gyro_matrix * m.rate_end_imu_radps;
+  const Eigen::Vector3d f0 = accel_matrix * m.force_start_imu_mps2, f1 = accel_matrix * m.force_end_imu_mps2;
   const Eigen::Vector3d w_mid = 0.5 * (w0 + w1);
   // Rotation vectors of [0, h/2] and [0, h] for a rate linear in time, each with its coning term.
   const Eigen::Vector3d half = 0.125 * h * (3 * w0 + w1) + (h * h / 48) * w0.cross(w_mid);

@@ -1,22 +1,24 @@
 #pragma once
 /// \file error_state.hpp
-/// The 19-dimensional error state of the filter and its transition over one sample interval
+/// The 34-dimensional error state of the filter and its transition over one sample interval
 /// (Solà, "Quaternion kinematics for the error-state Kalman filter", 2017, §5 and §7, with the
 /// attitude error local: q = q̂ ⊗ Exp(δθ)).
 ///
 /// Order: δp (global, m), δv (global, m/s), δθ (IMU frame, rad), δb_a (m/s²), δb_g (rad/s),
-/// δs_g (gyroscope scale, per axis: what a calibration leaves, which a spinning IMU turns into
-/// attitude error in proportion to the angle turned), δg (the local gravity's magnitude, m/s²:
+/// δS_a and δS_g (the accelerometer's and the gyroscope's matrix errors, scale on the diagonal
+/// and misalignment off it, column by column: what a calibration leaves, or all of it without
+/// one; a turning IMU makes them errors in proportion to the force and the angle), δg (the
+/// local gravity's magnitude, m/s²:
 /// at rest the accelerometer reads gravity plus its bias along it, and only a turn tells the
 /// two apart, so an uncalibrated bias is not taken for gravity).
 /// The transition is that of the discrete propagation in strapdown.hpp, linearised:
-///   δp' = δp + h δv − R[Δp]× δθ − R (I + 2 R_mid) h²/6 δb_a − (h²/2) e_z δg
-///   δv' = δv − R[Δv]× δθ − R (I + 4 R_mid + R_end) h/6 δb_a + (h²/2) R[f̄]× (δb_g − diag(ω̄) δs_g) − h e_z δg
-///   δθ' = R_endᵀ δθ − h δb_g + h diag(ω̄) δs_g
-/// with R the attitude at the interval's start, Δv, Δp the integrated specific force in that
-/// frame, R_mid, R_end the body's turn to the middle and the end of the interval and ω̄ its mean
-/// rate. Its blocks
-/// are applied directly, never as a dense 15×15 product.
+///   δp' = δp + h δv − R[Δp]× δθ − R (I + 2 R_mid) h²/6 δf + (h³/6) R[f̄]× δω − (h²/2) e_z δg
+///   δv' = δv − R[Δv]× δθ − R (I + 4 R_mid + R_end) h/6 δf + (h²/2) R[f̄]× δω − h e_z δg
+///   δθ' = R_endᵀ δθ + h δω
+/// with δf = δb_a − δS_a f̄ and δω = −δb_g + δS_g ω̄ the force's and the rate's errors, R the
+/// attitude at the interval's start, Δv, Δp the integrated specific force in that frame, R_mid,
+/// R_end the body's turn to the middle and the end of the interval, f̄ and ω̄ its mean force and
+/// rate. Its blocks are applied directly, never as a dense 34×34 product.
 
 #include <Eigen/Core>
 
@@ -24,12 +26,22 @@
 
 namespace imutrace::nav {
 
-inline constexpr int kErrorStates = 19;
+inline constexpr int kErrorStates = 34;
 using ErrorVector = Eigen::Matrix<double, kErrorStates, 1>;
 using ErrorCovariance = Eigen::Matrix<double, kErrorStates, kErrorStates>;
 
 /// First index of each block in the error state.
-enum ErrorBlock : int { kPos = 0, kVel = 3, kAtt = 6, kAccelBias = 9, kGyroBias = 12, kGyroScale = 15, kGravity = 18 };
+/// The matrix errors are stored column by column (column j of δS at kAccelMatrix + 3j).
+enum ErrorBlock : int {
+  kPos = 0,
+  kVel = 3,
+  kAtt = 6,
+  kAccelBias = 9,
+  kGyroBias = 12,
+  kAccelMatrix = 15,
+  kGyroMatrix = 24,
+  kGravity = 33
+};
 
 /// White-noise densities of the process (continuous time, SI).
 struct ProcessNoise {
@@ -39,11 +51,12 @@ struct ProcessNoise {
   double gyro_bias_walk = 0;       ///< rad/s/√s
 };
 
-/// The transition of the error state over one interval or several in a row, kept as its blocks:
-/// rows p, v, θ against columns θ, b_a, b_g, s_g, plus p's dependence on v and on g (the
-/// duration alone). The biases, scales and gravity map to themselves and θ never depends on b_a
-/// or g, so the product of two transitions has the same form; the filter composes the samples of a short stretch this
-/// way and propagates the covariance once for the stretch.
+/// The transition of the error state over one interval or several in a row, kept as its 3×3
+/// blocks: rows p, v, θ against the column groups θ, b_a, b_g and the three columns of each of
+/// δS_a and δS_g, plus p's dependence on v and on g (the duration alone). The sensor errors and
+/// gravity map to themselves and θ depends on none of b_a, δS_a and g, so the product of two
+/// transitions has the same form; the filter composes the samples of a short stretch this way
+/// and propagates the covariance once for the stretch.
 class Transition {
  public:
   /// The identity (no time).
@@ -65,9 +78,14 @@ class Transition {
 
  private:
   enum Row { kRowPos, kRowVel, kRowAtt };
-  static constexpr int kColumns[4] = {kAtt, kAccelBias, kGyroBias, kGyroScale};
-  double h_ = 0;             ///< δp from δv: the duration
-  Eigen::Matrix3d b_[3][4];  ///< row (p, v, θ) from column (θ, b_a, b_g, s_g)
+  static constexpr int kGroups = 9;
+  static constexpr int kColumns[kGroups] = {kAtt,         kAccelBias,       kGyroBias,
+                                            kAccelMatrix, kAccelMatrix + 3, kAccelMatrix + 6,
+                                            kGyroMatrix,  kGyroMatrix + 3,  kGyroMatrix + 6};
+  /// The groups that turn the attitude (θ itself aside): the rate's errors.
+  static constexpr bool kTurns[kGroups] = {false, false, true, false, false, false, true, true, true};
+  double h_ = 0;                   ///< δp from δv: the duration
+  Eigen::Matrix3d b_[3][kGroups];  ///< row (p, v, θ) from column group (θ, b_a, b_g, δS_a, δS_g)
 };
 
 /// The nominal state of the filter.
@@ -75,9 +93,15 @@ struct FilterState {
   NavState nav;
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_bias_radps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d gyro_scale = Eigen::Vector3d::Zero();  ///< rate = (1 + s) ⊙ (measured − bias)
-  double gravity_mps2 = kStandardGravity_mps2;           ///< the local gravity's magnitude
+  /// rate = (I + S_g)(measured − b_g): scale on the diagonal, misalignment off it.
+  Eigen::Matrix3d gyro_matrix_error = Eigen::Matrix3d::Zero();
+  /// force = (I + S_a)(measured − b_a).
+  Eigen::Matrix3d accel_matrix_error = Eigen::Matrix3d::Zero();
+  double gravity_mps2 = kStandardGravity_mps2;  ///< the local gravity's magnitude
 };
+
+/// The interval between two samples, corrected by the state's sensor errors.
+[[nodiscard]] IntervalMotion intervalMotion(const InertialSample& a, const InertialSample& b, const FilterState& x);
 
 /// x ⊕ δx: the nominal state corrected by an error estimate.
 [[nodiscard]] FilterState inject(const FilterState& x, const ErrorVector& dx);

@@ -32,11 +32,15 @@ struct FilterSettings {
   // Initial uncertainty: what a calibration leaves.
   double initial_accel_bias_sigma_mps2 = 0.02;
   double initial_gyro_bias_sigma_radps = 0.002;
-  double initial_gyro_scale_sigma = 0.001;
+  /// σ of each element of the sensors' matrix errors (scale and misalignment) after a calibration.
+  double initial_accel_matrix_sigma = 0.001;
+  double initial_gyro_matrix_sigma = 0.001;
   // Initial uncertainty of a device without calibration (a BMI160 as it comes: zero-g offset
-  // ±40 mg, sensitivity within ±1 %); its gyroscope's bias is still the rate at rest.
+  // ±40 mg, sensitivity within ±1 %, axes within a few mrad); its gyroscope's bias is still
+  // the rate at rest.
   double uncalibrated_accel_bias_sigma_mps2 = 0.35;
-  double uncalibrated_gyro_scale_sigma = 0.005;
+  double uncalibrated_accel_matrix_sigma = 0.006;
+  double uncalibrated_gyro_matrix_sigma = 0.005;
   double initial_yaw_sigma_rad = 0.05;
   double initial_position_sigma_m = 0.001;
   // Measurements.

@@ -7,6 +7,7 @@
 /// the rest exactly whatever the accelerometer's bias b: with q = q̂ ⊗ Exp(δθ) and the truth at
 /// rest R (f̄ − b) = g e_z, to first order
 ///   δθ = [f̄]× b / |f̄|² + û δψ,   δg = −ûᵀ b,   û = f̄ / |f̄|,
+/// where b = δb_a − δS_a f̄ is what the accelerometer's bias and matrix error add to f̄ at rest,
 /// i.e. a bias across gravity is a tilt of the levelled attitude and a bias along it is a
 /// difference in gravity, each known only with the other. The covariance carries exactly that
 /// correlation (a bias σ of 0.3 m/s², an uncalibrated BMI160's, is then no acceleration error at
@@ -26,8 +27,9 @@ struct InitialUncertainty {
   double velocity_mps = 0;
   double accel_bias_mps2 = 0;
   double gyro_bias_radps = 0;  ///< about the mean rate at rest
-  double gyro_scale = 0;
-  double yaw_rad = 0;  ///< about gravity
+  double accel_matrix = 0;     ///< of each element of S_a (scale and misalignment)
+  double gyro_matrix = 0;      ///< of each element of S_g
+  double yaw_rad = 0;          ///< about gravity
 };
 
 struct InitialState {

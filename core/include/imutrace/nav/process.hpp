@@ -60,6 +60,7 @@ struct ProcessResult {
   std::optional<Estimate3> final_position_m, exit_position_m;  ///< of the estimate, with σ
   std::optional<Estimate3> accel_bias_mps2, gyro_bias_radps;   ///< estimated, at the final sample
   std::optional<Estimate3> gyro_scale;                         ///< residual scale error, per axis
+  std::optional<Estimate3> accel_scale;                        ///< residual scale error, per axis
   std::size_t updates = 0;
   int filter_runs = 0;  ///< the forward-backward passes (more when the smoothed estimate placed more magnet passes)
   std::vector<std::string> notes;  ///< how alignment was done, what was left out and why

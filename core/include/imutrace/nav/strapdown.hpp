@@ -46,16 +46,21 @@ struct IntervalMotion {
   Quaternion q_start_end = Quaternion::Identity();                ///< body at end vs at start
   Eigen::Vector3d mean_force_imu_mps2 = Eigen::Vector3d::Zero();  ///< bias-corrected, at mid-interval
   Eigen::Vector3d mean_rate_imu_radps = Eigen::Vector3d::Zero();  ///< bias-corrected, over the interval
-  Eigen::Vector3d delta_v_start_mps = Eigen::Vector3d::Zero();    ///< ∫ f dt in the start body frame
-  Eigen::Vector3d delta_p_start_m = Eigen::Vector3d::Zero();      ///< ∫∫ f dt² in the start body frame
+  // The readings at the interval's two ends less the biases, before the matrix errors' correction:
+  // what those errors multiply (their transition weighs them).
+  Eigen::Vector3d force_start_imu_mps2 = Eigen::Vector3d::Zero(), force_end_imu_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rate_start_imu_radps = Eigen::Vector3d::Zero(), rate_end_imu_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d delta_v_start_mps = Eigen::Vector3d::Zero();  ///< ∫ f dt in the start body frame
+  Eigen::Vector3d delta_p_start_m = Eigen::Vector3d::Zero();    ///< ∫∫ f dt² in the start body frame
 };
 
-/// The interval between two samples, with the biases removed from both and the gyroscope's
-/// scale corrected: rate = (1 + s) ⊙ (measured − bias).
+/// The interval between two samples, each corrected for the sensors' biases and matrix errors
+/// (scale and misalignment): rate = (I + S_g)(measured − b_g), force = (I + S_a)(measured − b_a).
 [[nodiscard]] IntervalMotion intervalMotion(const InertialSample& a, const InertialSample& b,
                                             const Eigen::Vector3d& accel_bias_mps2,
                                             const Eigen::Vector3d& gyro_bias_radps,
-                                            const Eigen::Vector3d& gyro_scale = Eigen::Vector3d::Zero());
+                                            const Eigen::Matrix3d& gyro_matrix_error = Eigen::Matrix3d::Zero(),
+                                            const Eigen::Matrix3d& accel_matrix_error = Eigen::Matrix3d::Zero());
 
 /// The state at the end of the interval from the state at its start.
 [[nodiscard]] NavState propagate(const NavState& start, const IntervalMotion& interval,
