@@ -48,7 +48,8 @@ struct RunFigures {
   int passes_true = 0, passes_found = 0, passes_false = 0, fixes_used = 0, fixes_wrong = 0;
   double worst_sigmas = 0;  ///< the largest |error|/σ over the motion, any axis
   double worst_at_s = 0;
-  std::string trace;  ///< error and σ through the motion, every 50 ms (with `trace`)
+  std::string trace;                    ///< error and σ through the motion, every 50 ms (with `trace`)
+  std::map<std::string, int> rejected;  ///< passes not used, by the reason's first words
 };
 
 double eventTime(const sim::Simulation& s, const char* name) {
@@ -151,7 +152,10 @@ RunFigures runOnce(const Family& f, unsigned seed, test::Device device, const Ov
           std::min_element(s.magnet_distances_m.begin(), s.magnet_distances_m.end(),
                            [&](double a, double b) { return std::abs(a - along) < std::abs(b - along); });
       if (std::abs(*nearest - along) > 0.02) ++out.passes_false;
-      if (!fix.used) continue;
+      if (!fix.used) {
+        ++out.rejected[fix.reason.substr(0, fix.reason.find_first_of(":(0123456789"))];
+        continue;
+      }
       ++out.fixes_used;
       if (std::abs(*fix.distance_m - *nearest) > 0.25 * spacing) ++out.fixes_wrong;
     }
@@ -186,6 +190,7 @@ void report(const Family& f, test::Device device, const std::vector<RunFigures>&
   double nees = 0, samples = 0, worst = 0, worst_at = 0;
   unsigned worst_seed = 0;
   int passes_true = 0, found = 0, false_found = 0, used = 0, wrong = 0;
+  std::map<std::string, int> rejected;
   for (const RunFigures* r : ok) {
     mean += r->end_error, sigma += r->end_sigma, nees += r->end_nees;
     squared += r->squared_error_sum, samples += r->motion_samples;
@@ -196,6 +201,7 @@ void report(const Family& f, test::Device device, const std::vector<RunFigures>&
     }
     passes_true += r->passes_true, found += r->passes_found, false_found += r->passes_false;
     used += r->fixes_used, wrong += r->fixes_wrong;
+    for (const auto& [why, count] : r->rejected) rejected[why] += count;
   }
   const double n = static_cast<double>(ok.size());
   mean /= n, sigma /= n;
@@ -225,6 +231,7 @@ void report(const Family& f, test::Device device, const std::vector<RunFigures>&
   if (passes_true > 0) {
     std::printf("    magnet passes: %d by the truth, %d found, %d false, %d fixes used, %d wrong\n", passes_true, found,
                 false_found, used, wrong);
+    for (const auto& [why, count] : rejected) std::printf("      not used %d×: %s\n", count, why.c_str());
   }
 }
 
