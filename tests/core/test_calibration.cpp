@@ -189,6 +189,13 @@ class TestCalibration : public QObject {
     QCOMPARE(QString::fromStdString(c->accelerometer.verdict),
              QString("6 static poses: at least 9, well spread, are needed for a bias and a 3x3 matrix"));
     QCOMPARE(c->accelerometer.matrix, Eigen::Matrix3d::Identity());
+    // Applied, it leaves the accelerometer marked as not calibrated (the filter then starts from
+    // an uncalibrated device's σ), the fitted gyroscope as calibrated.
+    Trial applied = r.trial;
+    applyCalibration(*c, applied);
+    QVERIFY(!applied.find(SensorKind::Accelerometer)->calibrated);
+    QCOMPARE(applied.find(SensorKind::Gyroscope)->calibrated, c->gyroscope.fitted);
+    QVERIFY(c->gyroscope.fitted);
   }
 
   void xsensRecordingAgreesWithItsDatasheet() {

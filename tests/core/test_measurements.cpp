@@ -72,7 +72,8 @@ class TestMeasurements : public QObject {
     QVERIFY(std::abs(below - above) < 1e-9 * above);
     QVERIFY(std::abs(inverseMillsRatio(0.0) - 2 * 0.3989422804014327) < 1e-15);
     for (const double a : {8.0, 40.0, 1e3}) {
-      QVERIFY(std::abs(inverseMillsRatio(-a) - (a + 1 / a - 2 / std::pow(a, 3))) < 11 / std::pow(a, 5));
+      const double series = a + 1 / a - 2 / std::pow(a, 3);
+      QVERIFY(std::abs(inverseMillsRatio(-a) - series) < 11 / std::pow(a, 5) + 4e-16 * a);
     }
     // An estimate 40 σ outside a 1 cm wall: finite, and it ends just inside the wall.
     FilterState x = someState();

@@ -72,10 +72,7 @@ inline Expected<SimulatedRun> simulatedRun(const std::string& scenario, unsigned
   auto trial = importTrial(*file);
   std::filesystem::remove_all(dir);
   if (!trial) return trial.error();
-  if (calibration) {
-    applyCalibration(*calibration, *trial);
-    trial->calibration = "simulated calibration recording of device " + std::to_string(seed);
-  }
+  if (calibration) applyCalibration(*calibration, *trial);
   return SimulatedRun{std::move(*simulation), std::move(*file), std::move(*trial)};
 }
 

@@ -55,6 +55,9 @@ struct SensorStream {
   std::vector<double> values;              ///< row-major, channels() values per sample, SI
   ClockFit clock;                          ///< fit of raw_epoch_s, see clock_model.hpp
   std::vector<std::size_t> saturated;      ///< samples with a channel at the sensor's range limit (as read)
+  /// A fitted calibration was applied to `values` (a fusion recording's corrected streams are
+  /// the board's own calibration: see Trial::usesCorrectedStreams).
+  bool calibrated = false;
   StreamProvenance provenance;
 
   [[nodiscard]] std::size_t size() const { return raw_epoch_s.size(); }

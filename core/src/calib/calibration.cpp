@@ -253,6 +253,7 @@ void applyCalibration(const Calibration& calibration, Trial& trial) {
                                  : s.kind == SensorKind::Magnetometer ? &calibration.magnetometer
                                                                       : nullptr;
     if (c == nullptr || s.channels() != 3) continue;
+    s.calibrated = c->fitted;
     const Eigen::Matrix3d m_inverse = c->matrix.inverse();
     for (std::size_t i = 0; i < s.size(); ++i) {
       Eigen::Vector3d::Map(&s.values[i * 3]) = m_inverse * s.vector3(i) - c->bias;

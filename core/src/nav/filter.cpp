@@ -40,9 +40,11 @@ struct Epoch {
 };
 
 const char* blockName(int i) {
-  static constexpr const char* kNames[] = {"position",       "velocity",        "attitude", "accelerometer bias",
-                                           "gyroscope bias", "gyroscope scale", "gravity"};
-  return kNames[i < kGravity ? i / 3 : 6];
+  if (i >= kGravity) return "gravity";
+  if (i >= kGyroMatrix) return "gyroscope's matrix error";
+  if (i >= kAccelMatrix) return "accelerometer's matrix error";
+  static constexpr const char* kNames[] = {"position", "velocity", "attitude", "accelerometer bias", "gyroscope bias"};
+  return kNames[i / 3];
 }
 
 /// The smoothed state of an epoch and its position covariance: finite, and the variance not
@@ -53,8 +55,8 @@ std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::
     return "the smoothed state is not finite";
   }
   for (int i = 0; i < 3; ++i) {
-    if (!std::isfinite(position_covariance(i, i)) ||
-        position_covariance(i, i) < -1e-5 * predicted_position_covariance(i, i)) {
+    if (!std::isfinite(position_covariance(i, i))) return "the smoothed variance of the position is not finite";
+    if (position_covariance(i, i) < -1e-5 * predicted_position_covariance(i, i)) {
       return "the smoothed variance of the position is negative (the forward run's covariance is inconsistent)";
     }
   }

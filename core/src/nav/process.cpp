@@ -202,7 +202,8 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
     const FilterState& x = r.states[k];
     t.time_s[k] = samples[k].time_s;
     t.states[k] = x.nav;
-    t.accel_global_mps2[k] = x.nav.q_global_imu * (samples[k].specific_force_imu_mps2 - x.accel_bias_mps2) +
+    t.accel_global_mps2[k] = x.nav.q_global_imu * ((Eigen::Matrix3d::Identity() + x.accel_matrix_error) *
+                                                   (samples[k].specific_force_imu_mps2 - x.accel_bias_mps2)) +
                              gravity_global_mps2(x.gravity_mps2);
     t.sigma_position_m[k] = r.position_covariance[k].diagonal().cwiseMax(0.0).cwiseSqrt();
     t.sigma_velocity_mps[k] = r.velocity_variance[k].cwiseMax(0.0).cwiseSqrt();
@@ -443,20 +444,27 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
 
   // The filter, from the prior static phase, with the uncertainty of a calibrated device or of
   // one as it comes.
-  const bool calibrated = !trial.calibration.empty() || trial.usesCorrectedStreams();
+  // Which sensors a fitted calibration corrected (a fusion recording's: the board's own).
+  const auto calibrated = [&](const SensorStream* s) { return trial.usesCorrectedStreams() || (s && s->calibrated); };
+  const bool accel_calibrated = calibrated(trial.specificForce()), gyro_calibrated = calibrated(trial.angularRate());
   InitialUncertainty sigma0;
   sigma0.position_m = settings.initial_position_sigma_m;
   sigma0.velocity_mps = settings.zero_velocity_sigma_mps;
   sigma0.accel_bias_mps2 =
-      calibrated ? settings.initial_accel_bias_sigma_mps2 : settings.uncalibrated_accel_bias_sigma_mps2;
+      accel_calibrated ? settings.initial_accel_bias_sigma_mps2 : settings.uncalibrated_accel_bias_sigma_mps2;
   sigma0.gyro_bias_radps = settings.initial_gyro_bias_sigma_radps;
-  sigma0.accel_matrix = calibrated ? settings.initial_accel_matrix_sigma : settings.uncalibrated_accel_matrix_sigma;
-  sigma0.gyro_matrix = calibrated ? settings.initial_gyro_matrix_sigma : settings.uncalibrated_gyro_matrix_sigma;
+  sigma0.accel_matrix =
+      accel_calibrated ? settings.initial_accel_matrix_sigma : settings.uncalibrated_accel_matrix_sigma;
+  sigma0.gyro_matrix = gyro_calibrated ? settings.initial_gyro_matrix_sigma : settings.uncalibrated_gyro_matrix_sigma;
   sigma0.yaw_rad = settings.initial_yaw_sigma_rad;
-  if (!calibrated) {
+  if (!accel_calibrated || !gyro_calibrated) {
     std::ostringstream uncalibrated;
     uncalibrated
-        << "no calibration applied (the static phases read " << result.gravity_mps2
+        << "no calibration applied to the "
+        << (!accel_calibrated && !gyro_calibrated ? "accelerometer and gyroscope"
+            : !accel_calibrated                   ? "accelerometer"
+                                                  : "gyroscope")
+        << " (the static phases read " << result.gravity_mps2
         << " m/s² of gravity): the filter allows an accelerometer bias of " << sigma0.accel_bias_mps2
         << " m/s² and scale and misalignment errors of " << 100 * sigma0.accel_matrix << " % (accelerometer) and "
         << 100 * sigma0.gyro_matrix
@@ -524,12 +532,15 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
           plan.assigned[i] = fix.distance_m;
           continue;
         }
-        // fix.sigma_m holds the pass's own σ (the magnet's offset included) from the forward run.
+        if (plan.assigned[i]) continue;  // placed before, not usable in the run since
+        // fix.sigma_m holds the pass's own σ (the magnet's offset included) from the forward run,
+        // when that got so far.
+        const double fix_sigma = fix.sigma_m > 0 ? fix.sigma_m : settings.magnet_sigma_m;
         const auto probe = magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s,
-                                      0.0, fix.sigma_m, 0.0);
+                                      0.0, fix_sigma, 0.0);
         if (!probe) continue;
         const Eigen::Vector3d h_p = probe->H.block<1, 3>(0, kPos).transpose();
-        const double sigma = std::sqrt(h_p.dot(filtered.position_covariance[k] * h_p) + fix.sigma_m * fix.sigma_m);
+        const double sigma = std::sqrt(h_p.dot(filtered.position_covariance[k] * h_p) + fix_sigma * fix_sigma);
         if (auto a = associate(plan.landmarks, probe->predicted[0], sigma, settings.magnet_gate_sigmas); a.distance_m) {
           plan.assigned[i] = a.distance_m;
           placed_more = true;

@@ -12,10 +12,11 @@
 /// at rest the accelerometer reads gravity plus its bias along it, and only a turn tells the
 /// two apart, so an uncalibrated bias is not taken for gravity).
 /// The transition is that of the discrete propagation in strapdown.hpp, linearised:
-///   δp' = δp + h δv − R[Δp]× δθ − R (I + 2 R_mid) h²/6 δf + (h³/6) R[f̄]× δω − (h²/2) e_z δg
-///   δv' = δv − R[Δv]× δθ − R (I + 4 R_mid + R_end) h/6 δf + (h²/2) R[f̄]× δω − h e_z δg
+///   δp' = δp + h δv − R[Δp]× δθ + R (I + 2 R_mid) h²/6 δf − (h³/6) R[f̄]× δω − (h²/2) e_z δg
+///   δv' = δv − R[Δv]× δθ + R (I + 4 R_mid + R_end) h/6 δf − (h²/2) R[f̄]× δω − h e_z δg
 ///   δθ' = R_endᵀ δθ + h δω
-/// with δf = δb_a − δS_a f̄ and δω = −δb_g + δS_g ω̄ the force's and the rate's errors, R the
+/// with δf = −δb_a + δS_a f̃ and δω = −δb_g + δS_g ω̃ the force's and the rate's errors (f̃, ω̃
+/// the readings less the biases, weighed over the interval as the step integrates them), R the
 /// attitude at the interval's start, Δv, Δp the integrated specific force in that frame, R_mid,
 /// R_end the body's turn to the middle and the end of the interval, f̄ and ω̄ its mean force and
 /// rate. Its blocks are applied directly, never as a dense 34×34 product.

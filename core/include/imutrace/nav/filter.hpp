@@ -91,7 +91,7 @@ struct FilterProblem {
 };
 
 /// Where and why a run stopped being an estimate: a state or a variance that is not a finite
-/// number, a variance below zero, or an innovation no honest σ explains.
+/// number, or a variance below zero.
 struct Divergence {
   std::size_t sample = 0;
   std::string cause;
