@@ -71,7 +71,8 @@ struct MeasurementPlan {
   /// How well the magnetometer's times are placed against the accelerometer's, as their clock
   /// models measured it (besides the setting's allowance for what the epochs cannot show).
   double stream_alignment_sigma_s = 0;
-  double axis_limit_m = 0;                          ///< the pipe's inner radius or the rail's tolerance
+  double peak_timing_sigma_s = 0;  ///< what the passes' own timing cannot show (an uncalibrated magnetometer)
+  double axis_limit_m = 0;         ///< the pipe's inner radius or the rail's tolerance
   double gravity_mps2 = 0, gravity_sigma_mps2 = 0;  ///< what is known of the local gravity
 };
 
@@ -133,8 +134,9 @@ class TrialObserver {
     const Eigen::Vector3d& d = file_.path->direction_global;
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
-    const double timing_s = std::hypot(fix.peak.timing_sigma_s,
-                                       std::hypot(settings_.magnet_timing_sigma_s, plan_.stream_alignment_sigma_s));
+    const double timing_s = std::hypot(
+        fix.peak.timing_sigma_s,
+        std::hypot(settings_.magnet_timing_sigma_s, plan_.stream_alignment_sigma_s, plan_.peak_timing_sigma_s));
     const double sigma = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
     const auto pass = [&](double distance) { return magnetPass(x, d, dt, distance, sigma, settings_.magnet_offset_m); };
     const std::optional<Observation> probe = pass(0.0);
@@ -377,6 +379,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
 
   // The magnet passes (on a path), and what the trial says they are.
   const SensorStream* mag = path ? trial.magneticField() : nullptr;
+  // Which sensors a fitted calibration corrected (a fusion recording's: the board's own).
+  const auto calibrated = [&](const SensorStream* s) { return trial.usesCorrectedStreams() || (s && s->calibrated); };
   const double window = PhaseOptions{}.window_s;
   const auto field = mag ? magnetsField(*mag, result.baseline, prior->end_s - window) : std::nullopt;
   const std::vector<MagnetPeak> peaks =
@@ -400,6 +404,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   }
   if (mag != nullptr) {
     plan.stream_alignment_sigma_s = std::hypot(mag->clock.offset_sigma_s, trial.specificForce()->clock.offset_sigma_s);
+    // An uncalibrated magnetometer's hard iron turns with the IMU while the Earth's field, removed
+    // as if it did not, stays: a turning IMU's pass peaks anywhere within its sample.
+    if (!calibrated(mag)) plan.peak_timing_sigma_s = 0.5 * mag->clock.period_s;
   }
   if (!plan.landmarks.empty() && path && mag == nullptr) {
     result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
@@ -444,8 +451,6 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
 
   // The filter, from the prior static phase, with the uncertainty of a calibrated device or of
   // one as it comes.
-  // Which sensors a fitted calibration corrected (a fusion recording's: the board's own).
-  const auto calibrated = [&](const SensorStream* s) { return trial.usesCorrectedStreams() || (s && s->calibrated); };
   const bool accel_calibrated = calibrated(trial.specificForce()), gyro_calibrated = calibrated(trial.angularRate());
   InitialUncertainty sigma0;
   sigma0.position_m = settings.initial_position_sigma_m;
