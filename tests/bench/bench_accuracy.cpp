@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "imutrace/nav/process.hpp"
+#include "rig_families.hpp"
 #include "simulated_trial.hpp"
 
 using namespace imutrace;
@@ -89,7 +90,7 @@ int main(int argc, char** argv) {
     if (eq == std::string::npos) return 2;
     overrides.emplace_back(set.substr(0, eq), std::atof(set.c_str() + eq + 1));
   }
-  const std::vector<Case> cases{
+  std::vector<Case> cases{
       {"Exp 1, rail straight A to B",
        "rail-straight",
        {{"round_trip", 0}},
@@ -102,22 +103,9 @@ int main(int argc, char** argv) {
        "rail-spin",
        {{"round_trip", 0}},
        "0.102 (0.1435) 11.201 (3.183) | 0.018 (0.001) 10.895 (2.311) | 0.041 (0.011) 2.645 (0.182)"},
-      {"Exp 1, rail straight A-B-A", "rail-straight", {}, nullptr},
-      {"Exp 2, rail roll A-B-A", "rail-roll", {}, nullptr},
-      {"Exp 3, rail spin A-B-A", "rail-spin", {}, nullptr},
-      {"pipe, 19 magnets", "pipe", {{"magnet_count", 19}}, nullptr},
-      {"pipe, no magnets", "pipe", {}, nullptr},
-      // Software stamps (symmetric noise σ 2 ms, one sample a packet) and 2 % of the packets lost.
-      {"pipe, 19 magnets, lossy, symmetric stamps",
-       "pipe",
-       {{"magnet_count", 19},
-        {"packet_samples", 1},
-        {"latency_min_ms", 0},
-        {"latency_max_ms", 0},
-        {"timestamp_noise_ms", 2},
-        {"lost_fraction", 0.02}},
-       nullptr},
   };
+  for (const test::RigFamily& f : test::rigFamilies()) cases.push_back({f.label, f.scenario, f.overrides, nullptr});
+
   std::printf("Final-position error, m, per axis X Y Z: mean (standard deviation) over %u seeds.\n", seeds);
   std::printf("Thesis Table 7.2 (10 runs; its w/ KF columns repeat Table 6.2, treat as indicative) beside it.\n\n");
   const auto start = std::chrono::steady_clock::now();

@@ -24,17 +24,12 @@
 #include <vector>
 
 #include "imutrace/nav/process.hpp"
+#include "rig_families.hpp"
 #include "simulated_trial.hpp"
 
 using namespace imutrace;
 
 namespace {
-
-struct Family {
-  const char* label;
-  const char* scenario;
-  sim::Parameters overrides;
-};
 
 /// What one run gives.
 struct RunFigures {
@@ -87,7 +82,7 @@ struct Overrides {
   std::vector<std::pair<std::string, double>> settings;
 };
 
-RunFigures runOnce(const Family& f, unsigned seed, test::Device device, const Overrides& overrides) {
+RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device, const Overrides& overrides) {
   RunFigures out;
   const std::string name = std::string("imutrace-bench-coverage-") + f.scenario + "-" + std::to_string(seed) +
                            (device == test::Device::Calibrated ? "-c" : "-u");
@@ -169,7 +164,7 @@ double chiSquareQuantile(double dof, double z) {
   return dof * std::pow(1 - a + z * std::sqrt(a), 3);
 }
 
-void report(const Family& f, test::Device device, const std::vector<RunFigures>& runs) {
+void report(const test::RigFamily& f, test::Device device, const std::vector<RunFigures>& runs) {
   std::vector<const RunFigures*> ok;
   std::map<std::string, int> failures;
   int nan = 0;
@@ -264,24 +259,10 @@ int main(int argc, char** argv) {
       only = arg;
     }
   }
-  const std::vector<Family> families{
-      {"rail straight A-B-A", "rail-straight", {}},
-      {"rail roll A-B-A", "rail-roll", {}},
-      {"rail spin A-B-A", "rail-spin", {}},
-      {"pipe, 19 magnets", "pipe", {{"magnet_count", 19}}},
-      {"pipe, no magnets", "pipe", {}},
-      {"pipe, 19 magnets, lossy, symmetric stamps",
-       "pipe",
-       {{"magnet_count", 19},
-        {"packet_samples", 1},
-        {"latency_min_ms", 0},
-        {"latency_max_ms", 0},
-        {"timestamp_noise_ms", 2},
-        {"lost_fraction", 0.02}}},
-  };
+  const std::vector<test::RigFamily> families = test::rigFamilies();
   const auto start = std::chrono::steady_clock::now();
   std::printf("σ coverage over %u seeds per family and device (seed k: sensor_seed k).\n\n", seeds);
-  for (const Family& f : families) {
+  for (const test::RigFamily& f : families) {
     if (!only.empty() && std::string(f.label).find(only) == std::string::npos) continue;
     for (const test::Device device : devices) {
       std::vector<RunFigures> runs(seeds);
