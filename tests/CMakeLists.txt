@@ -31,6 +31,7 @@ imutrace_add_test(test_phases SOURCES core/test_phases.cpp LABELS "core;numeric"
 imutrace_add_test(test_strapdown SOURCES core/test_strapdown.cpp LABELS "core;numeric")
 imutrace_add_test(test_measurements SOURCES core/test_measurements.cpp LABELS "core;numeric")
 imutrace_add_test(test_initial_state SOURCES core/test_initial_state.cpp LABELS "core;numeric")
+imutrace_add_test(test_smoother SOURCES core/test_smoother.cpp LABELS "core;numeric")
 imutrace_add_test(test_filter SOURCES core/test_filter.cpp LABELS "core;numeric")
 imutrace_add_test(test_study SOURCES core/test_study.cpp LABELS "core;numeric")
 imutrace_add_test(test_cli SOURCES cli/test_cli.cpp LABELS "cli")

@@ -52,6 +52,23 @@ double worstPositionError(const std::string& scenario, const char* until = nullp
 class TestStrapdown : public QObject {
   Q_OBJECT
  private slots:
+  void theRotationExponentialIsExactEverywhere() {
+    // Against Eigen's angle-axis at 0, in the series' range, on both sides of the switch to
+    // sines at 0.05 rad, and up to and past π (where the axis's sign flips the quaternion's).
+    const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.8, 0.52).normalized();
+    QCOMPARE(rotationFromVector(Eigen::Vector3d::Zero()).coeffs(), Quaternion::Identity().coeffs());
+    double worst = 0;
+    for (const double angle : {1e-300, 1e-12, 1e-6, 1e-3, 0.03, 0.05 - 1e-12, 0.05, 0.05 + 1e-12, 0.5, 2.0, kPi - 1e-9,
+                               kPi, kPi + 1e-9, 5.0}) {
+      const Quaternion q = rotationFromVector(angle * axis);
+      const Quaternion truth(Eigen::AngleAxisd(angle, axis));
+      worst = std::max(worst, (q.coeffs() - truth.coeffs()).cwiseAbs().maxCoeff());
+      QVERIFY(std::abs(q.norm() - 1) < 2e-16);
+    }
+    qInfo("rotation exponential: largest difference to angle-axis %.2g", worst);
+    QVERIFY(worst < 4e-16);
+  }
+
   void constantRateTurnsByTheExactAngle() {
     const Eigen::Vector3d w(0.3, -1.2, 2.0);  // rad/s, body frame
     std::vector<InertialSample> s(101);

@@ -8,9 +8,8 @@
 /// δS_a and δS_g (the accelerometer's and the gyroscope's matrix errors, scale on the diagonal
 /// and misalignment off it, column by column: what a calibration leaves, or all of it without
 /// one; a turning IMU makes them errors in proportion to the force and the angle), δg (the
-/// local gravity's magnitude, m/s²:
-/// at rest the accelerometer reads gravity plus its bias along it, and only a turn tells the
-/// two apart, so an uncalibrated bias is not taken for gravity).
+/// local gravity's magnitude, m/s²: at rest the accelerometer reads gravity plus its bias along
+/// it, and only a turn tells the two apart, so an uncalibrated bias is not taken for gravity).
 /// The transition is that of the discrete propagation in strapdown.hpp, linearised:
 ///   δp' = δp + h δv − R[Δp]× δθ + R (I + 2 R_mid) h²/6 δf − (h³/6) R[f̄]× δω − (h²/2) e_z δg
 ///   δv' = δv − R[Δv]× δθ + R (I + 4 R_mid + R_end) h/6 δf − (h²/2) R[f̄]× δω − h e_z δg
