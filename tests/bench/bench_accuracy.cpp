@@ -16,6 +16,7 @@
 #include "imutrace/nav/process.hpp"
 #include "rig_families.hpp"
 #include "simulated_trial.hpp"
+#include "simulation_figures.hpp"
 
 using namespace imutrace;
 
@@ -50,19 +51,6 @@ Eigen::Vector3d truthAt(const sim::Simulation& s, double t) {
   while (i + 1 < truth.size() && truth[i].time_s < t) ++i;
   const double u = std::clamp((t - truth[i - 1].time_s) / (truth[i].time_s - truth[i - 1].time_s), 0.0, 1.0);
   return (1 - u) * truth[i - 1].state.p_global_m + u * truth[i].state.p_global_m;
-}
-
-double eventTime(const sim::Simulation& s, const std::string& name) {
-  for (const auto& e : s.events) {
-    if (e.name == name) return e.time_s;
-  }
-  return NAN;
-}
-
-/// χ² quantiles by the Wilson–Hilferty approximation (accurate to ~1 % for these dof).
-double chiSquareQuantile(double dof, double z) {
-  const double a = 2.0 / (9.0 * dof);
-  return dof * std::pow(1 - a + z * std::sqrt(a), 3);
 }
 
 void printRow(const char* what, const Stats& s, const char* unit_note = "") {
@@ -138,12 +126,12 @@ int main(int argc, char** argv) {
       baseline.values.push_back(r->baseline.states[r->final_sample].p_global_m - truth_final);
       nees_sum += e.dot(r->final_position_m->covariance.ldlt().solve(e));
       if (r->exit_position_m) {
-        const Eigen::Vector3d truth_exit = truthAt(run->truth, eventTime(run->truth, "pipe_exit"));
+        const Eigen::Vector3d truth_exit = truthAt(run->truth, test::eventTime(run->truth, "pipe_exit"));
         const Eigen::Vector3d e_exit = r->exit_position_m->value - truth_exit;
         exit_error.values.push_back(e_exit);
         exit_sigma.values.push_back(r->exit_position_m->sigma);
         exit_nees_sum += e_exit.dot(r->exit_position_m->covariance.ldlt().solve(e_exit));
-        const double dt = *r->exit_time_s - eventTime(run->truth, "pipe_exit");
+        const double dt = *r->exit_time_s - test::eventTime(run->truth, "pipe_exit");
         exit_time_sum += dt, exit_time_sq += dt * dt;
       }
       // Along the path, over the stretch the used magnets span.
@@ -181,10 +169,9 @@ int main(int argc, char** argv) {
       std::printf("    along the path between magnets: RMS %.4f m, worst %.4f m (%zu of %zu passes used)\n",
                   std::sqrt(along_sq / static_cast<double>(along_n)), along_worst, used, found);
     }
-    const double dof = 3.0 * seeds;
+    const auto [low, high] = test::neesMeanBounds(3, seeds);
     std::printf("    final-position NEES: mean %.2f, 95 %% bounds for the mean of %u [%.2f, %.2f]\n\n",
-                nees_sum / seeds, seeds, chiSquareQuantile(dof, -1.959964) / seeds,
-                chiSquareQuantile(dof, 1.959964) / seeds);
+                nees_sum / seeds, seeds, low, high);
   }
   std::printf("%.1f s in all\n", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
 }

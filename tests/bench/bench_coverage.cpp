@@ -26,6 +26,7 @@
 #include "imutrace/nav/process.hpp"
 #include "rig_families.hpp"
 #include "simulated_trial.hpp"
+#include "simulation_figures.hpp"
 
 using namespace imutrace;
 
@@ -46,13 +47,6 @@ struct RunFigures {
   std::string trace;                    ///< error and σ through the motion, every 50 ms (with `trace`)
   std::map<std::string, int> rejected;  ///< passes not used, by the reason's first words
 };
-
-double eventTime(const sim::Simulation& s, const char* name) {
-  for (const auto& e : s.events) {
-    if (e.name == name) return e.time_s;
-  }
-  return NAN;
-}
 
 /// Along-path distance of the truth at trial time t (linear between its samples).
 double truthAlong(const sim::Simulation& s, const Eigen::Vector3d& d, double t) {
@@ -111,9 +105,9 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
   out.end_sigma = r->final_position_m->sigma;
   out.end_nees = out.end_error.dot(r->final_position_m->covariance.ldlt().solve(out.end_error));
   const sim::Simulation& s = run->truth;
-  const double from = eventTime(s, "motion_start");
-  double to = eventTime(s, "motion_end");
-  if (std::isnan(to)) to = eventTime(s, "rest");
+  const double from = test::eventTime(s, "motion_start");
+  double to = test::eventTime(s, "motion_end");
+  if (std::isnan(to)) to = test::eventTime(s, "rest");
   const nav::Trajectory& e = *r->estimate;
   const std::size_t n = std::min(e.size(), s.truth.size());
   for (std::size_t k = 0; k < n; ++k) {
@@ -156,12 +150,6 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
     }
   }
   return out;
-}
-
-/// χ² quantiles by the Wilson–Hilferty approximation (accurate to ~1 % for these dof).
-double chiSquareQuantile(double dof, double z) {
-  const double a = 2.0 / (9.0 * dof);
-  return dof * std::pow(1 - a + z * std::sqrt(a), 3);
 }
 
 void report(const test::RigFamily& f, test::Device device, const std::vector<RunFigures>& runs) {
@@ -219,9 +207,9 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
   row("RMS over the motion, m", rms);
   const char* labels[3] = {"within 1σ, % (68.3)", "within 2σ, % (95.4)", "within 3σ, % (99.7)"};
   for (int m = 0; m < 3; ++m) row(labels[m], (100.0 * within[m] / std::max(samples, 1.0)).matrix());
-  const double dof = 3.0 * n;
-  std::printf("    end NEES: mean %.2f, 95 %% bounds for the mean of %zu [%.2f, %.2f]\n", nees / n, ok.size(),
-              chiSquareQuantile(dof, -1.959964) / n, chiSquareQuantile(dof, 1.959964) / n);
+  const auto [low, high] = test::neesMeanBounds(3, ok.size());
+  std::printf("    end NEES: mean %.2f, 95 %% bounds for the mean of %zu [%.2f, %.2f]\n", nees / n, ok.size(), low,
+              high);
   std::printf("    worst over the motion: %.1f σ (seed %u at %.2f s)\n", worst, worst_seed, worst_at);
   if (passes_true > 0) {
     std::printf("    magnet passes: %d by the truth, %d found, %d false, %d fixes used, %d wrong\n", passes_true, found,

@@ -7,9 +7,7 @@ namespace imutrace::nav {
 
 std::optional<double> Trajectory::firstNonFinite() const {
   for (std::size_t k = 0; k < size(); ++k) {
-    const NavState& x = states[k];
-    bool finite = x.p_global_m.allFinite() && x.v_global_mps.allFinite() && x.q_global_imu.coeffs().allFinite() &&
-                  accel_global_mps2[k].allFinite();
+    bool finite = states[k].allFinite() && accel_global_mps2[k].allFinite();
     if (!sigma_position_m.empty()) finite = finite && sigma_position_m[k].allFinite();
     if (!sigma_velocity_mps.empty()) finite = finite && sigma_velocity_mps[k].allFinite();
     if (!finite) return time_s[k];

@@ -47,13 +47,25 @@ const char* blockName(int i) {
   return kNames[i / 3];
 }
 
+/// The state and the covariance at a stretch's start (after its updates): the cause names the
+/// block, e.g. "the variance of the velocity is not finite".
+std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P) {
+  if (!x.nav.allFinite() || !x.accel_bias_mps2.allFinite() || !x.gyro_bias_radps.allFinite() ||
+      !x.accel_matrix_error.allFinite() || !x.gyro_matrix_error.allFinite() || !std::isfinite(x.gravity_mps2)) {
+    return "the state is not finite";
+  }
+  for (int i = 0; i < kErrorStates; ++i) {
+    if (!std::isfinite(P(i, i))) return std::string("the variance of the ") + blockName(i) + " is not finite";
+    if (P(i, i) < 0) return std::string("the variance of the ") + blockName(i) + " is negative";
+  }
+  return std::nullopt;
+}
+
 /// The smoothed state of an epoch and its position covariance: finite, and the variance not
 /// below zero by more than the single precision the smoother reads P⁻ in can explain.
 std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::Matrix3d& position_covariance,
                                              const Eigen::Matrix3d& predicted_position_covariance) {
-  if (!x.nav.p_global_m.allFinite() || !x.nav.v_global_mps.allFinite() || !x.nav.q_global_imu.coeffs().allFinite()) {
-    return "the smoothed state is not finite";
-  }
+  if (!x.nav.allFinite()) return "the smoothed state is not finite";
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(position_covariance(i, i))) return "the smoothed variance of the position is not finite";
     if (position_covariance(i, i) < -1e-5 * predicted_position_covariance(i, i)) {
@@ -181,19 +193,6 @@ void filteredResult(ForwardPass& f, FilterResult& r) {
 }
 
 }  // namespace
-
-std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P) {
-  if (!x.nav.p_global_m.allFinite() || !x.nav.v_global_mps.allFinite() || !x.nav.q_global_imu.coeffs().allFinite() ||
-      !x.accel_bias_mps2.allFinite() || !x.gyro_bias_radps.allFinite() || !x.accel_matrix_error.allFinite() ||
-      !x.gyro_matrix_error.allFinite() || !std::isfinite(x.gravity_mps2)) {
-    return "the state is not finite";
-  }
-  for (int i = 0; i < kErrorStates; ++i) {
-    if (!std::isfinite(P(i, i))) return std::string("the variance of the ") + blockName(i) + " is not finite";
-    if (P(i, i) < 0) return std::string("the variance of the ") + blockName(i) + " is negative";
-  }
-  return std::nullopt;
-}
 
 Eigen::Matrix3d Update::innovationCovariance(const Observation& o) const {
   ensure_();

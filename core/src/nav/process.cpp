@@ -68,11 +68,11 @@ struct MeasurementPlan {
   std::optional<std::size_t> exit_at;
 
   std::optional<std::size_t> rests_on_axis_at;  ///< first still sample after the motion on a path without exit
-  /// How well the magnetometer's times are placed against the accelerometer's, as their clock
-  /// models measured it (besides the setting's allowance for what the epochs cannot show).
-  double stream_alignment_sigma_s = 0;
-  double peak_timing_sigma_s = 0;  ///< what the passes' own timing cannot show (an uncalibrated magnetometer)
-  double axis_limit_m = 0;         ///< the pipe's inner radius or the rail's tolerance
+  /// σ of a pass's time besides its own peak's: the setting's allowance for what the epochs
+  /// cannot show, the magnetometer's placement against the accelerometer's as their clock models
+  /// measured it, and, for an uncalibrated magnetometer, half a sample.
+  double pass_timing_sigma_s = 0;
+  double axis_limit_m = 0;                          ///< the pipe's inner radius or the rail's tolerance
   double gravity_mps2 = 0, gravity_sigma_mps2 = 0;  ///< what is known of the local gravity
 };
 
@@ -134,9 +134,7 @@ class TrialObserver {
     const Eigen::Vector3d& d = file_.path->direction_global;
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
-    const double timing_s = std::hypot(
-        fix.peak.timing_sigma_s,
-        std::hypot(settings_.magnet_timing_sigma_s, plan_.stream_alignment_sigma_s, plan_.peak_timing_sigma_s));
+    const double timing_s = std::hypot(fix.peak.timing_sigma_s, plan_.pass_timing_sigma_s);
     const double sigma = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
     const auto pass = [&](double distance) { return magnetPass(x, d, dt, distance, sigma, settings_.magnet_offset_m); };
     const std::optional<Observation> probe = pass(0.0);
@@ -403,10 +401,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     plan.landmarks = file.landmark_distances_m;
   }
   if (mag != nullptr) {
-    plan.stream_alignment_sigma_s = std::hypot(mag->clock.offset_sigma_s, trial.specificForce()->clock.offset_sigma_s);
+    const double alignment_s = std::hypot(mag->clock.offset_sigma_s, trial.specificForce()->clock.offset_sigma_s);
     // An uncalibrated magnetometer's hard iron turns with the IMU while the Earth's field, removed
     // as if it did not, stays: a turning IMU's pass peaks anywhere within its sample.
-    if (!calibrated(mag)) plan.peak_timing_sigma_s = 0.5 * mag->clock.period_s;
+    const double peak_s = calibrated(mag) ? 0.0 : 0.5 * mag->clock.period_s;
+    plan.pass_timing_sigma_s = std::hypot(settings.magnet_timing_sigma_s, alignment_s, peak_s);
   }
   if (!plan.landmarks.empty() && path && mag == nullptr) {
     result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");

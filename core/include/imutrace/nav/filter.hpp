@@ -97,10 +97,6 @@ struct Divergence {
   std::string cause;
 };
 
-/// Checks the state and the covariance at a stretch's start (after its updates); the cause
-/// names the block, e.g. "the variance of the velocity is not finite".
-[[nodiscard]] std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P);
-
 struct FilterResult {
   std::vector<FilterState> states;                   ///< smoothed (or filtered, without smoothing), per sample
   std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²

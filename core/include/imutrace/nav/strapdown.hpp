@@ -34,6 +34,10 @@ struct NavState {
   Quaternion q_global_imu = Quaternion::Identity();
   Eigen::Vector3d p_global_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d v_global_mps = Eigen::Vector3d::Zero();
+
+  [[nodiscard]] bool allFinite() const {
+    return q_global_imu.coeffs().allFinite() && p_global_m.allFinite() && v_global_mps.allFinite();
+  }
 };
 
 /// The rotation of a rotation vector (axis × angle, radians) as a unit quaternion.
