@@ -2,6 +2,7 @@
 // show OpenGL widgets): it draws the scene into the widget, turns the camera with the mouse,
 // survives being re-parented (a new context) and being destroyed.
 #include <QApplication>
+#include <QDir>
 #include <QImage>
 #include <QMainWindow>
 #include <QMouseEvent>
@@ -83,6 +84,25 @@ class TestVtkView : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&host));
     QVERIFY(drawnPixels(view->grabFramebuffer()) > 640 * 400 / 100);
   }  // host and view destroyed here, the view's VTK resources released with its context
+
+  void drawsAgainAfterAnExport() {
+    // An export renders the scene in a window of its own; the view's renderer is not lent to it
+    // (lending it left the view's renderer without a window: a fault in the next paint).
+    ui::VtkView view;
+    view.setRenderer(scene_.renderer());
+    view.resize(640, 400);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    const QImage before = view.grabFramebuffer();
+    const QString png = QDir::temp().filePath("imutrace-test-vtk-view-export.png");
+    QVERIFY(scene_.renderToPng(png, 800, 500).isEmpty());
+    QCOMPARE(QImage(png).size(), QSize(800, 500));
+    QVERIFY(drawnPixels(QImage(png)) > 800 * 500 / 100);
+    view.update();
+    const QImage after = view.grabFramebuffer();
+    QVERIFY(drawnPixels(after) > 640 * 400 / 100);
+    QCOMPARE(after, before);
+  }
 
  private:
   ui::TrajectoryScene scene_;

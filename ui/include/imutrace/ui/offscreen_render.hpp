@@ -1,6 +1,6 @@
 #pragma once
-// A VTK renderer drawn once into an offscreen window and written to PNG (exports and tests of
-// the 3D scenes, without a widget).
+// A VTK scene drawn once into an offscreen window and written to PNG (exports and tests of the 3D
+// scenes, without a widget).
 
 #include <QString>
 
@@ -8,7 +8,9 @@ class vtkRenderer;
 
 namespace imutrace::ui {
 
+/// Draws what `shown` shows, through a copy of its camera, in a window and renderer of the
+/// export's own: a renderer belongs to one window, and `shown` stays with the view that shows it.
 /// The message of what failed, or empty.
-[[nodiscard]] QString renderToPng(vtkRenderer* renderer, const QString& path, int width, int height);
+[[nodiscard]] QString renderToPng(vtkRenderer* shown, const QString& path, int width, int height);
 
 }  // namespace imutrace::ui
