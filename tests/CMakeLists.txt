@@ -46,6 +46,9 @@ if(TARGET imutrace_ui)
   set_tests_properties(test_trajectory_scene PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb")
   imutrace_add_test(test_vtk_view SOURCES ui/test_vtk_view.cpp LIBS imutrace::ui LABELS "ui")
   set_tests_properties(test_vtk_view PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
+  imutrace_add_test(test_workbench_stress SOURCES ui/test_workbench_stress.cpp LIBS imutrace::ui LABELS "ui")
+  set_tests_properties(test_workbench_stress PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx"
+                       TIMEOUT 300)
   # The real window on the platform of the session (xcb under xvfb-run in CI).
   add_test(NAME gui_starts_renders_and_exits COMMAND ${CMAKE_COMMAND}
            -DGUI=$<TARGET_FILE:imutrace> -DTRIAL=${PROJECT_SOURCE_DIR}/resources/samples/classyglass-sit-to-stand/trial.json
