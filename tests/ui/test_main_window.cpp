@@ -1,13 +1,16 @@
 // The workbench window on the bundled sample trial, offscreen.
+#include <QDockWidget>
 #include <QStandardPaths>
 #include <QTest>
 
 #include "imutrace/ui/main_window.hpp"
+#include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/stream_health_model.hpp"
 #include "imutrace/ui/trial_document.hpp"
 #include "imutrace/ui/trial_panel.hpp"
 #include "test_support.hpp"
 
+using namespace imutrace;
 using imutrace::ui::MainWindow;
 using imutrace::ui::StreamHealthModel;
 
@@ -30,6 +33,58 @@ class TestMainWindow : public QObject {
     QVERIFY(window.trialPanel().warnings().front().startsWith("pressure: measured rate 7.370 Hz"));
     QVERIFY(window.windowTitle().contains("classyglass-sit-to-stand"));
     QVERIFY(window.close());
+  }
+
+  void fitsALaptopScreenAndNeverResizesItself() {
+    MainWindow window;
+    window.setInteractive(false);
+    window.resize(1366, 768);
+    window.show();
+    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    window.document().waitForProcessing();
+    const auto fits = [&](const char* when) {
+      QString sizes;
+      for (const QDockWidget* d : window.findChildren<QDockWidget*>()) {
+        sizes += QString(" %1 %2x%3;")
+                     .arg(d->objectName())
+                     .arg(d->minimumSizeHint().width())
+                     .arg(d->minimumSizeHint().height());
+      }
+      const QSize least = window.minimumSizeHint().expandedTo(window.minimumSize());
+      QVERIFY2(
+          least.width() <= 1024 && least.height() <= 700,
+          qPrintable(
+              QString("%1: the window needs %2x%3;%4").arg(when).arg(least.width()).arg(least.height()).arg(sizes)));
+      QCOMPARE(window.size(), QSize(1366, 768));
+    };
+    fits("opened");
+    // Every chart shown, then filter edits (their undo texts) and phase edits.
+    for (const QString& id : window.charts().availablePlots()) window.charts().setPlotShown(id, true);
+    fits("every chart shown");
+    nav::FilterSettings settings = window.document().edits().settings;
+    settings.zero_velocity_sigma_mps *= 2;
+    window.document().setSettings(settings, "a long description of a change of a filter setting, as an undo text");
+    window.document().waitForProcessing();
+    fits("after a filter edit");
+  }
+
+  void resetLayoutBringsBackEveryDock() {
+    MainWindow window;
+    window.resize(1366, 768);
+    window.show();
+    auto* results = window.findChild<QDockWidget*>("results");
+    auto* filter = window.findChild<QDockWidget*>("filter");
+    results->close();
+    filter->setFloating(true);
+    QVERIFY(!results->isVisible() && filter->isFloating());
+    QAction* reset = nullptr;
+    for (QAction* a : window.findChildren<QAction*>())
+      if (a->text() == "Reset &layout") reset = a;
+    QVERIFY(reset != nullptr);
+    reset->trigger();
+    QVERIFY(results->isVisible());
+    QVERIFY(!filter->isFloating());
+    QCOMPARE(window.size(), QSize(1366, 768));
   }
 
   void aBadInputKeepsTheCurrentTrialAndSaysWhy() {

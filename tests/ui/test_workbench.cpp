@@ -419,6 +419,16 @@ class TestWorkbench : public QObject {
     QFile accel(dir.filePath(QDir(dir.path()).entryList({"*Accelerometer*"}).front()));
     QVERIFY(accel.open(QIODevice::ReadOnly));
     QCOMPARE(accel.readAll(), raw_before);  // raw data untouched
+
+    // An autosave that holds what the trial file holds is not offered; one declined is removed.
+    QVERIFY(QFile::copy(path, path + ".autosave"));
+    {
+      ui::TrialDocument same;
+      QVERIFY(same.open({path}).isEmpty());
+      QVERIFY(!same.hasRecoverableAutosave());
+      same.discardAutosave();
+      QVERIFY(!QFile::exists(path + ".autosave"));
+    }
   }
 };
 

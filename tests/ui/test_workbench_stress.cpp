@@ -6,8 +6,10 @@
 // figures (actions of each kind, seconds) are printed. IMUTRACE_STRESS_SECONDS sets the budget
 // (20 s in the suite; longer runs, under the sanitizers too, by hand).
 #include <QApplication>
+#include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QMouseEvent>
 #include <QSlider>
 #include <QStandardPaths>
@@ -31,8 +33,19 @@ using ui::MainWindow;
 
 namespace {
 
-const QStringList kTrials{QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json",
-                          QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"};
+/// The bundled samples copied into `dir` (the workbench autosaves edits beside a trial file):
+/// their trial files.
+QStringList copiedSamples(const QTemporaryDir& dir) {
+  QStringList trials;
+  for (const QString sample : {"simulated-pipe", "classyglass-sit-to-stand"}) {
+    const QDir from(QString(IMUTRACE_SAMPLES_DIR) + "/" + sample);
+    QDir(dir.path()).mkpath(sample);
+    for (const QString& name : from.entryList(QDir::Files))
+      QFile::copy(from.filePath(name), dir.filePath(sample + "/" + name));
+    trials << dir.filePath(sample + "/trial.json");
+  }
+  return trials;
+}
 
 /// A left-button drag from `from` to `to` in a few moves, as a hand makes it.
 void drag(QWidget* widget, QPoint from, QPoint to, Qt::KeyboardModifiers modifiers = {}) {
@@ -57,14 +70,16 @@ class TestWorkbenchStress : public QObject {
                                 ? qEnvironmentVariable("IMUTRACE_STRESS_SECONDS").toDouble()
                                 : 20.0;
     QTemporaryDir exports;
+    const QStringList trials = copiedSamples(exports);
     MainWindow window;
     window.setInteractive(false);
     window.resize(1366, 768);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QVERIFY(window.openInputs({kTrials[0]}).isEmpty());
+    QVERIFY(window.openInputs({trials[0]}).isEmpty());
     window.document().waitForProcessing();
 
+    QSize asked = window.size();  // the window never resizes itself
     std::mt19937 rng(qEnvironmentVariableIntValue("IMUTRACE_STRESS_SEED") + 1);
     const auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
     const auto pick = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
@@ -121,7 +136,10 @@ class TestWorkbenchStress : public QObject {
         {"undo", [&] { window.document().undoStack()->undo(); }},
         {"redo", [&] { window.document().undoStack()->redo(); }},
         {"resize the window",
-         [&] { window.resize(static_cast<int>(uniform(1024, 1600)), static_cast<int>(uniform(700, 1000))); }},
+         [&] {
+           asked = QSize(static_cast<int>(uniform(1024, 1600)), static_cast<int>(uniform(700, 1000)));
+           window.resize(asked);
+         }},
         {"float or dock the 3D view",
          [&] {
            if (auto* dock = window.findChild<QDockWidget*>("3d")) dock->setFloating(!dock->isFloating());
@@ -134,7 +152,8 @@ class TestWorkbenchStress : public QObject {
            drag(view, c, c + QPoint(static_cast<int>(uniform(-60, 60)), static_cast<int>(uniform(-60, 60))));
          }},
         {"export everything", [&] { QVERIFY(window.exportAll(exports.filePath("all")).isEmpty()); }, 1},
-        {"open another trial", [&] { QVERIFY(window.openInputs({kTrials[pick(kTrials.size())]}).isEmpty()); }, 1},
+        {"open another trial",
+         [&] { QVERIFY(window.openInputs({trials[static_cast<int>(pick(trials.size()))]}).isEmpty()); }, 1},
         {"let the window catch up", [&] { QTest::qWait(static_cast<int>(uniform(0, 400))); }},
     };
     std::vector<double> weights;
@@ -149,6 +168,9 @@ class TestWorkbenchStress : public QObject {
       const Action& action = actions[next(rng)];
       action.run();
       if (QTest::currentTestFailed()) qFatal("failed during \"%s\" (action %d)", action.name, total);
+      if (window.size() != asked)
+        qFatal("after \"%s\" the window is %dx%d, not the %dx%d it was given", action.name, window.width(),
+               window.height(), asked.width(), asked.height());
       ++counts[action.name];
       ++total;
       QCoreApplication::processEvents();

@@ -60,7 +60,6 @@ CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
   if (QGuiApplication::platformName() != "offscreen") {
     view_ = new VtkView(split);
     view_->setRenderer(scene_->renderer());
-    view_->setMinimumHeight(220);
     split->addWidget(view_);
   }
   text_ = new QTextBrowser(split);
@@ -71,11 +70,12 @@ CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
   poses_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   split->addWidget(text_);
   split->addWidget(poses_);
+  split->setStretchFactor(0, 3);  // the fit's picture first
   layout->addWidget(split, 1);
   auto* buttons = new QHBoxLayout;
-  auto* fit = new QPushButton("Calibrate from a recording…", this);
+  auto* fit = new QPushButton("Calibrate…", this);
   fit->setToolTip("A recording of 14 or more still poses, turned by hand between them (see the README)");
-  auto* apply = new QPushButton("Save and apply to the trial…", this);
+  auto* apply = new QPushButton("Save and apply…", this);
   apply->setToolTip("Saves the fitted calibration and imports the trial again through it");
   buttons->addWidget(fit);
   buttons->addWidget(apply);

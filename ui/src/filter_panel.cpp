@@ -54,15 +54,18 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
 
   auto* scroll = new QScrollArea(this);
   scroll->setWidgetResizable(true);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   auto* inner = new QWidget(scroll);
   auto* form = new QFormLayout(inner);
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  form->setRowWrapPolicy(QFormLayout::WrapLongRows);  // a narrow panel puts the label above its slider
   for (const nav::SettingInfo& info : nav::filterSettingInfos()) {
     if (info.name == kSmoother) continue;
     const std::string name(info.name);
     Row row;
     auto* label = new QLabel(QString::fromStdString(std::string(info.description)), inner);
     label->setToolTip(QString::fromStdString(name));
+    label->setWordWrap(true);  // a narrow panel keeps its sliders in view
     if (info.isSwitch()) {
       row.toggle = new QCheckBox(inner);
       row.toggle->setObjectName(QString::fromStdString("switch-" + name));

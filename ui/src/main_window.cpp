@@ -16,6 +16,7 @@
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QMimeData>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
@@ -88,16 +89,27 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   connect(document_, &TrialDocument::modifiedChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, &MainWindow::updateTitle);
 
+  default_state_ = saveState(kLayoutVersion);
   QSettings settings;
-  restoreGeometry(settings.value("main_window/geometry").toByteArray());
+  if (!restoreGeometry(settings.value("main_window/geometry").toByteArray())) {
+    // The first start: most of the screen it opens on, as large as 1600×1000.
+    const QRect screen = QGuiApplication::primaryScreen()->availableGeometry();
+    resize(std::min(1600, screen.width() * 9 / 10), std::min(1000, screen.height() * 9 / 10));
+  }
   layout_set_ = restoreState(settings.value("main_window/state").toByteArray(), kLayoutVersion);
 }
 
 void MainWindow::showEvent(QShowEvent* event) {
   QMainWindow::showEvent(event);
   if (layout_set_) return;
-  // The first layout, at the size the window is shown at: panels, charts, 3D side by side.
   layout_set_ = true;
+  resetLayout();
+}
+
+void MainWindow::resetLayout() {
+  // The docks as built, then their shares of the window: panels, charts, 3D side by side.
+  restoreState(default_state_, kLayoutVersion);
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->setFloating(false);
   const int w = width(), h = height();
   QList<QDockWidget*> across{findChild<QDockWidget*>("trial"), findChild<QDockWidget*>("signals")};
   QList<int> widths{w * 22 / 100, w * 46 / 100};
@@ -268,6 +280,7 @@ void MainWindow::buildMenus() {
 
   view_menu_ = menuBar()->addMenu("&View");
   view_menu_->addAction("Reset zoom", QKeySequence(Qt::Key_Home), charts_, &SignalCharts::resetTimeRange);
+  view_menu_->addAction("Reset &layout", this, &MainWindow::resetLayout);
   view_menu_->addSeparator();
   for (QDockWidget* d : findChildren<QDockWidget*>()) view_menu_->addAction(d->toggleViewAction());
 
@@ -324,6 +337,8 @@ QString MainWindow::openInputs(const QStringList& paths) {
         "Edits of this trial were autosaved but not saved (imutrace may have stopped unexpectedly). Recover them?");
     if (answer == QMessageBox::Yes) {
       if (const QString e = document_->recoverAutosave(); !e.isEmpty()) QMessageBox::warning(this, "Recover", e);
+    } else {
+      document_->discardAutosave();  // declined: not asked again
     }
   }
   return {};
@@ -373,7 +388,10 @@ bool MainWindow::settleUnsavedEdits() {
   const auto answer = QMessageBox::question(this, document_->isModified() ? "Unsaved edits" : "Never saved", question,
                                             QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
   if (answer == QMessageBox::Cancel) return false;
-  if (answer == QMessageBox::Discard) return true;
+  if (answer == QMessageBox::Discard) {
+    document_->discardAutosave();  // a normal close leaves nothing to recover
+    return true;
+  }
   if (document_->filePath().isEmpty()) return saveAs();
   const QString error = document_->save();
   if (!error.isEmpty()) QMessageBox::warning(this, "Cannot save", error);

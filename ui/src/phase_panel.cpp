@@ -7,6 +7,7 @@
 #include <QPushButton>
 #include <QTableWidget>
 #include <QToolButton>
+#include <QUndoStack>
 #include <QVBoxLayout>
 
 #include "imutrace/phases/phase_edits.hpp"
@@ -25,6 +26,7 @@ QString kindName(PhaseKind kind) {
 PhasePanel::PhasePanel(TrialDocument* document, QWidget* parent) : QWidget(parent), document_(document) {
   auto* layout = new QVBoxLayout(this);
   origin_ = new QLabel(this);
+  origin_->setWordWrap(true);
   table_ = new QTableWidget(0, Columns, this);
   table_->setHorizontalHeaderLabels({"Phase", "Start (s)", "End (s)", "Length (s)", "|f| mean (m/s²)", "|f| σ (m/s²)",
                                      "|f| peak (m/s²)", "|ω| mean (rad/s)", "|ω| peak (rad/s)", "From"});
@@ -32,14 +34,28 @@ PhasePanel::PhasePanel(TrialDocument* document, QWidget* parent) : QWidget(paren
   table_->verticalHeader()->hide();
   table_->setSelectionBehavior(QAbstractItemView::SelectRows);
   table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  // Short fixed labels (what an undo would undo is in its tooltip): a panel that widens with
+  // its text widens the window.
   auto* buttons = new QHBoxLayout;
+  QUndoStack* stack = document_->undoStack();
   auto* undo = new QToolButton(this);
-  undo->setDefaultAction(document_->undoStack()->createUndoAction(this, "Undo"));
+  undo->setText("Undo");
+  connect(undo, &QToolButton::clicked, stack, &QUndoStack::undo);
+  connect(stack, &QUndoStack::canUndoChanged, undo, &QToolButton::setEnabled);
+  connect(stack, &QUndoStack::undoTextChanged, undo, [undo](const QString& what) { undo->setToolTip("Undo " + what); });
   auto* redo = new QToolButton(this);
-  redo->setDefaultAction(document_->undoStack()->createRedoAction(this, "Redo"));
-  auto* split = new QPushButton("Split at time cursor", this);
+  redo->setText("Redo");
+  connect(redo, &QToolButton::clicked, stack, &QUndoStack::redo);
+  connect(stack, &QUndoStack::canRedoChanged, redo, &QToolButton::setEnabled);
+  connect(stack, &QUndoStack::redoTextChanged, redo, [redo](const QString& what) { redo->setToolTip("Redo " + what); });
+  undo->setEnabled(stack->canUndo());
+  redo->setEnabled(stack->canRedo());
+  auto* split = new QPushButton("Split", this);
+  split->setToolTip("Split the phase under the time cursor at the cursor");
   auto* remove = new QPushButton("Remove", this);
-  auto* reset = new QPushButton("Back to detection", this);
+  remove->setToolTip("Remove the selected phase (its neighbour takes its time)");
+  auto* reset = new QPushButton("Detect", this);
+  reset->setToolTip("Back to the detected phases");
   for (QWidget* w : std::initializer_list<QWidget*>{undo, redo, split, remove, reset}) buttons->addWidget(w);
   buttons->addStretch(1);
   layout->addWidget(origin_);

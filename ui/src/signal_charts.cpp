@@ -14,10 +14,12 @@
 #include <QPdfWriter>
 #include <QResizeEvent>
 #include <QScatterSeries>
+#include <QScrollArea>
 #include <QSplitter>
 #include <QSvgGenerator>
 #include <QTableWidget>
 #include <QToolBar>
+#include <QToolButton>
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <algorithm>
@@ -107,15 +109,28 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
     setCursorA(std::nullopt);
     setCursorB(std::nullopt);
   });
-  toolbar_->addSeparator();
+  // The charts' toggles in a menu: a toolbar row of them would set the window's least width.
+  auto* choose = new QToolButton(toolbar_);
+  choose->setText("Charts");
+  choose->setToolTip("Show or hide each of the trial's charts");
+  choose->setPopupMode(QToolButton::InstantPopup);
+  charts_menu_ = new QMenu(choose);
+  choose->setMenu(charts_menu_);
+  toolbar_->addWidget(choose);
   layout->addWidget(toolbar_);
   auto* vertical = new QSplitter(Qt::Vertical, this);
-  splitter_ = new QSplitter(Qt::Vertical, vertical);
+  // The stack scrolls when its charts do not fit: it never makes the window taller.
+  auto* stack = new QScrollArea(vertical);
+  stack->setWidgetResizable(true);
+  stack->setFrameShape(QFrame::NoFrame);
+  splitter_ = new QSplitter(Qt::Vertical);
   splitter_->setChildrenCollapsible(false);
+  stack->setWidget(splitter_);
   auto* bottom = new QWidget(vertical);
   auto* bottom_layout = new QVBoxLayout(bottom);
   bottom_layout->setContentsMargins(0, 0, 0, 0);
   cursor_label_ = new QLabel(bottom);
+  cursor_label_->setWordWrap(true);
   readout_ = new QTableWidget(0, 8, bottom);
   readout_->setHorizontalHeaderLabels({"Line", "At A", "At B", "B − A", "Mean", "σ", "Min", "Max"});
   readout_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
@@ -123,10 +138,11 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
   readout_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   bottom_layout->addWidget(cursor_label_);
   bottom_layout->addWidget(readout_);
-  vertical->addWidget(splitter_);
+  vertical->addWidget(stack);
   vertical->addWidget(bottom);
   vertical->setStretchFactor(0, 5);
   vertical->setStretchFactor(1, 1);
+  vertical->setSizes({500, 100});  // the charts first; the read-out is dragged taller when wanted
   layout->addWidget(vertical, 1);
 
   connect(document_, &TrialDocument::trialChanged, this, [this] {
@@ -172,15 +188,15 @@ void SignalCharts::updateToolbar() {
       shown_[p.id] = usual || p.id == "attitude-difference" || (!raw && extra < 3);
     }
     extra += std::find(plotIds().begin(), plotIds().end(), p.id) == plotIds().end() ? 1 : 0;
-    if (toolbar_->findChild<QAction*>("show-" + p.id) != nullptr) continue;
-    QAction* a = toolbar_->addAction(p.id);
+    if (charts_menu_->findChild<QAction*>("show-" + p.id) != nullptr) continue;
+    QAction* a = charts_menu_->addAction(p.title);
     a->setObjectName("show-" + p.id);
     a->setCheckable(true);
     a->setChecked(shown_[p.id]);
     a->setToolTip("Show the chart: " + p.title);
     connect(a, &QAction::toggled, this, [this, id = p.id](bool on) { setPlotShown(id, on); });
   }
-  for (QAction* a : toolbar_->actions()) {
+  for (QAction* a : charts_menu_->actions()) {
     if (a->objectName().startsWith("show-")) a->setVisible(plot(a->objectName().mid(5)) != nullptr);
   }
 }
@@ -188,7 +204,7 @@ void SignalCharts::updateToolbar() {
 void SignalCharts::setPlotShown(const QString& id, bool shown) {
   if (shown_[id] == shown) return;
   shown_[id] = shown;
-  if (auto* a = toolbar_->findChild<QAction*>("show-" + id)) a->setChecked(shown);
+  if (auto* a = charts_menu_->findChild<QAction*>("show-" + id)) a->setChecked(shown);
   rebuild();
 }
 

@@ -386,7 +386,16 @@ void TrialDocument::autosave() {
 
 bool TrialDocument::hasRecoverableAutosave() const {
   const QFileInfo side(autosavePath());
-  return !autosavePath().isEmpty() && side.exists() && side.lastModified() >= QFileInfo(filePath()).lastModified();
+  if (autosavePath().isEmpty() || !side.exists() || side.lastModified() < QFileInfo(filePath()).lastModified())
+    return false;
+  // An autosave that holds what the trial file holds recovers nothing.
+  QFile f(autosavePath());
+  if (!f.open(QIODevice::ReadOnly)) return false;
+  return f.readAll().toStdString() != serializeTrialFile(editedFile(), file_.location);
+}
+
+void TrialDocument::discardAutosave() {
+  if (const QString side = autosavePath(); !side.isEmpty()) QFile::remove(side);
 }
 
 QString TrialDocument::recoverAutosave() {

@@ -59,6 +59,8 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildDocks();
+  /// The first layout: every dock in its place, sized for the window as it is now.
+  void resetLayout();
   void buildMenus();
   void openWithDialog(bool folder);
   void rememberRecent(const QString& path);
@@ -88,6 +90,7 @@ class MainWindow : public QMainWindow {
   bool interactive_ = true;
   double across_scale_ = 10;  ///< of the 3D view
   bool layout_set_ = false;   ///< the user's saved layout, or the first one made at first show
+  QByteArray default_state_;  ///< the docks as built, for View > Reset layout
 };
 
 }  // namespace imutrace::ui

@@ -18,6 +18,7 @@ class QChart;
 class QSplitter;
 class QTableWidget;
 class QLabel;
+class QMenu;
 class QToolBar;
 class QValueAxis;
 class QXYSeries;
@@ -76,6 +77,7 @@ class SignalCharts : public QWidget {
 
   TrialDocument* document_;
   QToolBar* toolbar_ = nullptr;
+  QMenu* charts_menu_ = nullptr;  ///< a checkable action per plot the trial has
   QSplitter* splitter_ = nullptr;
   QTableWidget* readout_ = nullptr;
   QLabel* cursor_label_ = nullptr;

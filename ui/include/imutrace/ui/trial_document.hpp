@@ -106,8 +106,11 @@ class TrialDocument : public QObject {
   [[nodiscard]] QString autosavePath() const;
   /// Writes the side file now, when there are unsaved edits (a timer does it every 20 s).
   void autosave();
-  /// True when the trial file has an autosave newer than itself (a crash left edits behind).
+  /// True when the trial file has an autosave newer than itself that holds other edits than
+  /// those shown (a crash left them behind: a normal close saves or discards them).
   [[nodiscard]] bool hasRecoverableAutosave() const;
+  /// Removes the autosave (the user discarded its edits).
+  void discardAutosave();
   /// Takes the autosave's phases and settings as unsaved edits.
   QString recoverAutosave();
 
