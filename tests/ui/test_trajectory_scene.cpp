@@ -3,6 +3,7 @@
 #include <QDir>
 #include <QImage>
 #include <QTest>
+#include <vtkCamera.h>
 
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/io/calibration_file.hpp"
@@ -74,6 +75,28 @@ class TestTrajectoryScene : public QObject {
     const int with_tube = count("tube", tinted);
     qInfo("drawn pixels: %d without the σ tube, %d with it", without_tube, with_tube);
     QVERIFY(with_tube > without_tube + 500);
+  }
+
+  void aNewResultKeepsTheCameraANewTrialFramesIt() {
+    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
+    const auto trial = importTrial(*file);
+    const auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
+    QVERIFY(result.ok());
+    ui::TrajectoryScene scene;
+    scene.show(*result, *file);
+    const auto position = [&] {
+      double p[3];
+      scene.camera()->GetPosition(p);
+      return Eigen::Vector3d(p[0], p[1], p[2]);
+    };
+    const Eigen::Vector3d framed = position();
+    scene.camera()->Azimuth(40);  // the user turns the view
+    const Eigen::Vector3d turned = position();
+    QVERIFY((turned - framed).norm() > 0.1);
+    scene.show(*result, *file, ui::TrajectoryScene::Camera::Keep);
+    QVERIFY((position() - turned).norm() < 1e-9);
+    scene.show(*result, *file, ui::TrajectoryScene::Camera::Frame);
+    QVERIFY((position() - framed).norm() < 1e-9);
   }
 
   void rendersACalibrationsPosesOnItsEllipsoid() {

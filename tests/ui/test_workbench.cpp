@@ -22,6 +22,7 @@
 #include "imutrace/ui/decimation.hpp"
 #include "imutrace/ui/filter_panel.hpp"
 #include "imutrace/ui/main_window.hpp"
+#include "imutrace/ui/results_panel.hpp"
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/study_panel.hpp"
 #include "imutrace/ui/trial_document.hpp"
@@ -109,9 +110,9 @@ class TestWorkbench : public QObject {
     // A band is the estimate ± its σ.
     const std::size_t k = result->final_sample;
     QCOMPARE(position->bands[1].upper[k] - position->lines[1].y[k], result->estimate->sigma_position_m[k].y());
-    // The chart's data are the estimate's, every sample.
-    QCOMPARE(position->lines[1].y.size(), result->estimate->size());
-    QCOMPARE(position->lines[1].y.back(), result->estimate->states.back().p_global_m.y());
+    // The chart's data are the estimate's, every sample to the trial's end.
+    QCOMPARE(position->lines[1].y.size(), result->final_sample + 1);
+    QCOMPARE(position->lines[1].y.back(), result->estimate->states[result->final_sample].p_global_m.y());
     const ui::Plot* magnets = window.charts().plot("magnets");
     QVERIFY(magnets != nullptr && !magnets->markers.empty());
   }
@@ -158,6 +159,48 @@ class TestWorkbench : public QObject {
     QVERIFY(attitude != nullptr && attitude->lines.size() == 2);
     QVERIFY(window.charts().plot("linear-acceleration") != nullptr);
     QVERIFY(window.charts().plot("corrected-acceleration") != nullptr);
+  }
+
+  void aFailedRunIsShownAsAFailureBesideTheLastGoodResult() {
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
+    ui::TrialDocument& doc = window.document();
+    doc.waitForProcessing();
+    const auto good = doc.result();
+    QVERIFY(good);
+    // No prior static phase: nothing to align the attitude with, processing fails.
+    auto relabelled = setPhaseKind(*doc.trial(), doc.phases(), 0, PhaseKind::Dynamic);
+    QVERIFY(relabelled.ok());
+    doc.setManualPhases(*relabelled, "Relabel phase");
+    doc.waitForProcessing();
+    QVERIFY(doc.result() == nullptr);
+    QVERIFY(!doc.processingError().isEmpty());
+    QCOMPARE(doc.staleResult(), good);
+    const QString text = window.resultsPanel().text();
+    QVERIFY2(text.startsWith("Processing failed: " + doc.processingError()), qPrintable(text));
+    QVERIFY(text.contains("The last good result"));
+    // The charts keep the last good result's lines rather than going blank.
+    QVERIFY(window.charts().plot("position") != nullptr);
+    doc.undoStack()->undo();
+    doc.waitForProcessing();
+    QVERIFY(doc.result() != nullptr && doc.staleResult() == nullptr);
+    QVERIFY(!window.resultsPanel().text().contains("failed"));
+  }
+
+  void aStretchAfterTheTrialsEndDoesNotSetTheChartsScale() {
+    // The sit-to-stand sample: minutes of handling after its rest, which the estimate does not follow.
+    MainWindow window;
+    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
+    window.document().waitForProcessing();
+    const auto result = window.document().result();
+    QVERIFY2(result, qPrintable(window.document().processingError()));
+    QVERIFY(result->final_sample + 100 < result->baseline.size());
+    const ui::Plot* position = window.charts().plot("position");
+    QVERIFY(position != nullptr);
+    for (const ui::PlotLine& line : position->lines) {
+      QCOMPARE(line.t_s.back(), result->baseline.time_s[result->final_sample]);
+      for (const double y : line.y) QVERIFY2(std::abs(y) < 50, qPrintable(line.name));
+    }
   }
 
   void aMovedBoundaryIsWhatProcessingUsesAndUndoRestoresIt() {

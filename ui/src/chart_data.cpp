@@ -26,18 +26,25 @@ std::vector<PlotLine> streamLines(const SensorStream& s, double scale, bool magn
   return lines;
 }
 
-/// Lines of a trajectory's vectors (picked by `of`) per axis, with a name suffix and style.
+/// The times of a trajectory's samples up to `last`: what follows the trial's end (handling)
+/// is not estimated, and its drift must not set a chart's scale.
+std::vector<double> timesUpTo(const nav::Trajectory& tr, std::size_t last) {
+  return {tr.time_s.begin(), tr.time_s.begin() + static_cast<std::ptrdiff_t>(std::min(last + 1, tr.size()))};
+}
+
+/// Lines of a trajectory's vectors (picked by `of`) per axis up to sample `last`, with a name
+/// suffix and style.
 template <typename Of>
-std::vector<PlotLine> trajectoryLines(const nav::Trajectory& tr, Of&& of, const QString& suffix, Qt::PenStyle style,
-                                      int alpha) {
+std::vector<PlotLine> trajectoryLines(const nav::Trajectory& tr, std::size_t last, Of&& of, const QString& suffix,
+                                      Qt::PenStyle style, int alpha) {
   std::vector<PlotLine> lines(3);
   for (int a = 0; a < 3; ++a) {
     QColor c = kAxisColors[a];
     c.setAlpha(alpha);
-    lines[a] = {QString(kAxisNames[a]) + suffix, c, style, tr.time_s, {}};
-    lines[a].y.reserve(tr.size());
+    lines[a] = {QString(kAxisNames[a]) + suffix, c, style, timesUpTo(tr, last), {}};
+    lines[a].y.reserve(lines[a].t_s.size());
   }
-  for (std::size_t k = 0; k < tr.size(); ++k) {
+  for (std::size_t k = 0; k < lines[0].t_s.size(); ++k) {
     const Eigen::Vector3d v = of(k);
     for (int a = 0; a < 3; ++a) lines[a].y.push_back(v[a]);
   }
@@ -55,12 +62,13 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& y, d
 
 /// ±σ bands per axis around the estimate's `of` (velocity or position).
 template <typename Of>
-void addBands(Plot& plot, const nav::Trajectory& estimate, const std::vector<Eigen::Vector3d>& sigma, Of&& of) {
+void addBands(Plot& plot, const nav::Trajectory& estimate, std::size_t last, const std::vector<Eigen::Vector3d>& sigma,
+              Of&& of) {
   for (int a = 0; a < 3; ++a) {
     QColor c = kAxisColors[a];
     c.setAlpha(50);
-    PlotBand band{QString("%1 ±σ").arg(kAxisNames[a]), c, estimate.time_s, {}, {}};
-    for (std::size_t k = 0; k < estimate.size(); ++k) {
+    PlotBand band{QString("%1 ±σ").arg(kAxisNames[a]), c, timesUpTo(estimate, last), {}, {}};
+    for (std::size_t k = 0; k < band.t_s.size(); ++k) {
       const double v = of(estimate.states[k])[a], s = sigma[k][a];
       band.lower.push_back(v - s);
       band.upper.push_back(v + s);
@@ -168,17 +176,18 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
   const nav::Trajectory* fusion = result->device_fusion && result->device_fusion->trajectory.size() > 0
                                       ? &result->device_fusion->trajectory
                                       : nullptr;
+  const std::size_t last = result->final_sample;
   const auto add = [&](const QString& id, const QString& title, const QString& unit, auto&& of) {
     Plot p{id, title, unit};
     if (estimate)
       append(p.lines, trajectoryLines(
-                          *estimate, [&](std::size_t k) { return of(*estimate, k); }, "", Qt::SolidLine, 255));
+                          *estimate, last, [&](std::size_t k) { return of(*estimate, k); }, "", Qt::SolidLine, 255));
     append(p.lines, trajectoryLines(
-                        base, [&](std::size_t k) { return of(base, k); }, " base",
+                        base, last, [&](std::size_t k) { return of(base, k); }, " base",
                         estimate ? Qt::DashLine : Qt::SolidLine, estimate ? 150 : 255));
     if (fusion)
       append(p.lines, trajectoryLines(
-                          *fusion, [&](std::size_t k) { return of(*fusion, k); }, " fusion", Qt::DotLine, 200));
+                          *fusion, last, [&](std::size_t k) { return of(*fusion, k); }, " fusion", Qt::DotLine, 200));
     plots.push_back(std::move(p));
   };
   add("acceleration", "Acceleration (global frame, gravity removed)", "m/s²",
@@ -188,9 +197,10 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
   add("position", "Position (global frame)", "m",
       [](const nav::Trajectory& tr, std::size_t k) { return tr.states[k].p_global_m; });
   if (estimate && !estimate->sigma_position_m.empty()) {
-    addBands(plots[plots.size() - 2], *estimate, estimate->sigma_velocity_mps,
+    addBands(plots[plots.size() - 2], *estimate, last, estimate->sigma_velocity_mps,
              [](const nav::NavState& s) { return s.v_global_mps; });
-    addBands(plots.back(), *estimate, estimate->sigma_position_m, [](const nav::NavState& s) { return s.p_global_m; });
+    addBands(plots.back(), *estimate, last, estimate->sigma_position_m,
+             [](const nav::NavState& s) { return s.p_global_m; });
   }
   if (result->device_fusion) {
     // The board's attitude against the estimate's (device_fusion.hpp).

@@ -80,7 +80,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   });
   connect(document_, &TrialDocument::resultChanged, this, [this] {
     if (!document_->isProcessing()) {
-      busy_->setText(document_->processingError().isEmpty() ? "up to date" : "not up to date");
+      busy_->setText(document_->processingError().isEmpty() ? "up to date"
+                     : document_->result()                  ? "not up to date"
+                                                            : "failed");
       cancel_->setEnabled(false);
     }
     if (!document_->processingError().isEmpty()) statusBar()->showMessage(document_->processingError());
@@ -88,6 +90,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   });
   connect(document_, &TrialDocument::modifiedChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, &MainWindow::updateTitle);
+  connect(document_, &TrialDocument::trialChanged, this, [this] { frame_3d_ = true; });
 
   default_state_ = saveState(kLayoutVersion);
   QSettings settings;
@@ -408,8 +411,13 @@ void MainWindow::updateTitle() {
 void MainWindow::showResultIn3d() {
   const auto result = document_->result();
   if (view_ == nullptr || !result) return;
-  scene_->show(*result, document_->file());
-  scene_->setAcrossPathScale(across_scale_);
+  // A new trial is framed; a new result of the same one keeps the user's camera.
+  if (std::exchange(frame_3d_, false)) {
+    scene_->show(*result, document_->file(), TrajectoryScene::Camera::Frame);
+    scene_->setAcrossPathScale(across_scale_);
+  } else {
+    scene_->show(*result, document_->file(), TrajectoryScene::Camera::Keep);
+  }
   view_->update();
 }
 

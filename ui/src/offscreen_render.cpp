@@ -20,6 +20,9 @@ QString renderToPng(vtkRenderer* shown, const QString& path, int width, int heig
   vtkPropCollection* props = shown->GetViewProps();
   props->InitTraversal();
   while (vtkProp* prop = props->GetNextProp()) renderer->AddViewProp(prop);
+  // The view's direction, framed tightly for the export's own aspect.
+  renderer->ResetCamera();
+  camera->Zoom(1.05);
 
   vtkNew<vtkRenderWindow> window;
   window->SetShowWindow(false);

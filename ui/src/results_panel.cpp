@@ -38,23 +38,33 @@ QString ResultsPanel::text() const {
 void ResultsPanel::refresh() {
   QString html;
   if (document_->isProcessing()) html += "<p><i>Processing…</i></p>";
-  const auto result = document_->result();
-  if (!result) {
-    const QString error = document_->processingError();
-    html += error.isEmpty() ? "<p>No result yet.</p>" : "<p><b>Not processed:</b> " + error.toHtmlEscaped() + "</p>";
-    view_->setHtml(html);
-    return;
+  const QString error = document_->processingError();
+  if (!error.isEmpty()) html += "<p style='color:#b00000'><b>Processing failed:</b> " + error.toHtmlEscaped() + "</p>";
+  if (const auto result = document_->result()) {
+    html += resultHtml(*result);
+  } else if (const auto stale = document_->staleResult()) {
+    html +=
+        "<div style='color:#808080'><p><b>The last good result</b>, of the inputs before the failed change "
+        "(not of those now set):</p>" +
+        resultHtml(*stale) + "</div>";
+  } else if (error.isEmpty()) {
+    html += "<p>No result yet.</p>";
   }
+  view_->setHtml(html);
+}
+
+QString ResultsPanel::resultHtml(const nav::ProcessResult& result) const {
+  QString html;
   const char* solution[] = {"filter and smoother", "forward filter", "base algorithm only"};
   html += QString("<p><b>Solution:</b> %1; gravity %2 m/s²</p>")
               .arg(solution[static_cast<int>(document_->edits().solution())])
-              .arg(result->gravity_mps2, 0, 'f', 4);
+              .arg(result.gravity_mps2, 0, 'f', 4);
   html += "<table cellspacing=6><tr><th></th><th>X</th><th>Y</th><th>Z</th><th></th></tr>";
-  if (result->final_position_m) html += estimateRow("Final position", *result->final_position_m, 1e3, "mm", 1);
-  if (result->exit_position_m) html += estimateRow("Exit position", *result->exit_position_m, 1e3, "mm", 1);
+  if (result.final_position_m) html += estimateRow("Final position", *result.final_position_m, 1e3, "mm", 1);
+  if (result.exit_position_m) html += estimateRow("Exit position", *result.exit_position_m, 1e3, "mm", 1);
   const auto& reference = document_->file().reference_final_position_m;
-  if (reference && result->final_position_m) {
-    nav::Estimate3 error = *result->final_position_m;
+  if (reference && result.final_position_m) {
+    nav::Estimate3 error = *result.final_position_m;
     error.value -= *reference;
     html += estimateRow("Final − reference", error, 1e3, "mm", 1);
   }
@@ -66,30 +76,30 @@ void ResultsPanel::refresh() {
             .arg(v.y() * 1e3, 0, 'f', 1)
             .arg(v.z() * 1e3, 0, 'f', 1);
   };
-  if (result->estimate == std::nullopt)
-    plainRow("Final position (base)", result->baseline.states[result->final_sample].p_global_m);
-  if (result->device_fusion && result->device_fusion->trajectory.size() > 0) {
+  if (result.estimate == std::nullopt)
+    plainRow("Final position (base)", result.baseline.states[result.final_sample].p_global_m);
+  if (result.device_fusion && result.device_fusion->trajectory.size() > 0) {
     // The board gives no σ: none is shown.
     plainRow("Final position (board's fusion, no σ)",
-             result->device_fusion->trajectory.states[result->final_sample].p_global_m);
+             result.device_fusion->trajectory.states[result.final_sample].p_global_m);
   }
-  if (result->accel_bias_mps2) html += estimateRow("Accelerometer bias", *result->accel_bias_mps2, 1e3, "mm/s²", 2);
-  if (result->gyro_bias_radps) html += estimateRow("Gyroscope bias", *result->gyro_bias_radps, 180e3 / kPi, "m°/s", 1);
-  if (result->accel_scale) html += estimateRow("Accelerometer scale error", *result->accel_scale, 1e6, "ppm", 0);
-  if (result->gyro_scale) html += estimateRow("Gyroscope scale error", *result->gyro_scale, 1e6, "ppm", 0);
+  if (result.accel_bias_mps2) html += estimateRow("Accelerometer bias", *result.accel_bias_mps2, 1e3, "mm/s²", 2);
+  if (result.gyro_bias_radps) html += estimateRow("Gyroscope bias", *result.gyro_bias_radps, 180e3 / kPi, "m°/s", 1);
+  if (result.accel_scale) html += estimateRow("Accelerometer scale error", *result.accel_scale, 1e6, "ppm", 0);
+  if (result.gyro_scale) html += estimateRow("Gyroscope scale error", *result.gyro_scale, 1e6, "ppm", 0);
   html += "</table>";
   int used = 0;
-  for (const auto& fix : result->landmarks) used += fix.used ? 1 : 0;
+  for (const auto& fix : result.landmarks) used += fix.used ? 1 : 0;
   html += QString("<p>Magnet passes: %1 detected, %2 used. Measurement updates: %3 in %4 run%5.</p>")
-              .arg(result->landmarks.size())
+              .arg(result.landmarks.size())
               .arg(used)
-              .arg(result->updates)
-              .arg(result->filter_runs)
-              .arg(result->filter_runs == 1 ? "" : "s");
+              .arg(result.updates)
+              .arg(result.filter_runs)
+              .arg(result.filter_runs == 1 ? "" : "s");
   html += "<p><b>Notes</b></p><ul>";
-  for (const std::string& note : result->notes) html += "<li>" + QString::fromStdString(note).toHtmlEscaped() + "</li>";
+  for (const std::string& note : result.notes) html += "<li>" + QString::fromStdString(note).toHtmlEscaped() + "</li>";
   html += "</ul>";
-  view_->setHtml(html);
+  return html;
 }
 
 }  // namespace imutrace::ui

@@ -118,6 +118,13 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
   choose->setMenu(charts_menu_);
   toolbar_->addWidget(choose);
   layout->addWidget(toolbar_);
+  stale_ = new QLabel(
+      "<span style='color:#b00000'>Processing failed (the Results panel says why): these charts show the last "
+      "good result, of the inputs before the failed change.</span>",
+      this);
+  stale_->setWordWrap(true);
+  stale_->setVisible(false);
+  layout->addWidget(stale_);
   auto* vertical = new QSplitter(Qt::Vertical, this);
   // The stack scrolls when its charts do not fit: it never makes the window taller.
   auto* stack = new QScrollArea(vertical);
@@ -214,6 +221,7 @@ const std::vector<Plot>& SignalCharts::plots() const {
 }
 
 void SignalCharts::showResult() {
+  stale_->setVisible(document_->staleResult() != nullptr);
   const std::shared_ptr<const std::vector<Plot>> fresh = document_->plots();
   if (!fresh) {
     plots_ = nullptr;

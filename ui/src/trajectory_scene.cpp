@@ -110,7 +110,11 @@ vtkRenderer* TrajectoryScene::renderer() const {
   return p_->renderer;
 }
 
-void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file) {
+vtkCamera* TrajectoryScene::camera() const {
+  return p_->renderer->GetActiveCamera();
+}
+
+void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file, Camera camera) {
   vtkRenderer* ren = p_->renderer;
   ren->RemoveAllViewProps();
   p_->markers.clear();
@@ -159,8 +163,8 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   bar->GetTitleTextProperty()->SetColor(0, 0, 0);
   bar->GetLabelTextProperty()->SetColor(0, 0, 0);
   bar->SetMaximumWidthInPixels(80);
-  bar->SetPosition(0.89, 0.15);
-  bar->SetWidth(0.08);
+  bar->SetPosition(0.86, 0.15);
+  bar->SetWidth(0.1);
   bar->SetHeight(0.7);
   bar->SetLabelFormat("%.2g");
   bar->UnconstrainedFontSizeOn();
@@ -195,6 +199,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     base->SetMapper(base_mapper);
     base->GetProperty()->SetColor(0.55, 0.55, 0.55);
     base->GetProperty()->SetOpacity(0.5);
+    base->UseBoundsOff();  // framing (r) is for the estimate and the pipe, not for a drift
     ren->AddActor(base);
   }
   // The board's own solution (a fusion recording), in orange: no σ, no colour by speed.
@@ -205,6 +210,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     fusion->SetMapper(fusion_mapper);
     fusion->GetProperty()->SetColor(0.95, 0.55, 0.1);
     fusion->GetProperty()->SetLineWidth(2);
+    fusion->UseBoundsOff();
     ren->AddActor(fusion);
   }
 
@@ -291,8 +297,12 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     if (actor != p_->axes.GetPointer() && !placed) actor->SetUserTransform(p_->stretch);
   }
   ren->AddActor(p_->glyph);
-  p_->view = View::Side;
-  setAcrossPathScale(p_->across_factor);
+  if (camera == Camera::Frame) {
+    p_->view = View::Side;
+    setAcrossPathScale(p_->across_factor);
+  } else {
+    applyStretch(p_->across_factor);
+  }
 }
 
 void TrajectoryScene::setTimeCursor(double t_s) {
@@ -318,6 +328,11 @@ void TrajectoryScene::setSigmaTubeShown(bool shown) {
 }
 
 void TrajectoryScene::setAcrossPathScale(double factor) {
+  applyStretch(factor);
+  setView(p_->view);
+}
+
+void TrajectoryScene::applyStretch(double factor) {
   // In path coordinates (along, across, across) the scale is diag(1, f, f): I + (f − 1)(I − ddᵀ).
   const Eigen::Vector3d& d = p_->direction;
   const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - d * d.transpose();
@@ -343,7 +358,6 @@ void TrajectoryScene::setAcrossPathScale(double factor) {
     actor->SetPosition(moved.x(), moved.y(), moved.z());
   }
   if (p_->glyph->GetVisibility()) setTimeCursor(p_->glyph_time_s);
-  setView(p_->view);
 }
 
 void TrajectoryScene::setView(View view) {
@@ -377,8 +391,15 @@ void TrajectoryScene::setView(View view) {
   camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
   camera->SetPosition(eye.x(), eye.y(), eye.z());
   camera->SetViewUp(up.x(), up.y(), up.z());
+  // An axis seen end-on piles its tick labels into one spot: hidden in that view.
+  const Eigen::Vector3d looking = (centre - eye).normalized();
+  p_->axes->SetXAxisVisibility(std::abs(looking.x()) < 0.9);
+  p_->axes->SetYAxisVisibility(std::abs(looking.y()) < 0.9);
+  p_->axes->SetZAxisVisibility(std::abs(looking.z()) < 0.9);
   p_->renderer->ResetCamera(seen_bounds);
-  camera->Zoom(1.1);
+  // The colour bar takes the right edge: the scene is framed in what it leaves.
+  camera->SetWindowCenter(0.12, 0);
+  camera->Zoom(0.95);
 }
 
 QString TrajectoryScene::renderToPng(const QString& path, int width, int height) const {

@@ -179,6 +179,7 @@ void TrialDocument::loadRecording(int index, const TrialFile& file) {
   auto phases = trialPhases(*trial(), edits_.manual_phases);
   phases_ = phases ? *phases : std::vector<Phase>{};
   result_.reset();
+  stale_result_.reset();
   plots_.reset();
   processing_error_ = phases ? QString() : message(phases.error());
   emit trialChanged();
@@ -333,8 +334,16 @@ void TrialDocument::runFinished() {
     return;
   }
   if (outcome->cancelled) return;
+  if (outcome->result) {
+    stale_result_.reset();
+    plots_ = outcome->plots;
+  } else if (result_ || stale_result_) {
+    // Failed: the last good result stays in view, marked as not of these inputs.
+    if (result_) stale_result_ = result_;
+  } else {
+    plots_ = outcome->plots;  // the streams alone
+  }
   result_ = outcome->result;
-  plots_ = outcome->plots;
   processing_error_ = outcome->error;
   emit resultChanged();
 }

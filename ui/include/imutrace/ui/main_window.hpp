@@ -89,6 +89,7 @@ class MainWindow : public QMainWindow {
   QToolButton* cancel_ = nullptr;
   bool interactive_ = true;
   double across_scale_ = 10;  ///< of the 3D view
+  bool frame_3d_ = true;      ///< the next result shown in 3D is a new trial's: framed
   bool layout_set_ = false;   ///< the user's saved layout, or the first one made at first show
   QByteArray default_state_;  ///< the docks as built, for View > Reset layout
 };

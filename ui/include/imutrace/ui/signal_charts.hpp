@@ -81,6 +81,7 @@ class SignalCharts : public QWidget {
   QSplitter* splitter_ = nullptr;
   QTableWidget* readout_ = nullptr;
   QLabel* cursor_label_ = nullptr;
+  QLabel* stale_ = nullptr;  ///< shown while the charts hold the last good result of a failed run
   std::shared_ptr<const std::vector<Plot>> plots_;  ///< the document's, made with its result
   std::vector<std::unique_ptr<Chart>> charts_;
   std::map<QString, bool> shown_;  ///< the user's choice, kept across trials

@@ -12,6 +12,7 @@
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/process.hpp"
 
+class vtkCamera;
 class vtkRenderer;
 
 namespace imutrace::ui {
@@ -23,8 +24,12 @@ class TrajectoryScene {
   TrajectoryScene(const TrajectoryScene&) = delete;
   TrajectoryScene& operator=(const TrajectoryScene&) = delete;
 
+  enum class Camera {
+    Frame,  ///< the side view of the whole (a new trial)
+    Keep,   ///< where the user left it (a new result of the same trial)
+  };
   /// Replaces what the scene shows.
-  void show(const nav::ProcessResult& result, const TrialFile& file);
+  void show(const nav::ProcessResult& result, const TrialFile& file, Camera camera = Camera::Frame);
 
   enum class View {
     Side,       ///< perpendicular to the path, horizontal, a little from above
@@ -48,11 +53,16 @@ class TrajectoryScene {
   void setTimeCursor(double t_s);
 
   [[nodiscard]] vtkRenderer* renderer() const;
+  /// The camera (tests).
+  [[nodiscard]] vtkCamera* camera() const;
 
   /// Renders offscreen to a PNG of the given size; the message of what failed, or empty.
   [[nodiscard]] QString renderToPng(const QString& path, int width, int height) const;
 
  private:
+  /// The across-path stretch of every drawn thing, the camera left where it is.
+  void applyStretch(double factor);
+
   struct Pipeline;
   std::unique_ptr<Pipeline> p_;
 };

@@ -89,8 +89,11 @@ class TrialDocument : public QObject {
   /// failed (processingError() says why).
   [[nodiscard]] std::shared_ptr<const nav::ProcessResult> result() const { return result_; }
   [[nodiscard]] QString processingError() const { return processing_error_; }
-  /// What the charts show, made in the background with each result (the raw streams alone when
-  /// processing failed); null until the first run ends.
+  /// While the newest run failed: the last good result of this trial, of other inputs (shown,
+  /// marked as such); null otherwise.
+  [[nodiscard]] std::shared_ptr<const nav::ProcessResult> staleResult() const { return stale_result_; }
+  /// What the charts show, made in the background with each result (after a failure those of
+  /// the stale result, or the raw streams alone); null until the first run ends.
   [[nodiscard]] std::shared_ptr<const std::vector<Plot>> plots() const { return plots_; }
   [[nodiscard]] bool isProcessing() const { return running_ || started_ != requested_; }
   /// Runs the event loop until the newest request has its result (tests, screenshots, exports).
@@ -158,7 +161,7 @@ class TrialDocument : public QObject {
   bool calibration_changed_ = false;  ///< since the trial file was opened or saved
   unsigned open_serial_ = 0;
   unsigned requested_ = 0, started_ = 0;  ///< generations of the inputs
-  std::shared_ptr<const nav::ProcessResult> result_;
+  std::shared_ptr<const nav::ProcessResult> result_, stale_result_;
   std::shared_ptr<const std::vector<Plot>> plots_;
   QString processing_error_;
 };
