@@ -1,9 +1,9 @@
 // The 3D scene of a processed trial, rendered offscreen (GLX under xvfb-run in CI): the
 // trajectory, its pipe and markers are drawn where the camera looks.
+#include <vtkCamera.h>
 #include <QDir>
 #include <QImage>
 #include <QTest>
-#include <vtkCamera.h>
 
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/io/calibration_file.hpp"

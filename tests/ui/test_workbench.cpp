@@ -1,6 +1,7 @@
 // The workbench on the bundled simulated pipe trial, offscreen: processing in the background,
 // phases edited (and undone) and used by processing, a slider that changes the result, exports
 // in every format, save and autosave recovery. The 3D view is test_vtk_view's (it needs GL).
+#include <QApplication>
 #include <QDir>
 #include <QDockWidget>
 #include <QImage>
@@ -11,6 +12,7 @@
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QWheelEvent>
 #include <QXmlStreamReader>
 #include <filesystem>
 
@@ -279,6 +281,14 @@ class TestWorkbench : public QObject {
     doc.setSolution(ui::Solution::Baseline);
     doc.waitForProcessing();
     QVERIFY(!doc.result()->estimate.has_value());
+    // The wheel turned to scroll the panel passes over a slider without focus.
+    QSlider* passed = window.filterPanel().slider("zero_velocity_sigma_mps");
+    const int at = passed->value();
+    QWheelEvent wheel(QPointF(5, 5), passed->mapToGlobal(QPointF(5, 5)), {}, QPoint(0, 120), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(passed, &wheel);
+    QVERIFY(!passed->hasFocus());
+    QCOMPARE(passed->value(), at);
   }
 
   void processingAndImportCanBeCancelled() {

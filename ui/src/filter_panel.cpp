@@ -11,6 +11,7 @@
 #include <QScrollArea>
 #include <QSlider>
 #include <QVBoxLayout>
+#include <QWheelEvent>
 #include <cmath>
 
 #include "imutrace/nav/filter_settings.hpp"
@@ -39,6 +40,22 @@ double valueOf(const nav::SettingInfo& info, int position) {
 
 /// The setting the solution chooser stands for.
 constexpr std::string_view kSmoother = "smoother";
+
+/// A slider the mouse wheel moves only once it has focus (a click or Tab): a wheel turned to
+/// scroll the panel passes over it without changing a setting.
+class FocusSlider : public QSlider {
+ public:
+  using QSlider::QSlider;
+
+ protected:
+  void wheelEvent(QWheelEvent* event) override {
+    if (hasFocus()) {
+      QSlider::wheelEvent(event);
+    } else {
+      event->ignore();  // to the scroll area
+    }
+  }
+};
 
 }  // namespace
 
@@ -73,7 +90,8 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
       form->addRow(label, row.toggle);
     } else {
       auto* line = new QHBoxLayout;
-      row.slider = new QSlider(Qt::Horizontal, inner);
+      row.slider = new FocusSlider(Qt::Horizontal, inner);
+      row.slider->setFocusPolicy(Qt::StrongFocus);
       row.slider->setObjectName(QString::fromStdString("slider-" + name));
       row.slider->setRange(0, kSliderSteps);
       row.slider->setToolTip(QString("%1 … %2 %3%4")

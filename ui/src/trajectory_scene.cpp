@@ -393,9 +393,9 @@ void TrajectoryScene::setView(View view) {
   camera->SetViewUp(up.x(), up.y(), up.z());
   // An axis seen end-on piles its tick labels into one spot: hidden in that view.
   const Eigen::Vector3d looking = (centre - eye).normalized();
-  p_->axes->SetXAxisVisibility(std::abs(looking.x()) < 0.9);
-  p_->axes->SetYAxisVisibility(std::abs(looking.y()) < 0.9);
-  p_->axes->SetZAxisVisibility(std::abs(looking.z()) < 0.9);
+  p_->axes->SetXAxisVisibility(std::abs(looking.x()) < 0.8);
+  p_->axes->SetYAxisVisibility(std::abs(looking.y()) < 0.8);
+  p_->axes->SetZAxisVisibility(std::abs(looking.z()) < 0.8);
   p_->renderer->ResetCamera(seen_bounds);
   // The colour bar takes the right edge: the scene is framed in what it leaves.
   camera->SetWindowCenter(0.12, 0);
