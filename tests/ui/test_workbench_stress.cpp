@@ -95,6 +95,7 @@ class TestWorkbenchStress : public QObject {
         {"toggle a chart",
          [&] {
            const auto ids = window.charts().availablePlots();
+           if (ids.empty()) return;  // a trial being opened has no plots yet
            const QString id = ids[pick(ids.size())];
            const auto shown = window.charts().shownPlots();
            window.charts().setPlotShown(id, std::find(shown.begin(), shown.end(), id) == shown.end());
