@@ -95,7 +95,10 @@ class TrialDocument : public QObject {
   /// What the charts show, made in the background with each result (after a failure those of
   /// the stale result, or the raw streams alone); null until the first run ends.
   [[nodiscard]] std::shared_ptr<const std::vector<Plot>> plots() const { return plots_; }
-  [[nodiscard]] bool isProcessing() const { return running_ || started_ != requested_; }
+  /// A run is wanted or in progress (a cancelled run winding down in the background is not).
+  [[nodiscard]] bool isProcessing() const {
+    return started_ != requested_ || (running_ && !cancel_->load(std::memory_order_relaxed));
+  }
   /// Runs the event loop until the newest request has its result (tests, screenshots, exports).
   void waitForProcessing();
   /// Stops the run in progress; the result shown stays that of the previous inputs, and
