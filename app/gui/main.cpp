@@ -6,23 +6,16 @@
 #include <QApplication>
 #include <QCommandLineParser>
 #include <QScreen>
-#include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
 
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/trial_document.hpp"
+#include "imutrace/ui/vtk_view.hpp"
 
 int main(int argc, char** argv) {
-  // VTK's OpenGL2 backend needs a 3.2 core profile; it must be the default before QApplication.
-  QSurfaceFormat format;
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  format.setStencilBufferSize(8);
-  format.setSamples(0);
-  QSurfaceFormat::setDefaultFormat(format);
+  imutrace::ui::setVtkSurfaceFormat();
 
   QApplication app(argc, argv);
   QApplication::setOrganizationName("imutrace");

@@ -11,7 +11,6 @@
 #include <QApplication>
 #include <QElapsedTimer>
 #include <QSlider>
-#include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QTimer>
 #include <algorithm>
@@ -25,6 +24,7 @@
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/trajectory_scene.hpp"
 #include "imutrace/ui/trial_document.hpp"
+#include "imutrace/ui/vtk_view.hpp"
 
 using namespace imutrace;
 
@@ -159,13 +159,7 @@ int frameTime() {
 int main(int argc, char** argv) {
   const bool with_gl = qEnvironmentVariableIsSet("DISPLAY");
   if (!with_gl) qputenv("QT_QPA_PLATFORM", "offscreen");
-  // As the workbench does: VTK's OpenGL2 needs a 3.2 core profile (the 3D dock, with a display).
-  QSurfaceFormat format;
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  format.setSamples(0);
-  QSurfaceFormat::setDefaultFormat(format);
+  imutrace::ui::setVtkSurfaceFormat();
   QApplication app(argc, argv);
   QApplication::setOrganizationName("imutrace-bench");
   if (const int failed = sliderToUpdate(); failed != 0) return failed;

@@ -6,7 +6,6 @@
 #include <QImage>
 #include <QMainWindow>
 #include <QMouseEvent>
-#include <QSurfaceFormat>
 #include <QTest>
 
 #include <vtkActor.h>
@@ -109,12 +108,7 @@ class TestVtkView : public QObject {
 };
 
 int main(int argc, char** argv) {
-  // VTK's OpenGL2 backend needs a 3.2 core profile, set before the application.
-  QSurfaceFormat format;
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  QSurfaceFormat::setDefaultFormat(format);
+  imutrace::ui::setVtkSurfaceFormat();
   QApplication app(argc, argv);
   TestVtkView test;
   return QTest::qExec(&test, argc, argv);

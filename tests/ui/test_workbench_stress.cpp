@@ -13,7 +13,6 @@
 #include <QMouseEvent>
 #include <QSlider>
 #include <QStandardPaths>
-#include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
@@ -186,11 +185,7 @@ class TestWorkbenchStress : public QObject {
 };
 
 int main(int argc, char** argv) {
-  QSurfaceFormat format;
-  format.setVersion(3, 2);
-  format.setProfile(QSurfaceFormat::CoreProfile);
-  format.setDepthBufferSize(24);
-  QSurfaceFormat::setDefaultFormat(format);
+  imutrace::ui::setVtkSurfaceFormat();
   QApplication app(argc, argv);
   TestWorkbenchStress test;
   return QTest::qExec(&test, argc, argv);

@@ -14,6 +14,10 @@ class vtkRenderer;
 
 namespace imutrace::ui {
 
+/// Makes the default surface format what VTK's OpenGL2 backend needs (a 3.2 core profile with
+/// depth and stencil, no multisampling); call it before the QApplication is made.
+void setVtkSurfaceFormat();
+
 class VtkView : public QOpenGLWidget {
   Q_OBJECT
  public:
