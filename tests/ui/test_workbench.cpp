@@ -2,9 +2,13 @@
 // phases edited (and undone) and used by processing, a slider that changes the result, exports
 // in every format, save and autosave recovery. The 3D view is test_vtk_view's (it needs GL).
 #include <QApplication>
+#include <QChart>
+#include <QCheckBox>
 #include <QDir>
 #include <QDockWidget>
 #include <QImage>
+#include <QLabel>
+#include <QLegend>
 #include <QPdfWriter>
 #include <QSignalSpy>
 #include <QSlider>
@@ -15,6 +19,7 @@
 #include <QWheelEvent>
 #include <QXmlStreamReader>
 #include <filesystem>
+#include <set>
 
 #include "imutrace/io/simulation_files.hpp"
 #include "imutrace/io/trial_file.hpp"
@@ -117,6 +122,120 @@ class TestWorkbench : public QObject {
     QCOMPARE(position->lines[1].y.back(), result->estimate->states[result->final_sample].p_global_m.y());
     const ui::Plot* magnets = window.charts().plot("magnets");
     QVERIFY(magnets != nullptr && !magnets->markers.empty());
+  }
+
+  void theStackedChartsShareTheirPlotAreasEdgesAndLegendsFit() {
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
+    window.document().waitForProcessing();
+    ui::SignalCharts& charts = window.charts();
+    charts.setPlotShown("magnets", true);
+    charts.setPlotShown("acceleration", true);
+    QCoreApplication::processEvents();
+    // The spread, in pixels of the views, of the plot areas' left and right edges down the stack.
+    const auto spread = [&] {
+      double left_low = 1e9, left_high = -1e9, right_low = 1e9, right_high = -1e9;
+      for (const QString& id : charts.shownPlots()) {
+        const ui::TimeChartView* v = charts.view(id);
+        const QRectF area = v->chart()->plotArea();
+        const double left = v->mapFromScene(v->chart()->mapToScene(area.topLeft())).x();
+        const double right = v->mapFromScene(v->chart()->mapToScene(area.topRight())).x();
+        left_low = std::min(left_low, left), left_high = std::max(left_high, left);
+        right_low = std::min(right_low, right), right_high = std::max(right_high, right);
+      }
+      return std::max(left_high - left_low, right_high - right_low);
+    };
+    QCOMPARE(charts.shownPlots().size(), std::size_t{6});
+    QVERIFY2(spread() <= 1.0, qPrintable(QString::number(spread())));
+    // Their axis labels differ in width (accelerations in tens, positions in thousandths): the
+    // margins took up the difference.
+    std::set<int> margins;
+    for (const QString& id : charts.shownPlots()) margins.insert(charts.view(id)->chart()->margins().left());
+    QVERIFY(margins.size() > 1);
+    charts.setTimeRange(8.2, 8.9);  // new ticks, new label widths
+    QVERIFY2(spread() <= 1.0, qPrintable(QString::number(spread())));
+    window.resize(1100, 700);
+    QCoreApplication::processEvents();
+    QVERIFY2(spread() <= 1.0, qPrintable(QString::number(spread())));
+    // Every legend has the size its entries ask for, above its plot area.
+    for (const QString& id : charts.shownPlots()) {
+      const QChart* chart = charts.view(id)->chart();
+      const QLegend* legend = chart->legend();
+      const QSizeF wanted = legend->effectiveSizeHint(Qt::PreferredSize);
+      QVERIFY2(legend->geometry().width() >= wanted.width() - 1 && legend->geometry().height() >= wanted.height() - 1,
+               qPrintable(QString("%1: %2 of %3").arg(id).arg(legend->geometry().width()).arg(wanted.width())));
+      QVERIFY2(legend->geometry().bottom() <= chart->plotArea().top() + 1, qPrintable(id));
+    }
+  }
+
+  void magnetLabelsNeverOverlapAndTheTimeCursorSaysItsTime() {
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
+    window.document().waitForProcessing();
+    ui::SignalCharts& charts = window.charts();
+    charts.setPlotShown("magnets", true);
+    QCoreApplication::processEvents();
+    const ui::TimeChartView* view = charts.view("magnets");
+    const std::vector<ui::PlotMarker>& markers = charts.plot("magnets")->markers;
+    const auto check = [&] {
+      const auto placed = view->placeMarkerLabels();
+      const QRectF plot = view->chart()->mapToScene(view->chart()->plotArea()).boundingRect();
+      for (std::size_t i = 0; i < placed.size(); ++i) {
+        if (!plot.contains(placed[i].rect)) return -1;
+        for (std::size_t j = i + 1; j < placed.size(); ++j)
+          if (placed[i].rect.intersects(placed[j].rect)) return -1;
+      }
+      return static_cast<int>(placed.size());
+    };
+    const int whole = check();
+    charts.setTimeRange(markers.front().t_s - 0.05, markers.back().t_s + 0.05);
+    const int zoomed = check();
+    qInfo("%zu passes; labels placed: %d over the whole trial, %d zoomed onto the passes", markers.size(), whole,
+          zoomed);
+    QVERIFY(whole >= 0 && zoomed >= 0);  // none overlaps another or leaves the plot
+    QVERIFY(zoomed >= whole && zoomed >= 1);
+    charts.setTimeCursor(8.7);
+    auto* readout = charts.findChild<QLabel*>("cursor-readout");
+    QVERIFY(readout != nullptr);
+    QVERIFY2(readout->text().contains("time cursor at 8.7 s"), qPrintable(readout->text()));
+  }
+
+  void exportsLeaveTheCursorsOutUnlessAsked() {
+    QTemporaryDir out;
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
+    window.document().waitForProcessing();
+    ui::SignalCharts& charts = window.charts();
+    const auto exported = [&](const QString& name, bool with_cursors) {
+      const QString path = out.filePath(name + ".png");
+      const QString error = charts.exportPlot("position", path, QSize(1200, 500), 150, with_cursors);
+      return error.isEmpty() ? QImage(path) : QImage();
+    };
+    const QImage none = exported("none", false);
+    QVERIFY(!none.isNull());
+    charts.setTimeCursor(9.0);
+    charts.setCursorA(8.0);
+    QVERIFY(exported("left-out", false) == none);
+    QVERIFY(exported("asked-for", true) != none);
+  }
+
+  void undoTextsAndSwitchesSpeakWords() {
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
+    ui::TrialDocument& doc = window.document();
+    QSlider* slider = window.filterPanel().slider("zero_velocity_sigma_mps");
+    slider->setValue(slider->value() + 50);
+    QCOMPARE(doc.undoStack()->undoText(), QString("Change zero-velocity σ"));
+    auto* magnets = window.filterPanel().findChild<QCheckBox*>("switch-use_magnets");
+    QVERIFY(magnets != nullptr);
+    const bool was = magnets->isChecked();
+    magnets->setChecked(!was);
+    QCOMPARE(doc.undoStack()->undoText(), QString(was ? "Switch off: magnet fixes" : "Switch on: magnet fixes"));
+    // A distance of 0 to 1 m is a slider, not a switch; no label reads like a file's 0/1.
+    QVERIFY(window.filterPanel().slider("magnet_offset_m") != nullptr);
+    QVERIFY(window.filterPanel().findChild<QCheckBox*>("switch-magnet_offset_m") == nullptr);
+    for (const QLabel* label : window.filterPanel().findChildren<QLabel*>())
+      QVERIFY2(!label->text().contains("0/1"), qPrintable(label->text()));
   }
 
   void aQuaternionOnlyRecordingPlotsItsQuaternionAndSaysWhyItIsNotProcessed() {

@@ -176,11 +176,13 @@ void FilterPanel::change(const std::string& name, double value) {
     refresh();
     return;
   }
-  // One undo step per setting while it is being dragged.
+  // One undo step per setting while it is being dragged, named as the panel names it.
   const auto& infos = nav::filterSettingInfos();
-  const auto index =
-      std::find_if(infos.begin(), infos.end(), [&](const auto& i) { return i.name == name; }) - infos.begin();
-  document_->setSettings(s, QString::fromStdString("Set " + name), static_cast<int>(index));
+  const auto info = std::find_if(infos.begin(), infos.end(), [&](const auto& i) { return i.name == name; });
+  const QString description = QString::fromStdString(std::string(info->description));
+  const QString what = info->isSwitch() ? QString(value != 0 ? "Switch on: %1" : "Switch off: %1").arg(description)
+                                        : QString("Change %1").arg(description);
+  document_->setSettings(s, what, static_cast<int>(info - infos.begin()));
 }
 
 }  // namespace imutrace::ui

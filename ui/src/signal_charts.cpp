@@ -5,6 +5,7 @@
 #include <QChart>
 #include <QCoreApplication>
 #include <QFileInfo>
+#include <QGraphicsLayout>
 #include <QHeaderView>
 #include <QLabel>
 #include <QLegendMarker>
@@ -47,7 +48,8 @@ struct SignalCharts::Chart {
 
 namespace {
 
-constexpr int kMinimumChartHeight = 130;
+constexpr int kMinimumChartHeight = 150;
+const QMargins kChartMargins(4, 2, 4, 2);
 const std::vector<QString> kShownAtFirst{"accelerometer", "gyroscope", "velocity", "position"};
 
 QString number(double v) {
@@ -137,6 +139,7 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
   auto* bottom_layout = new QVBoxLayout(bottom);
   bottom_layout->setContentsMargins(0, 0, 0, 0);
   cursor_label_ = new QLabel(bottom);
+  cursor_label_->setObjectName("cursor-readout");
   cursor_label_->setWordWrap(true);
   readout_ = new QTableWidget(0, 8, bottom);
   readout_->setHorizontalHeaderLabels({"Line", "At A", "At B", "B − A", "Mean", "σ", "Min", "Max"});
@@ -266,8 +269,8 @@ void SignalCharts::rebuild() {
 }
 
 void SignalCharts::buildCharts() {
-  for (auto& c : charts_) delete c->view;
-  charts_.clear();
+  // Out of the list before they go: a view deleted resizes the others, which realigns the list.
+  for (const auto& c : std::exchange(charts_, {})) delete c->view;
   updateToolbar();
   double t_first = std::numeric_limits<double>::infinity(), t_last = -t_first;
   for (const Plot& plot : plots()) {
@@ -280,8 +283,10 @@ void SignalCharts::buildCharts() {
     c->plot = &plot;
     c->chart = new QChart;
     c->chart->setTitle(plot.title);
-    c->chart->setMargins(QMargins(4, 2, 4, 2));
-    c->chart->legend()->setAlignment(Qt::AlignRight);
+    c->chart->setMargins(kChartMargins);
+    // A row above the plot: beside it a legend takes the stack's width unevenly and is cut in
+    // a short chart's height.
+    c->chart->legend()->setAlignment(Qt::AlignTop);
     c->chart->setAnimationOptions(QChart::NoAnimation);
     c->x = new QValueAxis;
     c->x->setTitleText("time (s)");
@@ -357,6 +362,7 @@ void SignalCharts::buildCharts() {
     c->view->setMarkers(&plot.markers);
     c->view->setMinimumHeight(kMinimumChartHeight);
     connect(c->view, &TimeChartView::rangeRequested, this, &SignalCharts::setTimeRange);
+    connect(c->view, &TimeChartView::resized, this, &SignalCharts::alignPlotAreas);
     connect(c->view, &TimeChartView::timeClicked, this, &SignalCharts::setTimeCursor);
     connect(c->view, &TimeChartView::boundaryDragged, this, &SignalCharts::onBoundaryDragged);
     connect(c->view, &TimeChartView::contextMenuRequested, this,
@@ -364,6 +370,8 @@ void SignalCharts::buildCharts() {
     splitter_->addWidget(c->view);
     charts_.push_back(std::move(c));
   }
+  // One time axis for the stack: its title under the last chart only (exports have their own).
+  for (const auto& c : charts_) c->x->setTitleVisible(c == charts_.back());
   if (t_first < t_last) {
     full_range_ = {t_first, t_last};
     // A new trial's first charts show all of it.
@@ -389,7 +397,32 @@ void SignalCharts::refreshAll() {
     niceTicks(c->x, range_.first, range_.second, 5);
     refreshLines(*c, std::max(200, c->view->width()));
   }
+  alignPlotAreas();
   updateReadout();
+}
+
+void SignalCharts::alignPlotAreas() {
+  if (exporting_) return;
+  std::vector<std::pair<double, double>> natural;  // each chart's left edge and right gap
+  double left = 0, right = 0;
+  for (auto& c : charts_) {
+    c->chart->setMargins(kChartMargins);
+    c->chart->layout()->activate();
+    const QRectF area = c->chart->plotArea();
+    natural.emplace_back(area.left(), c->chart->size().width() - area.right());
+    left = std::max(left, natural.back().first), right = std::max(right, natural.back().second);
+  }
+  for (std::size_t i = 0; i < charts_.size(); ++i) {
+    Chart& c = *charts_[i];
+    c.chart->setMargins(kChartMargins + QMargins(static_cast<int>(std::lround(left - natural[i].first)), 0,
+                                                 static_cast<int>(std::lround(right - natural[i].second)), 0));
+    c.chart->layout()->activate();
+  }
+}
+
+const TimeChartView* SignalCharts::view(const QString& id) const {
+  const auto it = std::find_if(charts_.begin(), charts_.end(), [&](const auto& c) { return c->plot->id == id; });
+  return it == charts_.end() ? nullptr : (*it)->view;
 }
 
 void SignalCharts::refreshLines(Chart& c, int columns) const {
@@ -432,16 +465,17 @@ void SignalCharts::setCursorB(std::optional<double> t_s) {
 
 void SignalCharts::setTimeCursor(double t_s) {
   cursors_.time_s = t_s;
-  for (auto& c : charts_) c->view->viewport()->update();
+  updateReadout();
   emit timeCursorChanged(t_s);
 }
 
 void SignalCharts::updateReadout() {
   const double a = cursors_.a_s.value_or(range_.first), b = cursors_.b_s.value_or(range_.second);
   cursor_label_->setText(
-      QString("A = %1 s, B = %2 s, Δt = %3 s%4")
+      QString("A = %1 s, B = %2 s, Δt = %3 s%4%5")
           .arg(number(a), number(b), number(b - a))
-          .arg(cursors_.a_s || cursors_.b_s ? "" : " (the visible range: set A and B from a chart's menu)"));
+          .arg(cursors_.a_s || cursors_.b_s ? "" : " (the visible range: set A and B from a chart's menu)")
+          .arg(cursors_.time_s ? QString("; time cursor at %1 s").arg(number(*cursors_.time_s)) : QString()));
   readout_->setRowCount(0);
   for (const auto& c : charts_) {
     for (std::size_t i = 0; i < c->plot->lines.size(); ++i) {
@@ -519,7 +553,8 @@ void SignalCharts::showContextMenu(const QString& id, double t_s, const QPoint& 
   menu.exec(global);
 }
 
-QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize pixels, int dpi) const {
+QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize pixels, int dpi,
+                                 bool with_cursors) const {
   const auto it = std::find_if(charts_.begin(), charts_.end(), [&](const auto& c) { return c->plot->id == id; });
   if (it == charts_.end()) return id + ": no such chart shown";
   if (pixels.width() < 100 || pixels.height() < 60 || dpi < 30) return "export: size or DPI too small";
@@ -537,6 +572,13 @@ QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize p
     QResizeEvent event(to, from);
     QCoreApplication::sendEvent(c.view, &event);
   };
+  // On its own: the margins that align it with the stack's other charts are not wanted here
+  // (they come back with its screen size).
+  exporting_ = true;
+  c.chart->setMargins(kChartMargins);
+  const bool time_title = c.x->isTitleVisible();
+  c.x->setTitleVisible(true);
+  c.view->setCursorsShown(with_cursors);
   resizeNow(logical);
   refreshLines(c, pixels.width());
   const QString suffix = QFileInfo(path).suffix().toLower();
@@ -581,6 +623,9 @@ QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize p
   } else {
     error = path + ": export to .png, .svg or .pdf";
   }
+  c.view->setCursorsShown(true);
+  c.x->setTitleVisible(time_title);
+  exporting_ = false;
   resizeNow(on_screen);
   refreshLines(c, std::max(200, on_screen.width()));
   return error;

@@ -1,9 +1,12 @@
 #include "imutrace/ui/time_chart_view.hpp"
 
 #include <QContextMenuEvent>
+#include <QFontMetricsF>
 #include <QMouseEvent>
 #include <QValueAxis>
 #include <QWheelEvent>
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "imutrace/ui/chart_data.hpp"
@@ -60,6 +63,47 @@ std::pair<double, double> TimeChartView::visibleRange() const {
   return {axis->min(), axis->max()};
 }
 
+QFont TimeChartView::annotationFont() const {
+  const auto axes = chart()->axes(Qt::Horizontal);
+  QFont f = axes.isEmpty() ? font() : axes.front()->labelsFont();
+  if (f.pixelSize() <= 0)
+    f.setPixelSize(std::max(1, static_cast<int>(std::lround(f.pointSizeF() * logicalDpiY() / 72.0))));
+  return f;
+}
+
+std::vector<TimeChartView::PlacedLabel> TimeChartView::placeMarkerLabels() const {
+  std::vector<PlacedLabel> placed;
+  if (markers_ == nullptr) return placed;
+  const QRectF plot = chart()->mapToScene(chart()->plotArea()).boundingRect();
+  const QFontMetricsF metrics(annotationFont());
+  constexpr double kMarkerRadius = 4, kGap = 2;
+  std::vector<QRectF> taken;  // the markers' own dots, then the labels placed
+  std::vector<QPointF> at;
+  for (const PlotMarker& m : *markers_) {
+    at.push_back(chart()->mapToScene(chart()->mapToPosition(QPointF(m.t_s, m.y))));
+    taken.emplace_back(at.back() - QPointF(kMarkerRadius, kMarkerRadius), QSizeF(2, 2) * kMarkerRadius);
+  }
+  for (std::size_t i = 0; i < markers_->size(); ++i) {
+    if (!plot.contains(at[i]) || (*markers_)[i].label.isEmpty()) continue;
+    const QSizeF size = metrics.size(Qt::TextSingleLine, (*markers_)[i].label);
+    const double w = size.width(), h = size.height(), d = kMarkerRadius + kGap;
+    // Above right, below right, above left, below left, then one line further out each way.
+    const std::array<QPointF, 8> corners{QPointF(d, -d - h),          QPointF(d, d),          QPointF(-d - w, -d - h),
+                                         QPointF(-d - w, d),          QPointF(d, -d - 2 * h), QPointF(d, d + h),
+                                         QPointF(-d - w, -d - 2 * h), QPointF(-d - w, d + h)};
+    for (const QPointF& corner : corners) {
+      const QRectF r(at[i] + corner, size);
+      const bool free = plot.contains(r) &&
+                        std::none_of(taken.begin(), taken.end(), [&](const QRectF& t) { return t.intersects(r); });
+      if (!free) continue;
+      placed.push_back({i, r});
+      taken.push_back(r);
+      break;
+    }
+  }
+  return placed;
+}
+
 std::optional<double> TimeChartView::boundaryNear(double x) const {
   std::optional<double> best;
   double best_distance = kGrabPixels;
@@ -87,23 +131,22 @@ void TimeChartView::drawForeground(QPainter* painter, const QRectF& rect) {
     painter->setPen(QPen(edge, 1, Qt::DashLine));
     painter->drawLine(QPointF(x0, plot.top()), QPointF(x0, plot.bottom()));
   }
+  painter->setFont(annotationFont());
+  const double line_height = QFontMetricsF(painter->font()).height();
   const auto cursorLine = [&](const std::optional<double>& t, const QColor& color, const QString& label) {
-    if (!t) return;
+    if (!t || !cursors_shown_) return;
     const double x = sceneX(*t);
     painter->setPen(QPen(color, 1.5));
     painter->drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
-    if (!label.isEmpty()) painter->drawText(QPointF(x + 3, plot.top() + 12), label);
+    painter->drawText(QPointF(x + 3, plot.top() + line_height), label);
   };
   cursorLine(cursors_->a_s, QColor(200, 0, 0), "A");
   cursorLine(cursors_->b_s, QColor(0, 0, 200), "B");
-  cursorLine(cursors_->time_s, QColor(40, 40, 40), "");
-  if (markers_ != nullptr) {
-    painter->setPen(QColor(60, 60, 60));
-    for (const PlotMarker& m : *markers_) {
-      const QPointF at = chart()->mapToScene(chart()->mapToPosition(QPointF(m.t_s, m.y)));
-      painter->drawText(at + QPointF(4, -6), m.label);
-    }
-  }
+  if (cursors_->time_s)
+    cursorLine(cursors_->time_s, QColor(40, 40, 40), QString::number(*cursors_->time_s, 'f', 3) + " s");
+  painter->setPen(QColor(60, 60, 60));
+  for (const PlacedLabel& l : placeMarkerLabels())
+    painter->drawText(l.rect, Qt::AlignLeft | Qt::AlignVCenter, (*markers_)[l.marker].label);
   if (drag_ == Drag::Zoom) {
     const double x0 = mapToScene(QPoint(static_cast<int>(press_x_), 0)).x();
     const double x1 = mapToScene(QPoint(static_cast<int>(current_x_), 0)).x();
@@ -180,6 +223,11 @@ void TimeChartView::wheelEvent(QWheelEvent* event) {
   const double factor = std::pow(kWheelZoom, steps);
   emit rangeRequested(at - (at - t0) * factor, at + (t1 - at) * factor);
   event->accept();
+}
+
+void TimeChartView::resizeEvent(QResizeEvent* event) {
+  QChartView::resizeEvent(event);
+  emit resized();
 }
 
 void TimeChartView::contextMenuEvent(QContextMenuEvent* event) {

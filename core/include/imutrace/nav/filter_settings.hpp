@@ -79,8 +79,8 @@ struct SettingInfo {
   double minimum, maximum;
   bool logarithmic;  ///< the useful range spans decades
 
-  /// An on/off setting, stored as 0 or 1.
-  [[nodiscard]] bool isSwitch() const { return minimum == 0 && maximum == 1 && !logarithmic; }
+  /// An on/off setting, stored as 0 or 1 (no unit: a distance of 0 to 1 m is not a switch).
+  [[nodiscard]] bool isSwitch() const { return minimum == 0 && maximum == 1 && !logarithmic && unit.empty(); }
 };
 
 /// Every setting, switches (0/1) included, in display order.

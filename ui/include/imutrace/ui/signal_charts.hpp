@@ -48,8 +48,12 @@ class SignalCharts : public QWidget {
   void setTimeCursor(double t_s);
 
   /// Draws plot `id` into `path` (.png, .svg or .pdf by its suffix): `pixels` is the PNG's size
-  /// (and, at `dpi`, the physical size of all three). The message of what failed, or empty.
-  QString exportPlot(const QString& id, const QString& path, QSize pixels, int dpi) const;
+  /// (and, at `dpi`, the physical size of all three); the cursors only `with_cursors`. The
+  /// message of what failed, or empty.
+  QString exportPlot(const QString& id, const QString& path, QSize pixels, int dpi, bool with_cursors = false) const;
+
+  /// The chart view of a shown plot (tests: its plot area, its labels), or none.
+  [[nodiscard]] const TimeChartView* view(const QString& id) const;
 
   /// The read-out table (tests).
   [[nodiscard]] const QTableWidget* readout() const { return readout_; }
@@ -71,6 +75,9 @@ class SignalCharts : public QWidget {
   void updateToolbar();
   void refreshLines(Chart& chart, int columns) const;
   void refreshAll();
+  /// Gives every chart the same plot-area left and right edges, so that time lines up down the
+  /// stack: each chart's margins take up the difference of its axis labels' widths.
+  void alignPlotAreas();
   void updateReadout();
   void onBoundaryDragged(double from_s, double to_s, bool finished);
   void showContextMenu(const QString& id, double t_s, const QPoint& global);
@@ -90,6 +97,7 @@ class SignalCharts : public QWidget {
   bool whole_range_pending_ = false;  ///< a new trial: show all of it once its charts have data
   std::vector<Phase> drag_start_phases_;
   int drag_serial_ = 0;
+  mutable bool exporting_ = false;  ///< a chart is laid out at an export's size: not aligned meanwhile
 };
 
 }  // namespace imutrace::ui
