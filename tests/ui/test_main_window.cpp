@@ -1,8 +1,18 @@
 // The workbench window on the bundled sample trial, offscreen.
+#include <QAction>
+#include <QDialog>
 #include <QDockWidget>
+#include <QFileInfo>
+#include <QImage>
 #include <QStandardPaths>
+#include <QStatusBar>
+#include <QTemporaryDir>
 #include <QTest>
+#include <QTextBrowser>
+#include <filesystem>
 
+#include "imutrace/ui/export_dialog.hpp"
+#include "imutrace/ui/help.hpp"
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/stream_health_model.hpp"
@@ -94,6 +104,77 @@ class TestMainWindow : public QObject {
     const QString error = window.openInputs({bad});
     QCOMPARE(error, bad + ":1: version 2 is newer than this imutrace reads (1); update imutrace to open it");
     QCOMPARE(window.trialPanel().healthModel().rowCount(), 4);
+  }
+
+  void aFolderHoldingATrialFileOpensThatTrialAndSavingSaysSo() {
+    QTemporaryDir dir;
+    std::filesystem::copy(std::filesystem::path(IMUTRACE_SAMPLES_DIR) / "simulated-pipe", dir.path().toStdString(),
+                          std::filesystem::copy_options::recursive);
+    MainWindow window;
+    window.setInteractive(false);
+    QVERIFY(window.openInputs({dir.path()}).isEmpty());
+    // The trial file, with its path and landmarks, not the bare recording beside it.
+    QCOMPARE(QFileInfo(window.document().filePath()).absoluteFilePath(),
+             QFileInfo(dir.filePath("trial.json")).absoluteFilePath());
+    QVERIFY(window.document().file().path.has_value());
+    QAction* save = nullptr;
+    for (QAction* a : window.findChildren<QAction*>())
+      if (a->text() == "&Save") save = a;
+    QVERIFY(save != nullptr);
+    save->trigger();
+    QVERIFY2(window.statusBar()->currentMessage().startsWith("Saved " + window.document().filePath()),
+             qPrintable(window.statusBar()->currentMessage()));
+  }
+
+  void oneExportDialogNamesTheFileByWhatAndFormatInTheTrialsFolder() {
+    const std::vector<std::pair<QString, QString>> targets{
+        {"velocity", "Velocity"}, {"position", "Position"}, {ui::kExport3dView, "3D view"}};
+    ui::ExportDialog dialog(ui::ExportDialog::Mode::OneFile, targets, "/data/trial-7");
+    ui::ExportRequest r = dialog.request();
+    QCOMPARE(r.target, QString("velocity"));
+    QCOMPARE(r.path, QString("/data/trial-7/velocity.png"));
+    QCOMPARE(r.pixels, QSize(2400, 1000));
+    QCOMPARE(r.dpi, 300);
+    QVERIFY(!r.with_cursors);
+    dialog.setTarget("position");
+    dialog.setFormat("svg");
+    QCOMPARE(dialog.request().path, QString("/data/trial-7/position.svg"));
+    // The 3D view is pixels only: PNG, a taller default.
+    dialog.setTarget(ui::kExport3dView);
+    r = dialog.request();
+    QCOMPARE(r.path, QString("/data/trial-7/3d.png"));
+    QCOMPARE(r.pixels, QSize(2400, 1500));
+    ui::ExportDialog all(ui::ExportDialog::Mode::AllIntoFolder, {}, "/data/trial-7/trial-7-export");
+    QCOMPARE(all.request().path, QString("/data/trial-7/trial-7-export"));
+    QVERIFY(all.request().target.isEmpty());
+  }
+
+  void exportAllCreatesItsFolder() {
+    QTemporaryDir dir;
+    MainWindow window;
+    window.setInteractive(false);
+    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    const QString folder = dir.filePath("not/yet/there");
+    const QString error = window.exportAll(folder, QSize(600, 250), 100);
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    QCOMPARE(QImage(folder + "/position.png").size(), QSize(600, 250));
+    QVERIFY(QFileInfo::exists(folder + "/trajectory.csv"));
+  }
+
+  void helpHasTheMouseAndKeysAndTheGuideWithItsPictures() {
+    QVERIFY(ui::mouseAndKeysHtml().contains("Shift + left drag"));
+    QVERIFY(ui::mouseAndKeysHtml().contains("frame the estimate and the pipe"));
+    std::unique_ptr<QDialog> guide(ui::makeUserGuideDialog(nullptr));
+    auto* browser = guide->findChild<QTextBrowser*>();
+    QVERIFY(browser != nullptr);
+    const QString text = browser->toPlainText();
+    QVERIFY2(text.contains("A short guide") && text.contains("Workbench"), qPrintable(text.left(200)));
+    // The README's pictures are bundled beside it.
+    const QVariant picture = browser->loadResource(QTextDocument::ImageResource, QUrl("docs/workbench-1366x768.png"));
+    QVERIFY(!picture.isNull());
+    QImage image;
+    QVERIFY(image.loadFromData(picture.toByteArray()));
+    QVERIFY(image.width() >= 1366);
   }
 
   void aFolderOfSessionsOffersEachRecording() {

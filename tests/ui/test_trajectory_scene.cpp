@@ -1,12 +1,17 @@
 // The 3D scene of a processed trial, rendered offscreen (GLX under xvfb-run in CI): the
 // trajectory, its pipe and markers are drawn where the camera looks.
+#include <vtkActorCollection.h>
 #include <vtkCamera.h>
+#include <vtkCubeAxesActor.h>
+#include <vtkRenderer.h>
+#include <vtkStringArray.h>
 #include <QDir>
 #include <QImage>
 #include <QTest>
 
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/io/calibration_file.hpp"
+#include "imutrace/ui/axis_ticks.hpp"
 #include "imutrace/ui/calibration_scene.hpp"
 #include "imutrace/ui/trajectory_scene.hpp"
 
@@ -97,6 +102,100 @@ class TestTrajectoryScene : public QObject {
     QVERIFY((position() - turned).norm() < 1e-9);
     scene.show(*result, *file, ui::TrajectoryScene::Camera::Frame);
     QVERIFY((position() - framed).norm() < 1e-9);
+  }
+
+  void axesAreInTheUnitTheirSpanReadsInAndNeverSqueezed() {
+    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
+    const auto trial = importTrial(*file);
+    const auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
+    QVERIFY(result.ok());
+    ui::TrajectoryScene scene;
+    scene.show(*result, *file);
+    scene.setAcrossPathScale(10);
+    vtkCubeAxesActor* axes = nullptr;
+    vtkActorCollection* actors = scene.renderer()->GetActors();
+    actors->InitTraversal();
+    while (vtkActor* a = actors->GetNextActor())
+      if (auto* cube = vtkCubeAxesActor::SafeDownCast(a)) axes = cube;
+    QVERIFY(axes != nullptr);
+    const auto labels = [&](int axis) {
+      QStringList out;
+      vtkStringArray* a = axes->GetAxisLabels(axis);
+      for (vtkIdType k = 0; a != nullptr && k < a->GetNumberOfValues(); ++k)
+        out << QString::fromStdString(a->GetValue(k));
+      return out;
+    };
+    for (int axis = 0; axis < 3; ++axis) {
+      const QStringList l = labels(axis);
+      qInfo() << "axis" << axis << l;
+      QVERIFY(l.size() >= 2 && l.size() <= 4);
+      QCOMPARE(QSet<QString>(l.begin(), l.end()).size(), l.size());  // no two alike
+      for (const QString& text : l) QVERIFY(text.endsWith(" m") || text.endsWith(" mm"));
+    }
+    // Each axis is at least a quarter of the longest in the scene, so its labels have room.
+    const double* b = axes->GetBounds();
+    const double spans[3] = {b[1] - b[0], b[3] - b[2], b[5] - b[4]};
+    const double longest = std::max({spans[0], spans[1], spans[2]});
+    qInfo("axes spans in the scene: %.3f %.3f %.3f", spans[0], spans[1], spans[2]);
+    for (const double span : spans) QVERIFY(span >= 0.25 * longest - 1e-9);
+    // An axis runs from its first label to its last.
+    const double* x_range = axes->GetXAxisRange();
+    QVERIFY(std::abs(labels(0).front().section(' ', 0, 0).toDouble() - x_range[0]) < 1e-9);
+    QVERIFY(std::abs(labels(0).back().section(' ', 0, 0).toDouble() - x_range[1]) < 1e-9);
+  }
+
+  void axisTicksAreFewRoundAndEncloseTheirRange() {
+    using ui::axisTicks;
+    // The sample's pipe and landing (0 to 4.09 m along it), its fall (−0.523 to 0.006 m: the
+    // 6 mm do not add an axis's length), and a wander of ±7 mm.
+    const ui::AxisTicks along = axisTicks(0, 4.087);
+    QCOMPARE(along.first, 0.0);
+    QCOMPARE(along.step, 2.0);
+    QCOMPARE(along.count, 3);
+    const ui::AxisTicks fall = axisTicks(-0.523, 0.006);
+    QCOMPARE(fall.first, -0.5);
+    QCOMPARE(fall.last(), 0.0);
+    QCOMPARE(ui::axisTickLabels(fall, "m"), (std::vector<std::string>{"-0.50 m", "-0.25 m", "0.00 m"}));
+    const ui::AxisTicks wander = axisTicks(-6.76, 7.01);
+    QVERIFY(wander.first <= -6.76 + 0.7 && wander.last() >= 7.01 - 0.7);
+    QVERIFY(wander.count >= 2 && wander.count <= 4);
+    QCOMPARE(ui::axisTickLabels(wander, "mm").front(),
+             QString::number(wander.first, 'f', wander.decimals).toStdString() + " mm");
+    // Never "-0".
+    QCOMPARE(ui::axisTickLabels(axisTicks(-1e-17, 1), "m")[0], std::string("0.0 m"));
+  }
+
+  void withoutATrajectoryThePathIsShownUnderACaption() {
+    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
+    QVERIFY(file.ok());
+    ui::TrajectoryScene scene;
+    scene.showPath(*file);
+    scene.setAcrossPathScale(10);
+    scene.setCaption("No trajectory: processing failed");
+    const QString png = QDir::temp().filePath("imutrace-test-scene-path.png");
+    QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
+    const QImage image(png);
+    int pipe = 0, caption = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = 0; x < image.width(); ++x) {
+        const QColor c = image.pixelColor(x, y);
+        if (c.blue() > c.red() + 15 && c.hsvSaturation() < 120) ++pipe;
+        if (y < image.height() / 8 && c.red() > 120 && c.green() < 60 && c.blue() < 60) ++caption;
+      }
+    }
+    qInfo("%d pipe pixels, %d caption pixels", pipe, caption);
+    QVERIFY(pipe > 2000);
+    QVERIFY(caption > 100);
+    scene.setCaption({});
+    QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
+    const QImage without(png);
+    int red = 0;
+    for (int y = 0; y < without.height() / 8; ++y)
+      for (int x = 0; x < without.width(); ++x) {
+        const QColor c = without.pixelColor(x, y);
+        red += c.red() > 120 && c.green() < 60 && c.blue() < 60 ? 1 : 0;
+      }
+    QCOMPARE(red, 0);
   }
 
   void rendersACalibrationsPosesOnItsEllipsoid() {

@@ -11,7 +11,6 @@
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGuiApplication>
-#include <QInputDialog>
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
@@ -26,7 +25,9 @@
 #include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/process_outputs.hpp"
 #include "imutrace/ui/calibration_panel.hpp"
+#include "imutrace/ui/export_dialog.hpp"
 #include "imutrace/ui/filter_panel.hpp"
+#include "imutrace/ui/help.hpp"
 #include "imutrace/ui/phase_panel.hpp"
 #include "imutrace/ui/results_panel.hpp"
 #include "imutrace/ui/signal_charts.hpp"
@@ -41,8 +42,6 @@ namespace {
 
 constexpr int kRecentFiles = 8;
 constexpr int kLayoutVersion = 3;  ///< bump when the docks change: an old saved layout is then ignored
-const QSize kExportPixels(2400, 1000);
-constexpr int kExportDpi = 300;
 /// The 3D view's stretch across the path; a 2 cm pipe over metres shows nothing at true scale.
 constexpr std::array<double, 3> kAcrossScales{1, 10, 50};
 
@@ -213,16 +212,18 @@ void MainWindow::buildMenus() {
   file->addAction("&Open trial or CSV…", QKeySequence::Open, this, [this] { openWithDialog(false); });
   file->addAction("&Import MetaBase folder…", this, [this] { openWithDialog(true); });
   file->addAction("Calibrations &folder…", this, [this] {
+    const QString current = TrialDocument::calibrationsFolder();
     const QString dir = QFileDialog::getExistingDirectory(
         this, "A folder of calibration files: each imported board gets its own (by MAC)",
-        TrialDocument::calibrationsFolder());
+        current.isEmpty() ? trialFolder() : current);
     if (dir.isEmpty()) return;
     TrialDocument::setCalibrationsFolder(dir);
     statusBar()->showMessage("Calibrations of each board are taken from " + dir + " on import");
   });
   recent_menu_ = file->addMenu("Open &recent");
   file->addAction("Process a s&tudy (folder of trials)…", this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, "Study: a folder searched for trial.json files");
+    const QString dir =
+        QFileDialog::getExistingDirectory(this, "Study: a folder searched for trial.json files", trialFolder());
     if (dir.isEmpty()) return;
     study_panel_->parentWidget()->show();
     study_panel_->parentWidget()->raise();
@@ -235,38 +236,26 @@ void MainWindow::buildMenus() {
       saveAs();
     } else if (const QString error = document_->save(); !error.isEmpty()) {
       QMessageBox::warning(this, "Cannot save", error);
+    } else {
+      statusBar()->showMessage("Saved " + document_->filePath());
     }
   });
   file->addAction("Save &as…", QKeySequence::SaveAs, this, &MainWindow::saveAs);
   file->addSeparator();
   QMenu* exports = file->addMenu("&Export");
-  exports->addAction("Chart as PNG, SVG or PDF…", this, &MainWindow::exportChartWithDialog);
-  if (scene_) {
-    exports->addAction("3D view as PNG…", this, [this] {
-      const QString path = QFileDialog::getSaveFileName(this, "3D view", "3d.png", "PNG (*.png)");
-      if (path.isEmpty()) return;
-      bool ok = false;
-      const int width = QInputDialog::getInt(this, "3D view", "Width (pixels)", 2400, 200, 8000, 100, &ok);
-      if (!ok) return;
-      const int height = QInputDialog::getInt(this, "3D view", "Height (pixels)", 1500, 200, 8000, 100, &ok);
-      if (!ok) return;
-      if (const QString error = scene_->renderToPng(path, width, height); !error.isEmpty())
-        QMessageBox::warning(this, "Export", error);
-    });
-  }
+  exports->addAction("Chart or 3D view as PNG, SVG or PDF…", this, &MainWindow::exportWithDialog);
   exports->addAction("Visible range as CSV…", this, [this] {
-    const QString path = QFileDialog::getSaveFileName(this, "Visible range", "trajectory-range.csv", "CSV (*.csv)");
+    const QString path = QFileDialog::getSaveFileName(
+        this, "Visible range", QDir(trialFolder()).filePath("trajectory-range.csv"), "CSV (*.csv)");
     if (path.isEmpty()) return;
-    if (const QString error = exportVisibleCsv(path); !error.isEmpty()) QMessageBox::warning(this, "Export", error);
+    reportExport(path, exportVisibleCsv(path));
   });
   exports->addAction("&All plots and CSV files…", this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, "Export all into");
-    if (dir.isEmpty()) return;
-    if (const QString error = exportAll(dir); !error.isEmpty()) {
-      QMessageBox::warning(this, "Export", error);
-    } else {
-      statusBar()->showMessage("Exported into " + dir);
-    }
+    const QString name = document_->trial() ? QString::fromStdString(document_->trial()->name) : "trial";
+    ExportDialog dialog(ExportDialog::Mode::AllIntoFolder, {}, QDir(trialFolder()).filePath(name + "-export"), this);
+    if (dialog.exec() != QDialog::Accepted) return;
+    const ExportRequest r = dialog.request();
+    reportExport(r.path, exportAll(r.path, r.pixels, r.dpi));
   });
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
@@ -288,6 +277,10 @@ void MainWindow::buildMenus() {
   for (QDockWidget* d : findChildren<QDockWidget*>()) view_menu_->addAction(d->toggleViewAction());
 
   QMenu* help = menuBar()->addMenu("&Help");
+  help->addAction("&Mouse and keys", QKeySequence::HelpContents, this,
+                  [this] { makeMouseAndKeysDialog(this)->show(); });
+  help->addAction("&User guide", this, [this] { makeUserGuideDialog(this)->show(); });
+  help->addSeparator();
   help->addAction("&About imutrace", this, [this] {
     QMessageBox::about(this, "About imutrace",
                        "imutrace " IMUTRACE_VERSION
@@ -298,10 +291,11 @@ void MainWindow::buildMenus() {
 void MainWindow::openWithDialog(bool folder) {
   QStringList paths;
   if (folder) {
-    const QString dir = QFileDialog::getExistingDirectory(this, "Import MetaBase folder");
+    const QString dir = QFileDialog::getExistingDirectory(this, "Import MetaBase folder", trialFolder());
     if (!dir.isEmpty()) paths << dir;
   } else {
-    paths = QFileDialog::getOpenFileNames(this, "Open", {}, "Trials and CSV files (*.json *.csv);;All files (*)");
+    paths = QFileDialog::getOpenFileNames(this, "Open", trialFolder(),
+                                          "Trials and CSV files (*.json *.csv);;All files (*)");
   }
   if (paths.isEmpty()) return;
   const QString error = openInputs(paths);
@@ -334,6 +328,8 @@ QString MainWindow::openInputs(const QStringList& paths) {
                                .arg(document_->recordingCount())
                                .arg(document_->recordingCount() == 1 ? "" : "s"));
   for (const QString& p : paths) rememberRecent(QFileInfo(p).absoluteFilePath());
+  const QFileInfo first(paths.front());
+  QSettings().setValue("last_folder", first.isDir() ? first.absoluteFilePath() : first.absolutePath());
   if (interactive_ && document_->hasRecoverableAutosave()) {
     const auto answer = QMessageBox::question(
         this, "Recover edits",
@@ -368,14 +364,31 @@ void MainWindow::fillRecentMenu() {
   recent_menu_->setEnabled(!recent.isEmpty());
 }
 
+QString MainWindow::trialFolder() const {
+  if (!document_->filePath().isEmpty()) return QFileInfo(document_->filePath()).absolutePath();
+  const QString last = QSettings().value("last_folder").toString();
+  return !last.isEmpty() && QFileInfo(last).isDir() ? last : QDir::homePath();
+}
+
+void MainWindow::reportExport(const QString& path, const QString& error) {
+  if (error.isEmpty()) {
+    statusBar()->showMessage("Exported " + path);
+  } else {
+    statusBar()->showMessage("Export failed: " + error);
+    QMessageBox::warning(this, "Export", error);
+  }
+}
+
 bool MainWindow::saveAs() {
-  const QString start = document_->filePath().isEmpty() ? QDir::currentPath() + "/trial.json" : document_->filePath();
+  const QString start =
+      document_->filePath().isEmpty() ? QDir(trialFolder()).filePath("trial.json") : document_->filePath();
   const QString path = QFileDialog::getSaveFileName(this, "Save trial file", start, "Trial files (*.json)");
   if (path.isEmpty()) return false;
   if (const QString error = document_->save(path); !error.isEmpty()) {
     QMessageBox::warning(this, "Cannot save", error);
     return false;
   }
+  statusBar()->showMessage("Saved " + path);
   rememberRecent(path);
   return true;
 }
@@ -410,7 +423,21 @@ void MainWindow::updateTitle() {
 
 void MainWindow::showResultIn3d() {
   const auto result = document_->result();
-  if (view_ == nullptr || !result) return;
+  if (view_ == nullptr || document_->trial() == nullptr) return;
+  if (!result) {
+    if (document_->processingError().isEmpty()) return;  // still to come
+    // A failure is said over the scene: the last good trajectory stays, else the path alone.
+    if (document_->staleResult()) {
+      scene_->setCaption("Processing failed: this is the last good result, of earlier inputs");
+    } else {
+      scene_->showPath(document_->file());
+      scene_->setAcrossPathScale(across_scale_);
+      scene_->setCaption("No trajectory: processing failed (the Results panel says why)");
+    }
+    view_->update();
+    return;
+  }
+  scene_->setCaption({});
   // A new trial is framed; a new result of the same one keeps the user's camera.
   if (std::exchange(frame_3d_, false)) {
     scene_->show(*result, document_->file(), TrajectoryScene::Camera::Frame);
@@ -421,27 +448,23 @@ void MainWindow::showResultIn3d() {
   view_->update();
 }
 
-void MainWindow::exportChartWithDialog() {
-  QStringList ids;
-  for (const QString& id : charts_->shownPlots()) ids << id;
-  if (ids.isEmpty()) return;
-  bool ok = false;
-  const QString id = QInputDialog::getItem(this, "Export chart", "Chart", ids, 0, false, &ok);
-  if (!ok) return;
-  const QString path =
-      QFileDialog::getSaveFileName(this, "Export chart", id + ".png", "PNG (*.png);;SVG (*.svg);;PDF (*.pdf)");
-  if (path.isEmpty()) return;
-  const int width = QInputDialog::getInt(this, "Export chart", "Width (pixels at the DPI)", kExportPixels.width(), 200,
-                                         20000, 100, &ok);
-  if (!ok) return;
-  const int dpi = QInputDialog::getInt(this, "Export chart", "DPI", kExportDpi, 30, 1200, 50, &ok);
-  if (!ok) return;
-  const QSize pixels(width, width * kExportPixels.height() / kExportPixels.width());
-  if (const QString error = charts_->exportPlot(id, path, pixels, dpi); !error.isEmpty())
-    QMessageBox::warning(this, "Export", error);
+void MainWindow::exportWithDialog() {
+  std::vector<std::pair<QString, QString>> targets;
+  for (const QString& id : charts_->shownPlots()) targets.emplace_back(id, charts_->plot(id)->title);
+  if (scene_ && document_->result()) targets.emplace_back(kExport3dView, "3D view");
+  if (targets.empty()) {
+    statusBar()->showMessage("Nothing to export: no chart is shown");
+    return;
+  }
+  ExportDialog dialog(ExportDialog::Mode::OneFile, targets, trialFolder(), this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  const ExportRequest r = dialog.request();
+  reportExport(r.path, r.target == kExport3dView
+                           ? scene_->renderToPng(r.path, r.pixels.width(), r.pixels.height())
+                           : charts_->exportPlot(r.target, r.path, r.pixels, r.dpi, r.with_cursors));
 }
 
-QString MainWindow::exportAll(const QString& folder) {
+QString MainWindow::exportAll(const QString& folder, QSize chart_pixels, int dpi) {
   document_->waitForProcessing();
   const auto result = document_->result();
   if (!result) return "nothing to export: " + document_->processingError();
@@ -454,7 +477,7 @@ QString MainWindow::exportAll(const QString& folder) {
   QString error;
   for (const QString& id : charts_->availablePlots()) {
     for (const char* suffix : {".png", ".svg", ".pdf"}) {
-      if (error.isEmpty()) error = charts_->exportPlot(id, folder + "/" + id + suffix, kExportPixels, kExportDpi);
+      if (error.isEmpty()) error = charts_->exportPlot(id, folder + "/" + id + suffix, chart_pixels, dpi);
     }
   }
   for (const QString& id : charts_->availablePlots())

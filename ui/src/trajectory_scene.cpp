@@ -2,6 +2,7 @@
 
 #include <vtkActor.h>
 #include <vtkActorCollection.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCellArray.h>
 #include <vtkCubeAxesActor.h>
@@ -19,6 +20,8 @@
 #include <vtkRenderer.h>
 #include <vtkScalarBarActor.h>
 #include <vtkSphereSource.h>
+#include <vtkStringArray.h>
+#include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkTransform.h>
 #include <vtkTransformPolyDataFilter.h>
@@ -26,7 +29,12 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+#include <utility>
 
+#include "imutrace/ui/axis_ticks.hpp"
 #include "imutrace/ui/offscreen_render.hpp"
 
 namespace imutrace::ui {
@@ -64,6 +72,10 @@ vtkSmartPointer<vtkPolyData> polyline(const nav::Trajectory& t, std::size_t from
   return data;
 }
 
+double pipeRadius(const TrialFile& file) {
+  return file.path && file.path->inner_diameter_m > 0 ? 0.5 * file.path->inner_diameter_m : 0.01;
+}
+
 /// A ball at the origin (placed by its actor's position, so a stretch moves it without
 /// deforming it).
 vtkSmartPointer<vtkActor> marker(double radius, double r, double g, double b) {
@@ -95,6 +107,9 @@ struct TrajectoryScene::Pipeline {
   double glyph_time_s = 0;
   vtkNew<vtkTransform> stretch;  ///< of every drawn thing but the axes and the glyph's shape
   vtkNew<vtkCubeAxesActor> axes;
+  vtkNew<vtkTextActor> caption;
+  bool frame_pending = false;  ///< a standard view not yet framed at the size it is drawn at
+  vtkNew<vtkCallbackCommand> before_render;
   vtkNew<vtkActor> sigma_tube;
   std::vector<std::pair<vtkSmartPointer<vtkActor>, Eigen::Vector3d>> markers;  ///< and where they are
 };
@@ -102,6 +117,18 @@ struct TrajectoryScene::Pipeline {
 TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
   p_->renderer->SetBackground(1, 1, 1);
   p_->sigma_tube->SetVisibility(false);
+  vtkTextProperty* text = p_->caption->GetTextProperty();
+  text->SetColor(0.7, 0, 0);
+  text->SetFontSize(16);
+  text->SetVerticalJustificationToTop();
+  p_->caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  p_->caption->SetPosition(0.02, 0.97);
+  p_->before_render->SetClientData(this);
+  p_->before_render->SetCallback([](vtkObject*, unsigned long, void* scene, void*) {
+    auto* self = static_cast<TrajectoryScene*>(scene);
+    if (std::exchange(self->p_->frame_pending, false)) self->frame();
+  });
+  p_->renderer->AddObserver(vtkCommand::StartEvent, p_->before_render);
 }
 
 TrajectoryScene::~TrajectoryScene() = default;
@@ -114,15 +141,36 @@ vtkCamera* TrajectoryScene::camera() const {
   return p_->renderer->GetActiveCamera();
 }
 
-void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file, Camera camera) {
-  vtkRenderer* ren = p_->renderer;
-  ren->RemoveAllViewProps();
+void TrajectoryScene::clear() {
+  p_->renderer->RemoveAllViewProps();
   p_->markers.clear();
   p_->has_path = false;
-  const auto addMarker = [&](vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at) {
-    ren->AddActor(actor);
-    p_->markers.emplace_back(std::move(actor), at);
-  };
+  p_->shown = {};
+  p_->glyph->SetVisibility(false);
+  p_->renderer->AddViewProp(p_->caption);
+}
+
+void TrajectoryScene::addMarker(vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at) {
+  p_->renderer->AddActor(actor);
+  p_->markers.emplace_back(std::move(actor), at);
+}
+
+void TrajectoryScene::setCaption(const QString& text) {
+  p_->caption->SetInput(text.toStdString().c_str());
+  p_->caption->SetVisibility(!text.isEmpty());
+}
+
+void TrajectoryScene::showPath(const TrialFile& file) {
+  clear();
+  Eigen::AlignedBox3d box(Eigen::Vector3d::Zero());
+  if (file.path) box.extend(file.path->length_m * file.path->direction_global);
+  addPath(file);
+  finish(box, pipeRadius(file), Camera::Frame);
+}
+
+void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file, Camera camera) {
+  vtkRenderer* ren = p_->renderer;
+  clear();
   const nav::Trajectory& shown = result.estimate ? *result.estimate : result.baseline;
   const std::size_t from = result.motion_start_sample > 50 ? result.motion_start_sample - 50 : 0;
   const std::size_t to = result.final_sample;
@@ -131,7 +179,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   const auto line = polyline(shown, from, to, LineScalars::Speed);
   vtkNew<vtkTubeFilter> tube;
   tube->SetInputData(line);
-  const double pipe_radius = file.path && file.path->inner_diameter_m > 0 ? 0.5 * file.path->inner_diameter_m : 0.01;
+  const double pipe_radius = pipeRadius(file);
   // What is drawn around the trajectory keeps to its size: a motion of centimetres without a
   // path is not buried under markers made for metres of pipe.
   Eigen::AlignedBox3d box;
@@ -214,8 +262,22 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     ren->AddActor(fusion);
   }
 
+  addPath(file);
+  const double size = std::min(0.25 * pipe_radius + 0.004, 0.015 * extent);
+  addMarker(marker(size, 0.1, 0.6, 0.2), shown.states[result.motion_start_sample].p_global_m);
+  if (result.exit_sample) addMarker(marker(size, 0.95, 0.55, 0.1), shown.states[*result.exit_sample].p_global_m);
+  addMarker(marker(size, 0.1, 0.1, 0.1), shown.states[to].p_global_m);
+
+  // The IMU at the time cursor.
+  p_->shown.time_s.assign(shown.time_s.begin(), shown.time_s.end());
+  p_->shown.states.assign(shown.states.begin(), shown.states.end());
+  finish(box, pipe_radius, camera);
+}
+
+void TrajectoryScene::addPath(const TrialFile& file) {
   // The path: a translucent pipe of its inner diameter, or a thin rod for a rail.
   if (file.path) {
+    const double pipe_radius = pipeRadius(file);
     const PathSpec& path = *file.path;
     p_->direction = path.direction_global;
     p_->has_path = true;
@@ -240,46 +302,40 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     pipe->SetMapper(pipe_mapper);
     pipe->GetProperty()->SetColor(0.55, 0.75, 0.95);
     pipe->GetProperty()->SetOpacity(path.inner_diameter_m > 0 ? 0.25 : 0.6);
-    ren->AddActor(pipe);
+    p_->renderer->AddActor(pipe);
     // Magnets, just below the path.
     for (const double d : file.landmark_distances_m) {
       addMarker(marker(0.003, 0.6, 0.1, 0.1), d * path.direction_global - Eigen::Vector3d(0, 0, pipe_radius + 0.004));
     }
   }
-  const double size = std::min(0.25 * pipe_radius + 0.004, 0.015 * extent);
-  addMarker(marker(size, 0.1, 0.6, 0.2), shown.states[result.motion_start_sample].p_global_m);
-  if (result.exit_sample) addMarker(marker(size, 0.95, 0.55, 0.1), shown.states[*result.exit_sample].p_global_m);
-  addMarker(marker(size, 0.1, 0.1, 0.1), shown.states[to].p_global_m);
+}
 
+void TrajectoryScene::finish(const Eigen::AlignedBox3d& box, double pipe_radius, Camera camera) {
+  vtkRenderer* ren = p_->renderer;
   // Axes in metres around it all.
   const Eigen::Vector3d low = box.min(), high = box.max();
   p_->bounds[0] = low.x(), p_->bounds[1] = high.x(), p_->bounds[2] = low.y(), p_->bounds[3] = high.y();
   p_->bounds[4] = low.z(), p_->bounds[5] = high.z();
   vtkCubeAxesActor* axes = p_->axes;
-  axes->SetBounds(p_->bounds);
   axes->SetCamera(ren->GetActiveCamera());
-  axes->SetXTitle("X (m)");
-  axes->SetYTitle("Y (m)");
-  axes->SetZTitle("Z (m)");
-  for (int i = 0; i < 3; ++i) {
-    axes->GetTitleTextProperty(i)->SetColor(0, 0, 0);
-    axes->GetLabelTextProperty(i)->SetColor(0, 0, 0);
-  }
+  for (int i = 0; i < 3; ++i) axes->GetLabelTextProperty(i)->SetColor(0, 0, 0);
   axes->GetXAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
   axes->GetYAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
   axes->GetZAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
   axes->SetFlyModeToOuterEdges();
-  axes->SetXLabelFormat("%.2f");
-  axes->SetYLabelFormat("%.2f");
-  axes->SetZLabelFormat("%.2f");
-  axes->SetLabelOffset(12);
+  axes->UseBoundsOff();  // framing is for the scene, not for the axes' padding
+  // Labels as text of one size on screen: drawn in 3D they scale with the scene, and the ticks
+  // of a short axis run into each other. Their unit is in each label; VTK places 2D titles over
+  // the labels, so there are none (the 3D view's corner triad names the axes).
+  axes->SetUse2DMode(1);
+  axes->SetXTitle("");
+  axes->SetYTitle("");
+  axes->SetZTitle("");
   ren->AddActor(axes);
-  // The IMU at the time cursor: a box of the MetaWear's proportions, long side along its X.
-  p_->shown.time_s.assign(shown.time_s.begin(), shown.time_s.end());
-  p_->shown.states.assign(shown.states.begin(), shown.states.end());
+  // The IMU's glyph: a box of the MetaWear's proportions, long side along its X. Not to scale:
+  // large enough to show its attitude (6 % of the scene), in a colour no speed has.
   vtkNew<vtkCubeSource> box_source;
-  // Not to scale: large enough to show its attitude (3 % of the scene), in a colour no speed has.
-  const double length = std::max(1.2 * pipe_radius, 0.03 * (high - low).norm());
+  const double length = std::max(1.2 * pipe_radius, 0.06 * (high - low).norm());
   box_source->SetXLength(length);
   box_source->SetYLength(0.6 * length);
   box_source->SetZLength(0.3 * length);
@@ -294,7 +350,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   while (vtkActor* actor = actors->GetNextActor()) {
     const bool placed = std::any_of(p_->markers.begin(), p_->markers.end(),
                                     [&](const auto& m) { return m.first.GetPointer() == actor; });
-    if (actor != p_->axes.GetPointer() && !placed) actor->SetUserTransform(p_->stretch);
+    if (!placed) actor->SetUserTransform(p_->stretch);
   }
   ren->AddActor(p_->glyph);
   if (camera == Camera::Frame) {
@@ -343,16 +399,7 @@ void TrajectoryScene::applyStretch(double factor) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) matrix->SetElement(r, c, p_->across_scale(r, c));
   p_->stretch->SetMatrix(matrix);
-  // The axes frame the stretched scene and label it in true metres (exact for a path along an axis).
-  const double* b = p_->bounds;
-  const Eigen::Vector3d low = p_->across_scale * Eigen::Vector3d(b[0], b[2], b[4]);
-  const Eigen::Vector3d high = p_->across_scale * Eigen::Vector3d(b[1], b[3], b[5]);
-  const Eigen::Vector3d lo = low.cwiseMin(high), hi = low.cwiseMax(high);
-  double stretched[6] = {lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z()};
-  p_->axes->SetBounds(stretched);
-  p_->axes->SetXAxisRange(b[0], b[1]);
-  p_->axes->SetYAxisRange(b[2], b[3]);
-  p_->axes->SetZAxisRange(b[4], b[5]);
+  placeAxes();
   for (const auto& [actor, at] : p_->markers) {
     const Eigen::Vector3d moved = p_->across_scale * at;
     actor->SetPosition(moved.x(), moved.y(), moved.z());
@@ -360,8 +407,58 @@ void TrajectoryScene::applyStretch(double factor) {
   if (p_->glyph->GetVisibility()) setTimeCursor(p_->glyph_time_s);
 }
 
+void TrajectoryScene::placeAxes() {
+  // The axes frame the stretched scene and label it in true units (exact for a path along an
+  // axis). An axis is never shorter on screen than a quarter of the longest, so its labels have
+  // room (a pipe's width, a rest's few millimetres); one spanning less than 0.2 m is in mm.
+  const double* b = p_->bounds;
+  Eigen::Vector3d low(b[0], b[2], b[4]), high(b[1], b[3], b[5]);
+  const Eigen::Vector3d scale = p_->across_scale.diagonal().cwiseAbs().cwiseMax(1e-9);
+  // The labels are ours (VTK's formats and tick choice give 0.00 five times over a few mm; see
+  // axis_ticks.hpp), the axis set to run from the first of them to the last.
+  // Twice: an axis the ticks lengthen may make another too short.
+  vtkCubeAxesActor* axes = p_->axes;
+  std::array<AxisTicks, 3> ticks;
+  std::array<bool, 3> mm{};
+  for (int pass = 0; pass < 2; ++pass) {
+    const double longest = (high - low).cwiseProduct(scale).maxCoeff();
+    for (int i = 0; i < 3; ++i) {
+      // 0.3: the ticks may then shorten it by up to a tenth.
+      const double least = std::max(0.3 * longest, 1e-3) / scale[i];  // true length
+      const double grow = std::max(0.0, least - (high[i] - low[i]));
+      low[i] -= 0.5 * grow, high[i] += 0.5 * grow;
+      const auto k = static_cast<std::size_t>(i);
+      mm[k] = high[i] - low[i] < 0.2;
+      const double unit = mm[k] ? 1000 : 1;
+      ticks[k] = axisTicks(low[i] * unit, high[i] * unit);
+      low[i] = ticks[k].first / unit, high[i] = ticks[k].last() / unit;
+    }
+  }
+  using SetRange = void (vtkCubeAxesActor::*)(double, double);
+  const std::array<SetRange, 3> ranges{&vtkCubeAxesActor::SetXAxisRange, &vtkCubeAxesActor::SetYAxisRange,
+                                       &vtkCubeAxesActor::SetZAxisRange};
+  for (std::size_t i = 0; i < 3; ++i) {
+    const AxisTicks& t = ticks[i];
+    (axes->*ranges[i])(t.first, t.last());
+    vtkNew<vtkStringArray> labels;
+    for (const std::string& text : axisTickLabels(t, mm[i] ? "mm" : "m")) labels->InsertNextValue(text);
+    axes->SetAxisLabels(static_cast<int>(i), labels);
+  }
+  const Eigen::Vector3d a = p_->across_scale * low, c = p_->across_scale * high;
+  const Eigen::Vector3d lo = a.cwiseMin(c), hi = a.cwiseMax(c);
+  double stretched[6] = {lo.x(), hi.x(), lo.y(), hi.y(), lo.z(), hi.z()};
+  axes->SetBounds(stretched);
+}
+
 void TrajectoryScene::setView(View view) {
   p_->view = view;
+  frame();
+  // Framed again at the first render: the view's size (its aspect) may not be final yet.
+  p_->frame_pending = true;
+}
+
+void TrajectoryScene::frame() {
+  const View view = p_->view;
   vtkCamera* camera = p_->renderer->GetActiveCamera();
   // The camera sees the scene through the across-path stretch: frame the stretched bounds.
   const double* b = p_->bounds;
@@ -391,11 +488,16 @@ void TrajectoryScene::setView(View view) {
   camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
   camera->SetPosition(eye.x(), eye.y(), eye.z());
   camera->SetViewUp(up.x(), up.y(), up.z());
-  // An axis seen end-on piles its tick labels into one spot: hidden in that view.
+  // An axis seen end-on piles its tick labels into one spot: hidden in that view (its 2D labels
+  // too, which the axis's own visibility leaves drawn).
   const Eigen::Vector3d looking = (centre - eye).normalized();
-  p_->axes->SetXAxisVisibility(std::abs(looking.x()) < 0.8);
-  p_->axes->SetYAxisVisibility(std::abs(looking.y()) < 0.8);
-  p_->axes->SetZAxisVisibility(std::abs(looking.z()) < 0.8);
+  vtkCubeAxesActor* axes = p_->axes;
+  axes->SetXAxisVisibility(std::abs(looking.x()) < 0.8);
+  axes->SetXAxisLabelVisibility(std::abs(looking.x()) < 0.8);
+  axes->SetYAxisVisibility(std::abs(looking.y()) < 0.8);
+  axes->SetYAxisLabelVisibility(std::abs(looking.y()) < 0.8);
+  axes->SetZAxisVisibility(std::abs(looking.z()) < 0.8);
+  axes->SetZAxisLabelVisibility(std::abs(looking.z()) < 0.8);
   p_->renderer->ResetCamera(seen_bounds);
   // The colour bar takes the right edge: the scene is framed in what it leaves.
   camera->SetWindowCenter(0.12, 0);

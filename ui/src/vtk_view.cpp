@@ -1,13 +1,17 @@
 #include "imutrace/ui/vtk_view.hpp"
 
+#include <vtkAxesActor.h>
 #include <vtkCallbackCommand.h>
+#include <vtkCaptionActor2D.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
 #include <vtkOpenGLState.h>
+#include <vtkOrientationMarkerWidget.h>
 #include <vtkRenderer.h>
+#include <vtkTextProperty.h>
 #include <QCursor>
 #include <QKeyEvent>
 #include <QMouseEvent>
@@ -91,11 +95,23 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent) {
   repaint->SetClientData(this);
   interactor_->AddObserver(vtkCommand::RenderEvent, repaint);
   interactor_->Initialize();
+  vtkNew<vtkAxesActor> triad;
+  for (vtkCaptionActor2D* caption :
+       {triad->GetXAxisCaptionActor2D(), triad->GetYAxisCaptionActor2D(), triad->GetZAxisCaptionActor2D()}) {
+    caption->GetCaptionTextProperty()->SetColor(0, 0, 0);
+    caption->GetCaptionTextProperty()->ShadowOff();
+    caption->GetCaptionTextProperty()->ItalicOff();
+  }
+  orientation_ = vtkSmartPointer<vtkOrientationMarkerWidget>::New();
+  orientation_->SetOrientationMarker(triad);
+  orientation_->SetInteractor(interactor_);
+  orientation_->SetViewport(0, 0, 0.16, 0.16);
   setMouseTracking(false);
   setMinimumSize(200, 150);
 }
 
 VtkView::~VtkView() {
+  orientation_->SetEnabled(0);
   makeCurrent();
   releaseGraphics();
   doneCurrent();
@@ -104,9 +120,16 @@ VtkView::~VtkView() {
 }
 
 void VtkView::setRenderer(vtkRenderer* renderer) {
+  orientation_->SetEnabled(0);
   if (renderer_ != nullptr) window_->RemoveRenderer(renderer_);
   renderer_ = renderer;
-  if (renderer_ != nullptr) window_->AddRenderer(renderer_);
+  if (renderer_ != nullptr) {
+    window_->AddRenderer(renderer_);
+    // The triad follows this renderer's camera, in a renderer of its own over it.
+    orientation_->SetCurrentRenderer(renderer_);
+    orientation_->SetEnabled(1);
+    orientation_->InteractiveOff();
+  }
   update();
 }
 

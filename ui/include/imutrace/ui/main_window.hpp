@@ -37,9 +37,10 @@ class MainWindow : public QMainWindow {
   /// Off for tests and screenshots: no questions asked (unsaved edits, autosaves).
   void setInteractive(bool interactive) { interactive_ = interactive; }
 
-  /// Writes every chart (PNG, SVG, PDF), the 3D view (PNG, with a display) and the trial's CSV
-  /// files and summary into `folder`, named by what they hold; the message of what failed, or empty.
-  QString exportAll(const QString& folder);
+  /// Writes every chart (PNG, SVG, PDF; `chart_pixels` at `dpi`), the 3D view (PNG, with a
+  /// display) and the trial's CSV files and summary into `folder` (created if need be), named by
+  /// what they hold; the message of what failed, or empty.
+  QString exportAll(const QString& folder, QSize chart_pixels = {2400, 1000}, int dpi = 300);
   /// The samples of the shown solution within the charts' time range, as trajectory.csv.
   QString exportVisibleCsv(const QString& path);
 
@@ -69,7 +70,12 @@ class MainWindow : public QMainWindow {
   /// Asks what to do with unsaved edits, or with a recording never saved as a trial file; false
   /// when the user cancels.
   bool settleUnsavedEdits();
-  void exportChartWithDialog();
+  /// The export dialog, then the export it asks for.
+  void exportWithDialog();
+  /// Says in the status bar what was exported, or what failed (also in a message box).
+  void reportExport(const QString& path, const QString& error);
+  /// Where file dialogs start: the trial file's folder, else the folder last opened, else home.
+  [[nodiscard]] QString trialFolder() const;
   void showResultIn3d();
   void updateTitle();
 

@@ -3,15 +3,20 @@
 // speed with its colour bar, the base algorithm's trajectory as a faint line (and the board's own
 // solution in orange, for a fusion recording), the path as a
 // translucent pipe of its inner diameter (a thin rod for a rail), the magnets, start, exit and
-// end markers, metre axes, and a box glyph of the IMU at the time cursor. Shown by the 3D view of the workbench and
-// rendered offscreen for exports and tests.
+// end markers, axes in metres (millimetres for a short span), and a box glyph of the IMU at the
+// time cursor; without a trajectory (a failed run), the path alone under a caption saying why.
+// Shown by the 3D view of the workbench and rendered offscreen for exports and tests.
 
+#include <vtkSmartPointer.h>
+
+#include <Eigen/Geometry>
 #include <QString>
 #include <memory>
 
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/process.hpp"
 
+class vtkActor;
 class vtkCamera;
 class vtkRenderer;
 
@@ -30,6 +35,11 @@ class TrajectoryScene {
   };
   /// Replaces what the scene shows.
   void show(const nav::ProcessResult& result, const TrialFile& file, Camera camera = Camera::Frame);
+  /// The path, its magnets and axes without a trajectory (a trial whose processing failed), framed.
+  void showPath(const TrialFile& file);
+  /// A line of text over the scene's top left corner (why there is no trajectory, or that the one
+  /// shown is of earlier inputs); empty: none.
+  void setCaption(const QString& text);
 
   enum class View {
     Side,       ///< perpendicular to the path, horizontal, a little from above
@@ -62,6 +72,17 @@ class TrajectoryScene {
  private:
   /// The across-path stretch of every drawn thing, the camera left where it is.
   void applyStretch(double factor);
+  /// The axes' box and labels for the bounds and the stretch.
+  void placeAxes();
+  /// The camera at the standard view, framing the stretched scene for the renderer's aspect.
+  void frame();
+  /// Nothing shown but the caption.
+  void clear();
+  void addMarker(vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at);
+  /// The pipe (or rail) and the magnets along it, if the trial file has a path.
+  void addPath(const TrialFile& file);
+  /// The axes around `box`, the glyph (hidden), the stretch on everything, the camera.
+  void finish(const Eigen::AlignedBox3d& box, double pipe_radius, Camera camera);
 
   struct Pipeline;
   std::unique_ptr<Pipeline> p_;

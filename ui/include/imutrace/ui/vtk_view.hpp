@@ -2,7 +2,8 @@
 // The thin Qt 6 host of a VTK scene: a QOpenGLWidget that drives a vtkGenericOpenGLRenderWindow
 // in its own context (Debian's VTK Qt module is built for Qt 5), with the mouse, wheel and keys
 // forwarded to a trackball-camera interactor (its keys: r resets the camera, w and s switch
-// wireframe and surface, f flies to the point under the pointer). The design of VTK 9.1's QVTKOpenGLNativeWidget:
+// wireframe and surface, f flies to the point under the pointer), and a triad in the lower left
+// corner that names the axes as the camera turns. The design of VTK 9.1's QVTKOpenGLNativeWidget:
 // VTK renders into its own framebuffer, which paintGL blits into the widget's.
 
 #include <vtkSmartPointer.h>
@@ -10,6 +11,7 @@
 
 class vtkGenericOpenGLRenderWindow;
 class vtkGenericRenderWindowInteractor;
+class vtkOrientationMarkerWidget;
 class vtkRenderer;
 
 namespace imutrace::ui {
@@ -46,6 +48,7 @@ class VtkView : public QOpenGLWidget {
 
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
+  vtkSmartPointer<vtkOrientationMarkerWidget> orientation_;  ///< the corner triad, over renderer_
   vtkRenderer* renderer_ = nullptr;
 };
 
