@@ -94,6 +94,8 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
       row.slider->setFocusPolicy(Qt::StrongFocus);
       row.slider->setObjectName(QString::fromStdString("slider-" + name));
       row.slider->setRange(0, kSliderSteps);
+      // Wide enough to move: a narrow panel then puts the label above it (WrapLongRows).
+      row.slider->setMinimumWidth(110);
       row.slider->setToolTip(QString("%1 … %2 %3%4")
                                  .arg(info.minimum)
                                  .arg(info.maximum)

@@ -428,11 +428,11 @@ void MainWindow::showResultIn3d() {
     if (document_->processingError().isEmpty()) return;  // still to come
     // A failure is said over the scene: the last good trajectory stays, else the path alone.
     if (document_->staleResult()) {
-      scene_->setCaption("Processing failed: this is the last good result, of earlier inputs");
+      scene_->setCaption("Processing failed: this is the last\ngood result, of earlier inputs");
     } else {
       scene_->showPath(document_->file());
       scene_->setAcrossPathScale(across_scale_);
-      scene_->setCaption("No trajectory: processing failed (the Results panel says why)");
+      scene_->setCaption("No trajectory: processing failed\n(the Results panel says why)");
     }
     view_->update();
     return;

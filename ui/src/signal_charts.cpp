@@ -370,8 +370,13 @@ void SignalCharts::buildCharts() {
     splitter_->addWidget(c->view);
     charts_.push_back(std::move(c));
   }
-  // One time axis for the stack: its title under the last chart only (exports have their own).
-  for (const auto& c : charts_) c->x->setTitleVisible(c == charts_.back());
+  // One time axis for the stack: its title under the last chart only (exports have their own),
+  // which is that much taller (else Qt elides its tick labels).
+  constexpr int kTimeTitleHeight = 20;
+  for (const auto& c : charts_) {
+    c->x->setTitleVisible(c == charts_.back());
+    c->view->setMinimumHeight(kMinimumChartHeight + (c == charts_.back() ? kTimeTitleHeight : 0));
+  }
   if (t_first < t_last) {
     full_range_ = {t_first, t_last};
     // A new trial's first charts show all of it.

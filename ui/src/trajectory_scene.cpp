@@ -108,6 +108,7 @@ struct TrajectoryScene::Pipeline {
   vtkNew<vtkTransform> stretch;  ///< of every drawn thing but the axes and the glyph's shape
   vtkNew<vtkCubeAxesActor> axes;
   vtkNew<vtkTextActor> caption;
+  bool has_colour_bar = false;
   bool frame_pending = false;  ///< a standard view not yet framed at the size it is drawn at
   vtkNew<vtkCallbackCommand> before_render;
   vtkNew<vtkActor> sigma_tube;
@@ -146,6 +147,7 @@ void TrajectoryScene::clear() {
   p_->markers.clear();
   p_->has_path = false;
   p_->shown = {};
+  p_->has_colour_bar = false;
   p_->glyph->SetVisibility(false);
   p_->renderer->AddViewProp(p_->caption);
 }
@@ -219,6 +221,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   bar->GetTitleTextProperty()->SetFontSize(14);
   bar->GetLabelTextProperty()->SetFontSize(12);
   ren->AddViewProp(bar);
+  p_->has_colour_bar = true;
 
   // The estimate's σ: a translucent tube of its radius (hidden until asked for).
   if (!shown.sigma_position_m.empty()) {
@@ -460,15 +463,11 @@ void TrajectoryScene::setView(View view) {
 void TrajectoryScene::frame() {
   const View view = p_->view;
   vtkCamera* camera = p_->renderer->GetActiveCamera();
-  // The camera sees the scene through the across-path stretch: frame the stretched bounds.
-  const double* b = p_->bounds;
-  Eigen::AlignedBox3d seen;
-  for (int corner = 0; corner < 8; ++corner) {
-    seen.extend(p_->across_scale * Eigen::Vector3d(b[corner & 1], b[2 + ((corner >> 1) & 1)], b[4 + (corner >> 2)]));
-  }
-  double seen_bounds[6] = {seen.min().x(), seen.max().x(), seen.min().y(),
-                           seen.max().y(), seen.min().z(), seen.max().z()};
-  const Eigen::Vector3d centre = seen.center();
+  // The axes' box, in the stretched scene: it holds the scene, and its labels are to be seen.
+  double seen_bounds[6];
+  std::copy_n(p_->axes->GetBounds(), 6, seen_bounds);
+  const Eigen::Vector3d centre = 0.5 * Eigen::Vector3d(seen_bounds[0] + seen_bounds[1], seen_bounds[2] + seen_bounds[3],
+                                                       seen_bounds[4] + seen_bounds[5]);
   Eigen::Vector3d side = p_->direction.cross(Eigen::Vector3d::UnitZ());
   if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitX();
   side.normalize();
@@ -499,9 +498,10 @@ void TrajectoryScene::frame() {
   axes->SetZAxisVisibility(std::abs(looking.z()) < 0.8);
   axes->SetZAxisLabelVisibility(std::abs(looking.z()) < 0.8);
   p_->renderer->ResetCamera(seen_bounds);
-  // The colour bar takes the right edge: the scene is framed in what it leaves.
-  camera->SetWindowCenter(0.12, 0);
-  camera->Zoom(0.95);
+  // The colour bar takes the right edge: the scene is framed in what it leaves, with room for
+  // the axes' labels.
+  camera->SetWindowCenter(p_->has_colour_bar ? 0.12 : 0, 0);
+  camera->Zoom(0.9);
 }
 
 QString TrajectoryScene::renderToPng(const QString& path, int width, int height) const {
