@@ -1,11 +1,14 @@
 // The workbench's real window on a real X server (xvfb-run in CI) driven for a time budget by
 // random actions a user takes — charts shown and hidden, phase boundaries dragged with the
 // mouse, sliders moved, undo and redo, exports, resizes, the 3D dock floated and docked again
-// (a new GL context), the 3D camera turned, another trial opened — while processing runs in the
+// (a new GL context), the 3D camera turned and set to its standard views, an edit that makes
+// processing fail, the help dialogs, another trial opened — while processing runs in the
 // background. It passes when the window survives and ends showing a finite result; the
 // figures (actions of each kind, seconds) are printed. IMUTRACE_STRESS_SECONDS sets the budget
 // (20 s in the suite; longer runs, under the sanitizers too, by hand).
+#include <QAction>
 #include <QApplication>
+#include <QDialog>
 #include <QDir>
 #include <QDockWidget>
 #include <QElapsedTimer>
@@ -20,7 +23,9 @@
 #include <map>
 #include <random>
 
+#include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/ui/filter_panel.hpp"
+#include "imutrace/ui/help.hpp"
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/time_chart_view.hpp"
@@ -151,7 +156,37 @@ class TestWorkbenchStress : public QObject {
            const QPoint c = view->rect().center();
            drag(view, c, c + QPoint(static_cast<int>(uniform(-60, 60)), static_cast<int>(uniform(-60, 60))));
          }},
-        {"export everything", [&] { QVERIFY(window.exportAll(exports.filePath("all")).isEmpty()); }, 1},
+        {"a standard 3D view",
+         [&] {
+           const char* names[] = {"Side", "Top", "Along the path"};
+           const QString name = names[pick(3)];
+           for (QAction* a : window.findChildren<QAction*>())
+             if (a->text() == name) a->trigger();
+         }},
+        {"an edit that fails (no prior static phase)",
+         [&] {
+           ui::TrialDocument& doc = window.document();
+           if (doc.trial() == nullptr || doc.phases().empty()) return;
+           auto failing = setPhaseKind(*doc.trial(), doc.phases(), 0, PhaseKind::Dynamic);
+           if (failing) doc.setManualPhases(*failing, "Relabel phase");
+         },
+         3},
+        {"a help dialog shown and closed",
+         [&] {
+           QDialog* dialog = pick(2) == 0 ? ui::makeMouseAndKeysDialog(&window) : ui::makeUserGuideDialog(&window);
+           dialog->show();
+           QTest::qWait(50);
+           dialog->close();
+         },
+         2},
+        {"export everything",
+         [&] {
+           // Refused only when there is nothing to export (a failed run), and then it says so.
+           const QString error = window.exportAll(exports.filePath("all"));
+           QVERIFY2(error.isEmpty() || (window.document().result() == nullptr && error.startsWith("nothing to export")),
+                    qPrintable(error));
+         },
+         1},
         {"open another trial",
          [&] { QVERIFY(window.openInputs({trials[static_cast<int>(pick(trials.size()))]}).isEmpty()); }, 1},
         {"let the window catch up", [&] { QTest::qWait(static_cast<int>(uniform(0, 400))); }},
