@@ -550,6 +550,22 @@ class TestWorkbench : public QObject {
     QVERIFY(csv.readLine().startsWith("time_s,px_m,py_m,pz_m"));
   }
 
+  void editsUndoneLeaveNoAutosaveToRecover() {
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
+    ui::TrialDocument& doc = window.document();
+    const QString side = doc.autosavePath();
+    QSlider* slider = window.filterPanel().slider("exit_sigma_m");
+    slider->setValue(slider->maximum());
+    doc.autosave();  // as the timer would
+    QVERIFY(QFile::exists(side));
+    doc.undoStack()->undo();
+    QVERIFY(!doc.isModified());
+    // Another trial opened (or the window closed) with nothing unsaved: nothing is left to offer.
+    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    QVERIFY(!QFile::exists(side));
+  }
+
   void savesEditsAndRecoversAnAutosave() {
     QTemporaryDir dir;
     const QString path = sampleCopy(dir);

@@ -395,6 +395,8 @@ bool MainWindow::saveAs() {
 
 bool MainWindow::settleUnsavedEdits() {
   const bool never_saved = document_->trial() != nullptr && document_->filePath().isEmpty();
+  // Nothing unsaved (edits undone, say): an autosave left would be offered as a crash's next time.
+  if (!document_->isModified()) document_->discardAutosave();
   if (!interactive_ || (!document_->isModified() && !never_saved)) return true;
   const QString question =
       document_->isModified()
