@@ -1,14 +1,17 @@
 // The workbench window on the bundled sample trial, offscreen.
 #include <QAction>
+#include <QApplication>
 #include <QDialog>
 #include <QDockWidget>
 #include <QFileInfo>
 #include <QImage>
+#include <QLineEdit>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTextBrowser>
+#include <QTimer>
 #include <filesystem>
 
 #include "imutrace/ui/export_dialog.hpp"
@@ -139,14 +142,51 @@ class TestMainWindow : public QObject {
     dialog.setTarget("position");
     dialog.setFormat("svg");
     QCOMPARE(dialog.request().path, QString("/data/trial-7/position.svg"));
+    // A name typed goes into the trial's folder and gets the format's suffix.
+    auto* file = dialog.findChild<QLineEdit*>();
+    QVERIFY(file != nullptr);
+    file->setText("figures/fig-7.png");
+    QCOMPARE(dialog.request().path, QString("/data/trial-7/figures/fig-7.svg"));
     // The 3D view is pixels only: PNG, a taller default.
     dialog.setTarget(ui::kExport3dView);
     r = dialog.request();
-    QCOMPARE(r.path, QString("/data/trial-7/3d.png"));
+    QCOMPARE(r.path, QString("/data/trial-7/figures/3d.png"));  // in the folder chosen
     QCOMPARE(r.pixels, QSize(2400, 1500));
     ui::ExportDialog all(ui::ExportDialog::Mode::AllIntoFolder, {}, "/data/trial-7/trial-7-export");
     QCOMPARE(all.request().path, QString("/data/trial-7/trial-7-export"));
     QVERIFY(all.request().target.isEmpty());
+  }
+
+  void fileExportOpensOneDialogInTheTrialsFolder() {
+    QTemporaryDir dir;
+    std::filesystem::copy(std::filesystem::path(IMUTRACE_SAMPLES_DIR) / "simulated-pipe", dir.path().toStdString(),
+                          std::filesystem::copy_options::recursive);
+    MainWindow window;
+    window.setInteractive(false);
+    window.show();
+    QVERIFY(window.openInputs({dir.filePath("trial.json")}).isEmpty());
+    window.document().waitForProcessing();
+    QCoreApplication::processEvents();
+    QAction* export_one = nullptr;
+    for (QAction* a : window.findChildren<QAction*>())
+      if (a->text().startsWith("Chart or 3D view")) export_one = a;
+    QVERIFY(export_one != nullptr);
+    // The dialog is modal: read what it proposes from inside its loop, then cancel it.
+    QString proposed;
+    int dialogs = 0;
+    QTimer::singleShot(0, &window, [&] {
+      for (QWidget* w : QApplication::topLevelWidgets()) {
+        if (auto* d = qobject_cast<ui::ExportDialog*>(w); d != nullptr && d->isVisible()) {
+          ++dialogs;
+          proposed = d->request().path;
+          d->reject();
+        }
+      }
+    });
+    export_one->trigger();
+    QCOMPARE(dialogs, 1);
+    QCOMPARE(QFileInfo(proposed).absolutePath(), QFileInfo(dir.path()).absoluteFilePath());
+    QCOMPARE(QFileInfo(proposed).fileName(), QString("accelerometer.png"));  // the first chart shown
   }
 
   void exportAllCreatesItsFolder() {

@@ -561,9 +561,15 @@ class TestWorkbench : public QObject {
     QVERIFY(QFile::exists(side));
     doc.undoStack()->undo();
     QVERIFY(!doc.isModified());
-    // Another trial opened (or the window closed) with nothing unsaved: nothing is left to offer.
-    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
-    QVERIFY(!QFile::exists(side));
+    QVERIFY(!QFile::exists(side));  // back to the file: nothing is left to offer after a crash
+    // A new trial's cleared undo stack is not an undo: its own autosave (a crash's) stays.
+    QVERIFY(QFile::copy(bench.dir.filePath("trial.json"), side));
+    QFile touched(side);
+    QVERIFY(touched.open(QIODevice::Append));
+    touched.write(" ");
+    touched.close();
+    QVERIFY(window.openInputs({bench.dir.filePath("trial.json")}).isEmpty());
+    QVERIFY(QFile::exists(side));
   }
 
   void savesEditsAndRecoversAnAutosave() {

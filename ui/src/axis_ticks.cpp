@@ -8,6 +8,7 @@
 namespace imutrace::ui {
 
 AxisTicks axisTicks(double low, double high) {
+  if (!std::isfinite(low) || !std::isfinite(high)) return {};  // 0 and 1: the caller's data is wrong
   const double span = std::max(high - low, 1e-12);
   const double tolerance = 0.05 * span;
   const int smallest = static_cast<int>(std::floor(std::log10(span / 3)));
@@ -20,7 +21,7 @@ AxisTicks axisTicks(double low, double high) {
       t.first = std::floor((low + tolerance) / t.step) * t.step;
       const double last = std::ceil((high - tolerance) / t.step) * t.step;
       t.count = static_cast<int>(std::lround((last - t.first) / t.step)) + 1;
-      t.decimals = std::max(0, -exponent) + (mantissa == 2.5 ? 1 : 0);
+      t.decimals = std::max(0, -exponent + (mantissa == 2.5 ? 1 : 0));
       const double misfit = std::abs(last - t.first - span);
       if (t.count >= 2 && t.count <= 4 && misfit < best_misfit - 1e-9 * span) best = t, best_misfit = misfit;
     }

@@ -34,7 +34,7 @@ QSpinBox* spinBox(int low, int high, int value, int step, const QString& suffix,
 
 ExportDialog::ExportDialog(Mode mode, const std::vector<std::pair<QString, QString>>& targets, const QString& folder,
                            QWidget* parent)
-    : QDialog(parent), mode_(mode) {
+    : QDialog(parent), mode_(mode), folder_(mode == Mode::OneFile ? folder : QFileInfo(folder).path()) {
   setWindowTitle(mode == Mode::OneFile ? "Export" : "Export all plots and CSV files");
   auto* form = new QFormLayout(this);
   if (mode == Mode::OneFile) {
@@ -92,8 +92,12 @@ ExportDialog::ExportDialog(Mode mode, const std::vector<std::pair<QString, QStri
       auto* formats = static_cast<QStandardItemModel*>(format_->model());
       for (int row = 1; row < format_->count(); ++row) formats->item(row)->setEnabled(!three_d);
       if (three_d) format_->setCurrentIndex(0);
-      height_->setValue(three_d ? kDefault3dHeight : kDefaultHeight);
+      // A height left at the other kind's default follows the kind; one typed stays.
+      if (height_->value() == (three_d ? kDefaultHeight : kDefault3dHeight))
+        height_->setValue(three_d ? kDefault3dHeight : kDefaultHeight);
       cursors_->setEnabled(!three_d);
+      dpi_->setEnabled(!three_d);  // pixels only
+      physical_->setVisible(!three_d);
       updatePath();
     });
     connect(format_, &QComboBox::currentIndexChanged, this, &ExportDialog::updatePath);
@@ -111,7 +115,9 @@ void ExportDialog::setFormat(const QString& suffix) {
 }
 
 void ExportDialog::updatePath() {
-  const QString folder = QFileInfo(path_->text()).absolutePath();
+  QString file = path_->text().trimmed();
+  if (QFileInfo(file).isRelative()) file = QDir(folder_).filePath(file);
+  const QString folder = QFileInfo(file).absolutePath();
   const QString id = target_->currentData().toString();
   path_->setText(QDir(folder).filePath(id + "." + format_->currentData().toString()));
 }
@@ -138,13 +144,16 @@ void ExportDialog::browse() {
 ExportRequest ExportDialog::request() const {
   ExportRequest r;
   r.path = path_->text().trimmed();
+  if (QFileInfo(r.path).isRelative()) r.path = QDir(folder_).filePath(r.path);  // in the folder proposed
   r.pixels = QSize(width_->value(), height_->value());
   r.dpi = dpi_->value();
   if (mode_ == Mode::OneFile) {
     r.target = target_->currentData().toString();
     r.with_cursors = cursors_->isChecked();
-    // A name typed without its suffix gets the format's.
-    if (QFileInfo(r.path).suffix().isEmpty()) r.path += "." + format_->currentData().toString();
+    // The file has the format chosen: a name typed without it, or with another, gets its suffix.
+    const QString suffix = format_->currentData().toString();
+    const QFileInfo file(r.path);
+    if (file.suffix().toLower() != suffix) r.path = QDir(file.path()).filePath(file.completeBaseName() + "." + suffix);
   }
   return r;
 }

@@ -181,10 +181,14 @@ void FilterPanel::change(const std::string& name, double value) {
   // One undo step per setting while it is being dragged, named as the panel names it.
   const auto& infos = nav::filterSettingInfos();
   const auto info = std::find_if(infos.begin(), infos.end(), [&](const auto& i) { return i.name == name; });
+  if (info == infos.end()) return;  // setSetting knew it: not reached
   const QString description = QString::fromStdString(std::string(info->description));
-  const QString what = info->isSwitch() ? QString(value != 0 ? "Switch on: %1" : "Switch off: %1").arg(description)
-                                        : QString("Change %1").arg(description);
-  document_->setSettings(s, what, static_cast<int>(info - infos.begin()));
+  if (info->isSwitch()) {
+    // A step of its own each time: merged, "Switch off" would name a step that switched it on again.
+    document_->setSettings(s, QString(value != 0 ? "Switch on: %1" : "Switch off: %1").arg(description));
+  } else {
+    document_->setSettings(s, QString("Change %1").arg(description), static_cast<int>(info - infos.begin()));
+  }
 }
 
 }  // namespace imutrace::ui

@@ -395,8 +395,6 @@ bool MainWindow::saveAs() {
 
 bool MainWindow::settleUnsavedEdits() {
   const bool never_saved = document_->trial() != nullptr && document_->filePath().isEmpty();
-  // Nothing unsaved (edits undone, say): an autosave left would be offered as a crash's next time.
-  if (!document_->isModified()) document_->discardAutosave();
   if (!interactive_ || (!document_->isModified() && !never_saved)) return true;
   const QString question =
       document_->isModified()
@@ -484,7 +482,9 @@ QString MainWindow::exportAll(const QString& folder, QSize chart_pixels, int dpi
   }
   for (const QString& id : charts_->availablePlots())
     charts_->setPlotShown(id, std::find(shown.begin(), shown.end(), id) != shown.end());
-  if (error.isEmpty() && scene_) error = scene_->renderToPng(folder + "/3d.png", 1600, 1000);
+  // The 3D view as wide as the charts, in the 16:10 of a screen.
+  if (error.isEmpty() && scene_)
+    error = scene_->renderToPng(folder + "/3d.png", chart_pixels.width(), chart_pixels.width() * 10 / 16);
   return error;
 }
 

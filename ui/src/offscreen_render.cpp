@@ -1,17 +1,31 @@
 #include "imutrace/ui/offscreen_render.hpp"
 
+#include <vtkAxesActor.h>
 #include <vtkCamera.h>
+#include <vtkCaptionActor2D.h>
 #include <vtkNew.h>
 #include <vtkPNGWriter.h>
 #include <vtkPropCollection.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkTextProperty.h>
 #include <vtkWindowToImageFilter.h>
 #include <QOpenGLContext>
 
 namespace imutrace::ui {
 
-QString renderToPng(vtkRenderer* shown, const QString& path, int width, int height) {
+vtkSmartPointer<vtkAxesActor> makeAxesTriad() {
+  auto triad = vtkSmartPointer<vtkAxesActor>::New();
+  for (vtkCaptionActor2D* caption :
+       {triad->GetXAxisCaptionActor2D(), triad->GetYAxisCaptionActor2D(), triad->GetZAxisCaptionActor2D()}) {
+    caption->GetCaptionTextProperty()->SetColor(0, 0, 0);
+    caption->GetCaptionTextProperty()->ShadowOff();
+    caption->GetCaptionTextProperty()->ItalicOff();
+  }
+  return triad;
+}
+
+QString renderToPng(vtkRenderer* shown, const QString& path, int width, int height, const ExportFraming& framing) {
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(shown->GetBackground());
   vtkNew<vtkCamera> camera;
@@ -21,7 +35,12 @@ QString renderToPng(vtkRenderer* shown, const QString& path, int width, int heig
   props->InitTraversal();
   while (vtkProp* prop = props->GetNextProp()) renderer->AddViewProp(prop);
   // The view's direction, framed tightly for the export's own aspect.
-  renderer->ResetCamera();
+  if (framing.bounds) {
+    std::array<double, 6> bounds = *framing.bounds;
+    renderer->ResetCamera(bounds.data());
+  } else {
+    renderer->ResetCamera();
+  }
   camera->Zoom(1.05);
 
   vtkNew<vtkRenderWindow> window;
@@ -29,6 +48,16 @@ QString renderToPng(vtkRenderer* shown, const QString& path, int width, int heig
   window->SetMultiSamples(0);
   window->SetSize(width, height);
   window->AddRenderer(renderer);
+  vtkNew<vtkRenderer> corner;  // the triad, turned as the scene is
+  if (framing.axes_triad) {
+    window->SetNumberOfLayers(2);
+    corner->SetLayer(1);
+    corner->SetViewport(0, 0, 0.12, 0.12 * width / height);
+    corner->AddViewProp(makeAxesTriad());
+    corner->GetActiveCamera()->DeepCopy(camera);
+    corner->ResetCamera();
+    window->AddRenderer(corner);
+  }
   window->Render();
   vtkNew<vtkWindowToImageFilter> grab;
   grab->SetInput(window);

@@ -19,6 +19,7 @@
 #include <QSplitter>
 #include <QSvgGenerator>
 #include <QTableWidget>
+#include <QTimer>
 #include <QToolBar>
 #include <QToolButton>
 #include <QVBoxLayout>
@@ -166,7 +167,10 @@ SignalCharts::SignalCharts(TrialDocument* document, QWidget* parent) : QWidget(p
   });
 }
 
-SignalCharts::~SignalCharts() = default;
+SignalCharts::~SignalCharts() {
+  // The views go after this object's members: none of their signals may reach it then.
+  for (const auto& c : charts_) c->view->disconnect(this);
+}
 
 std::vector<QString> SignalCharts::availablePlots() const {
   std::vector<QString> out;
@@ -362,7 +366,7 @@ void SignalCharts::buildCharts() {
     c->view->setMarkers(&plot.markers);
     c->view->setMinimumHeight(kMinimumChartHeight);
     connect(c->view, &TimeChartView::rangeRequested, this, &SignalCharts::setTimeRange);
-    connect(c->view, &TimeChartView::resized, this, &SignalCharts::alignPlotAreas);
+    connect(c->view, &TimeChartView::resized, this, &SignalCharts::alignPlotAreasSoon);
     connect(c->view, &TimeChartView::timeClicked, this, &SignalCharts::setTimeCursor);
     connect(c->view, &TimeChartView::boundaryDragged, this, &SignalCharts::onBoundaryDragged);
     connect(c->view, &TimeChartView::contextMenuRequested, this,
@@ -404,6 +408,15 @@ void SignalCharts::refreshAll() {
   }
   alignPlotAreas();
   updateReadout();
+}
+
+void SignalCharts::alignPlotAreasSoon() {
+  // Every view of the stack reports its resize: one alignment after them all.
+  if (std::exchange(align_pending_, true)) return;
+  QTimer::singleShot(0, this, [this] {
+    align_pending_ = false;
+    alignPlotAreas();
+  });
 }
 
 void SignalCharts::alignPlotAreas() {
@@ -470,17 +483,23 @@ void SignalCharts::setCursorB(std::optional<double> t_s) {
 
 void SignalCharts::setTimeCursor(double t_s) {
   cursors_.time_s = t_s;
-  updateReadout();
+  updateCursorLabel();  // the statistics do not depend on it
+  for (auto& c : charts_) c->view->viewport()->update();
   emit timeCursorChanged(t_s);
 }
 
-void SignalCharts::updateReadout() {
+void SignalCharts::updateCursorLabel() {
   const double a = cursors_.a_s.value_or(range_.first), b = cursors_.b_s.value_or(range_.second);
   cursor_label_->setText(
       QString("A = %1 s, B = %2 s, Δt = %3 s%4%5")
           .arg(number(a), number(b), number(b - a))
           .arg(cursors_.a_s || cursors_.b_s ? "" : " (the visible range: set A and B from a chart's menu)")
           .arg(cursors_.time_s ? QString("; time cursor at %1 s").arg(number(*cursors_.time_s)) : QString()));
+}
+
+void SignalCharts::updateReadout() {
+  updateCursorLabel();
+  const double a = cursors_.a_s.value_or(range_.first), b = cursors_.b_s.value_or(range_.second);
   readout_->setRowCount(0);
   for (const auto& c : charts_) {
     for (std::size_t i = 0; i < c->plot->lines.size(); ++i) {

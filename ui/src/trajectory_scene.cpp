@@ -40,6 +40,11 @@
 namespace imutrace::ui {
 namespace {
 
+/// Text sizes on screen (pixels); exports scale them with the picture.
+constexpr int kCaptionFont = 16, kBarTitleFont = 14, kLabelFont = 12;
+/// The picture size whose text is as large as on screen: larger exports scale it up.
+constexpr double kScreenPictureSize = 700;
+
 /// A tube filter is slow past ~10,000 points: the drawn trajectory keeps at most this many.
 constexpr std::size_t kTubePoints = 4000;
 /// Points closer than this to the last one kept add nothing to the drawing (a rest, say).
@@ -108,6 +113,7 @@ struct TrajectoryScene::Pipeline {
   vtkNew<vtkTransform> stretch;  ///< of every drawn thing but the axes and the glyph's shape
   vtkNew<vtkCubeAxesActor> axes;
   vtkNew<vtkTextActor> caption;
+  vtkNew<vtkScalarBarActor> bar;  ///< of the speed's colours, with a trajectory
   bool has_colour_bar = false;
   bool frame_pending = false;  ///< a standard view not yet framed at the size it is drawn at
   vtkNew<vtkCallbackCommand> before_render;
@@ -120,7 +126,7 @@ TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
   p_->sigma_tube->SetVisibility(false);
   vtkTextProperty* text = p_->caption->GetTextProperty();
   text->SetColor(0.7, 0, 0);
-  text->SetFontSize(16);
+  text->SetFontSize(kCaptionFont);
   text->SetVerticalJustificationToTop();
   p_->caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   p_->caption->SetPosition(0.02, 0.97);
@@ -130,9 +136,21 @@ TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
     if (std::exchange(self->p_->frame_pending, false)) self->frame();
   });
   p_->renderer->AddObserver(vtkCommand::StartEvent, p_->before_render);
+  // Labels as text of one size on screen: drawn in 3D they scale with the scene, and the ticks
+  // of a short axis run into each other. Their unit is in each label; VTK places 2D titles over
+  // the labels, so there are none (a corner triad names the axes). Set once: it also hides the
+  // Z axis, which updateAxisVisibility decides.
+  p_->axes->SetUse2DMode(1);
+  setTextScale(1);
+  p_->axes->SetXTitle("");
+  p_->axes->SetYTitle("");
+  p_->axes->SetZTitle("");
 }
 
-TrajectoryScene::~TrajectoryScene() = default;
+TrajectoryScene::~TrajectoryScene() {
+  // The renderer may outlive the scene (a view's window holds it): it must not call back.
+  p_->renderer->RemoveObserver(p_->before_render);
+}
 
 vtkRenderer* TrajectoryScene::renderer() const {
   return p_->renderer;
@@ -148,6 +166,7 @@ void TrajectoryScene::clear() {
   p_->has_path = false;
   p_->shown = {};
   p_->has_colour_bar = false;
+  p_->direction = Eigen::Vector3d::UnitX();  // until a path says otherwise
   p_->glyph->SetVisibility(false);
   p_->renderer->AddViewProp(p_->caption);
 }
@@ -206,20 +225,17 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   vtkNew<vtkActor> trajectory;
   trajectory->SetMapper(tube_mapper);
   ren->AddActor(trajectory);
-  vtkNew<vtkScalarBarActor> bar;
+  vtkScalarBarActor* bar = p_->bar;
   bar->SetLookupTable(colours);
   bar->SetTitle("m/s");
   bar->SetNumberOfLabels(5);
   bar->GetTitleTextProperty()->SetColor(0, 0, 0);
   bar->GetLabelTextProperty()->SetColor(0, 0, 0);
-  bar->SetMaximumWidthInPixels(80);
   bar->SetPosition(0.86, 0.15);
   bar->SetWidth(0.1);
   bar->SetHeight(0.7);
   bar->SetLabelFormat("%.2g");
   bar->UnconstrainedFontSizeOn();
-  bar->GetTitleTextProperty()->SetFontSize(14);
-  bar->GetLabelTextProperty()->SetFontSize(12);
   ren->AddViewProp(bar);
   p_->has_colour_bar = true;
 
@@ -327,13 +343,6 @@ void TrajectoryScene::finish(const Eigen::AlignedBox3d& box, double pipe_radius,
   axes->GetZAxesLinesProperty()->SetColor(0.3, 0.3, 0.3);
   axes->SetFlyModeToOuterEdges();
   axes->UseBoundsOff();  // framing is for the scene, not for the axes' padding
-  // Labels as text of one size on screen: drawn in 3D they scale with the scene, and the ticks
-  // of a short axis run into each other. Their unit is in each label; VTK places 2D titles over
-  // the labels, so there are none (the 3D view's corner triad names the axes).
-  axes->SetUse2DMode(1);
-  axes->SetXTitle("");
-  axes->SetYTitle("");
-  axes->SetZTitle("");
   ren->AddActor(axes);
   // The IMU's glyph: a box of the MetaWear's proportions, long side along its X. Not to scale:
   // large enough to show its attitude (6 % of the scene), in a colour no speed has.
@@ -403,6 +412,7 @@ void TrajectoryScene::applyStretch(double factor) {
     for (int c = 0; c < 3; ++c) matrix->SetElement(r, c, p_->across_scale(r, c));
   p_->stretch->SetMatrix(matrix);
   placeAxes();
+  updateAxisVisibility();
   for (const auto& [actor, at] : p_->markers) {
     const Eigen::Vector3d moved = p_->across_scale * at;
     actor->SetPosition(moved.x(), moved.y(), moved.z());
@@ -487,16 +497,7 @@ void TrajectoryScene::frame() {
   camera->SetFocalPoint(centre.x(), centre.y(), centre.z());
   camera->SetPosition(eye.x(), eye.y(), eye.z());
   camera->SetViewUp(up.x(), up.y(), up.z());
-  // An axis seen end-on piles its tick labels into one spot: hidden in that view (its 2D labels
-  // too, which the axis's own visibility leaves drawn).
-  const Eigen::Vector3d looking = (centre - eye).normalized();
-  vtkCubeAxesActor* axes = p_->axes;
-  axes->SetXAxisVisibility(std::abs(looking.x()) < 0.8);
-  axes->SetXAxisLabelVisibility(std::abs(looking.x()) < 0.8);
-  axes->SetYAxisVisibility(std::abs(looking.y()) < 0.8);
-  axes->SetYAxisLabelVisibility(std::abs(looking.y()) < 0.8);
-  axes->SetZAxisVisibility(std::abs(looking.z()) < 0.8);
-  axes->SetZAxisLabelVisibility(std::abs(looking.z()) < 0.8);
+  updateAxisVisibility();
   p_->renderer->ResetCamera(seen_bounds);
   // The colour bar takes the right edge: the scene is framed in what it leaves, with room for
   // the axes' labels.
@@ -504,8 +505,44 @@ void TrajectoryScene::frame() {
   camera->Zoom(0.9);
 }
 
+void TrajectoryScene::updateAxisVisibility() {
+  // An axis seen end-on piles its tick labels into one spot: hidden (its 2D labels too, which
+  // the axis's own visibility leaves drawn).
+  vtkCamera* camera = p_->renderer->GetActiveCamera();
+  double focal[3], eye[3];
+  camera->GetFocalPoint(focal);
+  camera->GetPosition(eye);
+  const Eigen::Vector3d looking =
+      (Eigen::Vector3d(focal[0], focal[1], focal[2]) - Eigen::Vector3d(eye[0], eye[1], eye[2])).normalized();
+  vtkCubeAxesActor* axes = p_->axes;
+  axes->SetXAxisVisibility(std::abs(looking.x()) < 0.8);
+  axes->SetXAxisLabelVisibility(std::abs(looking.x()) < 0.8);
+  axes->SetYAxisVisibility(std::abs(looking.y()) < 0.8);
+  axes->SetYAxisLabelVisibility(std::abs(looking.y()) < 0.8);
+  axes->SetZAxisVisibility(std::abs(looking.z()) < 0.8);
+  axes->SetZAxisLabelVisibility(std::abs(looking.z()) < 0.8);
+}
+
+void TrajectoryScene::setTextScale(double scale) const {
+  const auto size = [scale](int pixels) { return static_cast<int>(std::lround(pixels * scale)); };
+  p_->caption->GetTextProperty()->SetFontSize(size(kCaptionFont));
+  p_->bar->GetTitleTextProperty()->SetFontSize(size(kBarTitleFont));
+  p_->bar->GetLabelTextProperty()->SetFontSize(size(kLabelFont));
+  p_->bar->SetMaximumWidthInPixels(size(80));
+  for (int i = 0; i < 3; ++i) p_->axes->GetLabelTextProperty(i)->SetFontSize(size(kLabelFont));
+}
+
 QString TrajectoryScene::renderToPng(const QString& path, int width, int height) const {
-  return ui::renderToPng(p_->renderer, path, width, height);
+  // Framed on the axes' box as the view is, with the triad that names the axes, and text as
+  // large against the picture as on a screen's view.
+  ExportFraming framing;
+  framing.bounds.emplace();
+  std::copy_n(p_->axes->GetBounds(), 6, framing.bounds->begin());
+  framing.axes_triad = true;
+  setTextScale(std::max(1.0, std::min(width, height) / kScreenPictureSize));
+  const QString error = ui::renderToPng(p_->renderer, path, width, height, framing);
+  setTextScale(1);
+  return error;
 }
 
 }  // namespace imutrace::ui

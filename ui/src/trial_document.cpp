@@ -59,13 +59,18 @@ TrialDocument::TrialDocument(QObject* parent) : QObject(parent) {
   debounce_.setInterval(kDebounceMs);
   connect(&debounce_, &QTimer::timeout, this, &TrialDocument::startRun);
   connect(&watcher_, &QFutureWatcher<std::shared_ptr<Outcome>>::finished, this, &TrialDocument::runFinished);
-  connect(&undo_, &QUndoStack::cleanChanged, this, [this](bool clean) { emit modifiedChanged(!clean); });
+  connect(&undo_, &QUndoStack::cleanChanged, this, [this](bool clean) {
+    // Edits undone back to the file leave nothing to recover (a new trial's clear() is not that).
+    if (clean && !loading_ && !calibration_changed_) discardAutosave();
+    emit modifiedChanged(!clean);
+  });
   autosave_timer_.setInterval(kAutosaveMs);
   connect(&autosave_timer_, &QTimer::timeout, this, &TrialDocument::autosave);
   autosave_timer_.start();
 }
 
 TrialDocument::~TrialDocument() {
+  disconnect(&undo_, nullptr, this, nullptr);  // the stack cleared as it goes is no undo
   if (cancel_) cancel_->store(true);
   watcher_.waitForFinished();
 }
@@ -172,7 +177,9 @@ void TrialDocument::loadRecording(int index, const TrialFile& file) {
   };
   noise_settings_ = settings_of(without_filter);
   trial_settings_ = settings_of(file);
+  loading_ = true;
   undo_.clear();
+  loading_ = false;
   calibration_changed_ = false;
   edits_ = TrialEdits{file.phases, trial_settings_, false};
   file_ = editedFile();

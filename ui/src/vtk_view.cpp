@@ -2,7 +2,6 @@
 
 #include <vtkAxesActor.h>
 #include <vtkCallbackCommand.h>
-#include <vtkCaptionActor2D.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkGenericRenderWindowInteractor.h>
@@ -11,13 +10,14 @@
 #include <vtkOpenGLState.h>
 #include <vtkOrientationMarkerWidget.h>
 #include <vtkRenderer.h>
-#include <vtkTextProperty.h>
 #include <QCursor>
 #include <QKeyEvent>
 #include <QMouseEvent>
 #include <QOpenGLContext>
 #include <QSurfaceFormat>
 #include <QWheelEvent>
+
+#include "imutrace/ui/offscreen_render.hpp"
 
 namespace imutrace::ui {
 namespace {
@@ -95,15 +95,8 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent) {
   repaint->SetClientData(this);
   interactor_->AddObserver(vtkCommand::RenderEvent, repaint);
   interactor_->Initialize();
-  vtkNew<vtkAxesActor> triad;
-  for (vtkCaptionActor2D* caption :
-       {triad->GetXAxisCaptionActor2D(), triad->GetYAxisCaptionActor2D(), triad->GetZAxisCaptionActor2D()}) {
-    caption->GetCaptionTextProperty()->SetColor(0, 0, 0);
-    caption->GetCaptionTextProperty()->ShadowOff();
-    caption->GetCaptionTextProperty()->ItalicOff();
-  }
   orientation_ = vtkSmartPointer<vtkOrientationMarkerWidget>::New();
-  orientation_->SetOrientationMarker(triad);
+  orientation_->SetOrientationMarker(makeAxesTriad());
   orientation_->SetInteractor(interactor_);
   orientation_->SetViewport(0, 0, 0.16, 0.16);
   setMouseTracking(false);
@@ -111,8 +104,8 @@ VtkView::VtkView(QWidget* parent) : QOpenGLWidget(parent) {
 }
 
 VtkView::~VtkView() {
-  orientation_->SetEnabled(0);
   makeCurrent();
+  orientation_->SetEnabled(0);  // its renderer's resources go in this context
   releaseGraphics();
   doneCurrent();
   window_->RemoveAllObservers();

@@ -50,6 +50,7 @@ class ExportDialog : public QDialog {
   void browse();
 
   Mode mode_;
+  QString folder_;  ///< where a relative name typed goes
   QComboBox* target_ = nullptr;
   QComboBox* format_ = nullptr;
   QSpinBox* width_ = nullptr;

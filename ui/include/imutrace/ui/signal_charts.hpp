@@ -78,7 +78,11 @@ class SignalCharts : public QWidget {
   /// Gives every chart the same plot-area left and right edges, so that time lines up down the
   /// stack: each chart's margins take up the difference of its axis labels' widths.
   void alignPlotAreas();
+  /// The same once the events in hand (every view's resize) are handled.
+  void alignPlotAreasSoon();
   void updateReadout();
+  /// The line above the read-out: A, B, Δt and the time cursor.
+  void updateCursorLabel();
   void onBoundaryDragged(double from_s, double to_s, bool finished);
   void showContextMenu(const QString& id, double t_s, const QPoint& global);
 
@@ -97,6 +101,7 @@ class SignalCharts : public QWidget {
   bool whole_range_pending_ = false;  ///< a new trial: show all of it once its charts have data
   std::vector<Phase> drag_start_phases_;
   int drag_serial_ = 0;
+  bool align_pending_ = false;
   mutable bool exporting_ = false;  ///< a chart is laid out at an export's size: not aligned meanwhile
 };
 

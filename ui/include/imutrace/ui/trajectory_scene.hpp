@@ -76,6 +76,10 @@ class TrajectoryScene {
   void placeAxes();
   /// The camera at the standard view, framing the stretched scene for the renderer's aspect.
   void frame();
+  /// Hides the axes the camera sees end-on.
+  void updateAxisVisibility();
+  /// Every text of the scene at `scale` times its size on screen (exports).
+  void setTextScale(double scale) const;
   /// Nothing shown but the caption.
   void clear();
   void addMarker(vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at);

@@ -162,6 +162,7 @@ class TrialDocument : public QObject {
   bool running_ = false;
   bool opening_ = false;
   bool calibration_changed_ = false;  ///< since the trial file was opened or saved
+  bool loading_ = false;              ///< a recording being loaded: its undo stack cleared, not undone
   unsigned open_serial_ = 0;
   unsigned requested_ = 0, started_ = 0;  ///< generations of the inputs
   std::shared_ptr<const nav::ProcessResult> result_, stale_result_;
