@@ -138,6 +138,11 @@ class TestTrajectoryScene : public QObject {
     const double longest = std::max({spans[0], spans[1], spans[2]});
     qInfo("axes spans in the scene: %.3f %.3f %.3f", spans[0], spans[1], spans[2]);
     for (const double span : spans) QVERIFY(span >= 0.25 * longest - 1e-9);
+    // From the side the Z axis is seen, the X axis (across, end-on) is not; also after a new result
+    // of the same trial, which keeps the camera.
+    QVERIFY(axes->GetZAxisVisibility() && !axes->GetXAxisVisibility());
+    scene.show(*result, *file, ui::TrajectoryScene::Camera::Keep);
+    QVERIFY(axes->GetZAxisVisibility() && axes->GetZAxisLabelVisibility() && !axes->GetXAxisVisibility());
     // An axis runs from its first label to its last.
     const double* x_range = axes->GetXAxisRange();
     QVERIFY(std::abs(labels(0).front().section(' ', 0, 0).toDouble() - x_range[0]) < 1e-9);
