@@ -40,44 +40,50 @@ int main(int argc, char** argv) {
   parser.process(app);
 
   imutrace::ui::MainWindow window;
-  window.setInteractive(!parser.isSet(screenshot));
   const QStringList inputs = parser.positionalArguments();
+  if (!parser.isSet(screenshot) && !parser.isSet(export_all)) {
+    // Shown first: opening may ask (an autosave to recover), and a question over a window not
+    // yet shown is not seen under some window managers (openbox): the program looked hung.
+    window.show();
+    if (!inputs.isEmpty()) {
+      if (const QString error = window.openInputs(inputs); !error.isEmpty())
+        std::fprintf(stderr, "%s\n", qPrintable(error));
+    }
+    return QApplication::exec();
+  }
+  window.setInteractive(false);
   QString error;
   if (!inputs.isEmpty()) error = window.openInputs(inputs);
   if (!error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(error));
 
   if (parser.isSet(export_all)) {
-    window.setInteractive(false);
     window.resize(1600, 1000);
     window.show();
     const QString failed = error.isEmpty() ? window.exportAll(parser.value(export_all)) : error;
     if (!failed.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(failed));
     return failed.isEmpty() ? 0 : 2;
   }
-  if (parser.isSet(screenshot)) {
-    const QStringList wh = parser.value(size).split('x');
-    if (wh.size() != 2 || wh[0].toInt() <= 0 || wh[1].toInt() <= 0) {
-      std::fprintf(stderr, "--size: expected WxH, e.g. 1400x900\n");
+  // --screenshot
+  const QStringList wh = parser.value(size).split('x');
+  if (wh.size() != 2 || wh[0].toInt() <= 0 || wh[1].toInt() <= 0) {
+    std::fprintf(stderr, "--size: expected WxH, e.g. 1400x900\n");
+    return 2;
+  }
+  window.resize(wh[0].toInt(), wh[1].toInt());
+  window.show();
+  window.document().waitForProcessing();
+  if (parser.isSet(cursor)) window.charts().setTimeCursor(parser.value(cursor).toDouble());
+  if (const QStringList r = parser.value(range).split(':'); parser.isSet(range)) {
+    if (r.size() != 2) {
+      std::fprintf(stderr, "--time-range: expected FROM:TO in seconds, e.g. 7.5:10\n");
       return 2;
     }
-    window.resize(wh[0].toInt(), wh[1].toInt());
-    window.show();
-    window.document().waitForProcessing();
-    if (parser.isSet(cursor)) window.charts().setTimeCursor(parser.value(cursor).toDouble());
-    if (const QStringList r = parser.value(range).split(':'); parser.isSet(range)) {
-      if (r.size() != 2) {
-        std::fprintf(stderr, "--time-range: expected FROM:TO in seconds, e.g. 7.5:10\n");
-        return 2;
-      }
-      window.charts().setTimeRange(r[0].toDouble(), r[1].toDouble());
-    }
-    QTimer::singleShot(300, &window, [&] {
-      const bool saved = window.grab().save(parser.value(screenshot));
-      if (!saved) std::fprintf(stderr, "%s: cannot write the screenshot\n", qPrintable(parser.value(screenshot)));
-      QApplication::exit(saved && error.isEmpty() ? 0 : 2);
-    });
-    return QApplication::exec();
+    window.charts().setTimeRange(r[0].toDouble(), r[1].toDouble());
   }
-  window.show();
+  QTimer::singleShot(300, &window, [&] {
+    const bool saved = window.grab().save(parser.value(screenshot));
+    if (!saved) std::fprintf(stderr, "%s: cannot write the screenshot\n", qPrintable(parser.value(screenshot)));
+    QApplication::exit(saved && error.isEmpty() ? 0 : 2);
+  });
   return QApplication::exec();
 }
