@@ -1,11 +1,19 @@
 // Bad input gets a clear message naming the file, the line and what was expected; nothing
 // crashes, whatever the bytes. The corpus is tests/data/bad: every input beside the message
 // it must produce (NAME.expected, with {file} and {dir} standing for its path and folder).
+#include <QTemporaryDir>
 #include <QTest>
 #include <fstream>
+#include <functional>
 #include <random>
+#include <set>
 
+#include "imutrace/io/atomic_file.hpp"
+#include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/noise_file.hpp"
 #include "imutrace/io/recordings.hpp"
+#include "imutrace/io/trial_file.hpp"
+#include "imutrace/nav/process.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;
@@ -23,6 +31,45 @@ std::string readText(const fs::path& p) {
 void replaceAll(std::string& s, const std::string& from, const std::string& to) {
   for (std::size_t at = s.find(from); at != std::string::npos; at = s.find(from, at + to.size()))
     s.replace(at, from.size(), to);
+}
+
+/// Every member (leaves and the objects and lists holding them) of `doc`, as JSON pointers.
+std::set<std::string> memberPointers(const nlohmann::json& doc) {
+  std::set<std::string> out;
+  const nlohmann::json flat = doc.flatten();  // kept: items() of a temporary would dangle
+  for (const auto& [leaf, value] : flat.items()) {
+    // "/a/b/0", then "/a/b", then "/a".
+    for (std::string p = leaf; !p.empty(); p = p.substr(0, p.find_last_of('/'))) out.insert(p);
+  }
+  return out;
+}
+
+/// `doc` with each member in turn replaced by a value of each other JSON type, handed to `read`
+/// (which returns whether it refused it); counts what was tried and refused. An exception
+/// escaping `read` fails the test.
+std::pair<int, int> everyWrongType(const nlohmann::json& doc, const std::function<bool(const nlohmann::json&)>& read) {
+  const std::vector<nlohmann::json> others{42,
+                                           -1.5,
+                                           "text",
+                                           true,
+                                           nullptr,
+                                           nlohmann::json::array(),
+                                           nlohmann::json::object(),
+                                           nlohmann::json::array({1, "x"})};
+  int tried = 0, refused = 0;
+  for (const std::string& pointer : memberPointers(doc)) {
+    for (const nlohmann::json& other : others) {
+      nlohmann::json changed = doc;
+      changed[nlohmann::json::json_pointer(pointer)] = other;
+      try {
+        refused += read(changed) ? 1 : 0;
+      } catch (const std::exception& e) {
+        qFatal("%s set to %s: the reader threw '%s'", pointer.c_str(), other.dump().c_str(), e.what());
+      }
+      ++tried;
+    }
+  }
+  return {tried, refused};
 }
 
 }  // namespace
@@ -98,6 +145,45 @@ class TestBadInput : public QObject {
     QCOMPARE(s.provenance.skipped_rows, std::size_t{1});
     QCOMPARE(s.provenance.skipped_examples.front().str(), file.string() + ":2: line longer than 1048576 bytes");
     QCOMPARE(s.provenance.lines.lineOf(0), std::uint32_t{3});
+  }
+
+  void aMemberOfTheWrongTypeIsAMessageNeverAnException() {
+    // The sample's trial file with filter settings and phases set, its calibration, a noise file:
+    // every member in turn of every other type is read (or refused with a message), never thrown.
+    const fs::path sample = fs::path(IMUTRACE_SAMPLES_DIR) / "simulated-pipe";
+    nlohmann::json trial = nlohmann::json::parse(readText(sample / "trial.json"));
+    trial["filter"] = {{"magnet_sigma_m", 0.004}, {"use_pipe", true}};
+    trial["phases"] = {{{"kind", "prior_static"}, {"start_s", 0.0}, {"end_s", 7.9}},
+                       {{"kind", "dynamic"}, {"start_s", 7.9}, {"end_s", 9.0}}};
+    const auto [trial_tried, trial_refused] = everyWrongType(trial, [&](const nlohmann::json& changed) {
+      const auto parsed = parseTrialFile(changed.dump(), sample / "trial.json");
+      if (!parsed) return true;
+      return !nav::settingsForTrial(*parsed).ok();
+    });
+    QTemporaryDir dir;
+    const std::string written = dir.filePath("file.json").toStdString();
+    const auto viaFile = [&](auto&& load) {
+      return [&, load](const nlohmann::json& changed) {
+        if (writeFileAtomically(written, changed.dump())) qFatal("cannot write %s", written.c_str());
+        return load();
+      };
+    };
+    const nlohmann::json calibration = nlohmann::json::parse(readText(sample / "calibration.json"));
+    const auto [calibration_tried, calibration_refused] =
+        everyWrongType(calibration, viaFile([&] { return !loadCalibration(written).ok(); }));
+    const nlohmann::json noise{{"format", "imutrace-noise"},
+                               {"version", 1},
+                               {"filter_settings", {{"accel_noise_density_mps2_per_rthz", 0.002}}}};
+    const auto [noise_tried, noise_refused] = everyWrongType(noise, viaFile([&] {
+                                                               nav::FilterSettings s;
+                                                               return nav::applyNoiseFile(s, written).has_value();
+                                                             }));
+    qInfo("wrong types refused with a message: trial file %d of %d, calibration %d of %d, noise file %d of %d",
+          trial_refused, trial_tried, calibration_refused, calibration_tried, noise_refused, noise_tried);
+    // Most are refused: a reader that took anything would pass the loops above too.
+    QVERIFY(trial_refused > trial_tried / 2);
+    QVERIFY(calibration_refused > calibration_tried / 2);
+    QVERIFY(noise_refused > noise_tried / 2);
   }
 
   void missingPathsAreNamed() {

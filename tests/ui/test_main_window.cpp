@@ -107,6 +107,10 @@ class TestMainWindow : public QObject {
     const QString error = window.openInputs({bad});
     QCOMPARE(error, bad + ":1: version 2 is newer than this imutrace reads (1); update imutrace to open it");
     QCOMPARE(window.trialPanel().healthModel().rowCount(), 4);
+    // A member of the wrong type: a message, not an exception out of the import's thread.
+    const QString wrong_type = QString(IMUTRACE_TEST_DATA_DIR) + "/bad/wrong-type-format.json";
+    QCOMPARE(window.openInputs({wrong_type}), wrong_type + ":2: format: expected \"imutrace-trial\"");
+    QCOMPARE(window.trialPanel().healthModel().rowCount(), 4);
   }
 
   void aFolderHoldingATrialFileOpensThatTrialAndSavingSaysSo() {

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "imutrace/io/atomic_file.hpp"
+#include "imutrace/io/json_access.hpp"
 
 namespace imutrace {
 namespace {
@@ -40,9 +41,13 @@ std::optional<Diagnostic> sensorFromJson(const nlohmann::json& j, const std::str
     out.matrix(i / 3, i % 3) = s["matrix"][static_cast<std::size_t>(i)].get<double>();
   }
   if (std::abs(out.matrix.determinant()) < 1e-9) return bad("matrix: singular");
-  out.fitted = s.value("fitted", true);
-  out.verdict = s.value("verdict", std::string());
-  out.quality = s.value("quality", nlohmann::json::object());
+  const auto fitted = memberOr<bool>(s, "fitted", true);
+  if (!fitted) return bad("fitted: expected true or false");
+  const auto verdict = memberOr<std::string>(s, "verdict", "");
+  if (!verdict) return bad("verdict: expected a text");
+  const auto quality = memberOr<nlohmann::json>(s, "quality", nlohmann::json::object());
+  if (!quality) return bad("quality: expected an object");
+  out.fitted = *fitted, out.verdict = *verdict, out.quality = *quality;
   return std::nullopt;
 }
 
@@ -83,7 +88,7 @@ Expected<Calibration> loadCalibration(const std::string& path) {
   } catch (const nlohmann::json::parse_error& e) {
     return Diagnostic{path, 0, std::string("not valid JSON: ") + e.what()};
   }
-  if (!j.is_object() || j.value("format", std::string()) != "imutrace-calibration") {
+  if (!j.is_object() || memberOr<std::string>(j, "format", "") != "imutrace-calibration") {
     return Diagnostic{path, 0, "expected \"format\": \"imutrace-calibration\""};
   }
   if (!j.contains("version") || !j["version"].is_number_integer() ||
@@ -91,29 +96,46 @@ Expected<Calibration> loadCalibration(const std::string& path) {
     return Diagnostic{path, 0, "version: expected 1 (a newer file needs a newer imutrace)"};
   }
   Calibration c;
-  c.source = j.value("source", std::string());
-  if (j.contains("device_address") && j["device_address"].is_string())
-    c.device_address = j["device_address"].get<std::string>();
-  if (j.contains("recorded_epoch_ms") && j["recorded_epoch_ms"].is_number())
-    c.recorded_epoch_s = j["recorded_epoch_ms"].get<double>() * 1e-3;
+  const auto wrong = [&](const std::string& key, const std::string& expected) {
+    return Diagnostic{path, 0, key + ": expected " + expected};
+  };
+  const auto source = memberOr<std::string>(j, "source", "");
+  const auto address = memberOr<std::string>(j, "device_address", "");
+  const auto epoch_ms = memberOr<double>(j, "recorded_epoch_ms", 0.0);
+  if (!source) return wrong("source", "a text");
+  if (!address) return wrong("device_address", "the board's MAC address, a text");
+  if (!epoch_ms) return wrong("recorded_epoch_ms", "a number (ms since 1970)");
+  c.source = *source, c.device_address = *address, c.recorded_epoch_s = *epoch_ms * 1e-3;
   if (j.contains("inputs")) {
-    c.inputs.gravity_mps2 = j["inputs"].value("gravity_mps2", c.inputs.gravity_mps2);
-    c.inputs.field_T = j["inputs"].value("field_T", c.inputs.field_T);
+    if (!j["inputs"].is_object()) return wrong("inputs", "an object with gravity_mps2 and field_T");
+    const auto gravity = memberOr<double>(j["inputs"], "gravity_mps2", c.inputs.gravity_mps2);
+    const auto field = memberOr<double>(j["inputs"], "field_T", c.inputs.field_T);
+    if (!gravity) return wrong("inputs.gravity_mps2", "a number (m/s²)");
+    if (!field) return wrong("inputs.field_T", "a number (T)");
+    c.inputs.gravity_mps2 = *gravity, c.inputs.field_T = *field;
   }
   for (const auto& [name, target] : {std::pair{"accelerometer", &c.accelerometer}, std::pair{"gyroscope", &c.gyroscope},
                                      std::pair{"magnetometer", &c.magnetometer}}) {
     if (auto error = sensorFromJson(j, name, path, *target)) return *error;
   }
   // The poses, for showing the fit (files of earlier versions have no means: left out).
-  const auto vector = [](const nlohmann::json& v) {
-    return Eigen::Vector3d(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>());
+  const auto vector = [](const nlohmann::json& v) -> std::optional<Eigen::Vector3d> {
+    if (!v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() || !v[2].is_number())
+      return std::nullopt;
+    return Eigen::Vector3d(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
   };
-  for (const auto& p : j.value("static_poses", nlohmann::json::array())) {
-    const auto a = p.find("accel_mean_mps2");
-    const auto g = p.find("gyro_mean_radps");
-    if (a == p.end() || !a->is_array() || a->size() != 3 || g == p.end() || !g->is_array() || g->size() != 3) break;
-    c.poses.push_back(
-        {p.value("start_s", 0.0), p.value("end_s", 0.0), p.value("samples", std::size_t{0}), vector(*a), vector(*g)});
+  if (j.contains("static_poses")) {
+    if (!j["static_poses"].is_array()) return wrong("static_poses", "a list of poses");
+    for (const auto& p : j["static_poses"]) {
+      if (!p.is_object() || !p.contains("accel_mean_mps2")) break;  // an earlier version's
+      const auto a = vector(p["accel_mean_mps2"]);
+      const auto g = vector(p.value("gyro_mean_radps", nlohmann::json()));
+      const auto start = memberOr<double>(p, "start_s", 0.0), end = memberOr<double>(p, "end_s", 0.0);
+      const auto samples = memberOr<std::size_t>(p, "samples", 0);
+      if (!a || !g || !start || !end || !samples)
+        return wrong("static_poses", "poses of start_s, end_s, samples, accel_mean_mps2 and gyro_mean_radps");
+      c.poses.push_back({*start, *end, *samples, *a, *g});
+    }
   }
   return c;
 }

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "imutrace/io/json_access.hpp"
+
 namespace imutrace {
 
 nlohmann::json toJson(const NoiseReport& r) {
@@ -75,7 +77,7 @@ std::optional<Diagnostic> applyNoiseFile(FilterSettings& s, const std::string& p
   std::ifstream in(path);
   if (!in) return Diagnostic{path, 0, "cannot open the noise file"};
   const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object() || doc.value("format", "") != "imutrace-noise") {
+  if (doc.is_discarded() || !doc.is_object() || memberOr<std::string>(doc, "format", "") != "imutrace-noise") {
     return Diagnostic{path, 0, "expected an imutrace-noise document (from imutrace-cli allan)"};
   }
   if (!doc.contains("filter_settings")) return Diagnostic{path, 0, "the noise file has no \"filter_settings\""};

@@ -7,6 +7,7 @@
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/json_access.hpp"
 #include "imutrace/io/metabase.hpp"
 
 namespace fs = std::filesystem;
@@ -54,7 +55,7 @@ std::optional<Diagnostic> readSensor(const Reader& r, const std::string& name, c
     return r.error(key, "a file name, or an object with \"file\" and the CSV's columns");
   }
   out.file = folder / j["file"].get<std::string>();
-  if (j.value("format", std::string("csv")) != "csv") return r.error(key + ".format", "\"csv\"");
+  if (memberOr<std::string>(j, "format", "csv") != "csv") return r.error(key + ".format", "\"csv\"");
   const auto kind = sensorKindFromName(name);
   if (!kind || sensorQuantity(*kind) == Quantity::Pressure || sensorQuantity(*kind) == Quantity::Temperature) {
     return r.error(key,
@@ -140,7 +141,7 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
   const Reader r{text, file};
   const json& doc = trial.document;
   if (!doc.is_object()) return Diagnostic{file, 1, "expected a JSON object with \"format\": \"imutrace-trial\""};
-  if (doc.value("format", std::string()) != "imutrace-trial") return r.error("format", "\"imutrace-trial\"");
+  if (memberOr<std::string>(doc, "format", "") != "imutrace-trial") return r.error("format", "\"imutrace-trial\"");
   if (!doc.contains("version") || !doc["version"].is_number_integer() || doc["version"].get<int>() < 1) {
     return r.error("version", "a version number (1)");
   }
