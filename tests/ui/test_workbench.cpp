@@ -19,6 +19,7 @@
 #include <QWheelEvent>
 #include <QXmlStreamReader>
 #include <filesystem>
+#include <fstream>
 #include <set>
 
 #include "imutrace/io/simulation_files.hpp"
@@ -548,6 +549,29 @@ class TestWorkbench : public QObject {
     QFile csv(range);
     QVERIFY(csv.open(QIODevice::ReadOnly));
     QVERIFY(csv.readLine().startsWith("time_s,px_m,py_m,pz_m"));
+  }
+
+  void aCalibrationFilesOddQualityIsShownNotThrown() {
+    // The quality figures of a calibration file are free-form: a residual that is not a number
+    // is shown as "–" (get<double>() threw on the GUI thread).
+    QTemporaryDir dir;
+    const QString trial = sampleCopy(dir);
+    nlohmann::json calibration;
+    {
+      std::ifstream in(dir.filePath("calibration.json").toStdString());
+      calibration = nlohmann::json::parse(in);
+    }
+    QVERIFY(calibration["accelerometer"]["quality"].contains("pose_residuals_mps2"));
+    calibration["accelerometer"]["quality"]["pose_residuals_mps2"][0] = "not a number";
+    std::ofstream(dir.filePath("calibration.json").toStdString()) << calibration.dump();
+    MainWindow window;
+    window.setInteractive(false);
+    window.show();
+    QVERIFY(window.openInputs({trial}).isEmpty());
+    auto* poses = window.findChild<ui::CalibrationPanel*>()->findChild<QTableWidget*>();
+    QVERIFY(poses != nullptr && poses->rowCount() >= 14);
+    QCOMPARE(poses->item(0, 3)->text(), QString("–"));
+    QVERIFY(poses->item(1, 3)->text() != "–");
   }
 
   void editsUndoneLeaveNoAutosaveToRecover() {

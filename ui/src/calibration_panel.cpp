@@ -169,14 +169,16 @@ void CalibrationPanel::refresh() {
   }
   scene_->show(raw, s, sensor == Accelerometer ? c->inputs.gravity_mps2 : c->inputs.field_T, scale, unit);
   if (view_) view_->update();
-  if (sensor == Accelerometer && s.quality.contains("pose_residuals_mps2")) {
+  // (A calibration file's quality is not checked by its reader: read with care here.)
+  if (sensor == Accelerometer && s.quality.contains("pose_residuals_mps2") &&
+      s.quality["pose_residuals_mps2"].is_array()) {
     const auto& residuals = s.quality["pose_residuals_mps2"];
     for (std::size_t i = 0; i < c->poses.size() && i < residuals.size(); ++i) {
       const int row = poses_->rowCount();
       poses_->insertRow(row);
       const QStringList cells{QString::number(i + 1), QString::number(c->poses[i].start_s, 'f', 2),
                               QString::number(c->poses[i].end_s, 'f', 2),
-                              QString::number(residuals[i].get<double>(), 'g', 3)};
+                              residuals[i].is_number() ? QString::number(residuals[i].get<double>(), 'g', 3) : "–"};
       for (int col = 0; col < cells.size(); ++col) poses_->setItem(row, col, new QTableWidgetItem(cells[col]));
     }
   }
