@@ -81,16 +81,22 @@ class TestTrialFile : public QObject {
     QCOMPARE(moved["sensors"]["accelerometer"].get<std::string>(), std::string("../data/a.csv"));
   }
 
-  void savesAreAtomicAndLeaveNoTemporaryFiles() {
+  void savesAreAtomicKeepTheLastVersionAndLeaveNoTemporaryFiles() {
     const fs::path dir = freshDir("imutrace-test-trial-save");
     auto t = parseTrialFile(kMinimal, dir / "trial.json");
     QVERIFY(t.ok());
     QVERIFY(!saveTrialFile(*t, dir / "trial.json"));
+    QVERIFY(!fs::exists(dir / "trial.json~"));  // nothing replaced, nothing kept
+    t->path->length_m = 2.5;
     QVERIFY(!saveTrialFile(*t, dir / "trial.json"));  // replacing an existing file
     std::size_t files = 0;
     for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir)) ++files;
-    QCOMPARE(files, std::size_t{1});
-    QVERIFY(loadTrialFile((dir / "trial.json").string()).ok());
+    QCOMPARE(files, std::size_t{2});  // the file and its backup
+    QCOMPARE(loadTrialFile((dir / "trial.json").string())->path->length_m, 2.5);
+    // The backup is the version replaced.
+    const auto backup = loadTrialFile((dir / "trial.json~").string());
+    QVERIFY(backup.ok());
+    QCOMPARE(backup->path->length_m, 1.25);
     const auto failed = saveTrialFile(*t, dir / "no-such-folder" / "trial.json");
     QVERIFY(failed);
     QVERIFY(failed->message.starts_with("cannot write beside it"));

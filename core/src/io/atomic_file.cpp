@@ -35,4 +35,13 @@ std::optional<Diagnostic> writeFileAtomically(const std::string& path, std::stri
   return std::nullopt;
 }
 
+std::optional<Diagnostic> writeFileKeepingBackup(const std::string& path, std::string_view content) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec)) {
+    fs::copy_file(path, path + "~", fs::copy_options::overwrite_existing, ec);
+    if (ec) return Diagnostic{path, 0, "cannot keep the previous version as " + path + "~: " + ec.message()};
+  }
+  return writeFileAtomically(path, content);
+}
+
 }  // namespace imutrace

@@ -141,7 +141,7 @@ Expected<Calibration> loadCalibration(const std::string& path) {
 }
 
 std::optional<Diagnostic> saveCalibration(const Calibration& calibration, const std::string& path) {
-  return writeFileAtomically(path, toJson(calibration).dump(2) + "\n");
+  return writeFileKeepingBackup(path, toJson(calibration).dump(2) + "\n");
 }
 
 Expected<FoundCalibration> findCalibration(const std::filesystem::path& folder, const std::string& device_address,

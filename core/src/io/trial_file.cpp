@@ -337,7 +337,7 @@ std::string serializeTrialFile(const TrialFile& trial, const fs::path& location)
 }
 
 std::optional<Diagnostic> saveTrialFile(const TrialFile& trial, const fs::path& location) {
-  return writeFileAtomically(location.string(), serializeTrialFile(trial, location));
+  return writeFileKeepingBackup(location.string(), serializeTrialFile(trial, location));
 }
 
 TrialFile trialFileOf(const Trial& trial) {

@@ -13,4 +13,8 @@ namespace imutrace {
 
 [[nodiscard]] std::optional<Diagnostic> writeFileAtomically(const std::string& path, std::string_view content);
 
+/// The same for a file the user edits (trial, calibration): the version it replaces is kept as
+/// `PATH~`, as editors do; nothing is written when that copy cannot be made.
+[[nodiscard]] std::optional<Diagnostic> writeFileKeepingBackup(const std::string& path, std::string_view content);
+
 }  // namespace imutrace
