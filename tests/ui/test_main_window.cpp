@@ -6,6 +6,7 @@
 #include <QFileInfo>
 #include <QImage>
 #include <QLineEdit>
+#include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -27,10 +28,23 @@ using namespace imutrace;
 using imutrace::ui::MainWindow;
 using imutrace::ui::StreamHealthModel;
 
+namespace {
+
+/// The pipe sample copied into `dir`, so that saving never touches the repository's files.
+void copySample(const QTemporaryDir& dir) {
+  std::filesystem::copy(std::filesystem::path(IMUTRACE_SAMPLES_DIR) / "simulated-pipe", dir.path().toStdString(),
+                        std::filesystem::copy_options::recursive);
+}
+
+}  // namespace
+
 class TestMainWindow : public QObject {
   Q_OBJECT
  private slots:
-  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }  // recent files, layout: not the user's
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);  // recent files, layout: not the user's
+    QSettings().clear();                       // nor a layout an earlier run of these tests left
+  }
 
   void opensTheSampleTrialAndShowsItsTimingHealth() {
     MainWindow window;
@@ -115,8 +129,7 @@ class TestMainWindow : public QObject {
 
   void aFolderHoldingATrialFileOpensThatTrialAndSavingSaysSo() {
     QTemporaryDir dir;
-    std::filesystem::copy(std::filesystem::path(IMUTRACE_SAMPLES_DIR) / "simulated-pipe", dir.path().toStdString(),
-                          std::filesystem::copy_options::recursive);
+    copySample(dir);
     MainWindow window;
     window.setInteractive(false);
     QVERIFY(window.openInputs({dir.path()}).isEmpty());
@@ -163,8 +176,7 @@ class TestMainWindow : public QObject {
 
   void fileExportOpensOneDialogInTheTrialsFolder() {
     QTemporaryDir dir;
-    std::filesystem::copy(std::filesystem::path(IMUTRACE_SAMPLES_DIR) / "simulated-pipe", dir.path().toStdString(),
-                          std::filesystem::copy_options::recursive);
+    copySample(dir);
     MainWindow window;
     window.setInteractive(false);
     window.show();

@@ -17,16 +17,33 @@
 
 using namespace imutrace;
 
+namespace {
+
+/// The bundled pipe sample, processed as the CLI would.
+struct ProcessedSample {
+  TrialFile file;
+  nav::ProcessResult result;
+};
+
+ProcessedSample processedSample() {
+  auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
+  if (!file) qFatal("%s", file.error().str().c_str());
+  const auto trial = importTrial(*file);
+  if (!trial) qFatal("%s", trial.error().str().c_str());
+  auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
+  if (!result) qFatal("%s", result.error().str().c_str());
+  return {std::move(*file), std::move(*result)};
+}
+
+}  // namespace
+
 class TestTrajectoryScene : public QObject {
   Q_OBJECT
  private slots:
   void rendersTheSampleInItsPipe() {
-    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
-    QVERIFY(file.ok());
-    const auto trial = importTrial(*file);
-    QVERIFY(trial.ok());
-    const auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
-    QVERIFY(result.ok());
+    const ProcessedSample sample = processedSample();
+    const auto* file = &sample.file;
+    const auto* result = &sample.result;
     ui::TrajectoryScene scene;
     scene.show(*result, *file);
     const QString png = QDir::temp().filePath("imutrace-test-scene.png");
@@ -83,10 +100,9 @@ class TestTrajectoryScene : public QObject {
   }
 
   void aNewResultKeepsTheCameraANewTrialFramesIt() {
-    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
-    const auto trial = importTrial(*file);
-    const auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
-    QVERIFY(result.ok());
+    const ProcessedSample sample = processedSample();
+    const auto* file = &sample.file;
+    const auto* result = &sample.result;
     ui::TrajectoryScene scene;
     scene.show(*result, *file);
     const auto position = [&] {
@@ -105,10 +121,9 @@ class TestTrajectoryScene : public QObject {
   }
 
   void axesAreInTheUnitTheirSpanReadsInAndNeverSqueezed() {
-    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
-    const auto trial = importTrial(*file);
-    const auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
-    QVERIFY(result.ok());
+    const ProcessedSample sample = processedSample();
+    const auto* file = &sample.file;
+    const auto* result = &sample.result;
     ui::TrajectoryScene scene;
     scene.show(*result, *file);
     scene.setAcrossPathScale(10);

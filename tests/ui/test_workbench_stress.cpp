@@ -14,6 +14,7 @@
 #include <QElapsedTimer>
 #include <QFile>
 #include <QMouseEvent>
+#include <QSettings>
 #include <QSlider>
 #include <QStandardPaths>
 #include <QTemporaryDir>
@@ -67,7 +68,10 @@ void drag(QWidget* widget, QPoint from, QPoint to, Qt::KeyboardModifiers modifie
 class TestWorkbenchStress : public QObject {
   Q_OBJECT
  private slots:
-  void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+  void initTestCase() {
+    QStandardPaths::setTestModeEnabled(true);
+    QSettings().clear();  // the first start's layout, not one an earlier run left
+  }
 
   void survivesMinutesOfRandomUse() {
     const double budget_s = qEnvironmentVariableIsSet("IMUTRACE_STRESS_SECONDS")
@@ -82,6 +86,10 @@ class TestWorkbenchStress : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     QVERIFY(window.openInputs({trials[0]}).isEmpty());
     window.document().waitForProcessing();
+    // With the 3D view (this is the real platform, not the offscreen one): it fits a laptop.
+    const QSize least = window.minimumSizeHint().expandedTo(window.minimumSize());
+    qInfo("least window size at the first start, with the 3D view: %dx%d", least.width(), least.height());
+    QVERIFY(least.width() <= 1024 && least.height() <= 700);
 
     QSize asked = window.size();  // the window never resizes itself
     std::mt19937 rng(qEnvironmentVariableIntValue("IMUTRACE_STRESS_SEED") + 1);

@@ -59,11 +59,14 @@ CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
   auto* split = new QSplitter(Qt::Vertical, this);
   if (QGuiApplication::platformName() != "offscreen") {
     view_ = new VtkView(split);
+    view_->setMinimumSize(120, 90);  // the panel shares a laptop screen's height with the trial's
     view_->setRenderer(scene_->renderer());
     split->addWidget(view_);
   }
   text_ = new QTextBrowser(split);
+  text_->setMinimumHeight(40);
   poses_ = new QTableWidget(0, 4, split);
+  poses_->setMinimumHeight(50);
   poses_->setHorizontalHeaderLabels({"Pose", "From (s)", "To (s)", "Residual (m/s²)"});
   poses_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   poses_->verticalHeader()->hide();
