@@ -8,6 +8,7 @@
 #include <QDir>
 #include <QImage>
 #include <QTest>
+#include <functional>
 
 #include "imutrace/calib/calibration.hpp"
 #include "imutrace/io/calibration_file.hpp"
@@ -33,6 +34,22 @@ ProcessedSample processedSample() {
   auto result = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
   if (!result) qFatal("%s", result.error().str().c_str());
   return {std::move(*file), std::move(*result)};
+}
+
+/// The pixels of `image` within its top `fraction` of rows that pass `test`.
+int pixelsWhere(const QImage& image, const std::function<bool(const QColor&)>& test, double fraction = 1) {
+  int n = 0;
+  for (int y = 0; y < static_cast<int>(image.height() * fraction); ++y)
+    for (int x = 0; x < image.width(); ++x) n += test(image.pixelColor(x, y)) ? 1 : 0;
+  return n;
+}
+
+/// The pipe's pale blue, and the caption's dark red.
+bool isPipe(const QColor& c) {
+  return c.blue() > c.red() + 15 && c.hsvSaturation() < 120;
+}
+bool isCaption(const QColor& c) {
+  return c.red() > 120 && c.green() < 60 && c.blue() < 60;
 }
 
 }  // namespace
@@ -65,20 +82,14 @@ class TestTrajectoryScene : public QObject {
 
     // Stretched across the path the pipe (pale blue) covers far more of the picture; the IMU's
     // glyph (magenta) appears at the time cursor inside the motion, and not after the trajectory.
-    const auto count = [&](const char* name, auto&& test) {
+    const auto count = [&](const char* name, const std::function<bool(const QColor&)>& test) {
       const QString path = QDir::temp().filePath(QString("imutrace-test-scene-%1.png").arg(name));
-      if (!scene.renderToPng(path, 800, 500).isEmpty()) return -1;
-      const QImage im(path);
-      int n = 0;
-      for (int y = 0; y < im.height(); ++y)
-        for (int x = 0; x < im.width(); ++x) n += test(im.pixelColor(x, y)) ? 1 : 0;
-      return n;
+      return scene.renderToPng(path, 800, 500).isEmpty() ? pixelsWhere(QImage(path), test) : -1;
     };
-    const auto pipe = [](const QColor& c) { return c.blue() > c.red() + 15 && c.hsvSaturation() < 120; };
     const auto magenta = [](const QColor& c) { return c.red() > 120 && c.blue() > 100 && c.green() < 80; };
-    const int pipe_true = count("true", pipe);
+    const int pipe_true = count("true", isPipe);
     scene.setAcrossPathScale(10);
-    const int pipe_stretched = count("stretched", pipe);
+    const int pipe_stretched = count("stretched", isPipe);
     qInfo("pipe pixels: %d at true scale, %d stretched ×10", pipe_true, pipe_stretched);
     QVERIFY(pipe_stretched > 3 * pipe_true);
     const int magenta_before = count("no-glyph", magenta);
@@ -195,27 +206,13 @@ class TestTrajectoryScene : public QObject {
     const QString png = QDir::temp().filePath("imutrace-test-scene-path.png");
     QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
     const QImage image(png);
-    int pipe = 0, caption = 0;
-    for (int y = 0; y < image.height(); ++y) {
-      for (int x = 0; x < image.width(); ++x) {
-        const QColor c = image.pixelColor(x, y);
-        if (c.blue() > c.red() + 15 && c.hsvSaturation() < 120) ++pipe;
-        if (y < image.height() / 8 && c.red() > 120 && c.green() < 60 && c.blue() < 60) ++caption;
-      }
-    }
+    const int pipe = pixelsWhere(image, isPipe), caption = pixelsWhere(image, isCaption, 1.0 / 8);
     qInfo("%d pipe pixels, %d caption pixels", pipe, caption);
     QVERIFY(pipe > 2000);
     QVERIFY(caption > 100);
     scene.setCaption({});
     QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
-    const QImage without(png);
-    int red = 0;
-    for (int y = 0; y < without.height() / 8; ++y)
-      for (int x = 0; x < without.width(); ++x) {
-        const QColor c = without.pixelColor(x, y);
-        red += c.red() > 120 && c.green() < 60 && c.blue() < 60 ? 1 : 0;
-      }
-    QCOMPARE(red, 0);
+    QCOMPARE(pixelsWhere(QImage(png), isCaption, 1.0 / 8), 0);
   }
 
   void rendersACalibrationsPosesOnItsEllipsoid() {
