@@ -125,6 +125,32 @@ class TestFilter : public QObject {
     }
   }
 
+  void anUncalibratedPipeTrialIsCoveredOverItsWholeMotion() {
+    // A device as it comes (no calibration) in the pipe: its σ are wide, and they must hold at
+    // every sample of the motion, not only at the end. Linearised at each sample of its prior
+    // rest, the filter learnt the heading and the bias across gravity there, and 22 % of these
+    // samples were outside 3σ on some axis (FilterProblem::initial_rest).
+    std::size_t samples = 0, within = 0;
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      auto run = test::simulatedRun("pipe", seed, {{"magnet_count", 19}}, "imutrace-test-filter-uncalibrated",
+                                    test::Device::Uncalibrated);
+      if (!run) qFatal("%s", run.error().str().c_str());
+      const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+      if (!r) qFatal("%s", r.error().str().c_str());
+      const double from = eventTime(run->truth, "motion_start"), to = eventTime(run->truth, "rest");
+      const nav::Trajectory& e = *r->estimate;
+      for (std::size_t k = 0; k < e.size(); ++k) {
+        if (e.time_s[k] < from || e.time_s[k] > to) continue;
+        const Eigen::Vector3d error = e.states[k].p_global_m - truthAt(run->truth, e.time_s[k]).p_global_m;
+        ++samples;
+        within += (error.cwiseAbs().array() <= 3 * e.sigma_position_m[k].array()).all() ? 1 : 0;
+      }
+    }
+    const double share = static_cast<double>(within) / static_cast<double>(samples);
+    qInfo("position within 3σ on every axis at %.2f %% of %zu motion samples", 100 * share, samples);
+    QVERIFY(share > 0.99);
+  }
+
   void aReferenceRunAtConstantSpeedGivesTheLandmarks() {
     // Thesis ch. 7: the magnets' positions from a run at a known constant speed (the same device,
     // calibrated), instead of measured distances.

@@ -8,13 +8,16 @@ namespace imutrace::nav {
 namespace {
 
 constexpr int kPacked = kErrorStates * (kErrorStates + 1) / 2;
-using PackedCovariance = Eigen::Matrix<float, kPacked, 1>;
+/// Double precision: the smoother's P⁻ − P⁻ΛP⁻ cancels, and an uncalibrated IMU's covariance
+/// spans eight decades (a bias across gravity known to 0.35 m/s², a position across a rail to a
+/// millimetre); in single precision the smoothed variance across the rail came out as zero.
+using PackedCovariance = Eigen::Matrix<double, kPacked, 1>;
 
 PackedCovariance pack(const ErrorCovariance& P) {
   PackedCovariance out;
   int n = 0;
   for (int c = 0; c < kErrorStates; ++c) {
-    for (int r = 0; r <= c; ++r) out[n++] = static_cast<float>(P(r, c));
+    for (int r = 0; r <= c; ++r) out[n++] = P(r, c);
   }
   return out;
 }
@@ -62,7 +65,7 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
 }
 
 /// The smoothed state of an epoch and its position covariance: finite, and the variance not
-/// below zero by more than the single precision the smoother reads P⁻ in can explain.
+/// below zero by more than the single precision the smoother reads H and K in can explain.
 std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::Matrix3d& position_covariance,
                                              const Eigen::Matrix3d& predicted_position_covariance) {
   if (!x.nav.allFinite()) return "the smoothed state is not finite";
@@ -132,9 +135,25 @@ class ForwardPass {
       if (k + 1 == n) break;
       pending_noise_ = p_.noise(k);
       const IntervalMotion motion = intervalMotion(s[k], s[k + 1], x_);
-      pending_ = pending_.then(Transition(x_.nav.q_global_imu, motion));
+      pending_ = pending_.then(atInitialRest(k) ? Transition(p_.initial.nav.q_global_imu, initialRestMotion(k))
+                                                : Transition(x_.nav.q_global_imu, motion));
       x_.nav = propagate(x_.nav, motion, gravity_global_mps2(x_.gravity_mps2));
     }
+  }
+
+  /// Whether the interval from sample k lies within the initial rest.
+  bool atInitialRest(std::size_t k) const {
+    return p_.initial_rest && k >= p_.initial_rest->first && k < p_.initial_rest->last;
+  }
+
+  /// The interval from sample k as the rest's mean reading would give it, corrected by the
+  /// initial state (FilterProblem::initial_rest).
+  IntervalMotion initialRestMotion(std::size_t k) const {
+    const RestSpan& rest = *p_.initial_rest;
+    const auto& s = *p_.samples;
+    const InertialSample a{s[k].time_s, rest.mean_force_imu_mps2, rest.mean_rate_imu_radps};
+    const InertialSample b{s[k + 1].time_s, rest.mean_force_imu_mps2, rest.mean_rate_imu_radps};
+    return intervalMotion(a, b, p_.initial);
   }
 
   bool cancelled() const { return cancelled_; }

@@ -489,6 +489,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   clipped_noise.accel_noise_density = settings.clipped_accel_noise_density_mps2_per_rthz;
   problem.noise = [&](std::size_t k) { return clipped[k] || clipped[k + 1] ? clipped_noise : noise; };
   problem.smooth = settings.smoother;
+  problem.initial_rest = RestSpan{prior_range.first, prior_range.last, mean_force, mean_rate};
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
   const std::vector<LandmarkFix> detected = result.landmarks;

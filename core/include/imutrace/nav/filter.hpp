@@ -9,10 +9,10 @@
 /// The nominal state is integrated at every sample; the covariance is propagated once per short
 /// stretch (FilterProblem::covariance_interval_s), with the stretch's transition composed from
 /// its samples' in block form, and whenever a measurement needs it. Per stretch the forward pass
-/// keeps the predicted covariance as its upper triangle in single precision, which the smoother
-/// reads back; per sample only the nominal state. Going back, the smoothed error of a stretch's
-/// first sample is carried through its samples by their transitions. Updates are the Joseph
-/// form, expanded so that it costs O(n² m) for m rows, and keep P symmetric.
+/// keeps the predicted covariance as its upper triangle, which the smoother reads back; per
+/// sample only the nominal state. Going back, the smoothed error of a stretch's first sample is
+/// carried through its samples by their transitions. Updates are the Joseph form, expanded so
+/// that it costs O(n² m) for m rows, and keep P symmetric.
 
 #include <Eigen/Core>
 #include <functional>
@@ -76,8 +76,28 @@ using Observer = std::function<void(std::size_t sample, Update& update)>;
 /// Process noise of each interval (e.g. raised across clipped accelerometer samples).
 using NoiseOfInterval = std::function<ProcessNoise(std::size_t first_sample)>;
 
+/// Samples at rest, [first, last], and their mean reading.
+struct RestSpan {
+  std::size_t first = 0, last = 0;
+  Eigen::Vector3d mean_force_imu_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d mean_rate_imu_radps = Eigen::Vector3d::Zero();
+};
+
 struct FilterProblem {
   const std::vector<InertialSample>* samples = nullptr;
+  /// The rest the filter starts from (the prior static phase). There the transition is
+  /// linearised at the span's mean reading and at the initial state, the first estimate, not at
+  /// each sample's reading and the estimate as its updates move it (the nominal state still
+  /// integrates every sample). Otherwise the updates' small moves of the biases and of the
+  /// gravity, driven by the samples' noise and by a gravity measured against the Earth's range,
+  /// make the heading and the accelerometer's bias across gravity, which rest cannot tell, look
+  /// observable: the zero-velocity updates then learnt them, an uncalibrated bias σ of 0.35 m/s²
+  /// fell to 0.11 m/s² in 8 s of rest, and the motion after it was 3 to 10 times outside its σ
+  /// (first-estimate Jacobians: Huang, Mourikis and Roumeliotis, "Observability-based rules for
+  /// designing consistent EKF SLAM estimators", IJRR 2010). Later rests are linearised as the
+  /// motion is: their first estimate comes after the motion's errors, and holding it made the
+  /// rolling rail's σ worse.
+  std::optional<RestSpan> initial_rest;
   FilterState initial;
   ErrorCovariance initial_covariance = ErrorCovariance::Identity();
   NoiseOfInterval noise;

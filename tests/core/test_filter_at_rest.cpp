@@ -1,0 +1,106 @@
+// What rest cannot tell stays unknown. An IMU at rest shows its tilt and gravity, not its heading,
+// and an accelerometer bias across gravity is indistinguishable from a tilt; the filter's start
+// carries that (initial_state.hpp). Zero-velocity updates over a noisy rest must then leave the
+// heading's σ and the σ of the bias across gravity where they began, whatever the updates do to
+// the estimate; an EKF linearised at each noisy sample and at its updated biases learns both
+// (FilterProblem::initial_rest), which this test shows as well, so that it can fail.
+#include <QTest>
+
+#include <random>
+
+#include "imutrace/nav/filter.hpp"
+#include "imutrace/nav/initial_state.hpp"
+#include "imutrace/nav/measurements.hpp"
+
+using namespace imutrace;
+using namespace imutrace::nav;
+
+namespace {
+
+/// σ after eight seconds of rest of the accelerometer's bias across gravity (the larger of its
+/// two components) and of the heading, over σ at the start: 1 when rest told nothing of them.
+struct Learnt {
+  double bias_across = 0, heading = 0;
+};
+
+Learnt afterRest(bool linearised_at_first_estimate) {
+  // An uncalibrated BMI160, tilted, at rest: its reading at 100 Hz with its white noise.
+  const Eigen::Vector3d force(0.9, -1.4, 9.58);
+  const double noise_mps2 = 1.77e-3 * std::sqrt(100.0), rate_noise_radps = 1.4e-4 * std::sqrt(100.0);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const auto noisy = [&](double sigma) -> Eigen::Vector3d {
+    return Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * sigma;
+  };
+  std::vector<InertialSample> samples(800);
+  Eigen::Vector3d mean_force = Eigen::Vector3d::Zero(), mean_rate = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    samples[k] = {0.01 * static_cast<double>(k), force + noisy(noise_mps2), noisy(rate_noise_radps)};
+    mean_force += samples[k].specific_force_imu_mps2 / static_cast<double>(samples.size());
+    mean_rate += samples[k].rate_imu_radps / static_cast<double>(samples.size());
+  }
+  InitialUncertainty sigma;
+  sigma.position_m = 0.001;
+  sigma.velocity_mps = 0.0005;
+  sigma.accel_bias_mps2 = 0.35;
+  sigma.gyro_bias_radps = 0.002;
+  sigma.accel_matrix = 0.006;
+  sigma.gyro_matrix = 0.005;
+  sigma.yaw_rad = 0.05;
+  const InitialState start = initialState(mean_force, mean_rate, 0.0, sigma);
+
+  FilterProblem problem;
+  problem.samples = &samples;
+  problem.initial = start.state;
+  problem.initial_covariance = start.covariance;
+  if (linearised_at_first_estimate) problem.initial_rest = RestSpan{0, samples.size() - 1, mean_force, mean_rate};
+  const ProcessNoise noise{1.77e-3, 1.4e-4, 3e-4, 3.5e-5};
+  problem.noise = [&](std::size_t) { return noise; };
+  problem.smooth = false;
+  problem.full_covariance_at = {samples.size() - 1};
+  problem.observer = [&](std::size_t k, Update& u) {
+    // The gravity the rest reads (|f̄| = 9.72 m/s², a bias along it) measured against the Earth's
+    // range, 9.806 ± 0.02, as processTrial does: an innovation of 4σ that moves the biases at once.
+    if (k == 0) u.apply(gravityMagnitude(u.state(), 9.806, 0.02));
+    if (k % 10 == 0 && k > 0) {
+      u.apply(zeroVelocity(u.state(), 0.0005));
+      u.apply(zeroRate(u.state(), mean_rate, 1.4e-4 / std::sqrt(0.1)));
+    }
+  };
+  const FilterResult r = runFilter(problem);
+  if (r.diverged) qFatal("the rest diverged: %s", r.diverged->cause.c_str());
+  const ErrorCovariance& P = r.full_covariance[0];
+  // Across gravity: two unit vectors orthogonal to the force, in the IMU's frame.
+  const Eigen::Vector3d u = force.normalized();
+  const Eigen::Vector3d across_1 = u.cross(Eigen::Vector3d::UnitX()).normalized(), across_2 = u.cross(across_1);
+  const Eigen::Matrix3d P_bias = P.block<3, 3>(kAccelBias, kAccelBias),
+                        P0_bias = start.covariance.block<3, 3>(kAccelBias, kAccelBias);
+  const Eigen::Matrix3d P_att = P.block<3, 3>(kAtt, kAtt), P0_att = start.covariance.block<3, 3>(kAtt, kAtt);
+  Learnt out;
+  out.bias_across = std::min(std::sqrt(across_1.dot(P_bias * across_1) / across_1.dot(P0_bias * across_1)),
+                             std::sqrt(across_2.dot(P_bias * across_2) / across_2.dot(P0_bias * across_2)));
+  out.heading = std::sqrt(u.dot(P_att * u) / u.dot(P0_att * u));
+  return out;
+}
+
+}  // namespace
+
+class TestFilterAtRest : public QObject {
+  Q_OBJECT
+ private slots:
+  void restLeavesTheHeadingAndTheBiasAcrossGravityUnknown() {
+    const Learnt first_estimate = afterRest(true), each_sample = afterRest(false);
+    qInfo(
+        "σ after 8 s of rest over σ at the start: bias across gravity %.3f, heading %.3f (linearised at each "
+        "sample: %.3f, %.3f)",
+        first_estimate.bias_across, first_estimate.heading, each_sample.bias_across, each_sample.heading);
+    QVERIFY(first_estimate.bias_across > 0.99);
+    QVERIFY(first_estimate.heading > 0.99);
+    // The same rest linearised at each sample and at the updated estimate: it "learns" them.
+    QVERIFY(each_sample.bias_across < 0.7);
+    QVERIFY(each_sample.heading < 0.7);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestFilterAtRest)
+#include "test_filter_at_rest.moc"
