@@ -3,10 +3,17 @@
 // carries that (initial_state.hpp). Zero-velocity updates over a noisy rest must then leave the
 // heading's σ and the σ of the bias across gravity where they began, whatever the updates do to
 // the estimate; an EKF linearised at each noisy sample and at its updated biases learns both
-// (FilterProblem::initial_rest), which this test shows as well, so that it can fail.
+// (FilterProblem::initial_rest), which this test shows as well, so that it can fail. And a rest
+// is judged by its readings: a hand-held one moves (rest_stillness.hpp).
 #include <QTest>
 
+#include <fstream>
 #include <random>
+
+#include "imutrace/io/trial_file.hpp"
+#include "imutrace/nav/filter_settings.hpp"
+#include "imutrace/nav/rest_stillness.hpp"
+#include "test_support.hpp"
 
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/initial_state.hpp"
@@ -83,6 +90,37 @@ Learnt afterRest(bool linearised_at_first_estimate) {
   return out;
 }
 
+/// The inertial samples of one of sunsided's recordings (an MPU6050: accelerometer in g,
+/// gyroscope in °/s), through a trial file as a user would read them.
+std::vector<InertialSample> sunsidedSamples(const std::filesystem::path& folder) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "imutrace-test-rest";
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path trial_path = dir / "trial.json";
+  std::ofstream(trial_path) << R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": ")"
+                            << (folder / "mpu6050_accelerometer.csv").string() << R"(", "gyroscope": ")"
+                            << (folder / "mpu6050_gyroscope.csv").string() << R"("}})";
+  auto file = loadTrialFile(trial_path.string());
+  if (!file) qFatal("%s", file.error().str().c_str());
+  auto trial = importTrial(*file);
+  if (!trial) qFatal("%s", trial.error().str().c_str());
+  auto samples = inertialSamples(*trial);
+  if (!samples) qFatal("%s", samples.error().str().c_str());
+  std::filesystem::remove_all(dir);
+  return *samples;
+}
+
+/// The stillness of the samples from `from_s` to `to_s` with the filter's default noise.
+RestStillness stillnessBetween(const std::vector<InertialSample>& s, double from_s, double to_s) {
+  std::size_t first = 0, last = 0;
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (s[k].time_s < from_s) first = k + 1;
+    if (s[k].time_s <= to_s) last = k;
+  }
+  const FilterSettings defaults;
+  return restStillness(s, first, last, defaults.accel_noise_density_mps2_per_rthz,
+                       defaults.gyro_noise_density_radps_per_rthz);
+}
+
 }  // namespace
 
 class TestFilterAtRest : public QObject {
@@ -99,6 +137,26 @@ class TestFilterAtRest : public QObject {
     // The same rest linearised at each sample and at the updated estimate: it "learns" them.
     QVERIFY(each_sample.bias_across < 0.7);
     QVERIFY(each_sample.heading < 0.7);
+  }
+
+  void aHandHeldRestMovesAndATableDoesNot() {
+    // sunsided's recordings (SOURCE.md): two turns by hand about z, its first and last seconds
+    // held, not set down (3–5 °/s); and the board unmoved on a table for two minutes.
+    IMUTRACE_REQUIRE_SHARED("mpu6050-hmc5883l-rotations-sunsided", root);
+    const auto turned = sunsidedSamples(root / "rotate-ccw-around-z-pointing-up");
+    const auto unmoved = sunsidedSamples(root / "unmoved-with-x-pointing-forward");
+    const RestStillness held_before = stillnessBetween(turned, 0.0, 1.0),
+                        held_after = stillnessBetween(turned, 22.0, 24.0);
+    const RestStillness table = stillnessBetween(unmoved, 10.0, 20.0);
+    qInfo(
+        "rate spread, rad/s: held %.4f and %.4f, on the table %.4f (noise %.4f); force spread, m/s²: %.3f, %.3f, %.3f "
+        "(noise %.3f)",
+        held_before.rate_spread_radps, held_after.rate_spread_radps, table.rate_spread_radps, table.rate_noise_radps,
+        held_before.force_spread_mps2, held_after.force_spread_mps2, table.force_spread_mps2, table.force_noise_mps2);
+    QVERIFY(held_before.moved() && held_after.moved());
+    QVERIFY(!table.moved());
+    // Widened to what the readings show: over 3 °/s, where the noise alone would say 0.01 °/s.
+    QVERIFY(held_before.rateSigma() > 0.05 && table.rateSigma() == 0.0);
   }
 };
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 #include "../statistics.hpp"
@@ -10,6 +11,7 @@
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/initial_state.hpp"
 #include "imutrace/nav/measurements.hpp"
+#include "imutrace/nav/rest_stillness.hpp"
 
 namespace imutrace::nav {
 namespace {
@@ -40,6 +42,27 @@ std::optional<SampleRange> stillSamples(const std::vector<InertialSample>& s, co
   return SampleRange{nearestSample(s, from), nearestSample(s, to)};
 }
 
+/// A range of samples at rest, and how still it is.
+struct StillRange {
+  SampleRange samples;
+  RestStillness stillness;
+};
+
+/// What a user reads of a static phase that moved (rest_stillness.hpp).
+std::string movedRestNote(const Phase& phase, const RestStillness& rest) {
+  std::string kind(phaseKindName(phase.kind));
+  std::replace(kind.begin(), kind.end(), '_', ' ');
+  std::ostringstream note;
+  note << std::fixed << std::setprecision(2) << "the " << kind << " phase (" << phase.start_s << "–" << phase.end_s
+       << " s) is not still: " << std::defaultfloat;
+  note << "its rates spread by " << rest.rate_spread_radps << " rad/s and its specific force by "
+       << rest.force_spread_mps2 << " m/s², beyond " << RestStillness::kMovedAbove << " times the sensors' noise ("
+       << rest.rate_noise_radps << " rad/s, " << rest.force_noise_mps2
+       << " m/s²); its zero-velocity and zero-rate updates are widened to that. Set the IMU down for a second or "
+          "more, or give phases where it is, for narrower σ";
+  return note.str();
+}
+
 /// When the accelerometer's magnitude first falls through half of gravity near `around_s`:
 /// the exit of the pipe (the free fall's start), interpolated between samples.
 double freeFallStart(const std::vector<InertialSample>& s, double around_s, double gravity) {
@@ -60,7 +83,7 @@ Estimate3 estimate3(const Eigen::Vector3d& value, const Eigen::Matrix3d& covaria
 
 /// Everything the measurements need, fixed before the filter runs.
 struct MeasurementPlan {
-  std::vector<SampleRange> still;
+  std::vector<StillRange> still;
   std::optional<SampleRange> in_pipe;
   std::vector<double> landmarks;                               ///< distances along the path
   std::vector<std::pair<std::size_t, std::size_t>> magnet_at;  ///< (sample, index of the fix)
@@ -97,8 +120,8 @@ class TrialObserver {
 
  private:
   void stillUpdates(std::size_t k, Update& u) {
-    const auto range =
-        std::find_if(plan_.still.begin(), plan_.still.end(), [&](const SampleRange& r) { return r.contains(k); });
+    const auto range = std::find_if(plan_.still.begin(), plan_.still.end(),
+                                    [&](const StillRange& r) { return r.samples.contains(k); });
     if (range == plan_.still.end()) {
       rate_sum_.setZero();
       rate_count_ = 0;
@@ -108,13 +131,16 @@ class TrialObserver {
     rate_sum_ += s_[k].rate_imu_radps;
     ++rate_count_;
     const double span = s_[k].time_s - since_s_;
-    if (span + 1e-9 < settings_.zero_velocity_interval_s && k != range->last) return;
-    u.apply(zeroVelocity(u.state(), settings_.zero_velocity_sigma_mps));
+    if (span + 1e-9 < settings_.zero_velocity_interval_s && k != range->samples.last) return;
+    const RestStillness& rest = range->stillness;
+    u.apply(zeroVelocity(u.state(), std::hypot(settings_.zero_velocity_sigma_mps,
+                                               rest.velocitySigma(settings_.zero_velocity_interval_s))));
     // The mean of n rate samples spaced h apart averages white noise over n·h seconds.
     const double averaged_s = std::max(span, 1e-3) * static_cast<double>(rate_count_) /
                               std::max<double>(1.0, static_cast<double>(rate_count_ - 1));
-    u.apply(zeroRate(u.state(), rate_sum_ / static_cast<double>(rate_count_),
-                     settings_.gyro_noise_density_radps_per_rthz / std::sqrt(averaged_s)));
+    u.apply(
+        zeroRate(u.state(), rate_sum_ / static_cast<double>(rate_count_),
+                 std::hypot(settings_.gyro_noise_density_radps_per_rthz / std::sqrt(averaged_s), rest.rateSigma())));
     rate_sum_.setZero();
     rate_count_ = 0;
   }
@@ -316,17 +342,27 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   mean_force /= prior_count;
   mean_rate /= prior_count;
   MeasurementPlan plan;
+  const auto stillRange = [&](const SampleRange& r) {
+    return StillRange{r, restStillness(samples, r.first, r.last, settings.accel_noise_density_mps2_per_rthz,
+                                       settings.gyro_noise_density_radps_per_rthz)};
+  };
   for (const Phase& p : result.phases) {
     if (p.kind != PhaseKind::PriorStatic && p.kind != PhaseKind::PosteriorStatic) continue;
-    if (auto r = stillSamples(samples, p)) plan.still.push_back(*r);
+    if (auto r = stillSamples(samples, p)) {
+      plan.still.push_back(stillRange(*r));
+      if (plan.still.back().stillness.moved()) result.notes.push_back(movedRestNote(p, plan.still.back().stillness));
+    }
   }
+  const RestStillness prior_stillness = stillRange(prior_range).stillness;
   if (settings.gravity_mps2 > 0) {
     result.gravity_mps2 = settings.gravity_mps2;
   } else {
     double sum = 0;
     std::size_t count = 0;
-    for (const SampleRange& r : plan.still) {
-      for (std::size_t k = r.first; k <= r.last; ++k, ++count) sum += samples[k].specific_force_imu_mps2.norm();
+    for (const StillRange& r : plan.still) {
+      for (std::size_t k = r.samples.first; k <= r.samples.last; ++k, ++count) {
+        sum += samples[k].specific_force_imu_mps2.norm();
+      }
     }
     result.gravity_mps2 = sum / static_cast<double>(count);
   }
@@ -422,7 +458,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     for (const auto& [from, to] : stillStretches(trial)) {
       if (from < dynamic->start_s + window || to > motion_end_s - window) continue;
       if (!magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
-      plan.still.push_back({nearestSample(samples, from + window), nearestSample(samples, to - window)});
+      plan.still.push_back(stillRange({nearestSample(samples, from + window), nearestSample(samples, to - window)}));
       std::ostringstream stop;
       stop << "still from " << from << " to " << to
            << " s within the motion (the magnetometer confirms it): zero velocity used";
@@ -457,6 +493,19 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   sigma0.accel_bias_mps2 =
       accel_calibrated ? settings.initial_accel_bias_sigma_mps2 : settings.uncalibrated_accel_bias_sigma_mps2;
   sigma0.gyro_bias_radps = settings.initial_gyro_bias_sigma_radps;
+  // The gyroscope's bias starts as the prior rest's mean rate. A rest that moved tells it only to
+  // its rate's spread: a calibrated gyroscope keeps its calibration's bias, an uncalibrated one
+  // the mean rate with that spread as σ.
+  Eigen::Vector3d gyro_bias0 = mean_rate;
+  if (prior_stillness.moved()) {
+    if (gyro_calibrated) {
+      gyro_bias0.setZero();
+      result.notes.push_back(
+          "the gyroscope's bias is its calibration's: the prior static phase moved too much to tell it");
+    } else {
+      sigma0.gyro_bias_radps = std::hypot(sigma0.gyro_bias_radps, prior_stillness.rate_spread_radps);
+    }
+  }
   sigma0.accel_matrix =
       accel_calibrated ? settings.initial_accel_matrix_sigma : settings.uncalibrated_accel_matrix_sigma;
   sigma0.gyro_matrix = gyro_calibrated ? settings.initial_gyro_matrix_sigma : settings.uncalibrated_gyro_matrix_sigma;
@@ -520,7 +569,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   double heading_rad = result.heading_correction_rad.value_or(0.0);
   FilterResult filtered;
   for (int round = 1;; ++round) {
-    const InitialState start = initialState(mean_force, mean_rate, heading_rad, sigma0);
+    const InitialState start = initialState(mean_force, gyro_bias0, heading_rad, sigma0);
     problem.initial = start.state;
     problem.initial_covariance = start.covariance;
     plan.assigned.assign(detected.size(), std::nullopt);
