@@ -168,7 +168,7 @@ class TestFilter : public QObject {
     QVERIFY(p.ok());
     p->file.landmark_distances_m.clear();
     p->file.reference_run = ReferenceRun{reference->location, run->parameters.at("speed_mps"), 0.0};
-    const auto landmarks = nav::referenceRunLandmarks(p->file, nav::FilterSettings{});
+    const auto landmarks = nav::referenceRunLandmarks(p->file);
     QVERIFY2(landmarks.ok(), landmarks.ok() ? "" : landmarks.error().str().c_str());
     QCOMPARE(landmarks->size(), run->magnet_distances_m.size());
     double worst = 0;
@@ -182,6 +182,15 @@ class TestFilter : public QObject {
     QVERIFY(r.ok());
     const Eigen::Vector3d error = r->final_position_m->value - *p->file.reference_final_position_m;
     QVERIFY(error.cwiseAbs().maxCoeff() < 0.01);
+    // Landmarks found before (the workbench keeps them across its runs) give the same result.
+    nav::ProcessOptions kept;
+    kept.reference_landmarks = std::make_shared<const std::vector<double>>(*landmarks);
+    const auto again = nav::processTrial(p->trial, p->file, *nav::settingsForTrial(p->file), kept);
+    QVERIFY(again.ok());
+    QCOMPARE(again->final_position_m->value, r->final_position_m->value);
+    QVERIFY(std::count_if(again->notes.begin(), again->notes.end(), [](const std::string& n) {
+              return n.find("landmarks from the reference run") != n.npos;
+            }) == 1);
   }
 
   void aFusionRecordingGivesTheBoardsSolutionBesideTheEstimate() {

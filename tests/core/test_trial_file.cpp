@@ -73,6 +73,23 @@ class TestTrialFile : public QObject {
     QCOMPARE(again->path->length_m, 3.0);
   }
 
+  void landmarksTakenAwayLeaveTheFile() {
+    auto t = parseTrialFile(kMinimal, "/data/run7/trial.json");
+    QVERIFY(t.ok());
+    t->document["landmarks"]["surveyed_by"] = "J. D.";  // a key of the lab's own stays
+    t->landmark_distances_m.clear();
+    t->reference_run = ReferenceRun{"/data/ref/trial.json", 0.125, 0.0};
+    auto again = parseTrialFile(serializeTrialFile(*t, "/data/run7/trial.json"), "/data/run7/trial.json");
+    QVERIFY(again.ok());
+    QVERIFY(again->landmark_distances_m.empty());
+    QCOMPARE(again->reference_run->trial, fs::path("/data/run7/../ref/trial.json"));
+    QCOMPARE(again->document["landmarks"]["surveyed_by"].get<std::string>(), std::string("J. D."));
+    again->reference_run.reset();
+    again->document["landmarks"].erase("surveyed_by");
+    const nlohmann::json none = nlohmann::json::parse(serializeTrialFile(*again, "/data/run7/trial.json"));
+    QVERIFY(!none.contains("landmarks"));
+  }
+
   void pathsStayRelativeToTheFile() {
     auto t = parseTrialFile(R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": "data/a.csv"}})",
                             "/study/t.json");

@@ -283,6 +283,42 @@ class TestWorkbench : public QObject {
     QVERIFY(window.charts().plot("corrected-acceleration") != nullptr);
   }
 
+  void aReferenceRunIsProcessedOncePerTrialFile() {
+    // The magnets' places from a reference run (a whole trial to process) are found at the first
+    // run and kept: a slider's move reprocesses the trial, not its reference run, which here is
+    // deleted after the first run.
+    QTemporaryDir dir;
+    const std::filesystem::path root = dir.path().toStdString();
+    const auto reference = sim::simulate("rail-straight", 51, {{"round_trip", 0}});
+    const auto trial = sim::simulate("rail-straight", 52, {{"round_trip", 0}});
+    QVERIFY(reference.ok() && trial.ok());
+    QVERIFY(!sim::writeSimulation(*reference, (root / "reference").string()));
+    QVERIFY(!sim::writeSimulation(*trial, (root / "trial").string()));
+    auto file = loadTrialFile((root / "trial" / "trial.json").string());
+    QVERIFY(file.ok());
+    file->landmark_distances_m.clear();
+    file->reference_run = ReferenceRun{root / "reference" / "trial.json", reference->parameters.at("speed_mps"), 0.0};
+    QVERIFY(!saveTrialFile(*file, file->location));
+    MainWindow window;
+    window.setInteractive(false);
+    QCOMPARE(window.openInputs({QString::fromStdString(file->location.string())}), QString());
+    ui::TrialDocument& doc = window.document();
+    doc.waitForProcessing();
+    const auto fromReference = [&] {
+      const auto result = doc.result();
+      return result && std::any_of(result->notes.begin(), result->notes.end(), [](const std::string& n) {
+               return n.find("landmarks from the reference run") != std::string::npos;
+             });
+    };
+    QVERIFY2(fromReference(), qPrintable(doc.processingError()));
+    const auto before = doc.result();
+    std::filesystem::remove_all(root / "reference");
+    QSlider* slider = window.filterPanel().slider("magnet_sigma_m");
+    slider->setValue(slider->value() + 5);
+    doc.waitForProcessing();
+    QVERIFY2(doc.result() != before && fromReference(), qPrintable(doc.processingError()));
+  }
+
   void aFailedRunIsShownAsAFailureBesideTheLastGoodResult() {
     Workbench bench(Shown::No);
     MainWindow& window = bench.window;

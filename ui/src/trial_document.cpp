@@ -40,6 +40,9 @@ struct TrialDocument::Outcome {
   std::shared_ptr<const std::vector<Plot>> plots;  ///< made here too: for an hour, ~0.6 s
   QString error;
   bool cancelled = false;
+  unsigned load = 0;  ///< the recording's load it belongs to
+  /// The trial file's reference-run landmarks, when this run found them.
+  std::shared_ptr<const std::vector<double>> reference_landmarks;
 };
 
 namespace {
@@ -167,6 +170,8 @@ void TrialDocument::selectRecording(int index) {
 
 void TrialDocument::loadRecording(int index, const TrialFile& file) {
   current_ = index;
+  ++load_serial_;
+  reference_landmarks_.reset();
   opened_file_ = file;
   TrialFile without_filter = file;
   without_filter.document.erase("filter");
@@ -312,12 +317,22 @@ void TrialDocument::startRun() {
   started_ = requested_;
   cancel_ = std::make_shared<std::atomic<bool>>(false);
   auto job = [trial = recordings_[static_cast<std::size_t>(current_)], file = file_, edits = edits_, cancel = cancel_,
-              generation = started_] {
+              generation = started_, load = load_serial_, reference = reference_landmarks_] {
     auto outcome = std::make_shared<Outcome>();
     outcome->generation = generation;
+    outcome->load = load;
     nav::ProcessOptions options;
     options.baseline_only = edits.baseline_only;
     options.cancelled = [cancel] { return cancel->load(std::memory_order_relaxed); };
+    options.reference_landmarks = reference;
+    if (!reference && file.reference_run && file.landmark_distances_m.empty() && !edits.baseline_only) {
+      // Found once per trial file and kept: the magnets' places do not change with a slider. (When
+      // they cannot be found, processTrial tries again and says why.)
+      if (auto found = nav::referenceRunLandmarks(file, options.cancelled)) {
+        outcome->reference_landmarks = std::make_shared<const std::vector<double>>(std::move(*found));
+        options.reference_landmarks = outcome->reference_landmarks;
+      }
+    }
     auto result = nav::processTrial(*trial, file, edits.settings, options);
     if (result) {
       outcome->result = std::make_shared<const nav::ProcessResult>(std::move(*result));
@@ -335,6 +350,8 @@ void TrialDocument::startRun() {
 void TrialDocument::runFinished() {
   running_ = false;
   const std::shared_ptr<Outcome> outcome = watcher_.result();
+  if (outcome->reference_landmarks && outcome->load == load_serial_)
+    reference_landmarks_ = outcome->reference_landmarks;
   if (outcome->generation != requested_) {
     // Newer inputs arrived meanwhile: compute them, unless the debounce will.
     if (!debounce_.isActive()) startRun();

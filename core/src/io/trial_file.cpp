@@ -314,12 +314,19 @@ std::string serializeTrialFile(const TrialFile& trial, const fs::path& location)
     if (trial.path->axis_tolerance_m > 0) p["axis_tolerance_m"] = trial.path->axis_tolerance_m;
     p["exit_at_end"] = trial.path->exit_at_end;
   }
+  // The landmarks as they are now: a list or a reference run taken away leaves the file too
+  // (other keys under "landmarks" are kept).
+  if (doc.contains("landmarks") && doc["landmarks"].is_object()) {
+    doc["landmarks"].erase("distances_m");
+    doc["landmarks"].erase("reference_run");
+  }
   if (!trial.landmark_distances_m.empty()) doc["landmarks"]["distances_m"] = trial.landmark_distances_m;
   if (trial.reference_run) {
     doc["landmarks"]["reference_run"] = {{"trial", relativeTo(trial.reference_run->trial, folder)},
                                          {"speed_mps", trial.reference_run->speed_mps},
                                          {"start_m", trial.reference_run->start_m}};
   }
+  if (doc.contains("landmarks") && doc["landmarks"].is_object() && doc["landmarks"].empty()) doc.erase("landmarks");
   if (trial.reference_final_position_m) {
     const Eigen::Vector3d& v = *trial.reference_final_position_m;
     doc["reference"]["final_position_m"] = {v.x(), v.y(), v.z()};

@@ -250,7 +250,7 @@ void addDeviceFusion(const Trial& trial, const Trajectory& reference, ProcessRes
 
 }  // namespace
 
-Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const FilterSettings& settings) {
+Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const std::function<bool()>& cancelled) {
   const ReferenceRun& run = *file.reference_run;
   const std::string where = run.trial.string();
   if (!file.path) return Diagnostic{file.location.string(), 0, "a reference run needs the trial's path"};
@@ -261,8 +261,14 @@ Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const
   reference_file->path = file.path;  // the same rig
   reference_file->landmark_distances_m.clear();
   reference_file->reference_run.reset();
-  // The run's own estimate, without landmarks (its rests, the path's wall or tolerance).
-  const auto r = processTrial(*reference, *reference_file, settings);
+  // The run's own estimate, without landmarks (its rests, the path's wall or tolerance), with its
+  // own settings: the magnets' places are the rig's, not a setting of the trial.
+  auto settings = settingsForTrial(*reference_file);
+  if (!settings) return settings.error();
+  ProcessOptions options;
+  options.cancelled = cancelled;
+  const auto r = processTrial(*reference, *reference_file, *settings, options);
+  if (!r && r.error().message == kCancelled) return r.error();
   if (!r) return Diagnostic{where, 0, "the reference run cannot be processed: " + r.error().message};
   // t₀: when a motion at the run's speed from its start would have begun, from its distance one
   // alignment time into the motion (the ramp up to speed over by then).
@@ -273,7 +279,7 @@ Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const
     const auto at = std::lower_bound(e.time_s.begin(), e.time_s.end(), t);
     return static_cast<std::size_t>(std::min(at - e.time_s.begin(), static_cast<std::ptrdiff_t>(e.size()) - 1));
   };
-  const std::size_t k = sampleAt(t_start + settings.yaw_alignment_s);
+  const std::size_t k = sampleAt(t_start + settings->yaw_alignment_s);
   const double t0 = e.time_s[k] - d.dot(e.states[k].p_global_m) / run.speed_mps;
   // Only passes at the run's constant speed, not those of its ramps or its stop: within a
   // tenth of the speed the run's estimate keeps over its passes (its median), which its own
@@ -426,9 +432,13 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     return result;
   }
   if (file.reference_run && file.landmark_distances_m.empty()) {
-    auto from_run = referenceRunLandmarks(file, settings);
-    if (!from_run) return from_run.error();
-    plan.landmarks = *from_run;
+    if (options.reference_landmarks) {
+      plan.landmarks = *options.reference_landmarks;
+    } else {
+      auto from_run = referenceRunLandmarks(file, options.cancelled);
+      if (!from_run) return from_run.error();
+      plan.landmarks = *from_run;
+    }
     std::ostringstream run_note;
     run_note << plan.landmarks.size() << " landmarks from the reference run " << file.reference_run->trial.string()
              << " at " << file.reference_run->speed_mps << " m/s";

@@ -7,6 +7,7 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -71,6 +72,9 @@ struct ProcessOptions {
   /// Asked between the stages and now and then inside the filter (the workbench recomputes in
   /// the background and drops stale runs): true makes processTrial fail with kCancelled.
   std::function<bool()> cancelled;
+  /// The landmarks of the trial file's reference run when they were found before (the workbench
+  /// keeps them across its runs): the reference run is then not processed again.
+  std::shared_ptr<const std::vector<double>> reference_landmarks;
 };
 
 /// The message of a processTrial that was cancelled.
@@ -81,9 +85,11 @@ inline constexpr std::string_view kCancelled = "cancelled";
 
 /// The landmarks a trial's reference run gives (TrialFile::reference_run): its magnet passes
 /// while it moves at its speed (within a tenth), placed at start + speed · (t − t₀), with t₀
-/// from its own estimate (without landmarks) one alignment time into its motion.
+/// from its own estimate (without landmarks) one alignment time into its motion. The run is
+/// processed with its own trial file's settings, so its landmarks do not move with the trial's.
+/// Fails with kCancelled when `cancelled` says so.
 [[nodiscard]] Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file,
-                                                                  const FilterSettings& settings);
+                                                                  const std::function<bool()>& cancelled = {});
 
 /// Fails (with the reason) when the trial has no prior static phase to initialise from, or no
 /// motion after it. With baseline_only the magnet passes are found but given no landmark.

@@ -164,6 +164,10 @@ class TrialDocument : public QObject {
   bool calibration_changed_ = false;  ///< since the trial file was opened or saved
   bool loading_ = false;              ///< a recording being loaded: its undo stack cleared, not undone
   unsigned open_serial_ = 0;
+  unsigned load_serial_ = 0;  ///< recordings loaded: a run's outcome names the one it belongs to
+  /// The trial file's reference-run landmarks, once a run found them (a reference run is a whole
+  /// trial to process: not again at every slider move).
+  std::shared_ptr<const std::vector<double>> reference_landmarks_;
   unsigned requested_ = 0, started_ = 0;  ///< generations of the inputs
   std::shared_ptr<const nav::ProcessResult> result_, stale_result_;
   std::shared_ptr<const std::vector<Plot>> plots_;
