@@ -206,6 +206,71 @@ class TrialObserver {
   double next_wall_s_ = -INFINITY;
 };
 
+/// The filter's start's σ: those of a calibrated device, or of one as it comes.
+InitialUncertainty initialUncertainty(const FilterSettings& s, bool accel_calibrated, bool gyro_calibrated) {
+  InitialUncertainty sigma;
+  sigma.position_m = s.initial_position_sigma_m;
+  sigma.velocity_mps = s.zero_velocity_sigma_mps;
+  sigma.accel_bias_mps2 = accel_calibrated ? s.initial_accel_bias_sigma_mps2 : s.uncalibrated_accel_bias_sigma_mps2;
+  sigma.gyro_bias_radps = s.initial_gyro_bias_sigma_radps;
+  sigma.accel_matrix = accel_calibrated ? s.initial_accel_matrix_sigma : s.uncalibrated_accel_matrix_sigma;
+  sigma.gyro_matrix = gyro_calibrated ? s.initial_gyro_matrix_sigma : s.uncalibrated_gyro_matrix_sigma;
+  sigma.yaw_rad = s.initial_yaw_sigma_rad;
+  return sigma;
+}
+
+/// What a user reads of a trial processed without a calibration of its inertial sensors.
+std::string uncalibratedNote(bool accel_calibrated, bool gyro_calibrated, double gravity_mps2,
+                             const InitialUncertainty& sigma) {
+  std::ostringstream note;
+  note << "no calibration applied to the "
+       << (!accel_calibrated && !gyro_calibrated ? "accelerometer and gyroscope"
+           : !accel_calibrated                   ? "accelerometer"
+                                                 : "gyroscope")
+       << " (the static phases read " << gravity_mps2
+       << " m/s² of gravity): the filter allows an accelerometer bias of " << sigma.accel_bias_mps2
+       << " m/s² and scale and misalignment errors of " << 100 * sigma.accel_matrix << " % (accelerometer) and "
+       << 100 * sigma.gyro_matrix
+       << " % (gyroscope) (σ), so its σ are wide; calibrate the sensors (imutrace-cli calibrate) to narrow them";
+  return note.str();
+}
+
+/// The estimates a result reports besides the trajectory, from the filter's last run: the final
+/// position, the sensors' biases and scale errors at the final sample, the exit, and each fix's
+/// residual.
+void addEstimates(const std::vector<InertialSample>& samples, const std::optional<PathSpec>& path,
+                  const FilterResult& filtered, ProcessResult& result) {
+  const FilterState& final_state = filtered.states[result.final_sample];
+  const ErrorCovariance& final_cov = filtered.full_covariance[0];
+  result.final_position_m = estimate3(final_state.nav.p_global_m, final_cov.block<3, 3>(kPos, kPos));
+  result.accel_bias_mps2 = estimate3(final_state.accel_bias_mps2, final_cov.block<3, 3>(kAccelBias, kAccelBias));
+  result.gyro_bias_radps = estimate3(final_state.gyro_bias_radps, final_cov.block<3, 3>(kGyroBias, kGyroBias));
+  // The scale errors: the matrices' diagonals (elements 0, 4 and 8 of each, column by column).
+  const auto diagonalOf = [&](const Eigen::Matrix3d& m, int block) {
+    Eigen::Matrix3d covariance;
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) covariance(i, j) = final_cov(block + 4 * i, block + 4 * j);
+    }
+    return estimate3(m.diagonal(), covariance);
+  };
+  result.gyro_scale = diagonalOf(final_state.gyro_matrix_error, kGyroMatrix);
+  result.accel_scale = diagonalOf(final_state.accel_matrix_error, kAccelMatrix);
+  if (result.exit_sample) {
+    const FilterState& at_exit = filtered.states[*result.exit_sample];
+    const double dt = *result.exit_time_s - samples[*result.exit_sample].time_s;
+    result.exit_position_m = estimate3(at_exit.nav.p_global_m + dt * at_exit.nav.v_global_mps,
+                                       filtered.full_covariance[1].block<3, 3>(kPos, kPos));
+  }
+  if (!path) return;
+  for (LandmarkFix& fix : result.landmarks) {
+    if (!fix.distance_m) continue;
+    const std::size_t k = nearestSample(samples, fix.peak.time_s);
+    const auto at_peak =
+        magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s, 0.0, 0.0, 0.0);
+    if (at_peak) fix.residual_m = at_peak->predicted[0] - *fix.distance_m;
+  }
+}
+
 /// A trajectory with a value that is not a finite number is no answer: said, with where.
 std::optional<Diagnostic> nonFinite(const Trial& trial, const char* what, const Trajectory& t) {
   const auto at = t.firstNonFinite();
@@ -497,12 +562,10 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // The filter, from the prior static phase, with the uncertainty of a calibrated device or of
   // one as it comes.
   const bool accel_calibrated = calibrated(trial.specificForce()), gyro_calibrated = calibrated(trial.angularRate());
-  InitialUncertainty sigma0;
-  sigma0.position_m = settings.initial_position_sigma_m;
-  sigma0.velocity_mps = settings.zero_velocity_sigma_mps;
-  sigma0.accel_bias_mps2 =
-      accel_calibrated ? settings.initial_accel_bias_sigma_mps2 : settings.uncalibrated_accel_bias_sigma_mps2;
-  sigma0.gyro_bias_radps = settings.initial_gyro_bias_sigma_radps;
+  InitialUncertainty sigma0 = initialUncertainty(settings, accel_calibrated, gyro_calibrated);
+  if (!accel_calibrated || !gyro_calibrated) {
+    result.notes.push_back(uncalibratedNote(accel_calibrated, gyro_calibrated, result.gravity_mps2, sigma0));
+  }
   // The gyroscope's bias starts as the prior rest's mean rate. A rest that moved tells it only to
   // its rate's spread: a calibrated gyroscope keeps its calibration's bias, an uncalibrated one
   // the mean rate with that spread as σ.
@@ -515,24 +578,6 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     } else {
       sigma0.gyro_bias_radps = std::hypot(sigma0.gyro_bias_radps, prior_stillness.rate_spread_radps);
     }
-  }
-  sigma0.accel_matrix =
-      accel_calibrated ? settings.initial_accel_matrix_sigma : settings.uncalibrated_accel_matrix_sigma;
-  sigma0.gyro_matrix = gyro_calibrated ? settings.initial_gyro_matrix_sigma : settings.uncalibrated_gyro_matrix_sigma;
-  sigma0.yaw_rad = settings.initial_yaw_sigma_rad;
-  if (!accel_calibrated || !gyro_calibrated) {
-    std::ostringstream uncalibrated;
-    uncalibrated
-        << "no calibration applied to the "
-        << (!accel_calibrated && !gyro_calibrated ? "accelerometer and gyroscope"
-            : !accel_calibrated                   ? "accelerometer"
-                                                  : "gyroscope")
-        << " (the static phases read " << result.gravity_mps2
-        << " m/s² of gravity): the filter allows an accelerometer bias of " << sigma0.accel_bias_mps2
-        << " m/s² and scale and misalignment errors of " << 100 * sigma0.accel_matrix << " % (accelerometer) and "
-        << 100 * sigma0.gyro_matrix
-        << " % (gyroscope) (σ), so its σ are wide; calibrate the sensors (imutrace-cli calibrate) to narrow them";
-    result.notes.push_back(uncalibrated.str());
   }
   FilterProblem problem;
   problem.samples = &samples;
@@ -628,37 +673,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   result.estimate = trajectoryOf(samples, filtered);
   if (auto failure = nonFinite(trial, "estimate", *result.estimate)) return *failure;
   addDeviceFusion(trial, *result.estimate, result);
-
-  const FilterState& final_state = filtered.states[result.final_sample];
-  const ErrorCovariance& final_cov = filtered.full_covariance[0];
-  result.final_position_m = estimate3(final_state.nav.p_global_m, final_cov.block<3, 3>(kPos, kPos));
-  result.accel_bias_mps2 = estimate3(final_state.accel_bias_mps2, final_cov.block<3, 3>(kAccelBias, kAccelBias));
-  result.gyro_bias_radps = estimate3(final_state.gyro_bias_radps, final_cov.block<3, 3>(kGyroBias, kGyroBias));
-  // The scale errors: the matrices' diagonals (elements 0, 4 and 8 of each, column by column).
-  const auto diagonalOf = [&](const Eigen::Matrix3d& m, int block) {
-    Eigen::Matrix3d covariance;
-    for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) covariance(i, j) = final_cov(block + 4 * i, block + 4 * j);
-    }
-    return estimate3(m.diagonal(), covariance);
-  };
-  result.gyro_scale = diagonalOf(final_state.gyro_matrix_error, kGyroMatrix);
-  result.accel_scale = diagonalOf(final_state.accel_matrix_error, kAccelMatrix);
-  if (result.exit_sample) {
-    const FilterState& at_exit = filtered.states[*result.exit_sample];
-    const double dt = *result.exit_time_s - samples[*result.exit_sample].time_s;
-    result.exit_position_m = estimate3(at_exit.nav.p_global_m + dt * at_exit.nav.v_global_mps,
-                                       filtered.full_covariance[1].block<3, 3>(kPos, kPos));
-  }
-  if (path) {
-    for (LandmarkFix& fix : result.landmarks) {
-      if (!fix.distance_m) continue;
-      const std::size_t k = nearestSample(samples, fix.peak.time_s);
-      const auto at_peak =
-          magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s, 0.0, 0.0, 0.0);
-      if (at_peak) fix.residual_m = at_peak->predicted[0] - *fix.distance_m;
-    }
-  }
+  addEstimates(samples, path, filtered, result);
   return result;
 }
 
