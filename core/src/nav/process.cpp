@@ -206,6 +206,55 @@ class TrialObserver {
   double next_wall_s_ = -INFINITY;
 };
 
+/// Gravity's magnitude as the rests read it: the mean specific force over their samples.
+double gravityAtRest(const std::vector<InertialSample>& samples, const std::vector<StillRange>& still) {
+  double sum = 0;
+  std::size_t count = 0;
+  for (const StillRange& r : still) {
+    for (std::size_t k = r.samples.first; k <= r.samples.last; ++k, ++count)
+      sum += samples[k].specific_force_imu_mps2.norm();
+  }
+  return sum / static_cast<double>(count);
+}
+
+/// The base algorithm (result.baseline) from the prior rest's mean force and rate, turned so
+/// that the motion's first `yaw_alignment_s` runs along the path when there is one
+/// (result.heading_correction_rad, and a note). Returns the samples that span that first part.
+std::optional<std::pair<std::size_t, std::size_t>> baselineAndHeading(const std::vector<InertialSample>& samples,
+                                                                      const Phase& dynamic, double motion_end_s,
+                                                                      const std::optional<PathSpec>& path,
+                                                                      const Eigen::Vector3d& mean_force,
+                                                                      const Eigen::Vector3d& mean_rate,
+                                                                      ProcessResult& result) {
+  const FilterSettings& settings = result.settings;
+  // Integrated from two detection windows before the detected start: a smooth start looks still
+  // for a while, and the speed gained then would be missed.
+  result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic.start_s - 2 * PhaseOptions{}.window_s),
+                                      levelAttitude(mean_force, 0.0), mean_rate, result.gravity_mps2);
+  std::optional<std::pair<std::size_t, std::size_t>> heading_from;
+  if (path) {
+    heading_from =
+        std::pair{result.motion_start_sample,
+                  nearestSample(samples, std::min(dynamic.start_s + settings.yaw_alignment_s, motion_end_s))};
+    const auto [from, to] = *heading_from;
+    if (to > from) {
+      result.heading_correction_rad = headingCorrection(
+          result.baseline.states[to].p_global_m - result.baseline.states[from].p_global_m, path->direction_global);
+    }
+  }
+  std::ostringstream note;
+  if (result.heading_correction_rad) {
+    turnHeading(result.baseline, *result.heading_correction_rad);
+    note << "heading turned by " << *result.heading_correction_rad * 180 / kPi << "° so that the motion's first "
+         << settings.yaw_alignment_s << " s runs along the path";
+  } else {
+    note << "heading: the IMU's own at the start ("
+         << (path ? "the first motion gives no horizontal direction" : "no path in the trial file") << ")";
+  }
+  result.notes.push_back(note.str());
+  return heading_from;
+}
+
 /// The filter's start's σ: those of a calibrated device, or of one as it comes.
 InitialUncertainty initialUncertainty(const FilterSettings& s, bool accel_calibrated, bool gyro_calibrated) {
   InitialUncertainty sigma;
@@ -425,18 +474,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     }
   }
   const RestStillness prior_stillness = stillRange(prior_range).stillness;
-  if (settings.gravity_mps2 > 0) {
-    result.gravity_mps2 = settings.gravity_mps2;
-  } else {
-    double sum = 0;
-    std::size_t count = 0;
-    for (const StillRange& r : plan.still) {
-      for (std::size_t k = r.samples.first; k <= r.samples.last; ++k, ++count) {
-        sum += samples[k].specific_force_imu_mps2.norm();
-      }
-    }
-    result.gravity_mps2 = sum / static_cast<double>(count);
-  }
+  result.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : gravityAtRest(samples, plan.still);
   if (trial.usesCorrectedStreams()) {
     result.notes.push_back(
         "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
@@ -453,34 +491,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   }
 
   // The base algorithm, and the heading of both solutions from its first part of the motion.
-  const Quaternion level = levelAttitude(mean_force, 0.0);
-  // Integrated from two detection windows before the detected start: a smooth start looks still
-  // for a while, and the speed gained then would be missed.
-  result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic->start_s - 2 * PhaseOptions{}.window_s),
-                                      level, mean_rate, result.gravity_mps2);
-  // The heading is set by the motion's first yaw_alignment_s: from the motion's start to here.
-  std::optional<std::pair<std::size_t, std::size_t>> heading_from;
-  if (path) {
-    heading_from =
-        std::pair{result.motion_start_sample,
-                  nearestSample(samples, std::min(dynamic->start_s + settings.yaw_alignment_s, motion_end_s))};
-    const auto [from, to] = *heading_from;
-    if (to > from) {
-      result.heading_correction_rad = headingCorrection(
-          result.baseline.states[to].p_global_m - result.baseline.states[from].p_global_m, path->direction_global);
-    }
-  }
+  const auto heading_from = baselineAndHeading(samples, *dynamic, motion_end_s, path, mean_force, mean_rate, result);
   if (auto failure = nonFinite(trial, "base algorithm", result.baseline)) return *failure;
-  std::ostringstream note;
-  if (result.heading_correction_rad) {
-    turnHeading(result.baseline, *result.heading_correction_rad);
-    note << "heading turned by " << *result.heading_correction_rad * 180 / kPi << "° so that the motion's first "
-         << settings.yaw_alignment_s << " s runs along the path";
-  } else {
-    note << "heading: the IMU's own at the start ("
-         << (path ? "the first motion gives no horizontal direction" : "no path in the trial file") << ")";
-  }
-  result.notes.push_back(note.str());
 
   // The magnet passes (on a path), and what the trial says they are.
   const SensorStream* mag = path ? trial.magneticField() : nullptr;
