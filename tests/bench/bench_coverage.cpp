@@ -140,7 +140,9 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
       const auto nearest =
           std::min_element(s.magnet_distances_m.begin(), s.magnet_distances_m.end(),
                            [&](double a, double b) { return std::abs(a - along) < std::abs(b - along); });
-      if (std::abs(*nearest - along) > 0.02) ++out.passes_false;
+      // False: the truth was nowhere near a magnet then. A quarter of the spacing, as for a wrong
+      // fix: at 3 m/s a true pass's peak lies 2–3 cm (7–9 ms) from its magnet.
+      if (std::abs(*nearest - along) > 0.25 * spacing) ++out.passes_false;
       if (!fix.used) {
         ++out.rejected[fix.reason.substr(0, fix.reason.find_first_of(":(0123456789"))];
         continue;
