@@ -108,6 +108,8 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
       validator->setNotation(QDoubleValidator::ScientificNotation);
       row.value->setValidator(validator);
       row.value->setMaximumWidth(90);
+      // Never narrower than a value it shows (squeezed, it showed "005" for 0.005).
+      row.value->setMinimumWidth(row.value->fontMetrics().horizontalAdvance("0.0001396") + 12);
       line->addWidget(row.slider, 1);
       line->addWidget(row.value);
       line->addWidget(new QLabel(QString::fromStdString(std::string(info.unit)), inner));
@@ -166,6 +168,7 @@ void FilterPanel::refresh() {
     } else {
       row.slider->setValue(positionOf(info, v));
       row.value->setText(QString::number(v, 'g', 4));
+      row.value->setCursorPosition(0);  // its start in view
     }
   }
   refreshing_ = false;
