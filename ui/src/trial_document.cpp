@@ -325,7 +325,7 @@ void TrialDocument::startRun() {
     options.baseline_only = edits.baseline_only;
     options.cancelled = [cancel] { return cancel->load(std::memory_order_relaxed); };
     options.reference_landmarks = reference;
-    if (!reference && file.reference_run && file.landmark_distances_m.empty() && !edits.baseline_only) {
+    if (!reference && nav::landmarksFromReferenceRun(file) && !edits.baseline_only) {
       // Found once per trial file and kept: the magnets' places do not change with a slider. (When
       // they cannot be found, processTrial tries again and says why.)
       if (auto found = nav::referenceRunLandmarks(file, options.cancelled)) {

@@ -452,20 +452,15 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   if (dynamic == nullptr) return Diagnostic{trial.name, 0, "no motion found after the prior static phase"};
 
   // Gravity and the initial attitude from the static phases.
-  const SampleRange prior_range{0, nearestSample(samples, prior->end_s - PhaseOptions{}.window_s)};
-  Eigen::Vector3d mean_force = Eigen::Vector3d::Zero(), mean_rate = Eigen::Vector3d::Zero();
-  for (std::size_t k = prior_range.first; k <= prior_range.last; ++k) {
-    mean_force += samples[k].specific_force_imu_mps2;
-    mean_rate += samples[k].rate_imu_radps;
-  }
-  const double prior_count = static_cast<double>(prior_range.last - prior_range.first + 1);
-  mean_force /= prior_count;
-  mean_rate /= prior_count;
-  MeasurementPlan plan;
   const auto stillRange = [&](const SampleRange& r) {
     return StillRange{r, restStillness(samples, r.first, r.last, settings.accel_noise_density_mps2_per_rthz,
                                        settings.gyro_noise_density_radps_per_rthz)};
   };
+  const SampleRange prior_range{0, nearestSample(samples, prior->end_s - PhaseOptions{}.window_s)};
+  const RestStillness prior_stillness = stillRange(prior_range).stillness;
+  const Eigen::Vector3d& mean_force = prior_stillness.mean_force_imu_mps2;
+  const Eigen::Vector3d& mean_rate = prior_stillness.mean_rate_imu_radps;
+  MeasurementPlan plan;
   for (const Phase& p : result.phases) {
     if (p.kind != PhaseKind::PriorStatic && p.kind != PhaseKind::PosteriorStatic) continue;
     if (auto r = stillSamples(samples, p)) {
@@ -473,7 +468,6 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       if (plan.still.back().stillness.moved()) result.notes.push_back(movedRestNote(p, plan.still.back().stillness));
     }
   }
-  const RestStillness prior_stillness = stillRange(prior_range).stillness;
   result.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : gravityAtRest(samples, plan.still);
   if (trial.usesCorrectedStreams()) {
     result.notes.push_back(
@@ -508,7 +502,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     addDeviceFusion(trial, result.baseline, result);
     return result;
   }
-  if (file.reference_run && file.landmark_distances_m.empty()) {
+  if (landmarksFromReferenceRun(file)) {
     if (options.reference_landmarks) {
       plan.landmarks = *options.reference_landmarks;
     } else {

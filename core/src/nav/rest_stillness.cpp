@@ -10,11 +10,14 @@ RestStillness restStillness(const std::vector<InertialSample>& samples, std::siz
   RestStillness out;
   if (last <= first || last >= samples.size()) return out;
   const double n = static_cast<double>(last - first + 1);
-  Eigen::Vector3d force_mean = Eigen::Vector3d::Zero(), rate_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d& force_mean = out.mean_force_imu_mps2;
+  Eigen::Vector3d& rate_mean = out.mean_rate_imu_radps;
   for (std::size_t k = first; k <= last; ++k) {
-    force_mean += samples[k].specific_force_imu_mps2 / n;
-    rate_mean += samples[k].rate_imu_radps / n;
+    force_mean += samples[k].specific_force_imu_mps2;
+    rate_mean += samples[k].rate_imu_radps;
   }
+  force_mean /= n;
+  rate_mean /= n;
   Eigen::Vector3d force_variance = Eigen::Vector3d::Zero(), rate_variance = Eigen::Vector3d::Zero();
   for (std::size_t k = first; k <= last; ++k) {
     force_variance += (samples[k].specific_force_imu_mps2 - force_mean).cwiseAbs2() / n;

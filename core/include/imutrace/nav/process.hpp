@@ -83,6 +83,11 @@ inline constexpr std::string_view kCancelled = "cancelled";
 /// Defaults, then the trial's noise file, then its "filter" object.
 [[nodiscard]] Expected<FilterSettings> settingsForTrial(const TrialFile& file);
 
+/// Whether the trial's landmarks come from its reference run (it names one and lists none).
+[[nodiscard]] inline bool landmarksFromReferenceRun(const TrialFile& file) {
+  return file.reference_run && file.landmark_distances_m.empty();
+}
+
 /// The landmarks a trial's reference run gives (TrialFile::reference_run): its magnet passes
 /// while it moves at its speed (within a tenth), placed at start + speed · (t − t₀), with t₀
 /// from its own estimate (without landmarks) one alignment time into its motion. The run is

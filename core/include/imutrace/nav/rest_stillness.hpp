@@ -15,6 +15,8 @@
 namespace imutrace::nav {
 
 struct RestStillness {
+  Eigen::Vector3d mean_force_imu_mps2 = Eigen::Vector3d::Zero();  ///< the rest's mean reading
+  Eigen::Vector3d mean_rate_imu_radps = Eigen::Vector3d::Zero();
   double rate_spread_radps = 0;  ///< the gyroscope's largest standard deviation over the rest, of its three axes
   double force_spread_mps2 = 0;  ///< the accelerometer's
   double rate_noise_radps = 0;   ///< per sample, from the noise density and the sample rate
@@ -32,7 +34,8 @@ struct RestStillness {
   [[nodiscard]] double velocitySigma(double interval_s) const { return moved() ? force_spread_mps2 * interval_s : 0.0; }
 };
 
-/// The stillness of samples [first, last], with the sensors' noise densities (per √Hz).
+/// The mean reading and the stillness of samples [first, last], with the sensors' noise
+/// densities (per √Hz).
 [[nodiscard]] RestStillness restStillness(const std::vector<InertialSample>& samples, std::size_t first,
                                           std::size_t last, double accel_noise_density, double gyro_noise_density);
 
