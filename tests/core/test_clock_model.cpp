@@ -157,6 +157,44 @@ class TestClockModel : public QObject {
     compareDrops(f, s);
   }
 
+  void aBufferReadByAHostGivesTheSampleRateNotTheReadRate_data() {
+    QTest::addColumn<double>("nominal_rate_hz");
+    QTest::newRow("rate unknown") << 0.0;
+    QTest::newRow("rate 100 Hz given") << 100.0;
+  }
+  void aBufferReadByAHostGivesTheSampleRateNotTheReadRate() {
+    // sunsided's MPU6050 logs: steps of 2.2 ms (one sample read after another) between reads
+    // 50-60 ms apart, 99 Hz in all. Read as losses at the median step, 78 % of the samples were
+    // missing and the period 2.2 ms.
+    QFETCH(double, nominal_rate_hz);
+    double worst_ppm = 0, worst_time_ms = 0;
+    for (unsigned seed = 1; seed <= 20; ++seed) {
+      StampingSpec spec;
+      spec.drift_ppm = 8000;
+      spec.samples = 2400;
+      spec.round_to_ms = false;
+      spec.host_read_interval_s = 0.055;
+      spec.seed = seed;
+      const auto s = stampEpochs(spec);
+      const ClockFit f = fit(s, nominal_rate_hz);
+      QCOMPARE(f.dropped, std::size_t{0});
+      QCOMPARE(f.noise, TimestampNoise::Latency);
+      worst_ppm = std::max(worst_ppm, std::abs(periodErrorPpm(f, s)));
+      // Every sample's time from the fitted clock, up to the shortest latency, which all share.
+      const std::vector<std::int64_t> index = f.sampleIndices(s.epochs_s.size());
+      std::vector<double> late(index.size());
+      for (std::size_t k = 0; k < index.size(); ++k) {
+        const double truth = spec.start_epoch_s + static_cast<double>(s.clock_index[k]) * s.period_s;
+        late[k] = f.epochOf(static_cast<double>(index[k])) - truth;
+      }
+      const auto [earliest, latest] = std::minmax_element(late.begin(), late.end());
+      worst_time_ms = std::max(worst_time_ms, (*latest - *earliest) * 1e3);
+    }
+    qInfo("worst period error %.0f ppm; sample times' spread about the truth %.1f ms", worst_ppm, worst_time_ms);
+    QVERIFY(worst_ppm < 300);
+    QVERIFY(worst_time_ms < 5);
+  }
+
   void sharedClockKeepsTheRatioOfNominalRates() {
     // BMI160: accelerometer at 12.5 Hz and gyroscope at 25 Hz on one oscillator.
     StampingSpec a, g;

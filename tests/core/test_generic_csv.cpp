@@ -74,6 +74,24 @@ class TestGenericCsv : public QObject {
     QCOMPARE(mag->front().provenance.raw_unit, std::string("Gauss"));
   }
 
+  void aLoggerReadingAFifoGivesTheSensorsRateNotItsReads() {
+    // sunsided's logger stamped each sample as it read it from the MPU6050's buffer: steps of
+    // 2.2 ms between reads ~55 ms apart. Taken as lost samples at the median step, the rate was
+    // 450 Hz with 8396 of 10789 samples missing; the sensor's own rate is its mean, 98.7 to 99.4
+    // Hz in these recordings (SOURCE.md: "measured at 100Hz", ~99 Hz): one oscillator, within
+    // the ±1 % of an MPU6050's.
+    IMUTRACE_REQUIRE_SHARED("mpu6050-hmc5883l-rotations-sunsided", root);
+    for (const char* folder : {"rotate-ccw-around-z-pointing-up", "full-sphere", "unmoved-with-x-pointing-forward"}) {
+      auto acc = readGenericCsv((root / folder / "mpu6050_accelerometer.csv").string());
+      QVERIFY(acc.ok());
+      const ClockFit clock = fitClock(acc->front().raw_epoch_s, ClockOptions{});
+      qInfo("%s: %.3f Hz, %zu dropped", folder, clock.rate_hz(), clock.dropped);
+      QVERIFY(clock.read_in_bursts);
+      QCOMPARE(clock.dropped, std::size_t{0});
+      QVERIFY(clock.rate_hz() > 98.5 && clock.rate_hz() < 99.5);
+    }
+  }
+
   void xioRecordingHasNineChannelsAndTimesInSeconds() {
     IMUTRACE_REQUIRE_SHARED("xio-fusion-sensor-data/sensor_data.csv", file);
     auto trial = importSingleCsv(file.string());

@@ -35,22 +35,36 @@ StampedEpochs stampEpochs(const StampingSpec& spec) {
       packet += length + 1;  // a run is followed by a kept packet
     }
   }
+  const auto keep = [&](std::size_t i, double arrival) {
+    if (dropped.count(i) != 0) return;
+    double e = spec.start_epoch_s + arrival;
+    if (spec.round_to_ms) e = std::round(e * 1e3) * 1e-3;
+    if (!out.clock_index.empty() && out.clock_index.back() + 1 != static_cast<std::int64_t>(i)) {
+      out.drops.push_back({out.epochs_s.size(), static_cast<std::int64_t>(i) - out.clock_index.back() - 1});
+    }
+    out.epochs_s.push_back(e);
+    out.clock_index.push_back(static_cast<std::int64_t>(i));
+  };
+  if (spec.host_read_interval_s > 0) {
+    std::uniform_real_distribution<double> interval(0.5 * spec.host_read_interval_s, 1.5 * spec.host_read_interval_s);
+    std::bernoulli_distribution stalls(0.02);
+    std::uniform_real_distribution<double> stall(0.0, 5 * spec.host_read_interval_s);
+    double read = interval(rng) - 0.5 * spec.host_read_interval_s;  // the first read, at a random phase
+    for (std::size_t i = 0; i < spec.samples;) {
+      double at = read;  // the samples taken by now are read one after another
+      for (; i < spec.samples && static_cast<double>(i) * out.period_s <= read; ++i, at += spec.host_read_sample_s)
+        keep(i, at);
+      read = std::max(read + interval(rng) + (stalls(rng) ? stall(rng) : 0.0), at);
+    }
+    return out;
+  }
   for (std::size_t packet = 0; packet * burst < spec.samples; ++packet) {
     const std::size_t first = packet * burst;
     const std::size_t last = std::min(first + burst, spec.samples) - 1;
     // One stamp a packet: on the arrival of its last sample, with the stamp's own noise.
     const double arrival = static_cast<double>(last) * out.period_s + (spec.latency_max_s > 0 ? latency(rng) : 0.0) +
                            (spec.jitter_s > 0 ? jitter(rng) : 0.0);
-    for (std::size_t i = first; i <= last; ++i) {
-      if (dropped.count(i) != 0) continue;
-      double e = spec.start_epoch_s + arrival;
-      if (spec.round_to_ms) e = std::round(e * 1e3) * 1e-3;
-      if (!out.clock_index.empty() && out.clock_index.back() + 1 != static_cast<std::int64_t>(i)) {
-        out.drops.push_back({out.epochs_s.size(), static_cast<std::int64_t>(i) - out.clock_index.back() - 1});
-      }
-      out.epochs_s.push_back(e);
-      out.clock_index.push_back(static_cast<std::int64_t>(i));
-    }
+    for (std::size_t i = first; i <= last; ++i) keep(i, arrival);
   }
   return out;
 }

@@ -42,6 +42,9 @@ const Parameters& environmentDefaults() {
       {"timestamp_noise_ms", 0},  // Gaussian noise on every stamp (symmetric, as software stamps have)
       {"lost_fraction", 0},       // share of the samples lost, in runs of whole packets
       {"lost_run_max_packets", 1},
+      {"host_read_ms", 0},  // > 0: no packets; a host polls the buffer about this often, stamping each sample as it
+                            // reads it (a logger on an MPU6050), host_read_sample_ms after the previous
+      {"host_read_sample_ms", 2.2},
       {"accel_noise_ug_per_rthz", 180},
       {"accel_bias_sigma_mg", 30},
       {"accel_bias_walk_ug_per_rts", 30},
@@ -207,6 +210,8 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
   stamping.jitter_s = perfect ? 0 : p.at("timestamp_noise_ms") * 1e-3;
   stamping.loss_fraction = perfect ? 0 : p.at("lost_fraction");
   stamping.loss_run_max = static_cast<std::size_t>(std::max(1.0, p.at("lost_run_max_packets")));
+  stamping.host_read_interval_s = perfect ? 0 : p.at("host_read_ms") * 1e-3;
+  stamping.host_read_sample_s = p.at("host_read_sample_ms") * 1e-3;
   stamping.seed = static_cast<unsigned>(rng());
   if (!perfect) {
     // This recording's power-up: its own generator, so that the streams' draws stay as they were.

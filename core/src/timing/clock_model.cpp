@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 
 #include "../statistics.hpp"
 
@@ -247,8 +248,9 @@ struct Member {
   Path path;
   ResidualCost cost = ResidualCost::gaussian(1e-3);
   GapCost gaps;
-  bool on_grid = false;   ///< the rounded path held (no Viterbi needed)
-  bool envelope = false;  ///< the clock runs along the epochs' lower envelope (latency)
+  bool on_grid = false;         ///< the rounded path held (no Viterbi needed)
+  bool envelope = false;        ///< the clock runs along the epochs' lower envelope (latency)
+  bool read_in_bursts = false;  ///< epochs of a host's reads of the sensor's buffer (readInBursts)
 
   [[nodiscard]] double clockIndex(std::size_t p) const {
     return static_cast<double>(static_cast<std::int64_t>(stream.lastSample(p)) + path[p]);
@@ -546,6 +548,18 @@ Member latencyFrom(const Member& symmetric, std::size_t count) {
 void fitAlone(Member& m) {
   const Stream& s = m.stream;
   m.path.assign(s.packets(), 0);
+  if (m.read_in_bursts) {
+    // Late, never early, by up to a stall of the host: the clock on the epochs' lower envelope,
+    // nothing lost (a lost sample and a stall look alike here).
+    std::vector<Member> one{m};
+    one.front().envelope = true;
+    const std::size_t all[] = {s.packets()};
+    fitLines(one, all);
+    fitEnvelopes(one, all, kEnvelopeQuantile);
+    relearn(one.front(), s.packets(), Hypothesis::Latency);
+    m = std::move(one.front());
+    return;
+  }
   if (roundedPath(s, m.line.period, m.path) < 0.25) {
     std::vector<Member> one{m};
     const std::size_t all[] = {s.packets()};
@@ -584,8 +598,8 @@ void placeOffset(const Member& m, bool packets, ClockFit& fit) {
   for (const double x : r) deviation.push_back(std::abs(x - q50));
   const double sigma = 1.4826 * detail::median(std::move(deviation));
   constexpr double kRounding_s = 1.2e-3;  // whole-millisecond stamps span 1 ms
-  if (packets) {
-    fit.noise = TimestampNoise::Latency;  // stamped on arrival
+  if (packets || m.read_in_bursts) {
+    fit.noise = TimestampNoise::Latency;  // stamped on arrival, or on reading
   } else if (q99 - q01 <= kRounding_s || sigma < m.line.period / 50) {
     fit.noise = TimestampNoise::Grid;
   } else {
@@ -641,6 +655,7 @@ ClockFit summarise(const Member& m, double nominal_period, bool has_nominal) {
   const Stream& s = m.stream;
   ClockFit fit;
   fit.fitted = true;
+  fit.read_in_bursts = m.read_in_bursts;
   fit.nominal_period_s = nominal_period;
   fit.period_s = m.line.period;
   fit.offset_epoch_s = s.e[0] + m.line.offset;
@@ -682,11 +697,39 @@ ClockFit trivialFit(std::span<const double> e, double nominal_period) {
   return fit;
 }
 
+/// Whether the epochs are a host's times of reading a sensor's buffer, one sample after another
+/// (a logger polling an MPU6050's FIFO): most steps are then the read time of a sample (1–2 ms)
+/// and the sampling shows only in the mean step. Read as losses at the median step, more than
+/// half of the samples would be missing, and the gaps would not be whole periods: their phases
+/// at the median step spread round the circle (mean resultant length under 0.3; at a quarter
+/// period of jitter, where gaps are no longer settled anyway, it is 0.29).
+bool readInBursts(std::span<const double> e, double median_step) {
+  const double mean_step = (e.back() - e.front()) / static_cast<double>(e.size() - 1);
+  if (!(median_step < 0.5 * mean_step)) return false;
+  double sum_cos = 0, sum_sin = 0;
+  std::size_t gaps = 0;
+  for (std::size_t i = 1; i < e.size(); ++i) {
+    const double step = e[i] - e[i - 1];
+    if (step < 1.5 * median_step) continue;
+    const double phase = 2 * std::numbers::pi * step / median_step;
+    sum_cos += std::cos(phase);
+    sum_sin += std::sin(phase);
+    ++gaps;
+  }
+  return gaps > 0 && std::hypot(sum_cos, sum_sin) < 0.3 * static_cast<double>(gaps);
+}
+
+struct FirstPeriod {
+  double period_s = 0;          ///< 0: none to be had
+  bool read_in_bursts = false;  ///< the epochs are reading times (readInBursts): the period is the mean step
+};
+
 /// The first period: the nominal one, unless the data disagree by more than 10 % (a file name
 /// can state a rate the device did not deliver, e.g. 25 Hz for 20; no oscillator is that far
 /// off, while noisy stamps with losses move the data's estimate by several per cent). The
-/// data's is the median over runs of equal epochs of the step to the next run per sample of it.
-double firstPeriod(std::span<const double> e, double nominal_period) {
+/// data's is the median over runs of equal epochs of the step to the next run per sample of it,
+/// or the mean step of epochs read in bursts.
+FirstPeriod firstPeriod(std::span<const double> e, double nominal_period) {
   std::vector<double> steps;
   const std::size_t stride = std::max<std::size_t>(1, e.size() / kOrderSamples);
   std::size_t run_start = 0, previous_start = 0;
@@ -697,10 +740,19 @@ double firstPeriod(std::span<const double> e, double nominal_period) {
     previous_start = run_start;
     run_start = i;
   }
-  const double data = detail::median(std::move(steps));
+  double data = detail::median(std::move(steps));
   const bool usable = std::isfinite(data) && data > 0;
-  if (nominal_period > 0 && (!usable || std::abs(data / nominal_period - 1.0) <= 0.1)) return nominal_period;
-  return usable ? data : 0.0;
+  FirstPeriod first;
+  if (usable && readInBursts(e, data)) {
+    data = (e.back() - e.front()) / static_cast<double>(e.size() - 1);
+    first.read_in_bursts = true;
+  }
+  if (nominal_period > 0 && (!usable || std::abs(data / nominal_period - 1.0) <= 0.1)) {
+    first.period_s = nominal_period;
+  } else {
+    first.period_s = usable ? data : 0.0;
+  }
+  return first;
 }
 
 /// Streams of one group whose samples fall on the same ticks (modulo the finer period, within a
@@ -779,7 +831,9 @@ void fitSharedClock(std::span<const std::span<const double>> epochs_s, std::span
       fits[s] = trivialFit(epochs_s[s], nominal);
       continue;
     }
-    m.line.period = firstPeriod(epochs_s[s], nominal);
+    const FirstPeriod first = firstPeriod(epochs_s[s], nominal);
+    m.line.period = first.period_s;
+    m.read_in_bursts = first.read_in_bursts;
     if (m.line.period <= 0) {
       fits[s] = trivialFit(epochs_s[s], nominal);
       continue;
@@ -811,7 +865,7 @@ void fitSharedClock(std::span<const std::span<const double>> epochs_s, std::span
     };
     fitJointly();
     for (Member& m : shared) {
-      if (m.on_grid) continue;
+      if (m.on_grid || m.read_in_bursts) continue;
       m.path = mostLikelyPath(m.stream, m.stream.packets(), m.line, m.cost, m.gaps, m.stream.packet_size);
     }
     fitJointly();

@@ -43,7 +43,12 @@ StreamHealth streamHealth(const SensorStream& s) {
   if (c.tick_offset_s != 0 || c.on_shared_ticks) h.tick_offset_ms = c.tick_offset_s * 1e3;
   h.on_shared_ticks = c.on_shared_ticks;
 
-  if (c.fitted && c.period_s > 0 && c.jitter_rms_s > 0.25 * c.period_s) {
+  if (c.read_in_bursts) {
+    h.warnings.emplace_back(
+        "its epochs are the times a host read the sensor's buffer, sample after sample, not the times the samples were "
+        "taken: the rate is the mean one, and no sample is taken as lost (a loss there looks like a stall of the "
+        "host)");
+  } else if (c.fitted && c.period_s > 0 && c.jitter_rms_s > 0.25 * c.period_s) {
     h.warnings.push_back(
         format("epoch jitter %.1f ms is over a quarter of the %.1f ms sample period: only the "
                "corrected times are fit for integration",

@@ -2,7 +2,8 @@
 /// \file epoch_stamping.hpp
 /// How MetaBase stamps samples, for the simulator and the tests: the sensor's own clock (period
 /// and drift), millisecond rounding, Bluetooth packets (a run of samples stamped at once, on
-/// arrival, so late and never early), jitter, and lost packets.
+/// arrival, so late and never early), jitter, and lost packets; or a host that polls the
+/// sensor's buffer now and then and stamps each sample as it reads it (a logger on an MPU6050).
 
 #include <cstdint>
 #include <utility>
@@ -26,6 +27,11 @@ struct StampingSpec {
   /// whole packets (uniform), never the first or the last packet.
   double loss_fraction = 0;
   std::size_t loss_run_max = 1;
+  /// > 0: no packets; a host reads the sensor's buffer every this long on average (uniform
+  /// between half and one and a half of it, and one read in fifty stalls for up to five times
+  /// as long), stamping each sample as it reads it, `host_read_sample_s` after the previous.
+  double host_read_interval_s = 0;
+  double host_read_sample_s = 0.0022;
   unsigned seed = 1;
 };
 

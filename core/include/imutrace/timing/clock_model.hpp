@@ -10,7 +10,8 @@
 ///   of one packet with one epoch: the clock runs along the lower envelope of the epochs;
 /// - **symmetric**: software time stamps with noise on both sides: the clock runs through their
 ///   centre.
-/// Lost samples (often whole packets) leave gaps of whole periods.
+/// Lost samples (often whole packets) leave gaps of whole periods. A fourth kind, a host's times
+/// of reading the sensor's buffer (ClockFit::read_in_bursts), is latency without losses.
 ///
 /// The fit gives every sample its index n on the clock, counting the samples dropped before it,
 /// and fits offset and period to (n, epoch). The indices are the most likely ones given the
@@ -61,6 +62,11 @@ struct ClockFit {
   std::vector<ClockDrop> drops;      ///< in stream order; they define every sample's clock index
 
   TimestampNoise noise = TimestampNoise::Grid;
+  /// The epochs are the times a host read the sensor's buffer, sample after sample (a logger
+  /// polling an MPU6050's FIFO: steps of 1–2 ms between reads tens of ms apart): the period is the
+  /// mean step, the clock runs along the lower envelope, and no sample is taken as lost (a loss
+  /// there looks like a stall of the host).
+  bool read_in_bursts = false;
   /// Grid and symmetric: the robust σ of the residuals; latency: the spread of the latency
   /// (its 10th to 90th percentile).
   double noise_scale_s = 0;
