@@ -155,8 +155,12 @@ class TestFilterAtRest : public QObject {
         held_before.force_spread_mps2, held_after.force_spread_mps2, table.force_spread_mps2, table.force_noise_mps2);
     QVERIFY(held_before.moved() && held_after.moved());
     QVERIFY(!table.moved());
-    // Widened to what the readings show: over 3 °/s, where the noise alone would say 0.01 °/s.
-    QVERIFY(held_before.rateSigma() > 0.05 && table.rateSigma() == 0.0);
+    // Widened to what the readings show: over 3 °/s, where the noise alone would say 0.01 °/s;
+    // and as a hand's motion keeps its direction for a second, ten updates 0.1 s apart weigh as
+    // one: each by √10 more.
+    QVERIFY(held_before.rateSigma(1.0) > 0.05 && table.rateSigma(1.0) == 0.0);
+    QCOMPARE(held_before.rateSigma(0.1), held_before.rateSigma(1.0) * std::sqrt(10.0));
+    QCOMPARE(held_before.velocitySigma(0.1), held_before.force_spread_mps2 * 0.1 * std::sqrt(10.0));
   }
 };
 

@@ -138,9 +138,9 @@ class TrialObserver {
     // The mean of n rate samples spaced h apart averages white noise over n·h seconds.
     const double averaged_s = std::max(span, 1e-3) * static_cast<double>(rate_count_) /
                               std::max<double>(1.0, static_cast<double>(rate_count_ - 1));
-    u.apply(
-        zeroRate(u.state(), rate_sum_ / static_cast<double>(rate_count_),
-                 std::hypot(settings_.gyro_noise_density_radps_per_rthz / std::sqrt(averaged_s), rest.rateSigma())));
+    u.apply(zeroRate(
+        u.state(), rate_sum_ / static_cast<double>(rate_count_),
+        std::hypot(settings_.gyro_noise_density_radps_per_rthz / std::sqrt(averaged_s), rest.rateSigma(span))));
     rate_sum_.setZero();
     rate_count_ = 0;
   }
@@ -599,7 +599,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   clipped_noise.accel_noise_density = settings.clipped_accel_noise_density_mps2_per_rthz;
   problem.noise = [&](std::size_t k) { return clipped[k] || clipped[k + 1] ? clipped_noise : noise; };
   problem.smooth = settings.smoother;
-  problem.initial_rest = RestSpan{prior_range.first, prior_range.last, mean_force, mean_rate};
+  // A prior rest that moved turned the IMU: its mean reading is not where the motion was.
+  if (!prior_stillness.moved())
+    problem.initial_rest = RestSpan{prior_range.first, prior_range.last, mean_force, mean_rate};
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
   const std::vector<LandmarkFix> detected = result.landmarks;

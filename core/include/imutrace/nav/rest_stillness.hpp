@@ -7,6 +7,8 @@
 /// readings do not show. A rest whose readings spread beyond what the sensors' noise explains
 /// has moved: its updates are widened to the spread, and the result says so.
 
+#include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -27,11 +29,27 @@ struct RestStillness {
   [[nodiscard]] bool moved() const {
     return rate_spread_radps > kMovedAbove * rate_noise_radps || force_spread_mps2 > kMovedAbove * force_noise_mps2;
   }
-  /// σ a zero-rate update over the rest adds to the noise's: the rate's spread, if it moved.
-  [[nodiscard]] double rateSigma() const { return moved() ? rate_spread_radps : 0.0; }
+  /// A hand's motion while it holds the IMU keeps its direction for about this long: updates
+  /// closer together than this share their error, and together say what one of them says.
+  static constexpr double kMotionCorrelation_s = 1.0;
+
+  /// σ a zero-rate update averaging the rate over `interval_s` adds to the noise's: the rate's
+  /// spread, if the rest moved, widened so that the updates within kMotionCorrelation_s weigh as one.
+  [[nodiscard]] double rateSigma(double interval_s) const {
+    return moved() ? rate_spread_radps * correlatedUpdates(interval_s) : 0.0;
+  }
   /// σ a zero-velocity update adds to the setting's: what the spread of the force gives over
-  /// `interval_s`, if it moved.
-  [[nodiscard]] double velocitySigma(double interval_s) const { return moved() ? force_spread_mps2 * interval_s : 0.0; }
+  /// `interval_s`, if the rest moved, widened alike.
+  [[nodiscard]] double velocitySigma(double interval_s) const {
+    return moved() ? force_spread_mps2 * interval_s * correlatedUpdates(interval_s) : 0.0;
+  }
+
+ private:
+  /// √(updates per correlation time): n updates sharing one error, each widened by √n, carry
+  /// the information of one.
+  [[nodiscard]] static double correlatedUpdates(double interval_s) {
+    return std::sqrt(std::max(1.0, kMotionCorrelation_s / std::max(interval_s, 1e-3)));
+  }
 };
 
 /// The mean reading and the stillness of samples [first, last], with the sensors' noise
