@@ -15,6 +15,7 @@ add_library(imutrace_core STATIC
   src/io/simulation_files.cpp
   src/io/study_outputs.cpp
   src/io/trial_file.cpp
+  src/nav/axis_agreement.cpp
   src/nav/baseline.cpp
   src/nav/device_fusion.cpp
   src/nav/error_state.cpp

@@ -8,6 +8,7 @@
 
 #include "../statistics.hpp"
 #include "imutrace/io/noise_file.hpp"
+#include "imutrace/nav/axis_agreement.hpp"
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/initial_state.hpp"
 #include "imutrace/nav/measurements.hpp"
@@ -269,6 +270,18 @@ InitialUncertainty initialUncertainty(const FilterSettings& s, bool accel_calibr
 }
 
 /// What a user reads of a trial processed without a calibration of its inertial sensors.
+/// What a user reads when the gyroscope's axes are not the accelerometer's (axis_agreement.hpp).
+std::string axesNote(const AxisAgreement& axes) {
+  std::ostringstream note;
+  note.precision(2);
+  note << std::fixed << "the gyroscope's axes are not the accelerometer's: the accelerometer's readings turned as they "
+       << "would if the gyroscope's x, y and z were its " << axes.describe() << " (misfit " << axes.misfit_best_mps2
+       << " m/s² over 0.5 s, against " << axes.misfit_as_read_mps2 << " with the axes as read, over " << axes.spans
+       << " turns); every attitude, and the trajectory, is wrong until the calibration's gyroscope matrix, or the "
+          "file's columns, say so";
+  return note.str();
+}
+
 std::string uncalibratedNote(bool accel_calibrated, bool gyro_calibrated, double gravity_mps2,
                              const InitialUncertainty& sigma) {
   std::ostringstream note;
@@ -474,6 +487,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
         "calibration is applied already)");
   }
+  if (const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2); axes.disagrees())
+    result.notes.push_back(axesNote(axes));
   result.motion_start_sample = nearestSample(samples, dynamic->start_s);
   result.final_sample = posterior ? nearestSample(samples, posterior->end_s) : samples.size() - 1;
   const std::optional<PathSpec>& path = file.path;

@@ -1,0 +1,110 @@
+#include "imutrace/nav/axis_agreement.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace imutrace::nav {
+namespace {
+
+/// The readings are compared over spans this long (a turn of a few tenths of a radian moves a
+/// reading of gravity by metres per second squared, well above a hand's or a rig's jolts), their
+/// ends taken as means over kEnd_s.
+constexpr double kSpan_s = 0.5;
+constexpr double kEnd_s = 0.05;
+constexpr double kLeastTurn_rad = 0.1;
+constexpr double kForceWithin = 0.3;
+constexpr std::size_t kLeastSpans = 10;
+/// Another order must fit better than this share of the axes as read. Measured: real axes that
+/// disagree 0.11-0.63 (sunsided's, and with one of its two flips set right), simulated 0.05;
+/// real axes that agree, where another order came out best, 0.83 and 0.99 (x-io, glasses).
+constexpr double kMostMisfitShare = 0.7;
+
+Eigen::Vector3d meanForce(const std::vector<InertialSample>& s, std::size_t first, std::size_t last) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (std::size_t k = first; k <= last; ++k) sum += s[k].specific_force_imu_mps2;
+  return sum / static_cast<double>(last - first + 1);
+}
+
+/// The 48 signed permutations.
+std::vector<Eigen::Matrix3d> signedOrders() {
+  std::vector<Eigen::Matrix3d> out;
+  std::array<int, 3> order{0, 1, 2};
+  do {
+    for (int signs = 0; signs < 8; ++signs) {
+      Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+      for (int row = 0; row < 3; ++row) m(row, order[row]) = (signs >> row & 1) != 0 ? -1.0 : 1.0;
+      out.push_back(m);
+    }
+  } while (std::next_permutation(order.begin(), order.end()));
+  return out;
+}
+
+}  // namespace
+
+bool AxisAgreement::disagrees() const {
+  return spans >= kLeastSpans && !gyroscope_to_accelerometer.isIdentity() &&
+         misfit_best_mps2 < kMostMisfitShare * misfit_as_read_mps2;
+}
+
+std::string AxisAgreement::describe() const {
+  static const char* const kAxis[] = {"x", "y", "z"};
+  std::string out;
+  for (int column = 0; column < 3; ++column) {
+    for (int row = 0; row < 3; ++row) {
+      const double sign = gyroscope_to_accelerometer(row, column);
+      if (sign == 0) continue;
+      out += std::string(out.empty() ? "" : ", ") + (sign < 0 ? "−" : "") + kAxis[row];
+    }
+  }
+  return out;
+}
+
+AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample>& samples, double gravity_mps2) {
+  const std::vector<Eigen::Matrix3d> orders = signedOrders();
+  std::vector<double> misfit(orders.size(), 0.0);
+  AxisAgreement out;
+  double change = 0;
+  const auto within = [&](const Eigen::Vector3d& f) {
+    return std::abs(f.norm() - gravity_mps2) < kForceWithin * gravity_mps2;
+  };
+  // Spans one after another: [first, last], their ends' means over kEnd_s.
+  for (std::size_t first = 0; first < samples.size();) {
+    std::size_t start_end = first, last = first;
+    while (start_end + 1 < samples.size() && samples[start_end + 1].time_s - samples[first].time_s < kEnd_s)
+      ++start_end;
+    while (last + 1 < samples.size() && samples[last + 1].time_s - samples[first].time_s < kSpan_s) ++last;
+    if (last + 1 >= samples.size()) break;
+    std::size_t end_start = last;
+    while (end_start > start_end + 1 && samples[last].time_s - samples[end_start - 1].time_s < kEnd_s) --end_start;
+    const Eigen::Vector3d f_start = meanForce(samples, first, start_end), f_end = meanForce(samples, end_start, last);
+    // The turn from the start's middle to the end's, under each order of the axes.
+    const std::size_t from = (first + start_end) / 2, to = (end_start + last) / 2;
+    double turn = 0;
+    for (std::size_t k = from; k < to; ++k)
+      turn += samples[k].rate_imu_radps.norm() * (samples[k + 1].time_s - samples[k].time_s);
+    first = last + 1;
+    if (turn < kLeastTurn_rad || !within(f_start) || !within(f_end)) continue;
+    for (std::size_t o = 0; o < orders.size(); ++o) {
+      Quaternion q_start_now = Quaternion::Identity();
+      for (std::size_t k = from; k < to; ++k) {
+        const Eigen::Vector3d rate = orders[o] * (0.5 * (samples[k].rate_imu_radps + samples[k + 1].rate_imu_radps));
+        q_start_now = q_start_now * rotationFromVector(rate * (samples[k + 1].time_s - samples[k].time_s));
+      }
+      misfit[o] += (f_end - q_start_now.conjugate() * f_start).squaredNorm();
+    }
+    change += (f_end - f_start).squaredNorm();
+    ++out.spans;
+  }
+  if (out.spans == 0) return out;
+  const double n = static_cast<double>(out.spans);
+  const std::size_t best = static_cast<std::size_t>(std::min_element(misfit.begin(), misfit.end()) - misfit.begin());
+  out.gyroscope_to_accelerometer = orders[best];
+  out.misfit_best_mps2 = std::sqrt(misfit[best] / n);
+  out.misfit_as_read_mps2 = std::sqrt(misfit[0] / n);  // signedOrders() starts with the identity
+  out.unexplained_mps2 = std::sqrt(change / n);
+  return out;
+}
+
+}  // namespace imutrace::nav
