@@ -18,6 +18,7 @@ add_library(imutrace_core STATIC
   src/nav/axis_agreement.cpp
   src/nav/baseline.cpp
   src/nav/device_fusion.cpp
+  src/nav/device_models.cpp
   src/nav/error_state.cpp
   src/nav/filter.cpp
   src/nav/filter_settings.cpp

@@ -33,6 +33,7 @@ imutrace_add_test(test_measurements SOURCES core/test_measurements.cpp LABELS "c
 imutrace_add_test(test_initial_state SOURCES core/test_initial_state.cpp LABELS "core;numeric")
 imutrace_add_test(test_smoother SOURCES core/test_smoother.cpp LABELS "core;numeric")
 imutrace_add_test(test_axis_agreement SOURCES core/test_axis_agreement.cpp LABELS "core;numeric")
+imutrace_add_test(test_real_rotations SOURCES core/test_real_rotations.cpp LABELS "core;numeric")
 imutrace_add_test(test_filter_at_rest SOURCES core/test_filter_at_rest.cpp LABELS "core;numeric")
 imutrace_add_test(test_filter SOURCES core/test_filter.cpp LABELS "core;numeric")
 imutrace_add_test(test_study SOURCES core/test_study.cpp LABELS "core;numeric")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "imutrace/phases/stillness.hpp"
 
@@ -83,8 +84,15 @@ AllanTerms fitAllanTerms(const AllanCurve& c, double record_s) {
   // Rate random walk: the +½ slope after the minimum, read at τ = 3 s.
   const std::vector<std::size_t> walk = onSlope(c, lowest, c.tau_s.size(), 0.25, 0.75);
   if (walk.empty()) {
-    char text[160];
-    std::snprintf(text, sizeof text, "record of %.0f s too short for rate random walk (no +½ slope)", record_s);
+    // Each τ bounds K: σ(τ) ≥ K·√(τ/3) whatever else the curve holds.
+    t.rate_random_walk_bound = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < c.tau_s.size(); ++i)
+      t.rate_random_walk_bound = std::min(t.rate_random_walk_bound, c.deviation[i] / std::sqrt(c.tau_s[i] / 3));
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "record of %.0f s too short for rate random walk (no +½ slope): the filter takes the most it "
+                  "allows, %.3g",
+                  record_s, t.rate_random_walk_bound);
     t.warnings.emplace_back(text);
   } else {
     double log_k = 0;

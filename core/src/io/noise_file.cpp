@@ -25,9 +25,11 @@ nlohmann::json toJson(const NoiseReport& r) {
       sensor["bias_instability"].push_back(t.bias_instability);
       sensor["bias_instability_tau_s"].push_back(t.bias_instability_tau_s);
       sensor["rate_random_walk_per_s_rthz"].push_back(t.rate_random_walk);
+      sensor["rate_random_walk_bound_per_s_rthz"].push_back(t.rate_random_walk_bound);
       for (const auto& w : t.warnings) sensor["warnings"].push_back(std::string("xyz").substr(a, 1) + ": " + w);
       n_sq += t.white_noise_density * t.white_noise_density / 3;
-      k_sq += t.rate_random_walk * t.rate_random_walk / 3;
+      const double walk = t.rate_random_walk > 0 ? t.rate_random_walk : t.rate_random_walk_bound;
+      k_sq += walk * walk / 3;
     }
     j[s.name] = sensor;
     const bool accel = s.name == "accelerometer";

@@ -9,6 +9,7 @@
 #include "../statistics.hpp"
 #include "imutrace/io/noise_file.hpp"
 #include "imutrace/nav/axis_agreement.hpp"
+#include "imutrace/nav/device_models.hpp"
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/initial_state.hpp"
 #include "imutrace/nav/measurements.hpp"
@@ -428,6 +429,11 @@ Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const
 
 Expected<FilterSettings> settingsForTrial(const TrialFile& file) {
   FilterSettings settings;
+  if (const auto device = file.document.find("device"); device != file.document.end()) {
+    const std::string where = file.location.string() + ": \"device\"";
+    if (!device->is_string()) return Diagnostic{where, 0, "expected the device's name, e.g. \"mpu6050\""};
+    if (auto error = applyDevice(settings, device->get<std::string>(), where)) return *error;
+  }
   if (file.noise) {
     if (auto error = applyNoiseFile(settings, file.noise->string())) return *error;
   }

@@ -32,7 +32,10 @@ struct AllanTerms {
   double white_noise_density = 0;  ///< N, unit/√Hz (σ on the −½ slope, read at τ = 1 s)
   double bias_instability = 0;     ///< B, unit (σ_min / 0.664); 0 when no minimum was reached
   double bias_instability_tau_s = 0;
-  double rate_random_walk = 0;        ///< K, unit/s/√Hz (σ on the +½ slope, read at τ = 3 s); 0 when not seen
+  double rate_random_walk = 0;  ///< K, unit/s/√Hz (σ on the +½ slope, read at τ = 3 s); 0 when not seen
+  /// When K was not seen: the largest the curve allows (min over τ of σ(τ)·√(3/τ)), which the
+  /// filter takes: a record too short to show a walk does not show there is none.
+  double rate_random_walk_bound = 0;
   std::vector<std::string> warnings;  ///< e.g. a record too short for a term
 };
 

@@ -1,0 +1,42 @@
+#include "imutrace/nav/device_models.hpp"
+
+#include <algorithm>
+
+namespace imutrace::nav {
+
+namespace {
+constexpr double kG_mps2 = 9.80665;
+constexpr double kDegree_rad = 0.017453292519943295;
+}  // namespace
+
+const std::vector<DeviceModel>& deviceModels() {
+  // σ of what a datasheet bounds: its tolerance (the defaults' convention for the BMI160).
+  static const std::vector<DeviceModel> models{
+      {"bmi160", "Bosch BMI160 (MetaWear boards): the settings' defaults", {}},
+      {"mpu6050",
+       "InvenSense MPU-6050 (datasheet PS-MPU-6000A-00 rev. 3.4): accelerometer 400 µg/√Hz, zero-g ±80 mg, "
+       "sensitivity ±3 %, cross-axis ±2 %; gyroscope 0.005 °/s/√Hz, sensitivity ±3 %, cross-axis ±2 %",
+       {{"accel_noise_density_mps2_per_rthz", 400e-6 * kG_mps2},
+        {"gyro_noise_density_radps_per_rthz", 0.005 * kDegree_rad},
+        {"uncalibrated_accel_bias_sigma_mps2", 0.080 * kG_mps2},
+        {"uncalibrated_accel_matrix_sigma", 0.03},
+        {"uncalibrated_gyro_matrix_sigma", 0.03}}},
+  };
+  return models;
+}
+
+std::optional<Diagnostic> applyDevice(FilterSettings& settings, std::string_view name, const std::string& where) {
+  const auto& models = deviceModels();
+  const auto model = std::find_if(models.begin(), models.end(), [&](const DeviceModel& m) { return m.name == name; });
+  if (model == models.end()) {
+    std::string known;
+    for (const DeviceModel& m : models) known += std::string(known.empty() ? "" : ", ") + std::string(m.name);
+    return Diagnostic{where, 0, "unknown device '" + std::string(name) + "': expected one of " + known};
+  }
+  for (const auto& [setting, value] : model->settings) {
+    if (auto error = setSetting(settings, setting, value)) return error;
+  }
+  return std::nullopt;
+}
+
+}  // namespace imutrace::nav

@@ -1,0 +1,129 @@
+// sunsided's MPU6050 turned twice by hand about each of its axes and set down where it started
+// (SOURCE.md): a real device that is not a BMI160, logged by a host that reads its buffer in
+// bursts, with axis conventions of its own. Every trial is processed as a user would: the
+// conventions in a calibration file (accelerometer −I, it reports gravity's direction; gyroscope
+// x and y negated, as the axes check finds), the gyroscope's bias from the 10-minute static
+// recording, the first and last second set as rests by hand.
+#include <QTest>
+#include <filesystem>
+#include <fstream>
+
+#include "imutrace/io/trial_file.hpp"
+#include "imutrace/nav/device_models.hpp"
+#include "imutrace/nav/process.hpp"
+#include "test_support.hpp"
+
+using namespace imutrace;
+
+namespace {
+
+const std::filesystem::path kDir = std::filesystem::temp_directory_path() / "imutrace-test-rotations";
+
+/// The conventions' calibration, with the gyroscope's bias `bias_radps` (true = M⁻¹·raw − bias).
+void writeConventions(const Eigen::Vector3d& bias_radps) {
+  const nlohmann::json calibration{
+      {"format", "imutrace-calibration"},
+      {"version", 1},
+      {"accelerometer", {{"bias", {0, 0, 0}}, {"matrix", {-1, 0, 0, 0, -1, 0, 0, 0, -1}}, {"fitted", false}}},
+      {"gyroscope",
+       {{"bias", {bias_radps.x(), bias_radps.y(), bias_radps.z()}},
+        {"matrix", {-1, 0, 0, 0, -1, 0, 0, 0, 1}},
+        {"fitted", true}}}};
+  std::ofstream(kDir / "conventions.json") << calibration.dump();
+}
+
+/// A trial file for the recording in `folder`; rests its first and last second when `end_s` > 0.
+TrialFile trialFile(const std::filesystem::path& folder, double end_s, const std::string& device) {
+  nlohmann::json trial{{"format", "imutrace-trial"},
+                       {"version", 1},
+                       {"calibration", "conventions.json"},
+                       {"sensors",
+                        {{"accelerometer", (folder / "mpu6050_accelerometer.csv").string()},
+                         {"gyroscope", (folder / "mpu6050_gyroscope.csv").string()}}}};
+  if (!device.empty()) trial["device"] = device;
+  if (end_s > 0) {
+    trial["phases"] = {{{"kind", "prior_static"}, {"start_s", 0}, {"end_s", 1}},
+                       {{"kind", "dynamic"}, {"start_s", 1}, {"end_s", end_s - 1}},
+                       {{"kind", "posterior_static"}, {"start_s", end_s - 1}, {"end_s", end_s}}};
+  }
+  std::ofstream(kDir / "trial.json") << trial.dump();
+  auto file = loadTrialFile((kDir / "trial.json").string());
+  if (!file) qFatal("%s", file.error().str().c_str());
+  return *file;
+}
+
+/// Worst over the axes of |end − start| / σ.
+double worstSigmas(const std::filesystem::path& folder, const std::string& device) {
+  const TrialFile probe = trialFile(folder, 0, device);
+  auto probed = importTrial(probe);
+  if (!probed) qFatal("%s", probed.error().str().c_str());
+  const TrialFile file = trialFile(folder, probed->specificForce()->duration_s(), device);
+  auto trial = importTrial(file);
+  auto settings = nav::settingsForTrial(file);
+  if (!trial || !settings) qFatal("cannot read %s", folder.string().c_str());
+  auto result = nav::processTrial(*trial, file, *settings);
+  if (!result) qFatal("%s", result.error().str().c_str());
+  const nav::Estimate3& end = *result->final_position_m;
+  return end.value.cwiseAbs().cwiseQuotient(end.sigma).maxCoeff();
+}
+
+}  // namespace
+
+class TestRealRotations : public QObject {
+  Q_OBJECT
+  std::filesystem::path root_;
+
+ private slots:
+  void initTestCase() {
+    const std::filesystem::path root =
+        std::filesystem::path(IMUTRACE_SHARED_DATA_DIR) / "mpu6050-hmc5883l-rotations-sunsided";
+    if (!std::filesystem::exists(root)) QSKIP("../shared/data/mpu6050-hmc5883l-rotations-sunsided is absent");
+    root_ = root;
+    std::filesystem::create_directories(kDir);
+    // The gyroscope's bias: its mean rate, with the conventions' matrix and no bias, over ten
+    // minutes unmoved.
+    writeConventions(Eigen::Vector3d::Zero());
+    auto trial = importTrial(trialFile(root_ / "unmoved-with-x-pointing-forward-10min", 0, ""));
+    QVERIFY(trial.ok());
+    auto samples = nav::inertialSamples(*trial);
+    QVERIFY(samples.ok());
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& s : *samples) mean += s.rate_imu_radps / static_cast<double>(samples->size());
+    writeConventions(mean);
+  }
+  void cleanupTestCase() { std::filesystem::remove_all(kDir); }
+
+  void theMpu6050sFiguresMakeItsSigmaHonest_data() {
+    QTest::addColumn<QString>("folder");
+    QTest::addColumn<bool>("covered");  // within 3σ with the MPU6050's figures
+    QTest::newRow("about z, z up") << "rotate-ccw-around-z-pointing-up" << true;
+    QTest::newRow("about y, y left") << "rotate-ccw-around-y-pointing-left" << true;
+    QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward" << false;
+    QTest::newRow("about x, x up") << "rotate-ccw-around-x-pointing-up" << false;
+  }
+  void theMpu6050sFiguresMakeItsSigmaHonest() {
+    // With a BMI160's σ (the defaults) the ends are 2.8-11.5 σ from the start; with the MPU6050's
+    // datasheet 1.3-3.8 σ. Left over, about x: a scale error of 2 % over two turns is an attitude
+    // error of 15° by the end, beyond what a filter linearised along its own estimate holds (the
+    // likely cause; not yet shown).
+    QFETCH(QString, folder);
+    QFETCH(bool, covered);
+    const double as_bmi160 = worstSigmas(root_ / folder.toStdString(), "");
+    const double as_mpu6050 = worstSigmas(root_ / folder.toStdString(), "mpu6050");
+    qInfo("end from the start: %.1f σ with a BMI160's figures, %.1f σ with the MPU6050's", as_bmi160, as_mpu6050);
+    QVERIFY(as_mpu6050 < 0.6 * as_bmi160);
+    QCOMPARE(as_mpu6050 <= 3.0, covered);
+  }
+
+  void anUnknownDeviceIsRefusedNamingTheKnownOnes() {
+    nav::FilterSettings settings;
+    const auto error = nav::applyDevice(settings, "mpu9250", "trial.json: \"device\"");
+    QVERIFY(error.has_value());
+    QCOMPARE(error->message, std::string("unknown device 'mpu9250': expected one of bmi160, mpu6050"));
+    QVERIFY(!nav::applyDevice(settings, "mpu6050", "").has_value());
+    QCOMPARE(settings.uncalibrated_gyro_matrix_sigma, 0.03);
+  }
+};
+
+QTEST_APPLESS_MAIN(TestRealRotations)
+#include "test_real_rotations.moc"
