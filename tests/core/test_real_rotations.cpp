@@ -5,6 +5,7 @@
 // x and y negated, as the axes check finds), the gyroscope's bias from the 10-minute static
 // recording, the first and last second set as rests by hand.
 #include <QTest>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -19,15 +20,16 @@ namespace {
 
 const std::filesystem::path kDir = std::filesystem::temp_directory_path() / "imutrace-test-rotations";
 
-/// The conventions' calibration, with the gyroscope's bias `bias_radps` (true = M⁻¹·raw − bias).
-void writeConventions(const Eigen::Vector3d& bias_radps) {
+/// The conventions' calibration, with the gyroscope's bias `bias_radps` (true = M⁻¹·raw − bias);
+/// `y_flipped` false: the upstream README's conventions (the gyroscope's x alone negated).
+void writeConventions(const Eigen::Vector3d& bias_radps, bool y_flipped = true) {
   const nlohmann::json calibration{
       {"format", "imutrace-calibration"},
       {"version", 1},
       {"accelerometer", {{"bias", {0, 0, 0}}, {"matrix", {-1, 0, 0, 0, -1, 0, 0, 0, -1}}, {"fitted", false}}},
       {"gyroscope",
        {{"bias", {bias_radps.x(), bias_radps.y(), bias_radps.z()}},
-        {"matrix", {-1, 0, 0, 0, -1, 0, 0, 0, 1}},
+        {"matrix", {-1, 0, 0, 0, y_flipped ? -1 : 1, 0, 0, 0, 1}},
         {"fitted", true}}}};
   std::ofstream(kDir / "conventions.json") << calibration.dump();
 }
@@ -72,6 +74,7 @@ double worstSigmas(const std::filesystem::path& folder, const std::string& devic
 class TestRealRotations : public QObject {
   Q_OBJECT
   std::filesystem::path root_;
+  Eigen::Vector3d bias_radps_ = Eigen::Vector3d::Zero();
 
  private slots:
   void initTestCase() {
@@ -89,6 +92,7 @@ class TestRealRotations : public QObject {
     QVERIFY(samples.ok());
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (const auto& s : *samples) mean += s.rate_imu_radps / static_cast<double>(samples->size());
+    bias_radps_ = mean;
     writeConventions(mean);
   }
   void cleanupTestCase() { std::filesystem::remove_all(kDir); }
@@ -113,6 +117,29 @@ class TestRealRotations : public QObject {
     qInfo("end from the start: %.1f σ with a BMI160's figures, %.1f σ with the MPU6050's", as_bmi160, as_mpu6050);
     QVERIFY(as_mpu6050 < 0.6 * as_bmi160);
     QCOMPARE(as_mpu6050 <= 3.0, covered);
+  }
+
+  void axesAsTheUpstreamReadmeGivesThemAreRefused() {
+    // Its README negates the gyroscope's x only: the trial is refused naming the y as well, unless
+    // asked to process it as read (then 136 m from the start at a σ of 6.7 m, as the note warns).
+    writeConventions(bias_radps_, false);
+    const std::filesystem::path folder = root_ / "rotate-ccw-around-z-pointing-up";
+    const TrialFile file = trialFile(folder, 23.99, "mpu6050");
+    auto trial = importTrial(file);
+    QVERIFY(trial.ok());
+    nav::FilterSettings settings = *nav::settingsForTrial(file);
+    const auto refused = nav::processTrial(*trial, file, settings);
+    writeConventions(bias_radps_);
+    QVERIFY(!refused.ok());
+    qInfo("%s", refused.error().message.c_str());
+    QVERIFY(refused.error().message.find("were its x, −y, z") != std::string::npos);
+    settings.check_axes = false;
+    const auto as_read = nav::processTrial(*trial, file, settings);
+    QVERIFY(as_read.ok());
+    const nav::Estimate3& end = *as_read->final_position_m;
+    qInfo("as read: %.0f m from the start, σ %.1f m", end.value.norm(), end.sigma.norm());
+    QVERIFY(std::any_of(as_read->notes.begin(), as_read->notes.end(),
+                        [](const std::string& n) { return n.find("x, −y, z") != std::string::npos; }));
   }
 
   void anUnknownDeviceIsRefusedNamingTheKnownOnes() {

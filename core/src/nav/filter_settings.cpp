@@ -66,6 +66,8 @@ const std::vector<Entry>& entries() {
       {{"use_rest_on_axis", "", "rests on the axis of a path without exit", 0, 1, false}, &S::use_rest_on_axis},
       {{"rest_on_axis_sigma_m", "m", "distance from the axis at rest, σ", 1e-5, 1, true}, &S::rest_on_axis_sigma_m},
       {{"smoother", "", "forward-backward smoother (0: filter only)", 0, 1, false}, &S::smoother},
+      {{"check_axes", "", "refuse gyroscope axes that are not the accelerometer's (0: a note)", 0, 1, false},
+       &S::check_axes},
   };
   return table;
 }

@@ -71,6 +71,9 @@ struct FilterSettings {
   bool use_rest_on_axis = true;
   double rest_on_axis_sigma_m = 0.005;
   bool smoother = true;  ///< false: the forward filter alone
+  /// Refuse a trial whose gyroscope's axes are not the accelerometer's (axis_agreement.hpp): its
+  /// attitude, trajectory and σ would all be wrong. false: process it as read, with a note.
+  bool check_axes = true;
 };
 
 /// One numeric setting for tools (CLI, sliders).
