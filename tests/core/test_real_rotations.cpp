@@ -21,8 +21,9 @@ namespace {
 const std::filesystem::path kDir = std::filesystem::temp_directory_path() / "imutrace-test-rotations";
 
 /// The conventions' calibration, with the gyroscope's bias `bias_radps` (true = M⁻¹·raw − bias);
-/// `y_flipped` false: the upstream README's conventions (the gyroscope's x alone negated).
-void writeConventions(const Eigen::Vector3d& bias_radps, bool y_flipped = true) {
+/// `y_flipped` false: the upstream README's conventions (the gyroscope's x alone negated);
+/// `gyroscope_fitted` false: its bias is then the prior rest's rate.
+void writeConventions(const Eigen::Vector3d& bias_radps, bool y_flipped = true, bool gyroscope_fitted = true) {
   const nlohmann::json calibration{
       {"format", "imutrace-calibration"},
       {"version", 1},
@@ -30,7 +31,7 @@ void writeConventions(const Eigen::Vector3d& bias_radps, bool y_flipped = true) 
       {"gyroscope",
        {{"bias", {bias_radps.x(), bias_radps.y(), bias_radps.z()}},
         {"matrix", {-1, 0, 0, 0, y_flipped ? -1 : 1, 0, 0, 0, 1}},
-        {"fitted", true}}}};
+        {"fitted", gyroscope_fitted}}}};
   std::ofstream(kDir / "conventions.json") << calibration.dump();
 }
 
@@ -140,6 +141,22 @@ class TestRealRotations : public QObject {
     qInfo("as read: %.0f m from the start, σ %.1f m", end.value.norm(), end.sigma.norm());
     QVERIFY(std::any_of(as_read->notes.begin(), as_read->notes.end(),
                         [](const std::string& n) { return n.find("x, −y, z") != std::string::npos; }));
+  }
+
+  void anUnknownGyroscopeBiasOverAHandHeldRestIsADivergence() {
+    // Without the static recording's bias the prior rest, held by hand, cannot tell it: σ of
+    // 3.5 °/s, and the attitude's σ passes half a radian within seconds, where a linearised
+    // filter's σ mean nothing (turned about x, the same set-up ended 1.4 km from its start with σ
+    // under 20 m before the check).
+    writeConventions(Eigen::Vector3d::Zero(), true, false);
+    const TrialFile file = trialFile(root_ / "rotate-ccw-around-z-pointing-up", 23.99, "mpu6050");
+    auto trial = importTrial(file);
+    QVERIFY(trial.ok());
+    const auto result = nav::processTrial(*trial, file, *nav::settingsForTrial(file));
+    writeConventions(bias_radps_);
+    QVERIFY(!result.ok());
+    qInfo("%s", result.error().message.c_str());
+    QVERIFY(result.error().message.find("the attitude's σ reached") != std::string::npos);
   }
 
   void anUnknownDeviceIsRefusedNamingTheKnownOnes() {

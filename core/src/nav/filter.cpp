@@ -3,6 +3,8 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <sstream>
 
 namespace imutrace::nav {
 namespace {
@@ -60,6 +62,23 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
   for (int i = 0; i < kErrorStates; ++i) {
     if (!std::isfinite(P(i, i))) return std::string("the variance of the ") + blockName(i) + " is not finite";
     if (P(i, i) < 0) return std::string("the variance of the ") + blockName(i) + " is negative";
+  }
+  // Linearised along its own estimate, the filter holds attitude errors of some degrees: at a σ
+  // of 0.5 rad an error of 2σ is a radian, where the small-angle terms it drops are half of it,
+  // and its σ no longer say what the error can be, which is a divergence too. (Two minutes of a
+  // body-worn MetaMotionC reach 17°; sunsided's hand-held MPU6050 with its gyroscope's bias
+  // unknown, 0.5 rad in 8 s.)
+  constexpr double kMostAttitudeSigma_rad = 0.5;
+  const double attitude_sigma = std::sqrt(P.block<3, 3>(kAtt, kAtt).diagonal().maxCoeff());
+  if (attitude_sigma > kMostAttitudeSigma_rad) {
+    std::ostringstream cause;
+    cause.precision(3);
+    cause << "the attitude's σ reached " << attitude_sigma * 180 / std::numbers::pi
+          << "°, beyond what a filter linearised along its estimate follows, so its σ would not mean what they say "
+             "(the gyroscope's bias σ is "
+          << std::sqrt(P.block<3, 3>(kGyroBias, kGyroBias).diagonal().maxCoeff()) * 180 / std::numbers::pi
+          << " °/s: a still rest, or a calibrated gyroscope, narrows it)";
+    return cause.str();
   }
   return std::nullopt;
 }
