@@ -1,39 +1,19 @@
 // Whether the gyroscope's axes are the accelerometer's, told from the readings: real recordings
 // whose conventions are known, and simulated ones with the axes as made and as mistaken.
 #include <QTest>
-#include <filesystem>
-#include <fstream>
 
 #include "imutrace/io/generic_csv.hpp"
 #include "imutrace/io/metabase.hpp"
 #include "imutrace/io/recordings.hpp"
-#include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/axis_agreement.hpp"
 #include "simulated_trial.hpp"
+#include "sunsided_samples.hpp"
 #include "test_support.hpp"
 
 using namespace imutrace;
 using namespace imutrace::nav;
 
 namespace {
-
-/// The inertial samples of one of sunsided's recordings as read, without a calibration.
-std::vector<InertialSample> sunsidedSamples(const std::filesystem::path& folder) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "imutrace-test-axes";
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path trial_path = dir / "trial.json";
-  std::ofstream(trial_path) << R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": ")"
-                            << (folder / "mpu6050_accelerometer.csv").string() << R"(", "gyroscope": ")"
-                            << (folder / "mpu6050_gyroscope.csv").string() << R"("}})";
-  auto file = loadTrialFile(trial_path.string());
-  if (!file) qFatal("%s", file.error().str().c_str());
-  auto trial = importTrial(*file);
-  if (!trial) qFatal("%s", trial.error().str().c_str());
-  auto samples = inertialSamples(*trial);
-  if (!samples) qFatal("%s", samples.error().str().c_str());
-  std::filesystem::remove_all(dir);
-  return *samples;
-}
 
 std::vector<InertialSample> simulatedSamples(const std::string& scenario, unsigned seed) {
   auto run = test::simulatedRun(scenario, seed, {}, "imutrace-test-axes-" + scenario);
@@ -60,7 +40,7 @@ class TestAxisAgreement : public QObject {
     // against 2.5 with x alone flipped).
     QFETCH(QString, folder);
     IMUTRACE_REQUIRE_SHARED("mpu6050-hmc5883l-rotations-sunsided", root);
-    const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(sunsidedSamples(root / folder.toStdString()), 9.81);
+    const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(test::sunsidedSamples(root / folder.toStdString()), 9.81);
     qInfo("%s; misfit %.3f m/s² as read, %.3f so, the change itself %.3f, %zu spans", a.describe().c_str(),
           a.misfit_as_read_mps2, a.misfit_best_mps2, a.unexplained_mps2, a.spans);
     QVERIFY(a.disagrees());

@@ -13,6 +13,7 @@
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/filter_settings.hpp"
 #include "imutrace/nav/rest_stillness.hpp"
+#include "sunsided_samples.hpp"
 #include "test_support.hpp"
 
 #include "imutrace/nav/filter.hpp"
@@ -90,25 +91,6 @@ Learnt afterRest(bool linearised_at_first_estimate) {
   return out;
 }
 
-/// The inertial samples of one of sunsided's recordings (an MPU6050: accelerometer in g,
-/// gyroscope in °/s), through a trial file as a user would read them.
-std::vector<InertialSample> sunsidedSamples(const std::filesystem::path& folder) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "imutrace-test-rest";
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path trial_path = dir / "trial.json";
-  std::ofstream(trial_path) << R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": ")"
-                            << (folder / "mpu6050_accelerometer.csv").string() << R"(", "gyroscope": ")"
-                            << (folder / "mpu6050_gyroscope.csv").string() << R"("}})";
-  auto file = loadTrialFile(trial_path.string());
-  if (!file) qFatal("%s", file.error().str().c_str());
-  auto trial = importTrial(*file);
-  if (!trial) qFatal("%s", trial.error().str().c_str());
-  auto samples = inertialSamples(*trial);
-  if (!samples) qFatal("%s", samples.error().str().c_str());
-  std::filesystem::remove_all(dir);
-  return *samples;
-}
-
 /// The stillness of the samples from `from_s` to `to_s` with the filter's default noise.
 RestStillness stillnessBetween(const std::vector<InertialSample>& s, double from_s, double to_s) {
   std::size_t first = 0, last = 0;
@@ -143,8 +125,8 @@ class TestFilterAtRest : public QObject {
     // sunsided's recordings (SOURCE.md): two turns by hand about z, its first and last seconds
     // held, not set down (3–5 °/s); and the board unmoved on a table for two minutes.
     IMUTRACE_REQUIRE_SHARED("mpu6050-hmc5883l-rotations-sunsided", root);
-    const auto turned = sunsidedSamples(root / "rotate-ccw-around-z-pointing-up");
-    const auto unmoved = sunsidedSamples(root / "unmoved-with-x-pointing-forward");
+    const auto turned = test::sunsidedSamples(root / "rotate-ccw-around-z-pointing-up");
+    const auto unmoved = test::sunsidedSamples(root / "unmoved-with-x-pointing-forward");
     const RestStillness held_before = stillnessBetween(turned, 0.0, 1.0),
                         held_after = stillnessBetween(turned, 22.0, 24.0);
     const RestStillness table = stillnessBetween(unmoved, 10.0, 20.0);
