@@ -7,10 +7,8 @@
 // is judged by its readings: a hand-held one moves (rest_stillness.hpp).
 #include <QTest>
 
-#include <fstream>
 #include <random>
 
-#include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/filter_settings.hpp"
 #include "imutrace/nav/rest_stillness.hpp"
 #include "sunsided_samples.hpp"
