@@ -9,7 +9,9 @@
 #include <QImage>
 #include <QLabel>
 #include <QLegend>
+#include <QMenu>
 #include <QPdfWriter>
+#include <QPushButton>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStandardPaths>
@@ -24,6 +26,7 @@
 
 #include "imutrace/io/simulation_files.hpp"
 #include "imutrace/io/trial_file.hpp"
+#include "imutrace/nav/device_models.hpp"
 #include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "imutrace/ui/calibration_panel.hpp"
@@ -218,6 +221,23 @@ class TestWorkbench : public QObject {
     charts.setCursorA(8.0);
     QVERIFY(exported("left-out", false) == none);
     QVERIFY(exported("asked-for", true) != none);
+  }
+
+  void theDefaultsAreADevicesDatasheet() {
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
+    ui::TrialDocument& doc = window.document();
+    auto* defaults = window.filterPanel().findChild<QPushButton*>("defaults");
+    QVERIFY(defaults != nullptr && defaults->menu() != nullptr);
+    const QList<QAction*> devices = defaults->menu()->actions();
+    QCOMPARE(devices.size(), static_cast<qsizetype>(nav::deviceModels().size()));
+    QCOMPARE(devices.at(1)->text(), QString("InvenSense MPU-6050"));
+    devices.at(1)->trigger();
+    QCOMPARE(doc.edits().settings.uncalibrated_accel_matrix_sigma, 0.03);
+    QCOMPARE(doc.undoStack()->undoText(), QString("Filter settings: the InvenSense MPU-6050's datasheet"));
+    devices.at(0)->trigger();
+    QCOMPARE(doc.edits().settings.uncalibrated_accel_matrix_sigma,
+             nav::FilterSettings{}.uncalibrated_accel_matrix_sigma);
   }
 
   void undoTextsAndSwitchesSpeakWords() {

@@ -7,6 +7,7 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
+#include <QMenu>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSlider>
@@ -14,6 +15,7 @@
 #include <QWheelEvent>
 #include <cmath>
 
+#include "imutrace/nav/device_models.hpp"
 #include "imutrace/nav/filter_settings.hpp"
 #include "imutrace/ui/trial_document.hpp"
 
@@ -129,7 +131,23 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
   outer->addWidget(scroll, 1);
   auto* buttons = new QHBoxLayout;
   auto* defaults = new QPushButton("Defaults", this);
-  defaults->setToolTip("The datasheet values of the BMI160 and imutrace's measurement σ");
+  defaults->setObjectName("defaults");
+  defaults->setToolTip(
+      "An IMU's datasheet values (its noise, and the σ it needs uncalibrated) and imutrace's "
+      "measurement σ");
+  auto* devices = new QMenu(defaults);
+  for (const nav::DeviceModel& model : nav::deviceModels()) {
+    QAction* action = devices->addAction(QString::fromUtf8(model.label.data(), static_cast<int>(model.label.size())));
+    action->setToolTip(QString::fromUtf8(model.description.data(), static_cast<int>(model.description.size())));
+    const std::string name(model.name), label(model.label);
+    connect(action, &QAction::triggered, this, [this, name, label] {
+      nav::FilterSettings settings;
+      if (!nav::applyDevice(settings, name, ""))
+        document_->setSettings(settings, QString::fromStdString("Filter settings: the " + label + "'s datasheet"));
+    });
+  }
+  devices->setToolTipsVisible(true);
+  defaults->setMenu(devices);
   auto* trial = new QPushButton("Trial's values", this);
   trial->setToolTip("The trial file's: its noise file (Allan deviation) and its \"filter\" object");
   buttons->addWidget(defaults);
@@ -139,8 +157,6 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
 
   connect(solution_, &QComboBox::activated, this,
           [this](int index) { document_->setSolution(static_cast<Solution>(index)); });
-  connect(defaults, &QPushButton::clicked, this,
-          [this] { document_->setSettings(nav::FilterSettings{}, "Filter settings: defaults"); });
   connect(trial, &QPushButton::clicked, this,
           [this] { document_->setSettings(document_->trialSettings(), "Filter settings: the trial's"); });
   connect(document_, &TrialDocument::settingsChanged, this, &FilterPanel::refresh);

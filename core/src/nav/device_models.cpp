@@ -12,8 +12,9 @@ constexpr double kDegree_rad = 0.017453292519943295;
 const std::vector<DeviceModel>& deviceModels() {
   // σ of what a datasheet bounds: its tolerance (the defaults' convention for the BMI160).
   static const std::vector<DeviceModel> models{
-      {"bmi160", "Bosch BMI160 (MetaWear boards): the settings' defaults", {}},
+      {"bmi160", "Bosch BMI160 (MetaWear boards)", "Bosch BMI160 (MetaWear boards): the settings' defaults", {}},
       {"mpu6050",
+       "InvenSense MPU-6050",
        "InvenSense MPU-6050 (datasheet PS-MPU-6000A-00 rev. 3.4): accelerometer 400 µg/√Hz, zero-g ±80 mg, "
        "sensitivity ±3 %, cross-axis ±2 %; gyroscope 0.005 °/s/√Hz, sensitivity ±3 %, cross-axis ±2 %",
        {{"accel_noise_density_mps2_per_rthz", 400e-6 * kG_mps2},

@@ -20,6 +20,7 @@ namespace imutrace::nav {
 
 struct DeviceModel {
   std::string_view name;                                      ///< as a trial file's "device" gives it
+  std::string_view label;                                     ///< for a menu: "Bosch BMI160 (MetaWear boards)"
   std::string_view description;                               ///< the chip, and where its figures come from
   std::vector<std::pair<std::string_view, double>> settings;  ///< by setting name (filter_settings.hpp)
 };
