@@ -195,6 +195,36 @@ class TestClockModel : public QObject {
     QVERIFY(worst_time_ms < 5);
   }
 
+  void lossesAreNotTakenForReadsInBursts_data() {
+    QTest::addColumn<double>("nominal_rate_hz");
+    QTest::newRow("rate unknown") << 0.0;
+    QTest::newRow("rate 100 Hz given") << 100.0;
+  }
+  void lossesAreNotTakenForReadsInBursts() {
+    // More than half of the samples lost: Bluetooth packets of 4 arriving 2-18 ms late (their
+    // gaps' phases spread round the circle as a buffer's reads do), and a grid with three long
+    // dropouts. Neither is a host's reads.
+    QFETCH(double, nominal_rate_hz);
+    StampingSpec packets;
+    packets.samples = 6000;
+    packets.burst = 4;
+    packets.latency_min_s = 0.002;
+    packets.latency_max_s = 0.018;
+    packets.loss_fraction = 0.6;
+    packets.loss_run_max = 8;
+    StampingSpec dropouts;
+    dropouts.samples = 12000;
+    dropouts.drop_runs = {{1000, 3000}, {5000, 2500}, {8000, 1500}};
+    for (const StampingSpec& spec : {packets, dropouts}) {
+      const auto s = stampEpochs(spec);
+      const ClockFit f = fit(s, nominal_rate_hz);
+      QVERIFY(!f.read_in_bursts);
+      // With the rate given every loss is found; without it, packets this late and this lossy
+      // are beyond the model (91 Hz, README), but still not read as a buffer's reads.
+      if (nominal_rate_hz > 0) QCOMPARE(f.dropped, spec.samples - s.epochs_s.size());
+    }
+  }
+
   void sharedClockKeepsTheRatioOfNominalRates() {
     // BMI160: accelerometer at 12.5 Hz and gyroscope at 25 Hz on one oscillator.
     StampingSpec a, g;

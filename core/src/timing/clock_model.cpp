@@ -4,9 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 
 #include "../statistics.hpp"
+#include "imutrace/conventions.hpp"
 
 namespace imutrace {
 namespace {
@@ -550,12 +550,14 @@ void fitAlone(Member& m) {
   m.path.assign(s.packets(), 0);
   if (m.read_in_bursts) {
     // Late, never early, by up to a stall of the host: the clock on the epochs' lower envelope,
-    // nothing lost (a lost sample and a stall look alike here).
+    // and its wander. Losses are not looked for: one raises the envelope for good where a stall
+    // raises it until the next reads, which the Viterbi path does not tell apart.
     std::vector<Member> one{m};
     one.front().envelope = true;
     const std::size_t all[] = {s.packets()};
     fitLines(one, all);
     fitEnvelopes(one, all, kEnvelopeQuantile);
+    fitWander(one.front(), s.packets());
     relearn(one.front(), s.packets(), Hypothesis::Latency);
     m = std::move(one.front());
     return;
@@ -700,23 +702,26 @@ ClockFit trivialFit(std::span<const double> e, double nominal_period) {
 /// Whether the epochs are a host's times of reading a sensor's buffer, one sample after another
 /// (a logger polling an MPU6050's FIFO): most steps are then the read time of a sample (1–2 ms)
 /// and the sampling shows only in the mean step. Read as losses at the median step, more than
-/// half of the samples would be missing, and the gaps would not be whole periods: their phases
-/// at the median step spread round the circle (mean resultant length under 0.3; at a quarter
-/// period of jitter, where gaps are no longer settled anyway, it is 0.29).
-bool readInBursts(std::span<const double> e, double median_step) {
-  const double mean_step = (e.back() - e.front()) / static_cast<double>(e.size() - 1);
+/// half of the samples would be missing, and the gaps, many of them (20 or more, and 5 % of the
+/// steps), would not be whole periods: their phases at the median step spread round the circle
+/// (mean resultant length under 0.3; a gap's length with noise of σ = 0.18 periods gives 0.29,
+/// where gaps are no longer settled anyway). Not asked of packets (their gaps are packets of
+/// samples, their phases spread by the arrival's latency) nor of a stream whose median step is
+/// its nominal period.
+bool readInBursts(std::span<const double> e, double median_step, double mean_step) {
   if (!(median_step < 0.5 * mean_step)) return false;
   double sum_cos = 0, sum_sin = 0;
   std::size_t gaps = 0;
   for (std::size_t i = 1; i < e.size(); ++i) {
     const double step = e[i] - e[i - 1];
     if (step < 1.5 * median_step) continue;
-    const double phase = 2 * std::numbers::pi * step / median_step;
+    const double phase = 2 * kPi * step / median_step;
     sum_cos += std::cos(phase);
     sum_sin += std::sin(phase);
     ++gaps;
   }
-  return gaps > 0 && std::hypot(sum_cos, sum_sin) < 0.3 * static_cast<double>(gaps);
+  const bool many = gaps >= 20 && 20 * gaps >= e.size() - 1;
+  return many && std::hypot(sum_cos, sum_sin) < 0.3 * static_cast<double>(gaps);
 }
 
 struct FirstPeriod {
@@ -729,7 +734,7 @@ struct FirstPeriod {
 /// off, while noisy stamps with losses move the data's estimate by several per cent). The
 /// data's is the median over runs of equal epochs of the step to the next run per sample of it,
 /// or the mean step of epochs read in bursts.
-FirstPeriod firstPeriod(std::span<const double> e, double nominal_period) {
+FirstPeriod firstPeriod(std::span<const double> e, double nominal_period, bool packets) {
   std::vector<double> steps;
   const std::size_t stride = std::max<std::size_t>(1, e.size() / kOrderSamples);
   std::size_t run_start = 0, previous_start = 0;
@@ -743,8 +748,10 @@ FirstPeriod firstPeriod(std::span<const double> e, double nominal_period) {
   double data = detail::median(std::move(steps));
   const bool usable = std::isfinite(data) && data > 0;
   FirstPeriod first;
-  if (usable && readInBursts(e, data)) {
-    data = (e.back() - e.front()) / static_cast<double>(e.size() - 1);
+  const double mean_step = (e.back() - e.front()) / static_cast<double>(e.size() - 1);
+  const bool nominal_holds = nominal_period > 0 && std::abs(data / nominal_period - 1.0) <= 0.1;
+  if (usable && !packets && !nominal_holds && readInBursts(e, data, mean_step)) {
+    data = mean_step;
     first.read_in_bursts = true;
   }
   if (nominal_period > 0 && (!usable || std::abs(data / nominal_period - 1.0) <= 0.1)) {
@@ -831,7 +838,7 @@ void fitSharedClock(std::span<const std::span<const double>> epochs_s, std::span
       fits[s] = trivialFit(epochs_s[s], nominal);
       continue;
     }
-    const FirstPeriod first = firstPeriod(epochs_s[s], nominal);
+    const FirstPeriod first = firstPeriod(epochs_s[s], nominal, !m.stream.last.empty());
     m.line.period = first.period_s;
     m.read_in_bursts = first.read_in_bursts;
     if (m.line.period <= 0) {
