@@ -15,6 +15,8 @@ using namespace imutrace::nav;
 
 namespace {
 
+const Eigen::Vector3d kNoBias = Eigen::Vector3d::Zero();
+
 std::vector<InertialSample> simulatedSamples(const std::string& scenario, unsigned seed) {
   auto run = test::simulatedRun(scenario, seed, {}, "imutrace-test-axes-" + scenario);
   if (!run) qFatal("%s", run.error().str().c_str());
@@ -40,7 +42,12 @@ class TestAxisAgreement : public QObject {
     // against 2.5 with x alone flipped).
     QFETCH(QString, folder);
     IMUTRACE_REQUIRE_SHARED("mpu6050-hmc5883l-rotations-sunsided", root);
-    const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(test::sunsidedSamples(root / folder.toStdString()), 9.81);
+    // The gyroscope's bias: its mean rate over ten minutes unmoved (4.5 °/s about x).
+    Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+    const auto unmoved = test::sunsidedSamples(root / "unmoved-with-x-pointing-forward-10min");
+    for (const InertialSample& s : unmoved) bias += s.rate_imu_radps / static_cast<double>(unmoved.size());
+    const AxisAgreement a =
+        gyroscopeAxesAgainstAccelerometer(test::sunsidedSamples(root / folder.toStdString()), 9.81, bias);
     qInfo("%s; misfit %.3f m/s² as read, %.3f so, the change itself %.3f, %zu spans", a.describe().c_str(),
           a.misfit_as_read_mps2, a.misfit_best_mps2, a.unexplained_mps2, a.spans);
     QVERIFY(a.disagrees());
@@ -63,10 +70,15 @@ class TestAxisAgreement : public QObject {
     swapped << 0, 1, 0, -1, 0, 0, 0, 0, 1;
     for (unsigned seed = 1; seed <= 3; ++seed) {
       std::vector<InertialSample> samples = simulatedSamples(scenario.toStdString(), seed);
-      const AxisAgreement as_made = gyroscopeAxesAgainstAccelerometer(samples, 9.80);
+      const AxisAgreement as_made = gyroscopeAxesAgainstAccelerometer(samples, 9.80, kNoBias);
       QVERIFY2(!as_made.disagrees(), as_made.describe().c_str());
+      // An uncalibrated gyroscope's bias of 15 °/s, given as the rest's rate: still agreeing.
+      std::vector<InertialSample> biased = samples;
+      const Eigen::Vector3d bias(0.2, -0.15, 0.1);
+      for (InertialSample& s : biased) s.rate_imu_radps += bias;
+      QVERIFY(!gyroscopeAxesAgainstAccelerometer(biased, 9.80, bias).disagrees());
       for (InertialSample& s : samples) s.rate_imu_radps = swapped * s.rate_imu_radps;
-      const AxisAgreement mistaken = gyroscopeAxesAgainstAccelerometer(samples, 9.80);
+      const AxisAgreement mistaken = gyroscopeAxesAgainstAccelerometer(samples, 9.80, kNoBias);
       qInfo("seed %u: as made %.3f m/s² (%zu spans, %s best); swapped: %s, misfit %.3f as read, %.3f so", seed,
             as_made.misfit_as_read_mps2, as_made.spans, as_made.describe().c_str(),
             mistaken.disagrees() ? mistaken.describe().c_str() : "agree", mistaken.misfit_as_read_mps2,
@@ -83,7 +95,7 @@ class TestAxisAgreement : public QObject {
     const auto check = [&](const Trial& trial, const std::string& name) {
       auto samples = inertialSamples(trial);
       QVERIFY(samples.ok());
-      const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(*samples, 9.81);
+      const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(*samples, 9.81, kNoBias);
       qInfo("%s: best %s, misfit %.3f m/s² as read, %.3f so, %zu spans", name.c_str(), a.describe().c_str(),
             a.misfit_as_read_mps2, a.misfit_best_mps2, a.spans);
       QVERIFY2(!a.disagrees(), name.c_str());
@@ -103,6 +115,7 @@ class TestAxisAgreement : public QObject {
     QVERIFY(trial.ok());
     check(*trial, "x-io");
     qInfo("%zu recordings, %zu with turning enough to tell", sessions, told);
+    QVERIFY(told >= 8);
   }
 
   void aStillImuTellsNothing() {
@@ -111,7 +124,7 @@ class TestAxisAgreement : public QObject {
       still[k].time_s = 0.01 * static_cast<double>(k);
       still[k].specific_force_imu_mps2 = Eigen::Vector3d(0, 0, 9.81);
     }
-    const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(still, 9.81);
+    const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(still, 9.81, kNoBias);
     QCOMPARE(a.spans, std::size_t{0});
     QVERIFY(!a.disagrees());
   }

@@ -8,17 +8,17 @@
 namespace imutrace::nav {
 namespace {
 
-/// The readings are compared over spans this long (a turn of a few tenths of a radian moves a
-/// reading of gravity by metres per second squared, well above a hand's or a rig's jolts), their
-/// ends taken as means over kEnd_s.
-constexpr double kSpan_s = 0.5;
+/// Spans of AxisAgreement::kSpan_s: a turn of a few tenths of a radian moves a reading of gravity
+/// by metres per second squared, well above a hand's or a rig's jolts. Their ends are means over
+/// kEnd_s.
+constexpr double kSpan_s = AxisAgreement::kSpan_s;
 constexpr double kEnd_s = 0.05;
 constexpr double kLeastTurn_rad = 0.1;
 constexpr double kForceWithin = 0.3;
 constexpr std::size_t kLeastSpans = 10;
 /// Another order must fit better than this share of the axes as read. Measured: real axes that
-/// disagree 0.11-0.63 (sunsided's, and with one of its two flips set right), simulated 0.05;
-/// real axes that agree, where another order came out best, 0.83 and 0.99 (x-io, glasses).
+/// disagree 0.08-0.40 (sunsided's), simulated 0.03; real axes that agree, where another order
+/// came out best, 0.83 and 1.0 (x-io, glasses; 0.78 on a session of 6 spans, too few to tell).
 constexpr double kMostMisfitShare = 0.7;
 
 Eigen::Vector3d meanForce(const std::vector<InertialSample>& s, std::size_t first, std::size_t last) {
@@ -61,7 +61,8 @@ std::string AxisAgreement::describe() const {
   return out;
 }
 
-AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample>& samples, double gravity_mps2) {
+AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample>& samples, double gravity_mps2,
+                                                const Eigen::Vector3d& rate_bias_imu_radps) {
   const std::vector<Eigen::Matrix3d> orders = signedOrders();
   std::vector<double> misfit(orders.size(), 0.0);
   AxisAgreement out;
@@ -79,18 +80,21 @@ AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample
     std::size_t end_start = last;
     while (end_start > start_end + 1 && samples[last].time_s - samples[end_start - 1].time_s < kEnd_s) --end_start;
     const Eigen::Vector3d f_start = meanForce(samples, first, start_end), f_end = meanForce(samples, end_start, last);
-    // The turn from the start's middle to the end's, under each order of the axes.
+    // The turn from the start's middle to the end's, under each order of the axes; only a turn
+    // across the reading moves it.
     const std::size_t from = (first + start_end) / 2, to = (end_start + last) / 2;
+    const auto rate = [&](std::size_t k) -> Eigen::Vector3d { return samples[k].rate_imu_radps - rate_bias_imu_radps; };
+    const Eigen::Vector3d along = f_start.normalized();
     double turn = 0;
     for (std::size_t k = from; k < to; ++k)
-      turn += samples[k].rate_imu_radps.norm() * (samples[k + 1].time_s - samples[k].time_s);
+      turn += rate(k).cross(along).norm() * (samples[k + 1].time_s - samples[k].time_s);
     first = last + 1;
     if (turn < kLeastTurn_rad || !within(f_start) || !within(f_end)) continue;
     for (std::size_t o = 0; o < orders.size(); ++o) {
       Quaternion q_start_now = Quaternion::Identity();
       for (std::size_t k = from; k < to; ++k) {
-        const Eigen::Vector3d rate = orders[o] * (0.5 * (samples[k].rate_imu_radps + samples[k + 1].rate_imu_radps));
-        q_start_now = q_start_now * rotationFromVector(rate * (samples[k + 1].time_s - samples[k].time_s));
+        const Eigen::Vector3d mean_rate = orders[o] * (0.5 * (rate(k) + rate(k + 1)));
+        q_start_now = q_start_now * rotationFromVector(mean_rate * (samples[k + 1].time_s - samples[k].time_s));
       }
       misfit[o] += (f_end - q_start_now.conjugate() * f_start).squaredNorm();
     }

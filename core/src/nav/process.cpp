@@ -277,7 +277,8 @@ std::string axesNote(const AxisAgreement& axes) {
   note.precision(2);
   note << std::fixed << "the gyroscope's axes are not the accelerometer's: the accelerometer's readings turned as they "
        << "would if the gyroscope's x, y and z were its " << axes.describe() << " (misfit " << axes.misfit_best_mps2
-       << " m/s² over 0.5 s, against " << axes.misfit_as_read_mps2 << " with the axes as read, over " << axes.spans
+       << " m/s² over " << AxisAgreement::kSpan_s << " s, against " << axes.misfit_as_read_mps2
+       << " with the axes as read, over " << axes.spans
        << " turns): every attitude, and the trajectory, would be wrong; give the axes in the calibration's gyroscope "
           "matrix, or map the file's columns";
   return note.str();
@@ -493,7 +494,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
         "calibration is applied already)");
   }
-  if (const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2); axes.disagrees()) {
+  if (const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2, mean_rate);
+      axes.disagrees()) {
     if (settings.check_axes)
       return Diagnostic{file.location.string(), 0, axesNote(axes) + " (to process it as read: check_axes=0)"};
     result.notes.push_back(axesNote(axes));

@@ -18,6 +18,8 @@
 namespace imutrace::nav {
 
 struct AxisAgreement {
+  static constexpr double kSpan_s = 0.5;  ///< the readings are compared over spans this long
+
   /// The gyroscope's axes as the readings show them: rate in the accelerometer's axes =
   /// gyroscope_to_accelerometer · rate as read (a signed permutation; identity when they agree).
   Eigen::Matrix3d gyroscope_to_accelerometer = Eigen::Matrix3d::Identity();
@@ -33,10 +35,13 @@ struct AxisAgreement {
   [[nodiscard]] std::string describe() const;
 };
 
-/// The check over `samples` (calibrated: in the IMU frame), on spans of 0.5 s one after another:
-/// a span counts when the IMU turned by 0.1 rad or more in it and the specific force at both its
-/// ends (means over 0.05 s) was within 30 % of `gravity_mps2`.
+/// The check over `samples` (calibrated: in the IMU frame) less the gyroscope's bias (an
+/// uncalibrated one's rate at rest: up to 20 °/s on an MPU6050, which over a rest would turn the
+/// readings as no order of the axes does), on spans of kSpan_s one after another: a span counts
+/// when the IMU turned across the reading by 0.1 rad or more in it and the specific force at
+/// both its ends (means over 0.05 s) was within 30 % of `gravity_mps2`.
 [[nodiscard]] AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample>& samples,
-                                                              double gravity_mps2);
+                                                              double gravity_mps2,
+                                                              const Eigen::Vector3d& rate_bias_imu_radps);
 
 }  // namespace imutrace::nav
