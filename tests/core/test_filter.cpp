@@ -53,6 +53,13 @@ const sim::MotionState& truthAt(const sim::Simulation& s, double t) {
 class TestFilter : public QObject {
   Q_OBJECT
  private slots:
+  void aHeadingNotKnownAtAllIsNoDivergence() {
+    // The divergence check bounds the tilt's σ, not the heading's: without a heading aid that
+    // may be anything, and its error turns the trajectory rather than putting gravity into it.
+    const Processed p = processed("rail-spin", 3, {}, {{"initial_yaw_sigma_rad", 3.0}});
+    QVERIFY(p.result.final_position_m.has_value());
+  }
+
   void railTrialEndsWhereTheTruthDoes() {
     // Thesis Exp. 1, A to B, 8 magnets: Table 7.2 has 2–86 mm with its filter.
     const Processed p = processed("rail-straight", 2, {{"round_trip", 0}});

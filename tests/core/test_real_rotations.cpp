@@ -145,18 +145,18 @@ class TestRealRotations : public QObject {
 
   void anUnknownGyroscopeBiasOverAHandHeldRestIsADivergence() {
     // Without the static recording's bias the prior rest, held by hand, cannot tell it: σ of
-    // 3.5 °/s, and the attitude's σ passes half a radian within seconds, where a linearised
-    // filter's σ mean nothing (turned about x, the same set-up ended 1.4 km from its start with σ
-    // under 20 m before the check).
+    // 3.5 °/s, and turned about x the tilt's σ passes half a radian at 14 s, where a linearised
+    // filter's σ mean nothing (it ended 1.4 km from its start with σ under 20 m before the check).
+    // Turned about z, up, the biases across it turn with the IMU and the tilt stays known.
     writeConventions(Eigen::Vector3d::Zero(), true, false);
-    const TrialFile file = trialFile(root_ / "rotate-ccw-around-z-pointing-up", 23.99, "mpu6050");
+    const TrialFile file = trialFile(root_ / "rotate-ccw-around-x-pointing-forward", 23.9, "mpu6050");
     auto trial = importTrial(file);
     QVERIFY(trial.ok());
     const auto result = nav::processTrial(*trial, file, *nav::settingsForTrial(file));
     writeConventions(bias_radps_);
     QVERIFY(!result.ok());
     qInfo("%s", result.error().message.c_str());
-    QVERIFY(result.error().message.find("the attitude's σ reached") != std::string::npos);
+    QVERIFY(result.error().message.find("the tilt's σ reached") != std::string::npos);
   }
 
   void anUnknownDeviceIsRefusedNamingTheKnownOnes() {

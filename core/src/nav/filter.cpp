@@ -1,9 +1,9 @@
 #include "imutrace/nav/filter.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <sstream>
 
 namespace imutrace::nav {
@@ -63,20 +63,25 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
     if (!std::isfinite(P(i, i))) return std::string("the variance of the ") + blockName(i) + " is not finite";
     if (P(i, i) < 0) return std::string("the variance of the ") + blockName(i) + " is negative";
   }
-  // Linearised along its own estimate, the filter holds attitude errors of some degrees: at a σ
-  // of 0.5 rad an error of 2σ is a radian, where the small-angle terms it drops are half of it,
-  // and its σ no longer say what the error can be, which is a divergence too. (Two minutes of a
-  // body-worn MetaMotionC reach 17°; sunsided's hand-held MPU6050 with its gyroscope's bias
-  // unknown, 0.5 rad in 8 s.)
-  constexpr double kMostAttitudeSigma_rad = 0.5;
-  const double attitude_sigma = std::sqrt(P.block<3, 3>(kAtt, kAtt).diagonal().maxCoeff());
-  if (attitude_sigma > kMostAttitudeSigma_rad) {
+  // Linearised along its own estimate, the filter holds tilt errors of some degrees: at a σ of
+  // 0.5 rad an error of 2σ is a radian, where the small-angle terms it drops are half of it and a
+  // tilt error puts gravity into the motion, so its σ no longer say what the error can be: a
+  // divergence too (sunsided's hand-held MPU6050 turned about x with its gyroscope's bias unknown,
+  // at 14 s; two minutes of a body-worn MetaMotionC do not reach it). The heading is left out:
+  // without a heading aid its σ may grow to anything, and its error turns the trajectory, not
+  // gravity.
+  constexpr double kMostTiltSigma_rad = 0.5;
+  const Eigen::Matrix3d R = x.nav.q_global_imu.toRotationMatrix();
+  const Eigen::Matrix3d attitude_global = R * P.block<3, 3>(kAtt, kAtt) * R.transpose();
+  const double tilt_sigma = std::sqrt(
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(attitude_global.topLeftCorner<2, 2>()).eigenvalues().maxCoeff());
+  if (tilt_sigma > kMostTiltSigma_rad) {
     std::ostringstream cause;
     cause.precision(3);
-    cause << "the attitude's σ reached " << attitude_sigma * 180 / std::numbers::pi
+    cause << "the tilt's σ reached " << tilt_sigma * 180 / kPi
           << "°, beyond what a filter linearised along its estimate follows, so its σ would not mean what they say "
              "(the gyroscope's bias σ is "
-          << std::sqrt(P.block<3, 3>(kGyroBias, kGyroBias).diagonal().maxCoeff()) * 180 / std::numbers::pi
+          << std::sqrt(P.block<3, 3>(kGyroBias, kGyroBias).diagonal().maxCoeff()) * 180 / kPi
           << " °/s: a still rest, or a calibrated gyroscope, narrows it)";
     return cause.str();
   }
