@@ -100,7 +100,7 @@ class TestRealRotations : public QObject {
 
   void theMpu6050sFiguresMakeItsSigmaHonest_data() {
     QTest::addColumn<QString>("folder");
-    QTest::addColumn<bool>("covered");  // within 3σ with the MPU6050's figures
+    QTest::addColumn<bool>("covered");  // within 3σ with the MPU6050's figures (not yet: expected to fail)
     QTest::newRow("about z, z up") << "rotate-ccw-around-z-pointing-up" << true;
     QTest::newRow("about y, y left") << "rotate-ccw-around-y-pointing-left" << true;
     QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward" << false;
@@ -117,7 +117,8 @@ class TestRealRotations : public QObject {
     const double as_mpu6050 = worstSigmas(root_ / folder.toStdString(), "mpu6050");
     qInfo("end from the start: %.1f σ with a BMI160's figures, %.1f σ with the MPU6050's", as_bmi160, as_mpu6050);
     QVERIFY(as_mpu6050 < 0.6 * as_bmi160);
-    QCOMPARE(as_mpu6050 <= 3.0, covered);
+    if (!covered) QEXPECT_FAIL("", "two turns about x: beyond what a linearised filter holds (above)", Continue);
+    QVERIFY(as_mpu6050 <= 3.0);
   }
 
   void axesAsTheUpstreamReadmeGivesThemAreRefused() {

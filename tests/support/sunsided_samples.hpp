@@ -3,6 +3,7 @@
 // mpu6050-hmc5883l-rotations-sunsided: an MPU6050, accelerometer in g, gyroscope in °/s), read
 // through a trial file without a calibration, as a user would first read them.
 
+#include <QTemporaryDir>
 #include <QTest>
 #include <filesystem>
 #include <fstream>
@@ -15,9 +16,8 @@
 namespace imutrace::test {
 
 inline std::vector<nav::InertialSample> sunsidedSamples(const std::filesystem::path& folder) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "imutrace-test-sunsided";
-  std::filesystem::create_directories(dir);
-  const std::filesystem::path trial_path = dir / "trial.json";
+  const QTemporaryDir dir;  // each test's own: suites run in parallel
+  const std::filesystem::path trial_path = std::filesystem::path(dir.path().toStdString()) / "trial.json";
   std::ofstream(trial_path) << R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": ")"
                             << (folder / "mpu6050_accelerometer.csv").string() << R"(", "gyroscope": ")"
                             << (folder / "mpu6050_gyroscope.csv").string() << R"("}})";
@@ -27,7 +27,6 @@ inline std::vector<nav::InertialSample> sunsidedSamples(const std::filesystem::p
   if (!trial) qFatal("%s", trial.error().str().c_str());
   auto samples = nav::inertialSamples(*trial);
   if (!samples) qFatal("%s", samples.error().str().c_str());
-  std::filesystem::remove_all(dir);
   return *samples;
 }
 

@@ -91,7 +91,7 @@ AllanTerms fitAllanTerms(const AllanCurve& c, double record_s) {
     char text[200];
     std::snprintf(text, sizeof text,
                   "record of %.0f s too short for rate random walk (no +½ slope): the filter takes the most it "
-                  "allows, %.3g",
+                  "allows, %.3g (the signal's unit)/s/√Hz",
                   record_s, t.rate_random_walk_bound);
     t.warnings.emplace_back(text);
   } else {

@@ -15,7 +15,7 @@ nlohmann::json toJson(const NoiseReport& r) {
                    {"source", r.source},
                    {"record_s", r.record_s},
                    {"warnings", r.warnings}};
-  nlohmann::json settings;
+  nlohmann::json settings = nlohmann::json::object();
   for (const auto& s : r.sensors) {
     nlohmann::json sensor{{"unit", s.unit}};
     double n_sq = 0, k_sq = 0;
@@ -33,8 +33,11 @@ nlohmann::json toJson(const NoiseReport& r) {
     }
     j[s.name] = sensor;
     const bool accel = s.name == "accelerometer";
-    settings[accel ? "accel_noise_density_mps2_per_rthz" : "gyro_noise_density_radps_per_rthz"] = std::sqrt(n_sq);
-    settings[accel ? "accel_bias_walk_mps2_per_s_rthz" : "gyro_bias_walk_radps_per_s_rthz"] = std::sqrt(k_sq);
+    // A term the curve gives as 0 (a reading flat within its quantisation) leaves the default.
+    if (n_sq > 0)
+      settings[accel ? "accel_noise_density_mps2_per_rthz" : "gyro_noise_density_radps_per_rthz"] = std::sqrt(n_sq);
+    if (k_sq > 0)
+      settings[accel ? "accel_bias_walk_mps2_per_s_rthz" : "gyro_bias_walk_radps_per_s_rthz"] = std::sqrt(k_sq);
   }
   j["filter_settings"] = settings;
   return j;

@@ -140,9 +140,9 @@ class TrialObserver {
     // The mean of n rate samples spaced h apart averages white noise over n·h seconds.
     const double averaged_s = std::max(span, 1e-3) * static_cast<double>(rate_count_) /
                               std::max<double>(1.0, static_cast<double>(rate_count_ - 1));
-    u.apply(zeroRate(
-        u.state(), rate_sum_ / static_cast<double>(rate_count_),
-        std::hypot(settings_.gyro_noise_density_radps_per_rthz / std::sqrt(averaged_s), rest.rateSigma(span))));
+    u.apply(zeroRate(u.state(), rate_sum_ / static_cast<double>(rate_count_),
+                     std::hypot(settings_.gyro_noise_density_radps_per_rthz / std::sqrt(averaged_s),
+                                rest.rateSigma(settings_.zero_velocity_interval_s))));
     rate_sum_.setZero();
     rate_count_ = 0;
   }
@@ -270,7 +270,6 @@ InitialUncertainty initialUncertainty(const FilterSettings& s, bool accel_calibr
   return sigma;
 }
 
-/// What a user reads of a trial processed without a calibration of its inertial sensors.
 /// What a user reads when the gyroscope's axes are not the accelerometer's (axis_agreement.hpp).
 std::string axesNote(const AxisAgreement& axes) {
   std::ostringstream note;
@@ -280,10 +279,16 @@ std::string axesNote(const AxisAgreement& axes) {
        << " m/s² over " << AxisAgreement::kSpan_s << " s, against " << axes.misfit_as_read_mps2
        << " with the axes as read, over " << axes.spans
        << " turns): every attitude, and the trajectory, would be wrong; give the axes in the calibration's gyroscope "
-          "matrix, or map the file's columns";
+          "matrix (raw = M · true: its M times ";
+  // raw = Sᵀ · true for the rates in the accelerometer's axes: Sᵀ, row-major.
+  const Eigen::Matrix3d m = axes.gyroscope_to_accelerometer.transpose();
+  note.precision(0);
+  for (int i = 0; i < 9; ++i) note << (i == 0 ? "[" : ", ") << m(i / 3, i % 3);
+  note << "]), or map the file's columns";
   return note.str();
 }
 
+/// What a user reads of a trial processed without a calibration of its inertial sensors.
 std::string uncalibratedNote(bool accel_calibrated, bool gyro_calibrated, double gravity_mps2,
                              const InitialUncertainty& sigma) {
   std::ostringstream note;

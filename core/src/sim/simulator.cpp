@@ -211,7 +211,7 @@ SimulatedStream simulateStream(const StreamPlan& plan, const Environment& env, s
   stamping.loss_fraction = perfect ? 0 : p.at("lost_fraction");
   stamping.loss_run_max = static_cast<std::size_t>(std::max(1.0, p.at("lost_run_max_packets")));
   stamping.host_read_interval_s = perfect ? 0 : p.at("host_read_ms") * 1e-3;
-  stamping.host_read_sample_s = p.at("host_read_sample_ms") * 1e-3;
+  stamping.host_read_sample_s = std::max(0.0, p.at("host_read_sample_ms")) * 1e-3;
   stamping.seed = static_cast<unsigned>(rng());
   if (!perfect) {
     // This recording's power-up: its own generator, so that the streams' draws stay as they were.

@@ -46,8 +46,8 @@ StreamHealth streamHealth(const SensorStream& s) {
   if (c.read_in_bursts) {
     h.warnings.emplace_back(
         "its epochs are the times a host read the sensor's buffer, sample after sample, not the times the samples were "
-        "taken: the rate is the mean one, and no sample is taken as lost (a loss there looks like a stall of the "
-        "host)");
+        "taken: the rate is the mean one, and no sample is taken as lost (losses are not looked for in such a "
+        "stream)");
   } else if (c.fitted && c.period_s > 0 && c.jitter_rms_s > 0.25 * c.period_s) {
     h.warnings.push_back(
         format("epoch jitter %.1f ms is over a quarter of the %.1f ms sample period: only the "

@@ -4,8 +4,8 @@
 /// boards'). A trial file's "device" names one: its noise densities and the σ an uncalibrated
 /// device needs (a chip as it comes), before a noise file, the trial's "filter" object and the
 /// command line, which override it in that order. An MPU6050 as it comes is off by up to 3 % in
-/// scale and 80 mg in zero-g: with a BMI160's σ (1 %, 40 mg) its trajectories' σ claim more than
-/// the device can give.
+/// scale and 80 mg in zero-g: with a BMI160's σ (0.6 %, 36 mg) its trajectories' σ claim more
+/// than the device can give.
 
 #include <optional>
 #include <string>

@@ -28,8 +28,8 @@ struct StampingSpec {
   double loss_fraction = 0;
   std::size_t loss_run_max = 1;
   /// > 0: no packets; a host reads the sensor's buffer every this long on average (uniform
-  /// between half and one and a half of it, and one read in fifty stalls for up to five times
-  /// as long), stamping each sample as it reads it, `host_read_sample_s` after the previous.
+  /// between half and one and a half of it, one read in fifty delayed by up to five times it
+  /// more), stamping each sample as it reads it, `host_read_sample_s` (≥ 0) after the previous.
   double host_read_interval_s = 0;
   double host_read_sample_s = 0.0022;
   unsigned seed = 1;
