@@ -61,6 +61,27 @@ std::vector<Eigen::Vector3d> readVectors(const fs::path& file, char delimiter) {
 class TestCalibration : public QObject {
   Q_OBJECT
  private slots:
+  void theGyroscopesAxesAreFoundByItsMatrix() {
+    // The gyroscope's x and y columns swapped and x negated, as a generic CSV mapped wrong would
+    // give: the turns between the poses find it, M = raw per true rate holds the swap.
+    Recording r = simulatedRecording(3);
+    for (SensorStream& s : r.trial.streams) {
+      if (s.kind != SensorKind::Gyroscope) continue;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        const Eigen::Vector3d w = s.vector3(k);
+        s.values[3 * k] = -w.y();
+        s.values[3 * k + 1] = w.x();
+      }
+    }
+    const auto c = calibrate(r.trial, {r.truth.parameters.at("gravity_mps2")});
+    QVERIFY(c.ok() && c->gyroscope.fitted);
+    Eigen::Matrix3d swap;
+    swap << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+    const double off = largestDifference(c->gyroscope.matrix, swap);
+    qInfo("%s; matrix %.4f from the swap", c->gyroscope.verdict.c_str(), off);
+    QVERIFY(off < 0.01);
+  }
+
   void eachBoardGetsItsLatestCalibrationFromAFolder() {
     // A lab calibrates each board once: a folder of calibrations, the recording's board found by
     // its MAC, the latest made before the trial (not one made after it, not another board's).

@@ -284,7 +284,7 @@ std::string axesNote(const AxisAgreement& axes) {
   const Eigen::Matrix3d m = axes.gyroscope_to_accelerometer.transpose();
   note.precision(0);
   for (int i = 0; i < 9; ++i) note << (i == 0 ? "[" : ", ") << m(i / 3, i % 3);
-  note << "]), or map the file's columns";
+  note << "]; imutrace-cli calibrate finds it from a calibration recording), or map the file's columns";
   return note.str();
 }
 
