@@ -53,6 +53,22 @@ const sim::MotionState& truthAt(const sim::Simulation& s, double t) {
 class TestFilter : public QObject {
   Q_OBJECT
  private slots:
+  void aCancelledRunSaysSoAsItsOwnResult() {
+    auto run = test::calibratedRun("rail-straight", 4, {{"round_trip", 0}}, "imutrace-test-filter-cancel");
+    QVERIFY(run.ok());
+    const nav::FilterSettings settings = *nav::settingsForTrial(run->file);
+    nav::ProcessOptions options;
+    options.cancelled = [] { return true; };
+    const auto stopped = nav::processTrial(run->trial, run->file, settings, options);
+    QVERIFY(!stopped.ok() && stopped.error().cancelled);
+    // A failure of the input is not a cancellation: phases set by hand without a rest to start from.
+    TrialFile no_rest = run->file;
+    no_rest.phases = {Phase{PhaseKind::Dynamic, 0.0, run->trial.specificForce()->duration_s(), true}};
+    const auto refused = nav::processTrial(run->trial, no_rest, settings);
+    QVERIFY(!refused.ok() && !refused.error().cancelled);
+    qInfo("%s", refused.error().message.c_str());
+  }
+
   void aHeadingNotKnownAtAllIsNoDivergence() {
     // The divergence check bounds the tilt's σ, not the heading's: without a heading aid that
     // may be anything, and its error turns the trajectory rather than putting gravity into it.

@@ -337,7 +337,7 @@ void TrialDocument::startRun() {
     if (result) {
       outcome->result = std::make_shared<const nav::ProcessResult>(std::move(*result));
     } else {
-      outcome->cancelled = result.error().message == nav::kCancelled;
+      outcome->cancelled = result.error().cancelled;
       outcome->error = message(result.error());
     }
     if (!outcome->cancelled)

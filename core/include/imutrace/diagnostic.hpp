@@ -16,6 +16,9 @@ struct Diagnostic {
   std::string file;
   std::size_t line = 0;
   std::string message;
+  /// The work was asked to stop (the workbench drops a stale run): no fault of the input, and
+  /// told by this, not by the message.
+  bool cancelled = false;
 
   [[nodiscard]] std::string str() const;
 };

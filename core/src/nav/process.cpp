@@ -402,7 +402,7 @@ Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const
   ProcessOptions options;
   options.cancelled = cancelled;
   const auto r = processTrial(*reference, *reference_file, *settings, options);
-  if (!r && r.error().message == kCancelled) return r.error();
+  if (!r && r.error().cancelled) return r.error();
   if (!r) return Diagnostic{where, 0, "the reference run cannot be processed: " + r.error().message};
   // t₀: when a motion at the run's speed from its start would have begun, from its distance one
   // alignment time into the motion (the ramp up to speed over by then).
@@ -644,7 +644,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     return runFilter(problem);
   };
   problem.cancelled = options.cancelled;
-  const auto stopped = [&] { return Diagnostic{trial.name, 0, std::string(kCancelled)}; };
+  const auto stopped = [&] { return Diagnostic{trial.name, 0, std::string(kCancelled), true}; };
   // A run that was cancelled or diverged gives no estimate at all.
   const auto unusable = [&](const FilterResult& r) -> std::optional<Diagnostic> {
     if (r.cancelled) return stopped();

@@ -70,14 +70,15 @@ struct ProcessResult {
 struct ProcessOptions {
   bool baseline_only = false;
   /// Asked between the stages and now and then inside the filter (the workbench recomputes in
-  /// the background and drops stale runs): true makes processTrial fail with kCancelled.
+  /// the background and drops stale runs): true makes processTrial fail with a Diagnostic marked
+  /// `cancelled` (its message kCancelled).
   std::function<bool()> cancelled;
   /// The landmarks of the trial file's reference run when they were found before (the workbench
   /// keeps them across its runs): the reference run is then not processed again.
   std::shared_ptr<const std::vector<double>> reference_landmarks;
 };
 
-/// The message of a processTrial that was cancelled.
+/// The message of a processTrial that was cancelled (told by Diagnostic::cancelled).
 inline constexpr std::string_view kCancelled = "cancelled";
 
 /// Defaults, then the trial's noise file, then its "filter" object.
@@ -92,7 +93,7 @@ inline constexpr std::string_view kCancelled = "cancelled";
 /// while it moves at its speed (within a tenth), placed at start + speed · (t − t₀), with t₀
 /// from its own estimate (without landmarks) one alignment time into its motion. The run is
 /// processed with its own trial file's settings, so its landmarks do not move with the trial's.
-/// Fails with kCancelled when `cancelled` says so.
+/// Fails, marked cancelled, when `cancelled` says so.
 [[nodiscard]] Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file,
                                                                   const std::function<bool()>& cancelled = {});
 
