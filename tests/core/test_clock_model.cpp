@@ -32,6 +32,13 @@ void compareDrops(const ClockFit& f, const imutrace::sim::StampedEpochs& s) {
   QVERIFY(f.sampleIndices(s.epochs_s.size()) == s.clock_index);
 }
 
+/// Data rows: the stream's rate not known (0), and given as the MetaBase file name gives it.
+void nominalRateRows() {
+  QTest::addColumn<double>("nominal_rate_hz");
+  QTest::newRow("rate unknown") << 0.0;
+  QTest::newRow("rate 100 Hz given") << 100.0;
+}
+
 }  // namespace
 
 class TestClockModel : public QObject {
@@ -157,11 +164,7 @@ class TestClockModel : public QObject {
     compareDrops(f, s);
   }
 
-  void aBufferReadByAHostGivesTheSampleRateNotTheReadRate_data() {
-    QTest::addColumn<double>("nominal_rate_hz");
-    QTest::newRow("rate unknown") << 0.0;
-    QTest::newRow("rate 100 Hz given") << 100.0;
-  }
+  void aBufferReadByAHostGivesTheSampleRateNotTheReadRate_data() { nominalRateRows(); }
   void aBufferReadByAHostGivesTheSampleRateNotTheReadRate() {
     // sunsided's MPU6050 logs: steps of 2.2 ms (one sample read after another) between reads
     // 50-60 ms apart, 99 Hz in all. Read as losses at the median step, 78 % of the samples were
@@ -195,11 +198,7 @@ class TestClockModel : public QObject {
     QVERIFY(worst_time_ms < 5);
   }
 
-  void lossesAreNotTakenForReadsInBursts_data() {
-    QTest::addColumn<double>("nominal_rate_hz");
-    QTest::newRow("rate unknown") << 0.0;
-    QTest::newRow("rate 100 Hz given") << 100.0;
-  }
+  void lossesAreNotTakenForReadsInBursts_data() { nominalRateRows(); }
   void lossesAreNotTakenForReadsInBursts() {
     // More than half of the samples lost: Bluetooth packets of 4 arriving 2-18 ms late (their
     // gaps' phases spread round the circle as a buffer's reads do), and a grid with three long
