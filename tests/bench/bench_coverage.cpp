@@ -121,9 +121,14 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
       out.within[m] += (error.array().abs() <= (m + 1) * sigma.array()).cast<int>();
     }
     if (k % 5 == 0) {
-      char line[160];
-      std::snprintf(line, sizeof line, "    %7.2f s  error [% .4f % .4f % .4f]  σ [%.4f %.4f %.4f] m\n",
-                    s.truth[k].time_s, error.x(), error.y(), error.z(), sigma.x(), sigma.y(), sigma.z());
+      // The attitude's error as a small rotation in the global frame (x, y tilt; z heading).
+      const Eigen::AngleAxisd turn(e.states[k].q_global_imu * s.truth[k].state.q_global_imu.conjugate());
+      const Eigen::Vector3d attitude_mrad = 1e3 * turn.angle() * turn.axis();
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "    %7.2f s  error [% .4f % .4f % .4f]  σ [%.4f %.4f %.4f] m  attitude [% .0f % .0f % .0f] mrad\n",
+                    s.truth[k].time_s, error.x(), error.y(), error.z(), sigma.x(), sigma.y(), sigma.z(),
+                    attitude_mrad.x(), attitude_mrad.y(), attitude_mrad.z());
       out.trace += line;
     }
     const double worst = (error.array().abs() / sigma.array().max(1e-12)).maxCoeff();
