@@ -203,6 +203,23 @@ class TestPhases : public QObject {
     QVERIFY(!removePhase(s.trial, *detected, 99).ok());
   }
 
+  void anActivityWithPausesIsMotionToItsEnd() {
+    // The sit-to-stand sample: a participant stands up again and again for two minutes, with
+    // pauses of 1-5 s. The longest pause comes before nearly all of the motion: not the rest
+    // after a trial (which was taken for one, and the two minutes for handling).
+    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json");
+    QVERIFY(file.ok());
+    const auto trial = importTrial(*file);
+    QVERIFY(trial.ok());
+    const auto phases = detectPhases(*trial);
+    QVERIFY(phases.ok());
+    qInfo("%s", describe(*phases).c_str());
+    QCOMPARE(phases->size(), std::size_t{2});
+    QCOMPARE(phases->back().kind, PhaseKind::Dynamic);
+    QCOMPARE(phases->back().end_s, trial->specificForce()->time_s.back() + trial->specificForce()->clock.period_s);
+    QVERIFY(stillStretches(*trial).size() >= 10);
+  }
+
   void theXioRecordingStartsAtRest() {
     IMUTRACE_REQUIRE_SHARED("xio-fusion-sensor-data/sensor_data.csv", file);
     const auto trial = importSingleCsv(file.string());

@@ -128,8 +128,10 @@ Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions
   const auto fall = std::max_element(falls.begin(), falls.end(), longer);
   // Posterior static: after a free fall, the first still stretch that follows it (the bucket);
   // otherwise the still stretch that reaches the end of the recording, or failing that the
-  // longest (then handling follows). An IMU moving at constant velocity feels nothing, so
-  // "longest" alone could take a steady cruise for rest.
+  // longest (then handling follows) when more of the motion comes before it than after: taking
+  // the IMU out is shorter than the trial, and a recording of an activity with pauses in it
+  // (a participant standing up again and again) is motion to its end. An IMU moving at constant
+  // velocity feels nothing, so "longest" alone could take a steady cruise for rest.
   std::vector<bool> still_after = still;
   const std::size_t search_from = fall != falls.end() ? fall->second + 1 : first_motion;
   std::fill(still_after.begin(), still_after.begin() + static_cast<std::ptrdiff_t>(search_from), false);
@@ -141,7 +143,12 @@ Expected<std::vector<Phase>> detectPhases(const Trial& trial, const PhaseOptions
     } else if (rests.back().second + 1 == n) {
       posterior = rests.back();
     } else {
-      posterior = *std::max_element(rests.begin(), rests.end(), longer);
+      const auto longest = *std::max_element(rests.begin(), rests.end(), longer);
+      const auto moving = [&](std::size_t from, std::size_t to) {
+        return std::count(still.begin() + static_cast<std::ptrdiff_t>(from),
+                          still.begin() + static_cast<std::ptrdiff_t>(to), false);
+      };
+      if (moving(first_motion, longest.first) > moving(longest.second + 1, n)) posterior = longest;
     }
   }
   const double motion_end_s = at(posterior ? posterior->first : n);

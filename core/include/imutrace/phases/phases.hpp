@@ -10,8 +10,9 @@
 /// longest falling run of 0.08 s or more (so a fall of 0.1 s is never missed), from the sample the magnitude drops
 /// through half of gravity (the exit) to the first of the impact, which follows it;
 /// posterior static is the first still stretch after a free fall, or else the one that reaches
-/// the end of the recording, or else the longest (so a dwell during a round trip stays
-/// dynamic); what moves after the posterior static is handling. An IMU at constant velocity
+/// the end of the recording, or else the longest when more of the motion comes before it than
+/// after (so a dwell during a round trip stays dynamic, and an activity with pauses is motion to
+/// its end); what moves after the posterior static is handling. An IMU at constant velocity
 /// feels nothing: such stretches look still, and the trial file's phases correct them.
 
 #include <optional>
