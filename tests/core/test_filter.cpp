@@ -6,6 +6,7 @@
 
 #include "imutrace/conventions.hpp"
 #include "imutrace/io/calibration_file.hpp"
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/device_fusion.hpp"
 #include "imutrace/nav/process.hpp"
 #include "simulated_trial.hpp"
@@ -351,6 +352,48 @@ class TestFilter : public QObject {
     // At the first stretch after the corrupt sample (stretches are at most 0.1 s).
     const double at = std::stod(message.substr(message.find("diverged at ") + 12));
     QVERIFY(at > accel.time_s[k] && at <= accel.time_s[k] + 0.11);
+  }
+
+  void aRestFarFromThePredictionFailsTheRun() {
+    // The accelerometer reads 5 m/s² too much along x, the rail, for 2 s of the motion (a corrupt
+    // stretch of rows; no magnets to tell it before): at the rest at the end the filter's
+    // velocity is 10 m/s off at a σ of 0.4 m/s, and the run fails there rather than bend the
+    // trajectory onto it. (A glitch of 0.3 m/s² is within that σ at the rest, and the smoother
+    // explains it as a bias: the end 5.5 m off at a σ of 0.21 m, which no update can tell.)
+    auto run = test::calibratedRun("rail-straight", 3, {{"magnet_count", 0}}, "imutrace-test-filter-inconsistent");
+    QVERIFY(run.ok());
+    const nav::ProcessResult good = *nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    SensorStream& accel = *std::find_if(run->trial.streams.begin(), run->trial.streams.end(),
+                                        [](const SensorStream& s) { return s.kind == SensorKind::Accelerometer; });
+    const std::size_t from = good.motion_start_sample + 100;
+    for (std::size_t k = from; k < from + 200; ++k) accel.values[3 * k] += 5.0;
+    run->file.phases = good.phases;
+    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    QVERIFY(!r.ok());
+    const std::string& message = r.error().message;
+    qInfo("%s", message.c_str());
+    QVERIFY2(message.find("a zero-velocity update lay") != std::string::npos, message.c_str());
+    const double at = std::stod(message.substr(message.find("diverged at ") + 12));
+    IMUTRACE_COMPARE_NEAR(at, eventTime(run->truth, "arrival_a"), 0.5, 0);
+  }
+
+  void aRecordingWithoutAPathStopsInItsPauses() {
+    // The sit-to-stand sample: two minutes of a participant standing up, pausing 1-5 s between.
+    // Without a path nothing but a pause tells the velocity; each is a stop (widened, as the head
+    // moves in it). Without them σ reached 6 km by the end.
+    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json");
+    QVERIFY(file.ok());
+    const auto trial = importTrial(*file);
+    QVERIFY(trial.ok());
+    const auto r = nav::processTrial(*trial, *file, *nav::settingsForTrial(*file));
+    QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+    const auto stops = std::count_if(r->notes.begin(), r->notes.end(), [](const std::string& n) {
+      return n.find("no path: taken for a stop") != std::string::npos;
+    });
+    const Eigen::Vector3d& sigma = r->final_position_m->sigma;
+    qInfo("%td stops; the end at σ %.2f %.2f %.2f m", stops, sigma.x(), sigma.y(), sigma.z());
+    QVERIFY(stops >= 10);
+    QVERIFY(sigma.maxCoeff() < 1.0);
   }
 
   void settingsAreCheckedByName() {

@@ -366,12 +366,25 @@ class TestWorkbench : public QObject {
   }
 
   void aStretchAfterTheTrialsEndDoesNotSetTheChartsScale() {
-    // The sit-to-stand sample: minutes of handling after its rest, which the estimate does not follow.
+    // The sit-to-stand sample with its first pause set by hand as the rest at the trial's end:
+    // two minutes of handling after it, which the estimate does not follow.
     MainWindow window;
     QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
-    window.document().waitForProcessing();
-    const auto result = window.document().result();
-    QVERIFY2(result, qPrintable(window.document().processingError()));
+    ui::TrialDocument& doc = window.document();
+    doc.waitForProcessing();
+    std::vector<Phase> phases(4);
+    const PhaseKind kinds[] = {PhaseKind::PriorStatic, PhaseKind::Dynamic, PhaseKind::PosteriorStatic,
+                               PhaseKind::Handling};
+    const double bounds[] = {0.0, 1.42, 3.35, 8.3, doc.trial()->specificForce()->time_s.back()};
+    for (std::size_t i = 0; i < phases.size(); ++i) {
+      phases[i].kind = kinds[i];
+      phases[i].start_s = bounds[i];
+      phases[i].end_s = bounds[i + 1];
+    }
+    doc.setManualPhases(phases, "Set phases");
+    doc.waitForProcessing();
+    const auto result = doc.result();
+    QVERIFY2(result, qPrintable(doc.processingError()));
     QVERIFY(result->final_sample + 100 < result->baseline.size());
     const ui::Plot* position = window.charts().plot("position");
     QVERIFY(position != nullptr);
@@ -389,15 +402,15 @@ class TestWorkbench : public QObject {
     const auto before = doc.result();
     QVERIFY(before);
     const Phase prior = phaseOf(before->phases, PhaseKind::PriorStatic);
-    auto moved = moveBoundary(*doc.trial(), doc.phases(), prior.end_s, prior.end_s - 2.0);
+    auto moved = moveBoundary(*doc.trial(), doc.phases(), prior.end_s, prior.end_s - 0.5);
     QVERIFY(moved.ok());
     doc.setManualPhases(*moved, "Move phase boundary");
     QVERIFY(doc.isModified());
     doc.waitForProcessing();
     const auto after = doc.result();
-    QVERIFY(after && after != before);
+    QVERIFY2(after && after != before, qPrintable(doc.processingError()));
     const Phase moved_prior = phaseOf(after->phases, PhaseKind::PriorStatic);
-    QCOMPARE(moved_prior.end_s, prior.end_s - 2.0);
+    QCOMPARE(moved_prior.end_s, prior.end_s - 0.5);
     QVERIFY(moved_prior.manual);
     QVERIFY(after->motion_start_sample < before->motion_start_sample);
     // The phase table shows the moved phase as set by hand.
@@ -504,7 +517,9 @@ class TestWorkbench : public QObject {
 
   void aCalibrationFittedInThePanelIsShownSavedAndApplied() {
     QTemporaryDir recording;
-    auto simulation = sim::simulate("calibration", 11);
+    // The sample's device (resources/samples/simulated-pipe/README.md): another's calibration would
+    // make its rest read a gravity the filter refuses.
+    auto simulation = sim::simulate("calibration", 1001, {{"sensor_seed", 1}});
     QVERIFY(simulation.ok());
     QVERIFY(!sim::writeSimulation(*simulation, recording.path().toStdString()));
     Workbench bench(Shown::No);
@@ -526,7 +541,7 @@ class TestWorkbench : public QObject {
     QCOMPARE(QString::fromStdString(window.document().trial()->calibration), saved);
     QVERIFY(window.document().isModified());
     window.document().waitForProcessing();
-    QVERIFY(window.document().result());
+    QVERIFY2(window.document().result(), qPrintable(window.document().processingError()));
     QVERIFY(window.document().save().isEmpty());
     QCOMPARE(QString::fromStdString(loadTrialFile(dir.filePath("trial.json").toStdString())->calibration->string()),
              saved);

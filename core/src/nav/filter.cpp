@@ -140,8 +140,13 @@ class ForwardPass {
         ensureCovariance(k);
       }
       nominal_[k] = x_;
-      Update update(x_, P_, records_, k, [this, k] { ensureCovariance(k); });
+      Update update(
+          x_, P_, records_, k, [this, k] { ensureCovariance(k); }, inconsistency_);
       if (p_.observer) p_.observer(k, update);
+      if (inconsistency_) {
+        diverged_ = Divergence{k, *inconsistency_};
+        return;
+      }
       if (epochs_.back().sample == k) {
         if (auto cause = unhealthy(x_, P_)) {
           diverged_ = Divergence{k, *cause};
@@ -210,7 +215,8 @@ class ForwardPass {
   std::vector<Epoch> epochs_;
   bool cancelled_ = false;
   std::optional<Divergence> diverged_;
-  std::vector<FilterState> nominal_;  ///< before the updates of each sample
+  std::optional<std::string> inconsistency_;  ///< an update's (Update), ending the run
+  std::vector<FilterState> nominal_;          ///< before the updates of each sample
   std::vector<UpdateRecord> records_;
   std::vector<ErrorCovariance> filtered_full_;
 };
@@ -273,6 +279,17 @@ void Update::apply(const Observation& o) {
   r.K = K.cast<float>();
   r.innovation = Eigen::Vector3d::Zero();
   r.innovation.head(m) = (o.measured - o.predicted).head(m);
+  if (inconsistency_) return;  // the run ends at this sample
+  if (const double nis = r.innovation.dot(r.S_inverse * r.innovation); o.checked && !(nis <= kMostInnovationSquared)) {
+    std::ostringstream why;
+    why.precision(3);
+    why << "a " << o.name << " update lay " << std::sqrt(nis) << " σ from the filter's prediction (over " << m
+        << (m == 1 ? " row" : " rows")
+        << "): the filter no longer describes its own error (its linearisation broke, or a σ claims what the data "
+           "deny), so its σ would not mean what they say";
+    inconsistency_ = why.str();
+    return;
+  }
   // Joseph form (I−KH)P(I−KH)ᵀ + KRKᵀ, expanded: P − K(HP) − (HP)ᵀKᵀ + K S Kᵀ.
   const ErrorCovariance KHP = K.lazyProduct(PHt.transpose());
   P_ += (K * S).lazyProduct(K.transpose()) - KHP - KHP.transpose();

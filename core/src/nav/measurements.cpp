@@ -8,6 +8,7 @@ namespace imutrace::nav {
 
 Observation zeroVelocity(const FilterState& x, double sigma) {
   Observation o;
+  o.name = "zero-velocity";
   o.rows = 3;
   o.H.block<3, 3>(0, kVel).setIdentity();
   o.predicted = x.nav.v_global_mps;
@@ -18,6 +19,7 @@ Observation zeroVelocity(const FilterState& x, double sigma) {
 
 Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate, double sigma) {
   Observation o;
+  o.name = "zero-rate";
   o.rows = 3;
   o.H.block<3, 3>(0, kGyroBias).setIdentity();
   o.predicted = x.gyro_bias_radps;
@@ -28,6 +30,7 @@ Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate, dou
 
 Observation gravityMagnitude(const FilterState& x, double gravity, double sigma) {
   Observation o;
+  o.name = "local gravity";
   o.rows = 1;
   o.H(0, kGravity) = 1;
   o.predicted[0] = x.gravity_mps2;
@@ -38,6 +41,7 @@ Observation gravityMagnitude(const FilterState& x, double gravity, double sigma)
 
 Observation alongPath(const FilterState& x, const Eigen::Vector3d& d, double dt, double distance, double sigma) {
   Observation o;
+  o.name = "position along the path";
   o.rows = 1;
   o.H.block<1, 3>(0, kPos) = d.transpose();
   o.H.block<1, 3>(0, kVel) = dt * d.transpose();
@@ -53,6 +57,7 @@ std::optional<Observation> magnetPass(const FilterState& x, const Eigen::Vector3
   const double along = d.dot(v), across = (v - d * along).norm();
   if (!(std::abs(along) > across)) return std::nullopt;
   Observation o = alongPath(x, d, dt, distance, sigma);
+  o.name = "magnet pass";
   o.sigma[0] = std::hypot(sigma, offset_sigma * across / std::abs(along));
   return o;
 }
@@ -61,6 +66,7 @@ Observation onAxis(const FilterState& x, const Eigen::Vector3d& d, double sigma)
   // Two unit vectors across the path: any orthonormal pair perpendicular to d.
   const Eigen::Vector3d across_1 = d.unitOrthogonal(), across_2 = d.cross(across_1);
   Observation o;
+  o.name = "rest on the axis";
   o.rows = 2;
   o.H.block<1, 3>(0, kPos) = across_1.transpose();
   o.H.block<1, 3>(1, kPos) = across_2.transpose();
@@ -100,6 +106,8 @@ std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance&
   const double noise = variance * truncated / (variance - truncated);
   const double gain = variance / (variance + noise);
   Observation o;
+  o.name = "pipe wall";
+  o.checked = false;
   o.rows = 1;
   o.H.block<1, 3>(0, kPos) = u.transpose();
   o.predicted[0] = r;

@@ -34,10 +34,12 @@ struct SampleRange {
   [[nodiscard]] bool contains(std::size_t k) const { return k >= first && k <= last; }
 };
 
-/// The samples of a static phase to use as still: detected phases lose one detection window
-/// at each end (their boundaries are known to a window), phases set by hand are taken as given.
+/// The samples of a static phase to use as still: one detection window less at each end where
+/// it meets motion (the recording's start is none). Detected boundaries are known to a window,
+/// and those set by hand are often detected ones kept (editing one boundary marks every phase
+/// manual): a rest's last update reaching into the motion after it was 20 σ from its prediction.
 std::optional<SampleRange> stillSamples(const std::vector<InertialSample>& s, const Phase& phase) {
-  const double margin = phase.manual ? 0.0 : PhaseOptions{}.window_s;
+  const double margin = PhaseOptions{}.window_s;
   const double from = phase.start_s + (phase.kind == PhaseKind::PriorStatic ? 0.0 : margin);
   const double to = phase.end_s - margin;
   if (to <= from) return std::nullopt;
@@ -566,15 +568,23 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     plan.in_pipe = SampleRange{result.motion_start_sample,
                                result.exit_sample ? *result.exit_sample : nearestSample(samples, dynamic->end_s)};
   }
-  if (field && settings.use_zero_velocity) {
+  // Stops within the motion. In a pipe or on a rail a steady cruise feels as still as a stop, so
+  // only the magnetometer near a magnet can confirm one; without a path (an IMU worn or carried)
+  // a still stretch is a stop, as a foot-mounted navigator takes it.
+  if (settings.use_zero_velocity && (field || !path)) {
     for (const auto& [from, to] : stillStretches(trial)) {
       if (from < dynamic->start_s + window || to > motion_end_s - window) continue;
-      if (!magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
-      plan.still.push_back(stillRange({nearestSample(samples, from + window), nearestSample(samples, to - window)}));
-      std::ostringstream stop;
-      stop << "still from " << from << " to " << to
-           << " s within the motion (the magnetometer confirms it): zero velocity used";
-      result.notes.push_back(stop.str());
+      if (path && !magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
+      const StillRange stop = stillRange({nearestSample(samples, from + window), nearestSample(samples, to - window)});
+      plan.still.push_back(stop);
+      std::ostringstream note;
+      note << "still from " << from << " to " << to << " s within the motion ("
+           << (path ? "the magnetometer confirms it" : "no path: taken for a stop") << "): zero velocity used";
+      if (stop.stillness.moved()) {
+        note << ", widened as it moved (rates spread by " << stop.stillness.rate_spread_radps
+             << " rad/s, the specific force by " << stop.stillness.force_spread_mps2 << " m/s²)";
+      }
+      result.notes.push_back(note.str());
     }
   }
   for (const MagnetPeak& peak : peaks) {

@@ -18,6 +18,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "imutrace/nav/error_state.hpp"
@@ -27,6 +28,11 @@ namespace imutrace::nav {
 
 /// One measurement of up to three rows: measured = h(x) + noise, H = ∂h/∂δx at the nominal state.
 struct Observation {
+  std::string_view name = "measurement";  ///< what it measures, for messages ("zero-velocity")
+  /// Whether its innovation is held to the filter's prediction (Update::kMostInnovationSquared):
+  /// not for a pseudo-measurement, such as a truncation at a wall, which may move an estimate
+  /// from far outside.
+  bool checked = true;
   int rows = 0;
   Eigen::Matrix<double, 3, kErrorStates> H = Eigen::Matrix<double, 3, kErrorStates>::Zero();
   Eigen::Vector3d predicted = Eigen::Vector3d::Zero();  ///< h(x)
@@ -49,9 +55,22 @@ struct UpdateRecord {
 /// covariance is brought to the sample when it is first asked for.
 class Update {
  public:
+  /// `inconsistency` is set, and the observation not applied, when its innovation lies beyond
+  /// kMostInnovationSquared of its own covariance.
   Update(FilterState& x, ErrorCovariance& P, std::vector<UpdateRecord>& records, std::size_t sample,
-         std::function<void()> bring_covariance_here)
-      : x_(x), P_(P), records_(records), sample_(sample), ensure_(std::move(bring_covariance_here)) {}
+         std::function<void()> bring_covariance_here, std::optional<std::string>& inconsistency)
+      : x_(x),
+        P_(P),
+        records_(records),
+        sample_(sample),
+        ensure_(std::move(bring_covariance_here)),
+        inconsistency_(inconsistency) {}
+  /// νᵀS⁻¹ν beyond which an innovation says that the filter no longer describes its error (its
+  /// linearisation broke, or a σ claims what the data deny): 20σ on one row, where a Gaussian
+  /// gives odds below 10⁻⁸⁰. A net for gross failures, not a test of fine consistency: the
+  /// coverage bench's consistent families stay under 25 over 360 runs, and hand-held rests,
+  /// widened for their motion, reach 270 in sunsided's recordings that end within 3σ.
+  static constexpr double kMostInnovationSquared = 400;
   [[nodiscard]] const FilterState& state() const { return x_; }
   [[nodiscard]] const ErrorCovariance& covariance() const;
   /// Innovation covariance H P Hᵀ + R of the observation.
@@ -68,6 +87,7 @@ class Update {
   std::vector<UpdateRecord>& records_;
   std::size_t sample_;
   std::function<void()> ensure_;
+  std::optional<std::string>& inconsistency_;
 };
 
 /// Called once per sample, before the interval that starts there is propagated.
