@@ -164,9 +164,9 @@ class TestRealRotations : public QObject {
   void anUnknownGyroscopeBiasOverAHandHeldRestIsADivergence() {
     // Without the static recording's bias the prior rest, held by hand, cannot tell it: σ of
     // 3.5 °/s, and turned about x the tilt's error grows beyond what a linearised filter follows.
-    // The pause between the turns, a stop, then lies 17 σ from the filter's prediction, and the
-    // run fails there (before that check: 141 m from its start at a σ of 3.6 m; before the stop
-    // was used, the tilt's σ passed half a radian at 14 s).
+    // The rests after it then lie far from the filter's prediction (37 σ at the end), and the
+    // run fails there (before that check: 141 m from its start at a σ of 3.6 m; before the pause
+    // between the turns was used as a stop, the tilt's σ passed half a radian at 14 s).
     writeConventions(Eigen::Vector3d::Zero(), true, false);
     const TrialFile file = trialFile(root_ / "rotate-ccw-around-x-pointing-forward", 23.9, "mpu6050");
     auto trial = importTrial(file);

@@ -402,6 +402,7 @@ class TestWorkbench : public QObject {
     const auto before = doc.result();
     QVERIFY(before);
     const Phase prior = phaseOf(before->phases, PhaseKind::PriorStatic);
+    // (2 s earlier, the heading's first second of motion would be rest, and the run refused.)
     auto moved = moveBoundary(*doc.trial(), doc.phases(), prior.end_s, prior.end_s - 0.5);
     QVERIFY(moved.ok());
     doc.setManualPhases(*moved, "Move phase boundary");

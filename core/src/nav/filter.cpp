@@ -263,6 +263,7 @@ Eigen::Matrix<double, 3, kErrorStates> Update::paddedH(const Observation& o) {
 }
 
 void Update::apply(const Observation& o) {
+  if (inconsistency_) return;  // the run ends at this sample
   ensure_();
   const int m = o.rows;
   UpdateRecord r;
@@ -279,11 +280,11 @@ void Update::apply(const Observation& o) {
   r.K = K.cast<float>();
   r.innovation = Eigen::Vector3d::Zero();
   r.innovation.head(m) = (o.measured - o.predicted).head(m);
-  if (inconsistency_) return;  // the run ends at this sample
-  if (const double nis = r.innovation.dot(r.S_inverse * r.innovation); o.checked && !(nis <= kMostInnovationSquared)) {
+  // (An innovation that is not a number is left to the state's and covariance's checks.)
+  if (const double nis = r.innovation.dot(r.S_inverse * r.innovation); o.checked && nis > kMostInnovationSquared) {
     std::ostringstream why;
     why.precision(3);
-    why << "a " << o.name << " update lay " << std::sqrt(nis) << " σ from the filter's prediction (over " << m
+    why << "a " << o.name << " update lay " << std::sqrt(nis) << " σ from the filter's prediction (√(νᵀS⁻¹ν) over " << m
         << (m == 1 ? " row" : " rows")
         << "): the filter no longer describes its own error (its linearisation broke, or a σ claims what the data "
            "deny), so its σ would not mean what they say";

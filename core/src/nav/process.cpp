@@ -34,8 +34,8 @@ struct SampleRange {
   [[nodiscard]] bool contains(std::size_t k) const { return k >= first && k <= last; }
 };
 
-/// The samples of a static phase to use as still: one detection window less at each end where
-/// it meets motion (the recording's start is none). Detected boundaries are known to a window,
+/// The samples of a static phase to use as still: one detection window less at each end but the
+/// recording's start (the end of a recording loses it too: 0.2 s of a rest). Detected boundaries are known to a window,
 /// and those set by hand are often detected ones kept (editing one boundary marks every phase
 /// manual): a rest's last update reaching into the motion after it was 20 σ from its prediction.
 std::optional<SampleRange> stillSamples(const std::vector<InertialSample>& s, const Phase& phase) {

@@ -18,7 +18,6 @@
 #include <functional>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "imutrace/nav/error_state.hpp"
@@ -28,7 +27,7 @@ namespace imutrace::nav {
 
 /// One measurement of up to three rows: measured = h(x) + noise, H = ∂h/∂δx at the nominal state.
 struct Observation {
-  std::string_view name = "measurement";  ///< what it measures, for messages ("zero-velocity")
+  const char* name = "measurement";  ///< what it measures, for messages ("zero-velocity")
   /// Whether its innovation is held to the filter's prediction (Update::kMostInnovationSquared):
   /// not for a pseudo-measurement, such as a truncation at a wall, which may move an estimate
   /// from far outside.
@@ -75,7 +74,9 @@ class Update {
   [[nodiscard]] const ErrorCovariance& covariance() const;
   /// Innovation covariance H P Hᵀ + R of the observation.
   [[nodiscard]] Eigen::Matrix3d innovationCovariance(const Observation& o) const;
-  /// Applies the observation to the state and the covariance.
+  /// Applies the observation to the state and the covariance, unless its innovation is beyond
+  /// kMostInnovationSquared (or an earlier one of this sample was): it then sets the
+  /// inconsistency, which ends the run at this sample, and changes nothing.
   void apply(const Observation& o);
 
  private:
@@ -131,7 +132,8 @@ struct FilterProblem {
 };
 
 /// Where and why a run stopped being an estimate: a state or a variance that is not a finite
-/// number, or a variance below zero.
+/// number, a variance below zero, a tilt's σ beyond half a radian, or an update far beyond its
+/// prediction (Update::kMostInnovationSquared).
 struct Divergence {
   std::size_t sample = 0;
   std::string cause;
