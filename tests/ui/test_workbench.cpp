@@ -402,8 +402,8 @@ class TestWorkbench : public QObject {
     const auto before = doc.result();
     QVERIFY(before);
     const Phase prior = phaseOf(before->phases, PhaseKind::PriorStatic);
-    // (2 s earlier, the heading's first second of motion would be rest, and the run refused.)
-    auto moved = moveBoundary(*doc.trial(), doc.phases(), prior.end_s, prior.end_s - 0.5);
+    // Two seconds of rest become motion: its heading comes from where the IMU starts to move.
+    auto moved = moveBoundary(*doc.trial(), doc.phases(), prior.end_s, prior.end_s - 2.0);
     QVERIFY(moved.ok());
     doc.setManualPhases(*moved, "Move phase boundary");
     QVERIFY(doc.isModified());
@@ -411,7 +411,7 @@ class TestWorkbench : public QObject {
     const auto after = doc.result();
     QVERIFY2(after && after != before, qPrintable(doc.processingError()));
     const Phase moved_prior = phaseOf(after->phases, PhaseKind::PriorStatic);
-    QCOMPARE(moved_prior.end_s, prior.end_s - 0.5);
+    QCOMPARE(moved_prior.end_s, prior.end_s - 2.0);
     QVERIFY(moved_prior.manual);
     QVERIFY(after->motion_start_sample < before->motion_start_sample);
     // The phase table shows the moved phase as set by hand.

@@ -222,14 +222,13 @@ double gravityAtRest(const std::vector<InertialSample>& samples, const std::vect
 }
 
 /// The base algorithm (result.baseline) from the prior rest's mean force and rate, turned so
-/// that the motion's first `yaw_alignment_s` runs along the path when there is one
-/// (result.heading_correction_rad, and a note). Returns the samples that span that first part.
-std::optional<std::pair<std::size_t, std::size_t>> baselineAndHeading(const std::vector<InertialSample>& samples,
-                                                                      const Phase& dynamic, double motion_end_s,
-                                                                      const std::optional<PathSpec>& path,
-                                                                      const Eigen::Vector3d& mean_force,
-                                                                      const Eigen::Vector3d& mean_rate,
-                                                                      ProcessResult& result) {
+/// that the motion's first `yaw_alignment_s` from `onset_s`, where the IMU starts to move, runs
+/// along the path when there is one (result.heading_correction_rad, and a note). Returns the
+/// samples that span that first part.
+std::optional<std::pair<std::size_t, std::size_t>> baselineAndHeading(
+    const std::vector<InertialSample>& samples, const Phase& dynamic, double onset_s, double motion_end_s,
+    const std::optional<PathSpec>& path, const Eigen::Vector3d& mean_force, const Eigen::Vector3d& mean_rate,
+    ProcessResult& result) {
   const FilterSettings& settings = result.settings;
   // Integrated from two detection windows before the detected start: a smooth start looks still
   // for a while, and the speed gained then would be missed.
@@ -237,9 +236,8 @@ std::optional<std::pair<std::size_t, std::size_t>> baselineAndHeading(const std:
                                       levelAttitude(mean_force, 0.0), mean_rate, result.gravity_mps2);
   std::optional<std::pair<std::size_t, std::size_t>> heading_from;
   if (path) {
-    heading_from =
-        std::pair{result.motion_start_sample,
-                  nearestSample(samples, std::min(dynamic.start_s + settings.yaw_alignment_s, motion_end_s))};
+    heading_from = std::pair{nearestSample(samples, onset_s),
+                             nearestSample(samples, std::min(onset_s + settings.yaw_alignment_s, motion_end_s))};
     const auto [from, to] = *heading_from;
     if (to > from) {
       result.heading_correction_rad = headingCorrection(
@@ -517,8 +515,16 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     motion_end_s = *result.exit_time_s;
   }
 
-  // The base algorithm, and the heading of both solutions from its first part of the motion.
-  const auto heading_from = baselineAndHeading(samples, *dynamic, motion_end_s, path, mean_force, mean_rate, result);
+  // The base algorithm, and the heading of both solutions from its first part of the motion, from
+  // where the IMU starts to move: a dynamic phase set by hand may start at rest (a boundary moved
+  // 2 s early gave the heading of a rest's drift, and an exit 147 σ off).
+  const std::vector<std::pair<double, double>> still_stretches = stillStretches(trial);
+  double onset_s = dynamic->start_s;
+  for (const auto& [from, to] : still_stretches) {
+    if (from <= onset_s && onset_s < to) onset_s = std::min(to, motion_end_s);
+  }
+  const auto heading_from =
+      baselineAndHeading(samples, *dynamic, onset_s, motion_end_s, path, mean_force, mean_rate, result);
   if (auto failure = nonFinite(trial, "base algorithm", result.baseline)) return *failure;
 
   // The magnet passes (on a path), and what the trial says they are.
@@ -572,7 +578,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // only the magnetometer near a magnet can confirm one; without a path (an IMU worn or carried)
   // a still stretch is a stop, as a foot-mounted navigator takes it.
   if (settings.use_zero_velocity && (field || !path)) {
-    for (const auto& [from, to] : stillStretches(trial)) {
+    for (const auto& [from, to] : still_stretches) {
       if (from < dynamic->start_s + window || to > motion_end_s - window) continue;
       if (path && !magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
       const StillRange stop = stillRange({nearestSample(samples, from + window), nearestSample(samples, to - window)});
