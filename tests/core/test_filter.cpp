@@ -377,6 +377,32 @@ class TestFilter : public QObject {
     IMUTRACE_COMPARE_NEAR(at, eventTime(run->truth, "arrival_a"), 0.5, 0);
   }
 
+  void aRestTooShortToUseSaysSo() {
+    // A posterior static phase set by hand to 0.3 s: without its 0.2 s next to the motion, and
+    // the recording's end, nothing is left; the result says that it has no rest there.
+    auto run = test::calibratedRun("rail-straight", 5, {}, "imutrace-test-filter-short-rest");
+    QVERIFY(run.ok());
+    const nav::ProcessResult good = *nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    std::vector<Phase> phases = good.phases;
+    const auto posterior =
+        std::find_if(phases.begin(), phases.end(), [](const Phase& p) { return p.kind == PhaseKind::PosteriorStatic; });
+    QVERIFY(posterior != phases.end() && posterior + 1 == phases.end());
+    Phase handling = *posterior;
+    posterior->end_s = posterior->start_s + 0.3;
+    handling.kind = PhaseKind::Handling;
+    handling.start_s = posterior->end_s;
+    phases.push_back(handling);
+    run->file.phases = phases;
+    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    QVERIFY(r.ok());
+    QVERIFY(std::any_of(r->notes.begin(), r->notes.end(), [](const std::string& n) {
+      return n.find("posterior static phase") != std::string::npos &&
+             n.find("too short to be a rest") != std::string::npos;
+    }));
+    QVERIFY(std::none_of(good.notes.begin(), good.notes.end(),
+                         [](const std::string& n) { return n.find("too short to be a rest") != std::string::npos; }));
+  }
+
   void aRecordingWithoutAPathStopsInItsPauses() {
     // The sit-to-stand sample: two minutes of a participant standing up, pausing 1-5 s between.
     // Without a path nothing but a pause tells the velocity; each is a stop (widened, as the head

@@ -491,6 +491,12 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     if (auto r = stillSamples(samples, p)) {
       plan.still.push_back(stillRange(*r));
       if (plan.still.back().stillness.moved()) result.notes.push_back(movedRestNote(p, plan.still.back().stillness));
+    } else {
+      std::ostringstream note;
+      note << "the " << (p.kind == PhaseKind::PriorStatic ? "prior" : "posterior") << " static phase (" << p.start_s
+           << "–" << p.end_s << " s) is too short to be a rest once its ends next to motion are left out ("
+           << PhaseOptions{}.window_s << " s each): no zero-velocity updates there";
+      result.notes.push_back(note.str());
     }
   }
   result.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : gravityAtRest(samples, plan.still);
