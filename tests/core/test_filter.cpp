@@ -420,6 +420,8 @@ class TestFilter : public QObject {
     qInfo("%td stops; the end at σ %.2f %.2f %.2f m", stops, sigma.x(), sigma.y(), sigma.z());
     QVERIFY(stops >= 10);
     QVERIFY(sigma.maxCoeff() < 1.0);
+    QVERIFY(std::any_of(r->notes.begin(), r->notes.end(),
+                        [](const std::string& n) { return n.starts_with("no posterior static phase"); }));
   }
 
   void settingsAreCheckedByName() {

@@ -513,6 +513,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   }
   result.motion_start_sample = nearestSample(samples, dynamic->start_s);
   result.final_sample = posterior ? nearestSample(samples, posterior->end_s) : samples.size() - 1;
+  if (posterior == nullptr) {
+    result.notes.push_back(
+        "no posterior static phase: the recording ends in motion, and the final position is its last sample's (a "
+        "rest at the end, or phases set by hand, give one at rest)");
+  }
   const std::optional<PathSpec>& path = file.path;
   double motion_end_s = dynamic->end_s;
   if (path && path->exit_at_end && free_fall) {
