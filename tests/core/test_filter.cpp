@@ -377,6 +377,34 @@ class TestFilter : public QObject {
     IMUTRACE_COMPARE_NEAR(at, eventTime(run->truth, "arrival_a"), 0.5, 0);
   }
 
+  void aWideRailToleranceKeepsSigmaHonest() {
+    // The rolling rail's carriage swings its IMU up to 9 cm off the rail's axis; given that reach
+    // as the rail's tolerance (0.105 m), the wall is cut only where the estimate reaches it.
+    // Cut whenever it was within 3σ, it shaved σ every 0.1 s: 20 % within 3σ, 99 σ at worst.
+    auto run = test::calibratedRun("rail-roll", 1, {}, "imutrace-test-filter-wide-rail");
+    QVERIFY(run.ok());
+    run->file.path->axis_tolerance_m = 0.105;
+    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+    const sim::Simulation& s = run->truth;
+    const double from = eventTime(s, "motion_start"), to = eventTime(s, "motion_end");
+    const nav::Trajectory& e = *r->estimate;
+    std::size_t motion = 0, within = 0;
+    double worst = 0;
+    for (std::size_t k = 0; k < std::min(e.size(), s.truth.size()); ++k) {
+      if (s.truth[k].time_s < from || s.truth[k].time_s > to) continue;
+      const Eigen::Vector3d error = e.states[k].p_global_m - s.truth[k].state.p_global_m;
+      ++motion;
+      within += std::abs(error.y()) <= 3 * e.sigma_position_m[k].y() ? 1 : 0;
+      worst = std::max(worst, std::abs(error.y()) / e.sigma_position_m[k].y());
+    }
+    const double share = static_cast<double>(within) / static_cast<double>(motion);
+    qInfo("across the rail: %.1f %% within 3σ, worst %.1f σ", 100 * share, worst);
+    // (This seed is one of the family's worst: over 30 seeds 98.5 % lie within 3σ.)
+    QVERIFY(share > 0.8);
+    QVERIFY(worst < 5);
+  }
+
   void aRestTooShortToUseSaysSo() {
     // A posterior static phase set by hand to 0.3 s: without its 0.2 s next to the motion, and
     // the recording's end, nothing is left; the result says that it has no rest there.

@@ -97,7 +97,12 @@ std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance&
   const double variance = u.dot(P.block<3, 3>(kPos, kPos) * u);
   const double sigma = std::sqrt(variance);
   const double alpha = (radius - r) / sigma;  // the wall, in σ beyond the estimate
-  if (!(sigma > 0) || alpha > 3) return std::nullopt;
+  // Only a wall within one σ of the estimate: each cut leaves a Gaussian whose tails grow past the
+  // wall again, and cut again every interval a wall 3σ away shaved 1.3 % off the variance each
+  // time for nothing (σ halved in 10 s). A rail given the carriage's reach of 0.1 m as its
+  // tolerance was then 140 σ off across it.
+  constexpr double kWallWithin_sigma = 1;
+  if (!(sigma > 0) || alpha > kWallWithin_sigma) return std::nullopt;
   // Moments of N(r, σ²) truncated to (−∞, radius]: λ = φ(α)/Φ(α), the inverse Mills ratio.
   const double ratio = inverseMillsRatio(alpha);
   const double mean = r - sigma * ratio;
