@@ -35,9 +35,10 @@ struct SampleRange {
 };
 
 /// The samples of a static phase to use as still: one detection window less at each end but the
-/// recording's start (the end of a recording loses it too: 0.2 s of a rest). Detected boundaries are known to a window,
-/// and those set by hand are often detected ones kept (editing one boundary marks every phase
-/// manual): a rest's last update reaching into the motion after it was 20 σ from its prediction.
+/// recording's start (the recording's end loses it too, 0.2 s of rest). Detected boundaries are
+/// known to a window, and those set by hand are often detected ones kept (editing one boundary
+/// marks every phase manual): a rest's last update reaching into the motion after it was 20 σ
+/// from its prediction.
 std::optional<SampleRange> stillSamples(const std::vector<InertialSample>& s, const Phase& phase) {
   const double margin = PhaseOptions{}.window_s;
   const double from = phase.start_s + (phase.kind == PhaseKind::PriorStatic ? 0.0 : margin);

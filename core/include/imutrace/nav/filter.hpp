@@ -68,7 +68,7 @@ class Update {
   /// linearisation broke, or a σ claims what the data deny): 20σ on one row, where a Gaussian
   /// gives odds below 10⁻⁸⁰. A net for gross failures, not a test of fine consistency: the
   /// coverage bench's consistent families stay under 25 over 360 runs, and hand-held rests,
-  /// widened for their motion, reach 270 in sunsided's recordings that end within 3σ.
+  /// widened for their motion, reached 270 in one of sunsided's recordings that ends within 3σ.
   static constexpr double kMostInnovationSquared = 400;
   [[nodiscard]] const FilterState& state() const { return x_; }
   [[nodiscard]] const ErrorCovariance& covariance() const;
