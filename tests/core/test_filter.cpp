@@ -378,8 +378,8 @@ class TestFilter : public QObject {
   }
 
   void aWideRailToleranceKeepsSigmaHonest() {
-    // The rolling rail's carriage swings its IMU up to 9 cm off the rail's axis; given that reach
-    // as the rail's tolerance (0.105 m), the wall is cut only where the estimate reaches it.
+    // The rolling rail's carriage swings its IMU up to 9 cm off the rail's axis; given its reach
+    // as the rail's tolerance (0.105 m), the wall is cut only where the estimate's σ reaches it.
     // Cut whenever it was within 3σ, it shaved σ every 0.1 s: 20 % within 3σ, 99 σ at worst.
     auto run = test::calibratedRun("rail-roll", 1, {}, "imutrace-test-filter-wide-rail");
     QVERIFY(run.ok());
@@ -406,8 +406,8 @@ class TestFilter : public QObject {
   }
 
   void aRestTooShortToUseSaysSo() {
-    // A posterior static phase set by hand to 0.3 s: without its 0.2 s next to the motion, and
-    // the recording's end, nothing is left; the result says that it has no rest there.
+    // A posterior static phase set by hand to 0.3 s, handling after it: without the 0.2 s at
+    // each of its ends nothing is left, and the result says that it has no rest there.
     auto run = test::calibratedRun("rail-straight", 5, {}, "imutrace-test-filter-short-rest");
     QVERIFY(run.ok());
     const nav::ProcessResult good = *nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));

@@ -24,6 +24,7 @@
 #include <fstream>
 #include <set>
 
+#include "imutrace/conventions.hpp"
 #include "imutrace/io/simulation_files.hpp"
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/device_models.hpp"
@@ -412,6 +413,12 @@ class TestWorkbench : public QObject {
     QVERIFY2(after && after != before, qPrintable(doc.processingError()));
     const Phase moved_prior = phaseOf(after->phases, PhaseKind::PriorStatic);
     QCOMPARE(moved_prior.end_s, prior.end_s - 2.0);
+    // The heading still comes from where the IMU starts to move.
+    QVERIFY(before->heading_correction_rad && after->heading_correction_rad);
+    QVERIFY2(
+        std::abs(*after->heading_correction_rad - *before->heading_correction_rad) < 0.2 * kPi / 180,
+        qPrintable(
+            QString("%1 against %2 rad").arg(*after->heading_correction_rad).arg(*before->heading_correction_rad)));
     QVERIFY(moved_prior.manual);
     QVERIFY(after->motion_start_sample < before->motion_start_sample);
     // The phase table shows the moved phase as set by hand.

@@ -11,9 +11,9 @@ namespace {
 /// A row of a vector estimate in `scale`d units with its σ. Cells do not wrap (a narrow panel
 /// broke "Accelerometer" inside the word and a value from its σ): the view scrolls instead.
 QString estimateRow(const QString& what, const nav::Estimate3& e, double scale, const QString& unit, int decimals) {
-  QString row = "<tr><td nowrap>" + what + "</td>";
+  QString row = "<tr><td style='white-space:nowrap'>" + what + "</td>";
   for (int a = 0; a < 3; ++a) {
-    row += QString("<td align=right nowrap>%1 ± %2</td>")
+    row += QString("<td align=right style='white-space:nowrap'>%1 ± %2</td>")
                .arg(e.value[a] * scale, 0, 'f', decimals)
                .arg(e.sigma[a] * scale, 0, 'f', decimals);
   }
@@ -71,8 +71,9 @@ QString ResultsPanel::resultHtml(const nav::ProcessResult& result) const {
   }
   const auto plainRow = [&](const QString& what, const Eigen::Vector3d& v) {
     html += QString(
-                "<tr><td nowrap>%1</td><td align=right nowrap>%2</td><td align=right nowrap>%3</td><td align=right "
-                "nowrap>%4</td><td>mm</td></tr>")
+                "<tr><td style='white-space:nowrap'>%1</td><td align=right style='white-space:nowrap'>%2</td>"
+                "<td align=right style='white-space:nowrap'>%3</td><td align=right style='white-space:nowrap'>%4</td>"
+                "<td>mm</td></tr>")
                 .arg(what)
                 .arg(v.x() * 1e3, 0, 'f', 1)
                 .arg(v.y() * 1e3, 0, 'f', 1)

@@ -97,10 +97,11 @@ std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance&
   const double variance = u.dot(P.block<3, 3>(kPos, kPos) * u);
   const double sigma = std::sqrt(variance);
   const double alpha = (radius - r) / sigma;  // the wall, in σ beyond the estimate
-  // Only a wall within one σ of the estimate: each cut leaves a Gaussian whose tails grow past the
-  // wall again, and cut again every interval a wall 3σ away shaved 1.3 % off the variance each
-  // time for nothing (σ halved in 10 s). A rail given the carriage's reach of 0.1 m as its
-  // tolerance was then 140 σ off across it.
+  // Only a wall within one σ of the estimate. The cut is repeated every interval, and each leaves
+  // a Gaussian whose tails reach past the wall again: cut from 3σ away, the same bound took 1.3 %
+  // off the variance each time as if it told something new (σ halved in 10 s), and a rolling rail
+  // given its carriage's reach (0.105 m) as its tolerance had 36-46 % of its motion within 3σ
+  // across it over 30 seeds (140 σ at worst).
   constexpr double kWallWithin_sigma = 1;
   if (!(sigma > 0) || alpha > kWallWithin_sigma) return std::nullopt;
   // Moments of N(r, σ²) truncated to (−∞, radius]: λ = φ(α)/Φ(α), the inverse Mills ratio.

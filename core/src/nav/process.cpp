@@ -493,10 +493,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       plan.still.push_back(stillRange(*r));
       if (plan.still.back().stillness.moved()) result.notes.push_back(movedRestNote(p, plan.still.back().stillness));
     } else {
+      // (A prior static phase under 0.5 s is refused above: this is a posterior one.)
       std::ostringstream note;
-      note << "the " << (p.kind == PhaseKind::PriorStatic ? "prior" : "posterior") << " static phase (" << p.start_s
-           << "–" << p.end_s << " s) is too short to be a rest once its ends next to motion are left out ("
-           << PhaseOptions{}.window_s << " s each): no zero-velocity updates there";
+      note << "the posterior static phase (" << p.start_s << "–" << p.end_s
+           << " s) is too short to be a rest once its ends are left out (" << PhaseOptions{}.window_s
+           << " s each, as detected boundaries are known to a window): no zero-velocity updates there";
       result.notes.push_back(note.str());
     }
   }
@@ -516,8 +517,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   result.final_sample = posterior ? nearestSample(samples, posterior->end_s) : samples.size() - 1;
   if (posterior == nullptr) {
     result.notes.push_back(
-        "no posterior static phase: the recording ends in motion, and the final position is its last sample's (a "
-        "rest at the end, or phases set by hand, give one at rest)");
+        "no posterior static phase (the recording ends in motion, or the phases set by hand leave it out): the "
+        "final position is the last sample's");
   }
   const std::optional<PathSpec>& path = file.path;
   double motion_end_s = dynamic->end_s;
@@ -533,7 +534,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   const std::vector<std::pair<double, double>> still_stretches = stillStretches(trial);
   double onset_s = dynamic->start_s;
   for (const auto& [from, to] : still_stretches) {
-    if (from <= onset_s && onset_s < to) onset_s = std::min(to, motion_end_s);
+    // (Unless the rest leaves too little motion to tell a direction: the phase's start, then.)
+    if (from <= onset_s && onset_s < to) {
+      if (to + 0.5 * settings.yaw_alignment_s <= motion_end_s) onset_s = to;
+      break;
+    }
   }
   const auto heading_from =
       baselineAndHeading(samples, *dynamic, onset_s, motion_end_s, path, mean_force, mean_rate, result);
