@@ -3,6 +3,7 @@
 // association of magnet passes, and the errors a user meets.
 #include <QTest>
 #include <algorithm>
+#include <functional>
 
 #include "imutrace/conventions.hpp"
 #include "imutrace/io/calibration_file.hpp"
@@ -47,6 +48,19 @@ const sim::MotionState& truthAt(const sim::Simulation& s, double t) {
     return std::abs(a.time_s - t) < std::abs(b.time_s - t);
   });
   return it->state;
+}
+
+/// `run` processed once, then again with its accelerometer edited by `corrupt` (given the first
+/// result's motion start) and the first result's phases kept, as a user would set them:
+/// detection may see no rest in corrupt readings.
+Expected<nav::ProcessResult> processedCorrupted(test::SimulatedRun& run,
+                                                const std::function<void(SensorStream&, std::size_t)>& corrupt) {
+  const nav::ProcessResult good = *nav::processTrial(run.trial, run.file, *nav::settingsForTrial(run.file));
+  SensorStream& accel = *std::find_if(run.trial.streams.begin(), run.trial.streams.end(),
+                                      [](const SensorStream& s) { return s.kind == SensorKind::Accelerometer; });
+  corrupt(accel, good.motion_start_sample);
+  run.file.phases = good.phases;
+  return nav::processTrial(run.trial, run.file, *nav::settingsForTrial(run.file));
 }
 
 }  // namespace
@@ -337,13 +351,12 @@ class TestFilter : public QObject {
     // overflows; the run fails there rather than give an estimate of NaN.
     auto run = test::calibratedRun("rail-straight", 2, {{"round_trip", 0}}, "imutrace-test-filter-diverges");
     QVERIFY(run.ok());
-    const nav::ProcessResult good = *nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
-    SensorStream& accel = *std::find_if(run->trial.streams.begin(), run->trial.streams.end(),
-                                        [](const SensorStream& s) { return s.kind == SensorKind::Accelerometer; });
-    const std::size_t k = good.motion_start_sample + 150;
-    accel.values[3 * k] = 1e300;
-    run->file.phases = good.phases;  // as the user would set them: detection sees no rest in this
-    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    double corrupt_s = 0;
+    const auto r = processedCorrupted(*run, [&](SensorStream& accel, std::size_t motion_start) {
+      const std::size_t k = motion_start + 150;
+      accel.values[3 * k] = 1e300;
+      corrupt_s = accel.time_s[k];
+    });
     QVERIFY(!r.ok());
     const std::string& message = r.error().message;
     qInfo("%s", message.c_str());
@@ -351,7 +364,7 @@ class TestFilter : public QObject {
     QVERIFY2(message.find("not finite") != std::string::npos, message.c_str());
     // At the first stretch after the corrupt sample (stretches are at most 0.1 s).
     const double at = std::stod(message.substr(message.find("diverged at ") + 12));
-    QVERIFY(at > accel.time_s[k] && at <= accel.time_s[k] + 0.11);
+    QVERIFY(at > corrupt_s && at <= corrupt_s + 0.11);
   }
 
   void aRestFarFromThePredictionFailsTheRun() {
@@ -362,13 +375,9 @@ class TestFilter : public QObject {
     // explains it as a bias: the end 5.5 m off at a σ of 0.21 m, which no update can tell.)
     auto run = test::calibratedRun("rail-straight", 3, {{"magnet_count", 0}}, "imutrace-test-filter-inconsistent");
     QVERIFY(run.ok());
-    const nav::ProcessResult good = *nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
-    SensorStream& accel = *std::find_if(run->trial.streams.begin(), run->trial.streams.end(),
-                                        [](const SensorStream& s) { return s.kind == SensorKind::Accelerometer; });
-    const std::size_t from = good.motion_start_sample + 100;
-    for (std::size_t k = from; k < from + 200; ++k) accel.values[3 * k] += 5.0;
-    run->file.phases = good.phases;
-    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    const auto r = processedCorrupted(*run, [](SensorStream& accel, std::size_t motion_start) {
+      for (std::size_t k = motion_start + 100; k < motion_start + 300; ++k) accel.values[3 * k] += 5.0;
+    });
     QVERIFY(!r.ok());
     const std::string& message = r.error().message;
     qInfo("%s", message.c_str());
