@@ -105,6 +105,19 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
   out.end_sigma = r->final_position_m->sigma;
   out.end_nees = out.end_error.dot(r->final_position_m->covariance.ldlt().solve(out.end_error));
   const sim::Simulation& s = run->truth;
+  {
+    // The device's errors as drawn, before any calibration (raw = M (true + bias)).
+    const sim::DrawnErrors& a = s.stream(SensorKind::Accelerometer).errors;
+    const sim::DrawnErrors& g = s.stream(SensorKind::Gyroscope).errors;
+    const Eigen::Matrix3d m = a.matrix - Eigen::Matrix3d::Identity();
+    char line[300];
+    std::snprintf(line, sizeof line,
+                  "    drawn: accelerometer bias [% .3f % .3f % .3f] m/s², M − I diagonal [% .4f % .4f % .4f], "
+                  "gyroscope bias [% .4f % .4f % .4f] rad/s\n",
+                  a.initial_bias.x(), a.initial_bias.y(), a.initial_bias.z(), m(0, 0), m(1, 1), m(2, 2),
+                  g.initial_bias.x(), g.initial_bias.y(), g.initial_bias.z());
+    out.trace += line;
+  }
   const double from = test::eventTime(s, "motion_start");
   double to = test::eventTime(s, "motion_end");
   if (std::isnan(to)) to = test::eventTime(s, "rest");

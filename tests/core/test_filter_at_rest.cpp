@@ -53,7 +53,9 @@ Learnt afterRest(bool linearised_at_first_estimate) {
   sigma.accel_matrix = 0.006;
   sigma.gyro_matrix = 0.005;
   sigma.yaw_rad = 0.05;
-  const InitialState start = initialState(mean_force, mean_rate, 0.0, sigma);
+  // The gravity the rest reads (|f̄| = 9.72 m/s², a bias along it) against the Earth's range,
+  // 9.806 ± 0.02, as processTrial takes it: 4σ apart, which moves the biases at once.
+  const InitialState start = initialState(mean_force, mean_rate, 0.0, sigma, KnownGravity{9.806, 0.02});
 
   FilterProblem problem;
   problem.samples = &samples;
@@ -65,9 +67,6 @@ Learnt afterRest(bool linearised_at_first_estimate) {
   problem.smooth = false;
   problem.full_covariance_at = {samples.size() - 1};
   problem.observer = [&](std::size_t k, Update& u) {
-    // The gravity the rest reads (|f̄| = 9.72 m/s², a bias along it) measured against the Earth's
-    // range, 9.806 ± 0.02, as processTrial does: an innovation of 4σ that moves the biases at once.
-    if (k == 0) u.apply(gravityMagnitude(u.state(), 9.806, 0.02));
     if (k % 10 == 0 && k > 0) {
       u.apply(zeroVelocity(u.state(), 0.0005));
       u.apply(zeroRate(u.state(), mean_rate, 1.4e-4 / std::sqrt(0.1)));
@@ -86,6 +85,66 @@ Learnt afterRest(bool linearised_at_first_estimate) {
   out.bias_across = std::min(std::sqrt(across_1.dot(P_bias * across_1) / across_1.dot(P0_bias * across_1)),
                              std::sqrt(across_2.dot(P_bias * across_2) / across_2.dot(P0_bias * across_2)));
   out.heading = std::sqrt(u.dot(P_att * u) / u.dot(P0_att * u));
+  return out;
+}
+
+/// σ of the accelerometer's bias along x and of the pitch after a rest and a start along x with
+/// a position fix along x, over σ at the start; and the fix's error in its σ.
+struct StartAlongX {
+  double bias_x = 0, pitch = 0, fix_sigmas = 0;
+};
+
+StartAlongX afterAStartAlongX() {
+  // A level, uncalibrated BMI160 at rest for 2 s (with 0.51 m/s² of its bias along gravity, so
+  // |f̄| is 5 % under the Earth's), then 0.42 m/s² along x for 0.3 s and 0.5 s of cruise.
+  const Eigen::Vector3d bias(-0.39, 0.08, -0.51);
+  const double g = 9.806, rest_s = 2.0, push_s = 0.3, end_s = 2.8, push_mps2 = 0.42;
+  std::vector<InertialSample> samples;
+  double v = 0, x = 0, a_before = 0;  // the truth at the last sample, trapezoidal between samples
+  for (int k = 0; 0.01 * k <= end_s + 1e-9; ++k) {
+    const double t = 0.01 * k, a = (t >= rest_s && t < rest_s + push_s) ? push_mps2 : 0.0;
+    samples.push_back({t, Eigen::Vector3d(a, 0, g) + bias, Eigen::Vector3d::Zero()});
+    const double v_before = v;
+    v += 0.005 * (a_before + a);
+    x += 0.005 * (v_before + v);
+    a_before = a;
+  }
+  const std::size_t rest_last = static_cast<std::size_t>(rest_s / 0.01);
+  InitialUncertainty sigma;
+  sigma.position_m = 0.001;
+  sigma.velocity_mps = 0.0005;
+  sigma.accel_bias_mps2 = 0.35;
+  sigma.gyro_bias_radps = 0.002;
+  sigma.accel_matrix = 0.006;
+  sigma.gyro_matrix = 0.005;
+  sigma.yaw_rad = 0.05;
+  const Eigen::Vector3d mean_force = Eigen::Vector3d(0, 0, g) + bias;
+  const InitialState start = initialState(mean_force, Eigen::Vector3d::Zero(), 0.0, sigma, KnownGravity{g, 0.02});
+  FilterProblem problem;
+  problem.samples = &samples;
+  problem.initial = start.state;
+  problem.initial_covariance = start.covariance;
+  problem.initial_rest = RestSpan{0, rest_last, mean_force, Eigen::Vector3d::Zero()};
+  const ProcessNoise noise{1.77e-3, 1.4e-4, 3e-4, 3.5e-5};
+  problem.noise = [&](std::size_t) { return noise; };
+  problem.smooth = false;
+  problem.full_covariance_at = {samples.size() - 1};
+  StartAlongX out;
+  problem.observer = [&](std::size_t k, Update& u) {
+    if (k % 10 == 0 && k > 0 && k <= rest_last) u.apply(zeroVelocity(u.state(), 0.0005));
+    if (k + 1 == samples.size()) {
+      const Observation fix = alongPath(u.state(), Eigen::Vector3d::UnitX(), 0.0, x, 0.001);
+      const double s = std::sqrt(fix.H.row(0).dot(u.covariance() * fix.H.row(0).transpose()) + 1e-6);
+      out.fix_sigmas = std::abs(fix.measured[0] - fix.predicted[0]) / s;
+      u.apply(fix);
+    }
+  };
+  const FilterResult r = runFilter(problem);
+  if (r.diverged) qFatal("the start diverged: %s", r.diverged->cause.c_str());
+  const ErrorCovariance& P = r.full_covariance[0];
+  const ErrorCovariance& P0 = start.covariance;
+  out.bias_x = std::sqrt(P(kAccelBias, kAccelBias) / P0(kAccelBias, kAccelBias));
+  out.pitch = std::sqrt(P(kAtt + 1, kAtt + 1) / P0(kAtt + 1, kAtt + 1));
   return out;
 }
 
@@ -117,6 +176,19 @@ class TestFilterAtRest : public QObject {
     // The same rest linearised at each sample and at the updated estimate: it "learns" them.
     QVERIFY(each_sample.bias_across < 0.7);
     QVERIFY(each_sample.heading < 0.7);
+  }
+
+  void aStartAlongTheBiasTellsNothingOfIt() {
+    // Along x, a bias along x and a pitch are one unknown at rest and stay one through a start
+    // along x: a fix along x tells neither. The start is linearised at the force as the
+    // gravity's magnitude corrects it (initial_state.hpp); linearised at the raw reading, 5 %
+    // of the bias across gravity went unexplained, and this fix took σ of both to 14–20 %.
+    const StartAlongX start = afterAStartAlongX();
+    qInfo("after the fix, over σ at the start: bias along x %.3f, pitch %.3f; the fix %.2f σ from its prediction",
+          start.bias_x, start.pitch, start.fix_sigmas);
+    QVERIFY(start.bias_x > 0.97);
+    QVERIFY(start.pitch > 0.97);
+    QVERIFY(start.fix_sigmas < 3);
   }
 
   void aHandHeldRestMovesAndATableDoesNot() {

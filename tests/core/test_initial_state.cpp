@@ -91,6 +91,35 @@ class TestInitialState : public QObject {
     QVERIFY(std::abs(std::sqrt(P(kGravity, kGravity)) - 0.3) < 1e-12);
     QVERIFY(std::abs(u.dot(P.block<3, 3>(kAtt, kAtt) * u) - 0.01) < 1e-12);  // the yaw's σ²
   }
+
+  void aKnownGravityTellsTheBiasAlongIt() {
+    // Level, with 0.5 m/s² of bias along gravity: |f̄| = 9.306 against the Earth's 9.806 ± 0.02.
+    const Eigen::Vector3d f(0.1, -0.05, 9.306);
+    InitialUncertainty sigma;
+    sigma.accel_bias_mps2 = 0.3;
+    sigma.accel_matrix = 0.006;
+    sigma.yaw_rad = 0.1;
+    const InitialState start = initialState(f, Eigen::Vector3d::Zero(), 0.0, sigma, KnownGravity{9.806, 0.02});
+    const FilterState& x = start.state;
+    // The closed form of one scalar measurement: the bias seen along gravity has the variance of
+    // the bias and of the matrix's column sums, s² = σ_b² + |f̄|² σ_S².
+    const double s2 = 0.09 + f.squaredNorm() * 0.006 * 0.006, gain = s2 / (s2 + 0.02 * 0.02);
+    const double excess = f.norm() - 9.806;
+    const Eigen::Vector3d force = (Eigen::Matrix3d::Identity() + x.accel_matrix_error) * (f - x.accel_bias_mps2);
+    // To first order: the matrix's share (3 % of it) acts on the corrected force, 5 % smaller.
+    QVERIFY(std::abs(x.gravity_mps2 - (9.806 + (1 - gain) * excess)) < 1e-3);
+    QVERIFY(std::abs(x.gravity_mps2 - f.norm()) > 0.49);
+    QCOMPARE(x.gravity_mps2, force.norm());
+    // The start explains the rest: its attitude turns the corrected force onto the vertical.
+    QVERIFY(((x.nav.q_global_imu * force).normalized() - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
+    // Its σ as the measurement leaves it, within 2 % (the map relinearised at the corrected force).
+    const double gravity_sigma = std::sqrt(s2 * 0.0004 / (s2 + 0.0004));
+    QVERIFY(std::abs(std::sqrt(start.covariance(kGravity, kGravity)) / gravity_sigma - 1) < 0.02);
+    // Across gravity nothing is learnt: the bias there keeps its σ and the tilt with it.
+    const Eigen::Vector3d across = Eigen::Vector3d::UnitZ().cross(f).normalized().cross(f).normalized();
+    QVERIFY(std::abs(std::sqrt(across.dot(start.covariance.block<3, 3>(kAccelBias, kAccelBias) * across)) - 0.3) <
+            1e-3);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestInitialState)

@@ -57,7 +57,6 @@ class TestMeasurements : public QObject {
     QVERIFY(jacobianError([](const FilterState& s) { return zeroRate(s, Eigen::Vector3d::Zero(), 0.01); }, x) < 1e-7);
     QVERIFY(jacobianError([&](const FilterState& s) { return alongPath(s, d, 0.013, 1.0, 0.01); }, x) < 1e-7);
     QVERIFY(jacobianError([&](const FilterState& s) { return onAxis(s, d, 0.01); }, x) < 1e-7);
-    QVERIFY(jacobianError([](const FilterState& s) { return gravityMagnitude(s, 9.8, 0.01); }, x) < 1e-7);
     QVERIFY(jacobianError([&](const FilterState& s) { return *magnetPass(s, d, 0.013, 1.0, 0.01, 0.03); }, x) < 1e-7);
     // The wall: only near or beyond the radius (the state is 0.3 m off the axis, σ 1 cm).
     const ErrorCovariance P = 1e-4 * ErrorCovariance::Identity();

@@ -110,25 +110,26 @@ class TestRealRotations : public QObject {
     QTest::addColumn<QString>("folder");
     // Why the end is not yet within 3σ with the MPU6050's figures (an expected failure), or empty.
     QTest::addColumn<QString>("not_covered");
-    const QString linearised = "two turns about x: beyond what a linearised filter holds (above)";
     QTest::newRow("about z, z up")
         << "rotate-ccw-around-z-pointing-up"
         << "its pause between the turns, a stop, narrows the sigma and not the error (above)";
     QTest::newRow("about y, y left") << "rotate-ccw-around-y-pointing-left"
                                      << "";
-    QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward" << linearised;
-    QTest::newRow("about x, x up") << "rotate-ccw-around-x-pointing-up" << linearised;
+    QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward"
+                                        << "";
+    QTest::newRow("about x, x up") << "rotate-ccw-around-x-pointing-up"
+                                   << "two turns about x: beyond what a linearised filter holds (above)";
   }
   void theMpu6050sFiguresMakeItsSigmaHonest() {
-    // With a BMI160's σ (the defaults) the ends are 1.6-15 σ from the start, or refused as
-    // inconsistent; with the MPU6050's datasheet 0.9-6.5 σ. Left over: about x, a scale error of
-    // 2 % over two turns is an attitude error of 15° by the end, beyond what a filter linearised
-    // along its own estimate holds (the likely cause; not yet shown: 1.7-7 σ as the rests set by
-    // hand are 0.2 s longer or shorter); about z, the pause between the two turns is taken for a
-    // stop (a recording without a path), which narrows the σ and not the error (5.9 σ; 1.5
-    // without the stop): the uncalibrated accelerometer's bias turning about gravity with the
-    // IMU, as on the uncalibrated spinning rail, and a smoother relinearised about its estimate
-    // did not help (5.6-6.4 σ).
+    // With a BMI160's σ (the defaults) the ends are 3.2-15 σ from the start, or refused as
+    // inconsistent; with the MPU6050's datasheet 0.8-6.6 σ. Left over: about x pointing up, a
+    // scale error of 2 % over two turns is an attitude error of 15° by the end, beyond what a
+    // filter linearised along its own estimate holds (the likely cause; not yet shown: 1.7-7 σ as
+    // the rests set by hand are 0.2 s longer or shorter); about z, the pause between the two
+    // turns is taken for a stop (a recording without a path), which narrows the σ and not the
+    // error (6.3 σ): the uncalibrated accelerometer's bias turning about gravity with the IMU, as
+    // on the uncalibrated spinning rail, and a smoother relinearised about its estimate did not
+    // help (5.6-6.4 σ).
     QFETCH(QString, folder);
     QFETCH(QString, not_covered);
     const double as_bmi160 = worstSigmas(root_ / folder.toStdString(), "");

@@ -28,17 +28,6 @@ Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate, dou
   return o;
 }
 
-Observation gravityMagnitude(const FilterState& x, double gravity, double sigma) {
-  Observation o;
-  o.name = "local gravity";
-  o.rows = 1;
-  o.H(0, kGravity) = 1;
-  o.predicted[0] = x.gravity_mps2;
-  o.measured[0] = gravity;
-  o.sigma[0] = sigma;
-  return o;
-}
-
 Observation alongPath(const FilterState& x, const Eigen::Vector3d& d, double dt, double distance, double sigma) {
   Observation o;
   o.name = "position along the path";

@@ -28,6 +28,20 @@ std::size_t nearestSample(const std::vector<InertialSample>& s, double t) {
   return (t - s[i - 1].time_s < s[i].time_s - t) ? i - 1 : i;
 }
 
+/// The sample in [from, last] farthest from `from` across the horizontal.
+std::size_t farthestSample(const std::vector<FilterState>& states, std::size_t from, std::size_t last) {
+  std::size_t farthest = from;
+  double farthest_m = 0;
+  for (std::size_t k = from; k <= last; ++k) {
+    const double distance_m = (states[k].nav.p_global_m - states[from].nav.p_global_m).head<2>().norm();
+    if (distance_m > farthest_m) {
+      farthest = k;
+      farthest_m = distance_m;
+    }
+  }
+  return farthest;
+}
+
 /// A time range of samples, [first, last].
 struct SampleRange {
   std::size_t first = 0, last = 0;
@@ -100,8 +114,7 @@ struct MeasurementPlan {
   /// cannot show, the magnetometer's placement against the accelerometer's as their clock models
   /// measured it, and, for an uncalibrated magnetometer, half a sample.
   double pass_timing_sigma_s = 0;
-  double axis_limit_m = 0;                          ///< the pipe's inner radius or the rail's tolerance
-  double gravity_mps2 = 0, gravity_sigma_mps2 = 0;  ///< what is known of the local gravity
+  double axis_limit_m = 0;  ///< the pipe's inner radius or the rail's tolerance
 };
 
 class TrialObserver {
@@ -111,7 +124,6 @@ class TrialObserver {
       : s_(samples), file_(file), settings_(settings), plan_(plan), fixes_(fixes), exit_time_s_(exit_time_s) {}
 
   void operator()(std::size_t k, Update& u) {
-    if (k == 0) u.apply(gravityMagnitude(u.state(), plan_.gravity_mps2, plan_.gravity_sigma_mps2));
     stillUpdates(k, u);
     if (plan_.in_pipe && plan_.in_pipe->contains(k)) wallUpdate(k, u);
     for (; next_magnet_ < plan_.magnet_at.size() && plan_.magnet_at[next_magnet_].first == k; ++next_magnet_) {
@@ -527,6 +539,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     result.exit_sample = nearestSample(samples, *result.exit_time_s);
     motion_end_s = *result.exit_time_s;
   }
+  const std::size_t motion_end_sample = nearestSample(samples, motion_end_s);
 
   // The base algorithm, and the heading of both solutions from its first part of the motion, from
   // where the IMU starts to move: a dynamic phase set by hand may start at rest (a boundary moved
@@ -651,8 +664,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   }
   FilterProblem problem;
   problem.samples = &samples;
-  plan.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : kEarthGravity_mps2;
-  plan.gravity_sigma_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_sigma_mps2 : kEarthGravitySigma_mps2;
+  const KnownGravity gravity = settings.gravity_mps2 > 0
+                                   ? KnownGravity{settings.gravity_mps2, settings.gravity_sigma_mps2}
+                                   : KnownGravity{kEarthGravity_mps2, kEarthGravitySigma_mps2};
   std::vector<bool> clipped(samples.size(), false);
   if (const SensorStream* accel = trial.specificForce()) {
     for (const std::size_t k : accel->saturated) clipped[k] = true;
@@ -696,7 +710,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   double heading_rad = result.heading_correction_rad.value_or(0.0);
   FilterResult filtered;
   for (int round = 1;; ++round) {
-    const InitialState start = initialState(mean_force, gyro_bias0, heading_rad, sigma0);
+    const InitialState start = initialState(mean_force, gyro_bias0, heading_rad, sigma0, gravity);
     problem.initial = start.state;
     problem.initial_covariance = start.covariance;
     plan.assigned.assign(detected.size(), std::nullopt);
@@ -732,13 +746,18 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       if (auto failure = unusable(filtered)) return *failure;
     }
     if (round == kHeadingRounds || !settings.smoother || !result.heading_correction_rad) break;
-    const auto [from, to] = *heading_from;
-    const auto turn = headingCorrection(filtered.states[to].nav.p_global_m - filtered.states[from].nav.p_global_m,
-                                        path->direction_global);
+    // From the onset to the farthest point of the motion, not over the alignment's first part:
+    // the smoothed estimate keeps its whole motion, and a carriage that rolls as it starts moves
+    // across the path by a tenth of its way along it in that part (0.09 rad on a rolling rail).
+    const std::size_t from = heading_from->first;
+    const auto turn =
+        headingCorrection(filtered.states[farthestSample(filtered.states, from, motion_end_sample)].nav.p_global_m -
+                              filtered.states[from].nav.p_global_m,
+                          path->direction_global);
     if (!turn || std::abs(*turn) <= settings.initial_yaw_sigma_rad) break;
     heading_rad += *turn;
     std::ostringstream refined;
-    refined << "heading refined by " << *turn * 180 / kPi << "° from the estimate's own first motion";
+    refined << "heading refined by " << *turn * 180 / kPi << "° from the estimate's own motion to its farthest point";
     result.notes.push_back(refined.str());
   }
   result.updates = filtered.updates;

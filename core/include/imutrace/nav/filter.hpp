@@ -109,15 +109,17 @@ struct FilterProblem {
   /// The rest the filter starts from (the prior static phase). There the transition is
   /// linearised at the span's mean reading and at the initial state, the first estimate, not at
   /// each sample's reading and the estimate as its updates move it (the nominal state still
-  /// integrates every sample). Otherwise the updates' small moves of the biases and of the
-  /// gravity, driven by the samples' noise and by a gravity measured against the Earth's range,
-  /// make the heading and the accelerometer's bias across gravity, which rest cannot tell, look
-  /// observable: the zero-velocity updates then learnt them, an uncalibrated bias σ of 0.35 m/s²
-  /// fell to 0.11 m/s² in 8 s of rest, and the motion after it was 3 to 10 times outside its σ
-  /// (first-estimate Jacobians: Huang, Mourikis and Roumeliotis, "Observability-based rules for
-  /// designing consistent EKF SLAM estimators", IJRR 2010). Later rests are linearised as the
-  /// motion is: their first estimate comes after the motion's errors, and holding it made the
-  /// rolling rail's σ worse.
+  /// integrates every sample). Otherwise the updates' small moves of the biases, driven by the
+  /// samples' noise, make the heading and the accelerometer's bias across gravity, which rest
+  /// cannot tell, look observable: the zero-velocity updates then learnt them, an uncalibrated
+  /// bias σ of 0.35 m/s² fell to 0.11 m/s² in 8 s of rest, and the motion after it was 3 to 10
+  /// times outside its σ (first-estimate Jacobians: Huang, Mourikis and Roumeliotis,
+  /// "Observability-based rules for designing consistent EKF SLAM estimators", IJRR 2010).
+  /// Later rests are linearised as the motion is: their first estimate comes after the motion's
+  /// errors, and holding it made the rails worse (measured again with the start linearised at
+  /// its corrected force: the uncalibrated rolling rail's height 93 → 76 % within 3σ, and 5 of
+  /// 90 uncalibrated rail runs refused), though a 2 s stop at B, linearised at each sample,
+  /// takes an uncalibrated bias along the rail from σ 0.35 to 0.18 m/s² that it cannot tell.
   std::optional<RestSpan> initial_rest;
   FilterState initial;
   ErrorCovariance initial_covariance = ErrorCovariance::Identity();

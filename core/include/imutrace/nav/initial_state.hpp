@@ -14,8 +14,13 @@
 /// the start, only one that appears when the IMU turns); without it an independent tilt would
 /// claim a horizontal acceleration error of √2 σ at rest, and a bias along gravity learnt at rest
 /// would be taken as known.
+///
+/// When the local gravity is known (to the Earth's range), it tells the bias along it: the
+/// unknowns are conditioned on |f̄| + δg = g first, and the start is then levelled on f̄ as their
+/// estimate corrects it, and linearised there (where the motion's transitions will be).
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "imutrace/nav/error_state.hpp"
 
@@ -32,6 +37,12 @@ struct InitialUncertainty {
   double yaw_rad = 0;          ///< about gravity
 };
 
+/// What is known of the local gravity's magnitude (the Earth's range, or a value given).
+struct KnownGravity {
+  double mps2 = 0;
+  double sigma_mps2 = 0;
+};
+
 struct InitialState {
   FilterState state;
   ErrorCovariance covariance = ErrorCovariance::Zero();
@@ -39,6 +50,7 @@ struct InitialState {
 
 [[nodiscard]] InitialState initialState(const Eigen::Vector3d& mean_force_imu_mps2,
                                         const Eigen::Vector3d& mean_rate_imu_radps, double yaw_rad,
-                                        const InitialUncertainty& sigma);
+                                        const InitialUncertainty& sigma,
+                                        const std::optional<KnownGravity>& gravity = std::nullopt);
 
 }  // namespace imutrace::nav

@@ -17,9 +17,6 @@ namespace imutrace::nav {
 [[nodiscard]] Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate_imu_radps,
                                    double sigma_radps);
 
-/// The local gravity's magnitude, known from elsewhere (a gravity map, or the Earth's range).
-[[nodiscard]] Observation gravityMagnitude(const FilterState& x, double gravity_mps2, double sigma_mps2);
-
 /// Distance along a straight path through the origin at a time `dt_s` after the state's time:
 /// dᵀ(p + v·dt) = distance (a magnet passed, the pipe's exit). The velocity term carries a fix
 /// timed between two samples to the sample it is applied at.
