@@ -229,6 +229,43 @@ class TestSimulator : public QObject {
     QCOMPARE(found, s.magnet_distances_m.size());
   }
 
+  void aTiltedMagnetsPeakLiesOffIt() {
+    // Magnets 8 cm below the rail: pointing up, each pass peaks over its magnet; with the moments
+    // tilted by up to 60°, any way, the dipole's field peaks off it along the path, by up to
+    // 0.21 of the depth (17 mm; the RMS over such tilts is 0.105 of it, from the dipole's field).
+    const auto shifts = [&](double tilt_deg) {
+      const Simulation s =
+          run("rail-straight", 3,
+              {{"perfect", 1}, {"round_trip", 0}, {"magnet_depth_m", 0.08}, {"magnet_tilt_max_deg", tilt_deg}});
+      const SimulatedStream& mag = s.stream(SensorKind::Magnetometer);
+      const Eigen::Vector3d earth(20.5e-6, 0, -46.5e-6);  // the IMU level, along x: its frame is the rail's
+      std::vector<double> out;
+      for (std::size_t k = 1; k + 1 < mag.values.size(); ++k) {
+        const double b = (mag.values[k] - earth).norm();
+        if (b > (mag.values[k - 1] - earth).norm() && b >= (mag.values[k + 1] - earth).norm() && b > 3e-6) {
+          const double t = mag.true_time_s[k] - s.sim_time_of_trial_origin_s;
+          const auto at = std::min_element(s.truth.begin(), s.truth.end(), [&](const auto& x, const auto& y) {
+            return std::abs(x.time_s - t) < std::abs(y.time_s - t);
+          });
+          double nearest = 1;
+          for (const double d : s.magnet_distances_m) {
+            if (std::abs(at->state.p_global_m.x() - d) < std::abs(nearest)) nearest = at->state.p_global_m.x() - d;
+          }
+          out.push_back(std::abs(nearest));
+        }
+      }
+      if (out.size() != s.magnet_distances_m.size())
+        qFatal("%zu peaks for %zu magnets", out.size(), s.magnet_distances_m.size());
+      return out;
+    };
+    // Within its sample (5 mm at the rail's 0.125 m/s; measured 1.2-3.8 mm pointing up, up to 11
+    // mm tilted).
+    const std::vector<double> up = shifts(0), tilted = shifts(60);
+    QVERIFY(*std::max_element(up.begin(), up.end()) <= 0.004);
+    QVERIFY(*std::max_element(tilted.begin(), tilted.end()) <= 0.21 * 0.08 + 0.004);
+    QVERIFY(*std::max_element(tilted.begin(), tilted.end()) > 0.008);
+  }
+
   void calibrationHoldsEveryPoseStill() {
     const Simulation s = run("calibration", 5, {{"perfect", 1}});
     const auto& acc = s.stream(SensorKind::Accelerometer);

@@ -1,7 +1,7 @@
 #pragma once
 // The simulated rig families the benchmarks judge the estimator on: each rail as a round trip
-// (A→B→A with a stop at B), the pipe with 19 magnets and without, and the pipe with software
-// stamps and lost packets.
+// (A→B→A with a stop at B; the straight one also with magnets at any depth and moments any way),
+// the pipe with 19 magnets and without, and the pipe with software stamps and lost packets.
 
 #include <vector>
 
@@ -18,6 +18,10 @@ struct RigFamily {
 inline std::vector<RigFamily> rigFamilies() {
   return {
       {"rail straight A-B-A", "rail-straight", {}},
+      // Magnets as a lab might place them: 1-10 cm below the rail, their moments any way.
+      {"rail straight A-B-A, magnets 1-10 cm, any way",
+       "rail-straight",
+       {{"magnet_depth_m", 0.01}, {"magnet_depth_max_m", 0.10}, {"magnet_tilt_max_deg", 180}}},
       {"rail roll A-B-A", "rail-roll", {}},
       {"rail spin A-B-A", "rail-spin", {}},
       {"pipe, 19 magnets", "pipe", {{"magnet_count", 19}}},

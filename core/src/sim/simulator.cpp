@@ -31,7 +31,9 @@ const Parameters& environmentDefaults() {
       {"magnet_first_m", 0.08},
       {"magnet_spacing_m", 0.16},
       {"magnet_depth_m", 0.03},
+      {"magnet_depth_max_m", 0},  // > magnet_depth_m: each magnet's depth drawn uniformly between the two
       {"magnet_moment_Am2", 0.02},
+      {"magnet_tilt_max_deg", 0},  // each moment tilted from up by up to this, any way (180: any direction)
       {"imu_rate_hz", 100},
       {"mag_rate_hz", 25},
       {"imu_drift_ppm", 150},
@@ -133,16 +135,18 @@ Eigen::Vector3d normal3(std::mt19937_64& rng, double sigma) {
   return sigma * Eigen::Vector3d(x, y, z);
 }
 
-/// The magnetic field at p: the Earth's plus dipoles pointing up below the path's magnets.
+/// The magnetic field at p: the Earth's plus the dipoles of the path's magnets.
 struct Field {
+  struct Magnet {
+    Eigen::Vector3d position_m;
+    Eigen::Vector3d moment_Am2;
+  };
   Eigen::Vector3d earth_T;
-  std::vector<Eigen::Vector3d> magnets_m;
-  double moment_Am2 = 0;
+  std::vector<Magnet> magnets;
 
   [[nodiscard]] Eigen::Vector3d at(const Eigen::Vector3d& p) const {
     Eigen::Vector3d b = earth_T;
-    const Eigen::Vector3d m = moment_Am2 * Eigen::Vector3d::UnitZ();
-    for (const auto& magnet : magnets_m) {
+    for (const auto& [magnet, m] : magnets) {
       const Eigen::Vector3d r = p - magnet;
       const double d = r.norm();
       const Eigen::Vector3d u = r / d;
@@ -342,17 +346,29 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
   sim.scenario = scenario;
   sim.seed = seed;
   sim.parameters = p;
-  Field field{1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")),
-              {},
-              p.at("magnet_moment_Am2")};
+  Field field{1e-6 * Eigen::Vector3d(p.at("field_x_uT"), p.at("field_y_uT"), p.at("field_z_uT")), {}};
   const Eigen::Vector3d direction =
       p.contains("direction_x")
           ? Eigen::Vector3d(p.at("direction_x"), p.at("direction_y"), p.at("direction_z")).normalized()
           : Eigen::Vector3d::UnitX();
+  // The magnets' depths and tilts from a stream of their own, so that a rig without them draws
+  // everything else as before.
+  std::mt19937_64 magnet_rng(seed ^ 0x6d61676e657473ULL);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double depth_min = p.at("magnet_depth_m"), depth_max = std::max(depth_min, p.at("magnet_depth_max_m"));
+  const double tilt_cos_min = std::cos(std::clamp(p.at("magnet_tilt_max_deg"), 0.0, 180.0) * kPi / 180);
   for (int i = 0; i < static_cast<int>(p.at("magnet_count")); ++i) {
     const double d = p.at("magnet_first_m") + i * p.at("magnet_spacing_m");
     sim.magnet_distances_m.push_back(d);
-    field.magnets_m.push_back(d * direction - p.at("magnet_depth_m") * Eigen::Vector3d::UnitZ());
+    const double depth = depth_max > depth_min ? depth_min + (depth_max - depth_min) * unit(magnet_rng) : depth_min;
+    Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+    if (tilt_cos_min < 1) {
+      // Uniform over the cap of directions within the tilt of up.
+      const double c = 1 - (1 - tilt_cos_min) * unit(magnet_rng), azimuth = 2 * kPi * unit(magnet_rng);
+      const double sine = std::sqrt(std::max(0.0, 1 - c * c));
+      up = Eigen::Vector3d(sine * std::cos(azimuth), sine * std::sin(azimuth), c);
+    }
+    field.magnets.push_back({d * direction - depth * Eigen::Vector3d::UnitZ(), p.at("magnet_moment_Am2") * up});
   }
   const Eigen::Vector3d gravity_global = gravity_global_mps2(p.at("gravity_mps2"));
   const Motion& m = **motion;
