@@ -161,6 +161,11 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
       // False: the truth was nowhere near a magnet then. A quarter of the spacing, as for a wrong
       // fix: at 3 m/s a true pass's peak lies 2–3 cm (7–9 ms) from its magnet.
       if (std::abs(*nearest - along) > 0.25 * spacing) ++out.passes_false;
+      char line[300];
+      std::snprintf(line, sizeof line, "    pass at %7.2f s: %5.1f µT, the truth at %.3f m (magnet %.2f m), %s %s\n",
+                    fix.peak.time_s, 1e6 * fix.peak.excess_T, along, *nearest, fix.used ? "fixed at" : "not used:",
+                    fix.used ? std::to_string(*fix.distance_m).c_str() : fix.reason.substr(0, 60).c_str());
+      out.trace += line;
       if (!fix.used) {
         ++out.rejected[fix.reason.substr(0, fix.reason.find_first_of(":(0123456789"))];
         continue;

@@ -2,6 +2,7 @@
 // the real strapdown step) and every measurement, at a state far from identity.
 #include <QTest>
 
+#include "imutrace/conventions.hpp"
 #include "imutrace/nav/error_state.hpp"
 #include "imutrace/nav/measurements.hpp"
 
@@ -109,6 +110,38 @@ class TestMeasurements : public QObject {
     QCOMPARE(o->predicted[0], x.nav.p_global_m.y());
     x.nav.v_global_mps = {1.5, -1.0, 0.8};  // more across than along: the peak says nothing of s
     QVERIFY(!magnetPass(x, d, 0.0, 1.0, 0.004, 0.03).has_value());
+  }
+
+  void aLeaningMagnetsPeakShiftIsBounded() {
+    // The dipole's field along a line 1 m from it, its moment leaning by up to θ any way (a grid
+    // over the cap of directions): the largest shift of |B|'s peak from abreast, against the bound.
+    const auto largestShift = [](double tilt_max_rad) {
+      double largest = 0;
+      for (int i = 1; i <= 24; ++i) {
+        const double lean = tilt_max_rad * i / 24;
+        for (int j = 0; j < 24; ++j) {
+          const double azimuth = 2 * kPi * j / 24;
+          const Eigen::Vector3d m(std::sin(lean) * std::cos(azimuth), std::sin(lean) * std::sin(azimuth),
+                                  std::cos(lean));
+          double peak_x = 0, peak_b = 0;
+          for (int k = -800; k <= 800; ++k) {
+            const Eigen::Vector3d r(k / 400.0, 0, 1);  // the magnet 1 m below the line
+            const Eigen::Vector3d u = r.normalized();
+            const double b = (3 * u * u.dot(m) - m).norm() / std::pow(r.norm(), 3);
+            if (b > peak_b) peak_b = b, peak_x = r.x();
+          }
+          largest = std::max(largest, std::abs(peak_x));
+        }
+      }
+      return largest;
+    };
+    for (const double tilt_deg : {10.0, 30.0, 60.0, 180.0}) {
+      const double tilt = tilt_deg * kPi / 180, bound = magnetPeakShift_m(tilt, 1.0), found = largestShift(tilt);
+      qInfo("leaning up to %.0f°: the peak shifts up to %.3f of the distance, bound %.3f", tilt_deg, found, bound);
+      QVERIFY(found <= bound + 0.003);  // the grid's step is 2.5 mm
+      QVERIFY(found >= 0.8 * bound);    // and the bound is tight
+    }
+    QCOMPARE(magnetPeakShift_m(0.0, 0.03), 0.0);
   }
 
   void transitionMatchesTheStrapdownStep() {

@@ -145,6 +145,12 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
       trial.document["filter"] = {{"rest_on_axis_sigma_m", std::max(0.001, rest_offset_m)},
                                   {"zero_velocity_sigma_mps", 0.0005}};
     }
+    // Magnets placed at various depths, or leaning, as the lab would state them: how deep at
+    // most, and how far they may lean.
+    auto& filter = trial.document["filter"];
+    if (p.at("magnet_depth_max_m") > p.at("magnet_depth_m")) filter["magnet_offset_m"] = p.at("magnet_depth_max_m");
+    if (p.at("magnet_tilt_max_deg") > 0) filter["magnet_tilt_max_deg"] = p.at("magnet_tilt_max_deg");
+    if (filter.empty()) trial.document.erase("filter");
     path.exit_at_end = sim.scenario == "pipe";
     trial.path = path;
   }

@@ -54,6 +54,8 @@ const std::vector<Entry>& entries() {
       {{"use_magnets", "", "magnet fixes", 0, 1, false}, &S::use_magnets},
       {{"magnet_sigma_m", "m", "magnet fix σ along the path", 1e-5, 1, true}, &S::magnet_sigma_m},
       {{"magnet_offset_m", "m", "magnets' distance from the path's axis", 0, 1, false}, &S::magnet_offset_m},
+      {{"magnet_tilt_max_deg", "°", "magnets' moments' lean from pointing at the path", 0, 180, false},
+       &S::magnet_tilt_max_deg},
       {{"magnet_gate_sigmas", "σ", "gate of a magnet fix", 1, 100, true}, &S::magnet_gate_sigmas},
       {{"magnet_timing_sigma_s", "s", "magnetometer-to-accelerometer clock alignment σ", 1e-5, 0.1, true},
        &S::magnet_timing_sigma_s},

@@ -28,6 +28,10 @@ Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate, dou
   return o;
 }
 
+double magnetPeakShift_m(double tilt_max_rad, double distance_m) {
+  return std::min(0.21 * tilt_max_rad, 0.25) * distance_m;
+}
+
 Observation alongPath(const FilterState& x, const Eigen::Vector3d& d, double dt, double distance, double sigma) {
   Observation o;
   o.name = "position along the path";

@@ -114,6 +114,9 @@ struct MeasurementPlan {
   /// cannot show, the magnetometer's placement against the accelerometer's as their clock models
   /// measured it, and, for an uncalibrated magnetometer, half a sample.
   double pass_timing_sigma_s = 0;
+  /// σ of a pass's place along the path besides its timing: the setting's, and how far a
+  /// leaning magnet's field peaks from abreast of it.
+  double pass_sigma_m = 0;
   double axis_limit_m = 0;  ///< the pipe's inner radius or the rail's tolerance
 };
 
@@ -178,7 +181,7 @@ class TrialObserver {
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
     const double timing_s = std::hypot(fix.peak.timing_sigma_s, plan_.pass_timing_sigma_s);
-    const double sigma = std::hypot(settings_.magnet_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
+    const double sigma = std::hypot(plan_.pass_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
     const auto pass = [&](double distance) { return magnetPass(x, d, dt, distance, sigma, settings_.magnet_offset_m); };
     const std::optional<Observation> probe = pass(0.0);
     if (!probe) {
@@ -593,6 +596,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     const double peak_s = calibrated(mag) ? 0.0 : 0.5 * mag->clock.period_s;
     plan.pass_timing_sigma_s = std::hypot(settings.magnet_timing_sigma_s, alignment_s, peak_s);
   }
+  plan.pass_sigma_m = std::hypot(settings.magnet_sigma_m,
+                                 magnetPeakShift_m(settings.magnet_tilt_max_deg * kPi / 180, settings.magnet_offset_m));
   if (!plan.landmarks.empty() && path && mag == nullptr) {
     result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
   }
@@ -730,7 +735,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         if (plan.assigned[i]) continue;  // placed before, not usable in the run since
         // fix.sigma_m holds the pass's own σ (the magnet's offset included) from the forward run,
         // when that got so far.
-        const double fix_sigma = fix.sigma_m > 0 ? fix.sigma_m : settings.magnet_sigma_m;
+        const double fix_sigma = fix.sigma_m > 0 ? fix.sigma_m : plan.pass_sigma_m;
         const auto probe = magnetPass(filtered.states[k], path->direction_global, fix.peak.time_s - samples[k].time_s,
                                       0.0, fix_sigma, 0.0);
         if (!probe) continue;

@@ -52,6 +52,9 @@ struct FilterSettings {
   /// How far the magnets are from the path's axis, in a direction not known: an IMU that moves
   /// across the path as it passes one meets its field's peak off abreast (measurements.hpp).
   double magnet_offset_m = 0.03;
+  /// How far the magnets' moments may lean from pointing at the path, any way: a leaning
+  /// moment's pass peaks off abreast of it (magnetPeakShift_m), which widens every fix.
+  double magnet_tilt_max_deg = 0;
   double magnet_gate_sigmas = 4;  ///< a peak farther than this from its predicted landmark is rejected
   /// How well the magnetometer's clock is aligned with the accelerometer's (each stream's time
   /// comes from its own clock model, and Bluetooth delays them differently): at 3 m/s, 4 ms is

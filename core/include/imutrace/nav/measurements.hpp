@@ -17,6 +17,14 @@ namespace imutrace::nav {
 [[nodiscard]] Observation zeroRate(const FilterState& x, const Eigen::Vector3d& mean_rate_imu_radps,
                                    double sigma_radps);
 
+/// How far along the path from abreast of a magnet its pass may peak, for a moment leaning by
+/// up to `tilt_max_rad` (any way) from pointing at the path, `distance_m` from it. The dipole's
+/// field |B| = μ₀m/4πr³ · √(1 + 3 cos²(r, m)) along a line peaks up to 0.21 θ of the distance
+/// off for θ up to 68°, never beyond a quarter of it (pointing along the path it peaks abreast
+/// again): the bound, which a fix takes as its σ (the peaks' shifts spread over it, and a
+/// leaning moment's second lobe can be the one found).
+[[nodiscard]] double magnetPeakShift_m(double tilt_max_rad, double distance_m);
+
 /// Distance along a straight path through the origin at a time `dt_s` after the state's time:
 /// dᵀ(p + v·dt) = distance (a magnet passed, the pipe's exit). The velocity term carries a fix
 /// timed between two samples to the sample it is applied at.
