@@ -109,7 +109,7 @@ StartAlongX afterAStartAlongX() {
     x += 0.005 * (v_before + v);
     a_before = a;
   }
-  const std::size_t rest_last = static_cast<std::size_t>(rest_s / 0.01);
+  const std::size_t rest_last = static_cast<std::size_t>(std::lround(rest_s / 0.01)) - 1;  // the push from 2.00 s
   InitialUncertainty sigma;
   sigma.position_m = 0.001;
   sigma.velocity_mps = 0.0005;

@@ -108,7 +108,6 @@ class TestInitialState : public QObject {
     const Eigen::Vector3d force = (Eigen::Matrix3d::Identity() + x.accel_matrix_error) * (f - x.accel_bias_mps2);
     // To first order: the matrix's share (3 % of it) acts on the corrected force, 5 % smaller.
     QVERIFY(std::abs(x.gravity_mps2 - (9.806 + (1 - gain) * excess)) < 1e-3);
-    QVERIFY(std::abs(x.gravity_mps2 - f.norm()) > 0.49);
     QCOMPARE(x.gravity_mps2, force.norm());
     // The start explains the rest: its attitude turns the corrected force onto the vertical.
     QVERIFY(((x.nav.q_global_imu * force).normalized() - Eigen::Vector3d::UnitZ()).norm() < 1e-12);

@@ -8,6 +8,7 @@
 #include "imutrace/conventions.hpp"
 #include "imutrace/io/simulation_files.hpp"
 #include "imutrace/io/trial_file.hpp"
+#include "imutrace/nav/measurements.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "test_support.hpp"
 
@@ -262,8 +263,29 @@ class TestSimulator : public QObject {
     // mm tilted).
     const std::vector<double> up = shifts(0), tilted = shifts(60);
     QVERIFY(*std::max_element(up.begin(), up.end()) <= 0.004);
-    QVERIFY(*std::max_element(tilted.begin(), tilted.end()) <= 0.21 * 0.08 + 0.004);
+    QVERIFY(*std::max_element(tilted.begin(), tilted.end()) <= nav::magnetPeakShift_m(kPi / 3, 0.08) + 0.004);
     QVERIFY(*std::max_element(tilted.begin(), tilted.end()) > 0.008);
+  }
+
+  void leaningMagnetsChangeOnlyTheMagnetometerAndTheTrialSaysSo() {
+    // The magnets' draws have a stream of their own: the inertial sensors' bytes stay.
+    const Simulation plain = run("rail-straight", 3, {}),
+                     leaning = run("rail-straight", 3, {{"magnet_depth_max_m", 0.1}, {"magnet_tilt_max_deg", 60}});
+    QVERIFY(plain.stream(SensorKind::Accelerometer).values == leaning.stream(SensorKind::Accelerometer).values);
+    QVERIFY(plain.stream(SensorKind::Gyroscope).values == leaning.stream(SensorKind::Gyroscope).values);
+    QVERIFY(plain.stream(SensorKind::Magnetometer).values != leaning.stream(SensorKind::Magnetometer).values);
+    // The trial file states them as a lab would: the deepest, and the lean; a pipe without them
+    // states nothing.
+    const auto dir = fs::temp_directory_path() / "imutrace-test-simulator-magnets";
+    QVERIFY(!writeSimulation(leaning, (dir / "leaning").string()));
+    QVERIFY(!writeSimulation(run("pipe", 3, {}), (dir / "pipe").string()));
+    const auto leaning_file = loadTrialFile((dir / "leaning" / "trial.json").string());
+    const auto pipe_file = loadTrialFile((dir / "pipe" / "trial.json").string());
+    QVERIFY(leaning_file.ok() && pipe_file.ok());
+    QCOMPARE(leaning_file->document["filter"]["magnet_offset_m"].get<double>(), 0.1);
+    QCOMPARE(leaning_file->document["filter"]["magnet_tilt_max_deg"].get<double>(), 60.0);
+    QVERIFY(!pipe_file->document.contains("filter"));
+    fs::remove_all(dir);
   }
 
   void calibrationHoldsEveryPoseStill() {

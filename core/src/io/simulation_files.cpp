@@ -148,8 +148,10 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
     // Magnets placed at various depths, or leaning, as the lab would state them: how deep at
     // most, and how far they may lean.
     auto& filter = trial.document["filter"];
-    if (p.at("magnet_depth_max_m") > p.at("magnet_depth_m")) filter["magnet_offset_m"] = p.at("magnet_depth_max_m");
-    if (p.at("magnet_tilt_max_deg") > 0) filter["magnet_tilt_max_deg"] = p.at("magnet_tilt_max_deg");
+    const double tilt_deg = p.at("magnet_tilt_max_deg"), depth_max_m = p.at("magnet_depth_max_m");
+    if (tilt_deg > 0 || depth_max_m > p.at("magnet_depth_m"))
+      filter["magnet_offset_m"] = std::max(p.at("magnet_depth_m"), depth_max_m);
+    if (tilt_deg > 0) filter["magnet_tilt_max_deg"] = tilt_deg;
     if (filter.empty()) trial.document.erase("filter");
     path.exit_at_end = sim.scenario == "pipe";
     trial.path = path;

@@ -12,8 +12,9 @@ using UnknownsMap = Eigen::Matrix<double, kErrorStates, kUnknowns>;
 enum : int { zPos = 0, zVel = 3, zBias = 6, zYaw = 9, zGyroBias = 10, zAccelMatrix = 13, zGyroMatrix = 22 };
 
 /// The error state as T z of the independent unknowns z = (δp, δv, δb_a, δψ, δb_g, δS_a, δS_g)
-/// for a start levelled on the specific force f at rest.
-UnknownsMap errorsOfUnknowns(const Eigen::Vector3d& f) {
+/// for a start levelled on the specific force f at rest, whose matrix error acts on `unscaled`
+/// (the reading less the bias: δS_a (f̃ − b̂)).
+UnknownsMap errorsOfUnknowns(const Eigen::Vector3d& f, const Eigen::Vector3d& unscaled) {
   UnknownsMap T = UnknownsMap::Zero();
   const Eigen::Vector3d u = f.normalized();
   T.block<3, 3>(kPos, zPos).setIdentity();
@@ -26,10 +27,10 @@ UnknownsMap errorsOfUnknowns(const Eigen::Vector3d& f) {
   T.block<3, 3>(kGyroBias, zGyroBias).setIdentity();
   T.block<9, 9>(kAccelMatrix, zAccelMatrix).setIdentity();
   T.block<9, 9>(kGyroMatrix, zGyroMatrix).setIdentity();
-  // Column j of δS_a adds −f_j times itself to the bias seen at rest.
+  // Column j of δS_a adds −unscaled_j times itself to the bias seen at rest.
   for (int j = 0; j < 3; ++j) {
-    T.block<3, 3>(kAtt, zAccelMatrix + 3 * j) = -f[j] * tilt_per_bias;
-    T.block<1, 3>(kGravity, zAccelMatrix + 3 * j) = f[j] * u.transpose();
+    T.block<3, 3>(kAtt, zAccelMatrix + 3 * j) = -unscaled[j] * tilt_per_bias;
+    T.block<1, 3>(kGravity, zAccelMatrix + 3 * j) = unscaled[j] * u.transpose();
   }
   return T;
 }
@@ -48,10 +49,13 @@ InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_
   Eigen::Matrix<double, kUnknowns, kUnknowns> D = variance.asDiagonal();
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
   Eigen::Matrix3d matrix_error = Eigen::Matrix3d::Zero();
-  if (gravity) {
-    // The local gravity's magnitude tells the bias along it: z given |f̄| + δg = g.
-    const Eigen::Matrix<double, 1, kUnknowns> h = errorsOfUnknowns(f).row(kGravity);
-    const Unknowns gain = D * h.transpose() / (h * D * h.transpose() + gravity->sigma_mps2 * gravity->sigma_mps2);
+  // The local gravity's magnitude tells the bias along it: z given |f̄| + δg = g (unless
+  // nothing is uncertain).
+  const Eigen::Matrix<double, 1, kUnknowns> h = errorsOfUnknowns(f, f).row(kGravity);
+  const double innovation_variance =
+      gravity ? (h * D * h.transpose())(0, 0) + gravity->sigma_mps2 * gravity->sigma_mps2 : 0.0;
+  if (innovation_variance > 0) {
+    const Unknowns gain = D * h.transpose() / innovation_variance;
     const Unknowns z = gain * (gravity->mps2 - f.norm());
     D -= gain * h * D;
     D = 0.5 * (D + D.transpose()).eval();
@@ -71,7 +75,7 @@ InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_
   x.accel_bias_mps2 = bias;
   x.accel_matrix_error = matrix_error;
   x.gravity_mps2 = force.norm();
-  const UnknownsMap T = errorsOfUnknowns(force);
+  const UnknownsMap T = errorsOfUnknowns(force, f - bias);
   out.covariance = T * D * T.transpose();
   return out;
 }

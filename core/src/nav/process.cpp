@@ -240,21 +240,21 @@ double gravityAtRest(const std::vector<InertialSample>& samples, const std::vect
 /// The base algorithm (result.baseline) from the prior rest's mean force and rate, turned so
 /// that the motion's first `yaw_alignment_s` from `onset_s`, where the IMU starts to move, runs
 /// along the path when there is one (result.heading_correction_rad, and a note). Returns the
-/// samples that span that first part.
-std::optional<std::pair<std::size_t, std::size_t>> baselineAndHeading(
-    const std::vector<InertialSample>& samples, const Phase& dynamic, double onset_s, double motion_end_s,
-    const std::optional<PathSpec>& path, const Eigen::Vector3d& mean_force, const Eigen::Vector3d& mean_rate,
-    ProcessResult& result) {
+/// onset's sample, from which the smoothed estimate's heading is measured again.
+std::optional<std::size_t> baselineAndHeading(const std::vector<InertialSample>& samples, const Phase& dynamic,
+                                              double onset_s, double motion_end_s, const std::optional<PathSpec>& path,
+                                              const Eigen::Vector3d& mean_force, const Eigen::Vector3d& mean_rate,
+                                              ProcessResult& result) {
   const FilterSettings& settings = result.settings;
   // Integrated from two detection windows before the detected start: a smooth start looks still
   // for a while, and the speed gained then would be missed.
   result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic.start_s - 2 * PhaseOptions{}.window_s),
                                       levelAttitude(mean_force, 0.0), mean_rate, result.gravity_mps2);
-  std::optional<std::pair<std::size_t, std::size_t>> heading_from;
+  std::optional<std::size_t> heading_from;
   if (path) {
-    heading_from = std::pair{nearestSample(samples, onset_s),
-                             nearestSample(samples, std::min(onset_s + settings.yaw_alignment_s, motion_end_s))};
-    const auto [from, to] = *heading_from;
+    const std::size_t from = nearestSample(samples, onset_s),
+                      to = nearestSample(samples, std::min(onset_s + settings.yaw_alignment_s, motion_end_s));
+    heading_from = from;
     if (to > from) {
       result.heading_correction_rad = headingCorrection(
           result.baseline.states[to].p_global_m - result.baseline.states[from].p_global_m, path->direction_global);
@@ -709,8 +709,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   if (options.cancelled && options.cancelled()) return stopped();
   // The heading from the base algorithm's first motion is off by about σ_b/|a| when an
   // uncalibrated IMU turns as it starts (its bias, levelled into the tilt at rest, then shows as
-  // an acceleration). The smoothed estimate has learnt the biases: its own first motion gives
-  // the heading again, and the filter runs again from it while that turns it by more than its σ.
+  // an acceleration). The smoothed estimate has learnt the biases: its own motion, to its
+  // farthest point, gives the heading again, and the filter runs again from it while that turns
+  // it by more than its σ.
   constexpr int kHeadingRounds = 3;
   double heading_rad = result.heading_correction_rad.value_or(0.0);
   FilterResult filtered;
@@ -754,7 +755,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     // From the onset to the farthest point of the motion, not over the alignment's first part:
     // the smoothed estimate keeps its whole motion, and a carriage that rolls as it starts moves
     // across the path by a tenth of its way along it in that part (0.09 rad on a rolling rail).
-    const std::size_t from = heading_from->first;
+    const std::size_t from = *heading_from;
     const auto turn =
         headingCorrection(filtered.states[farthestSample(filtered.states, from, motion_end_sample)].nav.p_global_m -
                               filtered.states[from].nav.p_global_m,
