@@ -386,6 +386,23 @@ class TestFilter : public QObject {
     IMUTRACE_COMPARE_NEAR(at, eventTime(run->truth, "arrival_a"), 0.5, 0);
   }
 
+  void anEstimateFarPastThePathsEndFailsTheRun() {
+    // A rail 1.25 m long entered as 1.0 m: the carriage's estimate, held within millimetres by
+    // its magnets, goes on to 25 cm past that end; the run fails where it first lies 20σ past it
+    // (3 cm, on the way to B) and gives nothing. With the rail's own length it is processed.
+    auto run = test::calibratedRun("rail-straight", 2, {}, "imutrace-test-filter-path-length");
+    QVERIFY(run.ok());
+    QVERIFY(nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file)).ok());
+    run->file.path->length_m = 1.0;
+    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    QVERIFY(!r.ok());
+    const std::string& message = r.error().message;
+    qInfo("%s", message.c_str());
+    QVERIFY2(message.find("beyond the path's end (length_m 1)") != std::string::npos, message.c_str());
+    const double at = std::stod(message.substr(message.find(") at ") + 5));
+    QVERIFY(at > eventTime(run->truth, "motion_start") && at < eventTime(run->truth, "arrival_b"));
+  }
+
   void aWideRailToleranceKeepsSigmaHonest() {
     // The rolling rail's carriage swings its IMU up to 9 cm off the rail's axis; given its reach
     // as the rail's tolerance (0.105 m), the wall is cut only where the estimate's σ reaches it.

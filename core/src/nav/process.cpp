@@ -42,6 +42,29 @@ std::size_t farthestSample(const std::vector<FilterState>& states, std::size_t f
   return farthest;
 }
 
+/// Why the estimate cannot be the rig's: somewhere in [first, last] it lies beyond either end
+/// of the path by more than 20σ (Update::kMostInnovationSquared, as for an update), where
+/// nothing lets it be; none when it stays within. A smoothed estimate is held to it as well as
+/// the forward run: on an uncalibrated spinning rail the smoother's heading rounds turned a
+/// forward run 15 m wide into one 1.2 m past the rail's end at σ 3 cm.
+std::optional<std::string> outsideThePath(const std::vector<InertialSample>& samples, const PathSpec& path,
+                                          const FilterResult& r, std::size_t first, std::size_t last) {
+  const Eigen::Vector3d& d = path.direction_global;
+  for (std::size_t k = first; k <= last && k < r.states.size(); ++k) {
+    const double along_m = d.dot(r.states[k].nav.p_global_m);
+    const double beyond_m = std::max(along_m - path.length_m, -along_m);
+    const double variance_m2 = d.dot(r.position_covariance[k] * d);
+    if (beyond_m <= 0 || beyond_m * beyond_m <= Update::kMostInnovationSquared * variance_m2) continue;
+    std::ostringstream why;
+    why.precision(3);
+    why << "the estimate lay " << beyond_m << " m beyond " << (along_m > 0 ? "the path's end" : "the path's start")
+        << " (length_m " << path.length_m << ") at " << samples[k].time_s << " s, " << beyond_m / std::sqrt(variance_m2)
+        << " σ: the filter no longer describes its own error, or the path's length is not the rig's";
+    return why.str();
+  }
+  return std::nullopt;
+}
+
 /// A time range of samples, [first, last].
 struct SampleRange {
   std::size_t first = 0, last = 0;
@@ -765,6 +788,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     std::ostringstream refined;
     refined << "heading refined by " << *turn * 180 / kPi << "° from the estimate's own motion to its farthest point";
     result.notes.push_back(refined.str());
+  }
+  if (path && path->length_m > 0) {
+    if (auto why = outsideThePath(samples, *path, filtered, result.motion_start_sample, motion_end_sample))
+      return Diagnostic{trial.name, 0,
+                        *why + "; no estimate is given (check the calibration, the phases and the path)"};
   }
   result.updates = filtered.updates;
   result.estimate = trajectoryOf(samples, filtered);
