@@ -23,6 +23,19 @@ using namespace imutrace::nav;
 
 namespace {
 
+/// The start's σ of an uncalibrated BMI160 (the filter's defaults without a calibration).
+InitialUncertainty uncalibratedBmi160() {
+  InitialUncertainty sigma;
+  sigma.position_m = 0.001;
+  sigma.velocity_mps = 0.0005;
+  sigma.accel_bias_mps2 = 0.35;
+  sigma.gyro_bias_radps = 0.002;
+  sigma.accel_matrix = 0.006;
+  sigma.gyro_matrix = 0.005;
+  sigma.yaw_rad = 0.05;
+  return sigma;
+}
+
 /// σ after eight seconds of rest of the accelerometer's bias across gravity (the larger of its
 /// two components) and of the heading, over σ at the start: 1 when rest told nothing of them.
 struct Learnt {
@@ -45,14 +58,7 @@ Learnt afterRest(bool linearised_at_first_estimate) {
     mean_force += samples[k].specific_force_imu_mps2 / static_cast<double>(samples.size());
     mean_rate += samples[k].rate_imu_radps / static_cast<double>(samples.size());
   }
-  InitialUncertainty sigma;
-  sigma.position_m = 0.001;
-  sigma.velocity_mps = 0.0005;
-  sigma.accel_bias_mps2 = 0.35;
-  sigma.gyro_bias_radps = 0.002;
-  sigma.accel_matrix = 0.006;
-  sigma.gyro_matrix = 0.005;
-  sigma.yaw_rad = 0.05;
+  const InitialUncertainty sigma = uncalibratedBmi160();
   // The gravity the rest reads (|f̄| = 9.72 m/s², a bias along it) against the Earth's range,
   // 9.806 ± 0.02, as processTrial takes it: 4σ apart, which moves the biases at once.
   const InitialState start = initialState(mean_force, mean_rate, 0.0, sigma, KnownGravity{9.806, 0.02});
@@ -110,14 +116,7 @@ StartAlongX afterAStartAlongX() {
     a_before = a;
   }
   const std::size_t rest_last = static_cast<std::size_t>(std::lround(rest_s / 0.01)) - 1;  // the push from 2.00 s
-  InitialUncertainty sigma;
-  sigma.position_m = 0.001;
-  sigma.velocity_mps = 0.0005;
-  sigma.accel_bias_mps2 = 0.35;
-  sigma.gyro_bias_radps = 0.002;
-  sigma.accel_matrix = 0.006;
-  sigma.gyro_matrix = 0.005;
-  sigma.yaw_rad = 0.05;
+  const InitialUncertainty sigma = uncalibratedBmi160();
   const Eigen::Vector3d mean_force = Eigen::Vector3d(0, 0, g) + bias;
   const InitialState start = initialState(mean_force, Eigen::Vector3d::Zero(), 0.0, sigma, KnownGravity{g, 0.02});
   FilterProblem problem;
