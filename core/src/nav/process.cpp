@@ -44,9 +44,9 @@ std::size_t farthestSample(const std::vector<FilterState>& states, std::size_t f
 
 /// Why the estimate cannot be the rig's: somewhere in [first, last] it lies beyond either end
 /// of the path by more than 20σ (Update::kMostInnovationSquared, as for an update), where
-/// nothing lets it be; none when it stays within. A smoothed estimate is held to it as well as
-/// the forward run: on an uncalibrated spinning rail the smoother's heading rounds turned a
-/// forward run 15 m wide into one 1.2 m past the rail's end at σ 3 cm.
+/// nothing lets it be; none when it stays within. Asked of the final estimate, smoothed or not:
+/// on an uncalibrated spinning rail the heading rounds turned a forward run 15 m wide (within
+/// its σ) into a smoothed one 1.2 m past the rail's end at σ 3 cm.
 std::optional<std::string> outsideThePath(const std::vector<InertialSample>& samples, const PathSpec& path,
                                           const FilterResult& r, std::size_t first, std::size_t last) {
   const Eigen::Vector3d& d = path.direction_global;
