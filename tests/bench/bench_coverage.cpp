@@ -2,7 +2,8 @@
 // calibrated device and with an uncalibrated one (the state a user is in before calibrating),
 // processed as a user would (MetaBase export, trial file, `process`). Per family and axis: the
 // end point's error (mean, sd) against its σ, the RMS error over the motion, the share of motion
-// samples whose error lies within 1σ, 2σ and 3σ (a Gaussian gives 68.3, 95.4 and 99.7 %), and the
+// samples whose error lies within 1σ, 2σ and 3σ (a Gaussian gives 68.3, 95.4 and 99.7 %), the
+// attitude's (tilts about the global x and y, heading about z) within 3σ, and the
 // end point's NEES against its 95 % bounds; runs that failed (a detected divergence is a failure)
 // and NaN are counted, never skipped silently; magnet passes found, false and wrongly fixed.
 // A harness printing figures, not a timing benchmark.
@@ -40,6 +41,7 @@ struct RunFigures {
   double end_nees = 0;
   Eigen::Vector3d squared_error_sum = Eigen::Vector3d::Zero();
   Eigen::Array3i within[3] = {Eigen::Array3i::Zero(), Eigen::Array3i::Zero(), Eigen::Array3i::Zero()};
+  Eigen::Array3i attitude_within_3 = Eigen::Array3i::Zero();  ///< tilts and heading within 3σ
   int motion_samples = 0;
   int passes_true = 0, passes_found = 0, passes_false = 0, fixes_used = 0, fixes_wrong = 0;
   double worst_sigmas = 0;  ///< the largest |error|/σ over the motion, any axis
@@ -133,15 +135,20 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
     for (int m = 0; m < 3; ++m) {
       out.within[m] += (error.array().abs() <= (m + 1) * sigma.array()).cast<int>();
     }
+    // The attitude's error as a small rotation in the global frame (x, y tilt; z heading).
+    const Eigen::AngleAxisd turn(e.states[k].q_global_imu * s.truth[k].state.q_global_imu.conjugate());
+    const Eigen::Vector3d attitude_rad = turn.angle() * turn.axis();
+    out.attitude_within_3 += (attitude_rad.array().abs() <= 3 * e.sigma_attitude_rad[k].array()).cast<int>();
     if (k % 5 == 0) {
-      // The attitude's error as a small rotation in the global frame (x, y tilt; z heading).
-      const Eigen::AngleAxisd turn(e.states[k].q_global_imu * s.truth[k].state.q_global_imu.conjugate());
-      const Eigen::Vector3d attitude_mrad = 1e3 * turn.angle() * turn.axis();
-      char line[200];
-      std::snprintf(line, sizeof line,
-                    "    %7.2f s  error [% .4f % .4f % .4f]  σ [%.4f %.4f %.4f] m  attitude [% .0f % .0f % .0f] mrad\n",
-                    s.truth[k].time_s, error.x(), error.y(), error.z(), sigma.x(), sigma.y(), sigma.z(),
-                    attitude_mrad.x(), attitude_mrad.y(), attitude_mrad.z());
+      const Eigen::Vector3d attitude_mrad = 1e3 * attitude_rad;
+      char line[260];
+      std::snprintf(
+          line, sizeof line,
+          "    %7.2f s  error [% .4f % .4f % .4f]  σ [%.4f %.4f %.4f] m  attitude [% .1f % .1f % .1f] σ [%.1f "
+          "%.1f %.1f] mrad\n",
+          s.truth[k].time_s, error.x(), error.y(), error.z(), sigma.x(), sigma.y(), sigma.z(), attitude_mrad.x(),
+          attitude_mrad.y(), attitude_mrad.z(), 1e3 * e.sigma_attitude_rad[k].x(), 1e3 * e.sigma_attitude_rad[k].y(),
+          1e3 * e.sigma_attitude_rad[k].z());
       out.trace += line;
     }
     const double worst = (error.array().abs() / sigma.array().max(1e-12)).maxCoeff();
@@ -195,6 +202,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
   Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sd = Eigen::Vector3d::Zero(), sigma = Eigen::Vector3d::Zero(),
                   squared = Eigen::Vector3d::Zero();
   Eigen::Array3d within[3] = {Eigen::Array3d::Zero(), Eigen::Array3d::Zero(), Eigen::Array3d::Zero()};
+  Eigen::Array3d attitude_within = Eigen::Array3d::Zero();
   double nees = 0, samples = 0, worst = 0, worst_at = 0;
   unsigned worst_seed = 0;
   int passes_true = 0, found = 0, false_found = 0, used = 0, wrong = 0;
@@ -203,6 +211,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
     mean += r->end_error, sigma += r->end_sigma, nees += r->end_nees;
     squared += r->squared_error_sum, samples += r->motion_samples;
     for (int m = 0; m < 3; ++m) within[m] += r->within[m].cast<double>();
+    attitude_within += r->attitude_within_3.cast<double>();
     if (r->worst_sigmas > worst) {
       worst = r->worst_sigmas, worst_at = r->worst_at_s;
       worst_seed = static_cast<unsigned>(r - runs.data()) + 1;
@@ -232,6 +241,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
   row("RMS over the motion, m", rms);
   const char* labels[3] = {"within 1σ, % (68.3)", "within 2σ, % (95.4)", "within 3σ, % (99.7)"};
   for (int m = 0; m < 3; ++m) row(labels[m], (100.0 * within[m] / std::max(samples, 1.0)).matrix());
+  row("attitude within 3σ, %", (100.0 * attitude_within / std::max(samples, 1.0)).matrix());
   const auto [low, high] = test::neesMeanBounds(3, ok.size());
   std::printf("    end NEES: mean %.2f, 95 %% bounds for the mean of %zu [%.2f, %.2f]\n", nees / n, ok.size(), low,
               high);

@@ -85,7 +85,7 @@ class TestCli : public QObject {
     };
     const std::string columns =
         "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_"
-        "m,sigma_vx_mps,sigma_vy_mps,sigma_vz_mps";
+        "m,sigma_vx_mps,sigma_vy_mps,sigma_vz_mps,sigma_tilt_x_rad,sigma_tilt_y_rad,sigma_heading_rad";
     QCOMPARE(firstLine("trajectory.csv"), columns);
     QCOMPARE(firstLine("baseline.csv"), columns);
     QVERIFY(firstLine("phases.csv").starts_with("kind,start_s,end_s"));

@@ -386,6 +386,25 @@ class TestFilter : public QObject {
     IMUTRACE_COMPARE_NEAR(at, eventTime(run->truth, "arrival_a"), 0.5, 0);
   }
 
+  void theAttitudesSigmaAtRestIsWhatRestCannotTell() {
+    // An uncalibrated device, level, at rest: its tilts are known only as well as its bias
+    // across gravity (σ_b/g = 0.35/9.8 rad) and its heading as well as the start's yaw σ (0.05
+    // rad), about the global axes; the forward run's σ at rest says exactly that.
+    auto run = test::simulatedRun("pipe", 2, {}, "imutrace-test-filter-attitude-sigma", test::Device::Uncalibrated);
+    QVERIFY(run.ok());
+    auto settings = nav::settingsForTrial(run->file);
+    QVERIFY(settings.ok() && !nav::setSetting(*settings, "smoother", 0));
+    const auto r = nav::processTrial(run->trial, run->file, *settings);
+    QVERIFY2(r.ok(), r.ok() ? "" : r.error().message.c_str());
+    const Eigen::Vector3d sigma = r->estimate->sigma_attitude_rad[100];
+    qInfo("attitude σ at rest [%.4f %.4f %.4f] rad", sigma.x(), sigma.y(), sigma.z());
+    const double tilt = std::hypot(settings->uncalibrated_accel_bias_sigma_mps2 / r->gravity_mps2,
+                                   settings->uncalibrated_accel_matrix_sigma);
+    IMUTRACE_COMPARE_NEAR(sigma.x(), tilt, 0.05 * tilt, 0);
+    IMUTRACE_COMPARE_NEAR(sigma.y(), tilt, 0.05 * tilt, 0);
+    IMUTRACE_COMPARE_NEAR(sigma.z(), settings->initial_yaw_sigma_rad, 0.05 * settings->initial_yaw_sigma_rad, 0);
+  }
+
   void anEstimateFarPastThePathsEndFailsTheRun() {
     // A rail 1.25 m long entered as 1.0 m: the carriage's estimate, held within millimetres by
     // its magnets, goes on to 25 cm past that end; the run fails where it first lies 20σ past it

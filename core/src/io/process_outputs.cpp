@@ -92,17 +92,22 @@ Trajectory trajectoryBetween(const Trajectory& t, double t0_s, double t1_s) {
     return v.empty() ? V{}
                      : V(v.begin() + static_cast<std::ptrdiff_t>(first), v.begin() + static_cast<std::ptrdiff_t>(last));
   };
-  return {slice(t.time_s), slice(t.states), slice(t.accel_global_mps2), slice(t.sigma_position_m),
-          slice(t.sigma_velocity_mps)};
+  return {slice(t.time_s),
+          slice(t.states),
+          slice(t.accel_global_mps2),
+          slice(t.sigma_position_m),
+          slice(t.sigma_velocity_mps),
+          slice(t.sigma_attitude_rad)};
 }
 
 std::string trajectoryCsv(const Trajectory& t) {
   std::string out =
       "time_s,px_m,py_m,pz_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2,qw,qx,qy,qz,sigma_px_m,sigma_py_m,sigma_pz_"
-      "m,sigma_vx_mps,sigma_vy_mps,sigma_vz_mps\n";
-  out.reserve(out.size() + t.size() * 200);
+      "m,sigma_vx_mps,sigma_vy_mps,sigma_vz_mps,sigma_tilt_x_rad,sigma_tilt_y_rad,sigma_heading_rad\n";
+  out.reserve(out.size() + t.size() * 240);
   const bool with_sigma = !t.sigma_position_m.empty();
   const bool with_velocity_sigma = !t.sigma_velocity_mps.empty();
+  const bool with_attitude_sigma = !t.sigma_attitude_rad.empty();
   const Eigen::Vector3d unknown = Eigen::Vector3d::Constant(NAN);
   for (std::size_t k = 0; k < t.size(); ++k) {
     const NavState& s = t.states[k];
@@ -113,7 +118,8 @@ std::string trajectoryCsv(const Trajectory& t) {
     const Eigen::Vector4d q = toWxyz(s.q_global_imu);
     for (int i = 0; i < 4; ++i) put(out, q[i], ',', 9);
     put3(out, with_sigma ? t.sigma_position_m[k] : unknown);
-    put3(out, with_velocity_sigma ? t.sigma_velocity_mps[k] : unknown, '\n');
+    put3(out, with_velocity_sigma ? t.sigma_velocity_mps[k] : unknown);
+    put3(out, with_attitude_sigma ? t.sigma_attitude_rad[k] : unknown, '\n');
   }
   return out;
 }

@@ -10,6 +10,7 @@ std::optional<double> Trajectory::firstNonFinite() const {
     bool finite = states[k].allFinite() && accel_global_mps2[k].allFinite();
     if (!sigma_position_m.empty()) finite = finite && sigma_position_m[k].allFinite();
     if (!sigma_velocity_mps.empty()) finite = finite && sigma_velocity_mps[k].allFinite();
+    if (!sigma_attitude_rad.empty()) finite = finite && sigma_attitude_rad[k].allFinite();
     if (!finite) return time_s[k];
   }
   return std::nullopt;

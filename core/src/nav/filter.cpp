@@ -40,6 +40,7 @@ struct Epoch {
   FilterState updated;                    ///< the nominal state after the updates (before: nominal())
   Eigen::Matrix3d updated_position_covariance = Eigen::Matrix3d::Zero();  ///< for the filter alone
   Eigen::Vector3d updated_velocity_variance = Eigen::Vector3d::Zero();    ///< for the filter alone
+  Eigen::Vector3d updated_attitude_variance = Eigen::Vector3d::Zero();    ///< for the filter alone
   Transition to_next;                                                     ///< the stretch to the next epoch
   std::size_t first_update = 0, updates = 0;                              ///< its records
 };
@@ -90,6 +91,13 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
 
 /// The smoothed state of an epoch and its position covariance: finite, and the variance not
 /// below zero by more than the single precision the smoother reads H and K in can explain.
+/// The attitude error's variance about the global axes: q = q̂ ⊗ Exp(δθ) with δθ in the IMU's
+/// frame is the global rotation R̂ δθ.
+Eigen::Vector3d globalAttitudeVariance(const FilterState& x, const Eigen::Matrix3d& local_covariance) {
+  const Eigen::Matrix3d R = x.nav.q_global_imu.toRotationMatrix();
+  return (R * local_covariance * R.transpose()).diagonal();
+}
+
 std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::Matrix3d& position_covariance,
                                              const Eigen::Matrix3d& predicted_position_covariance) {
   if (!x.nav.allFinite()) return "the smoothed state is not finite";
@@ -157,6 +165,7 @@ class ForwardPass {
         e.updates = records_.size() - e.first_update;
         e.updated_position_covariance = P_.block<3, 3>(kPos, kPos);
         e.updated_velocity_variance = P_.block<3, 3>(kVel, kVel).diagonal();
+        e.updated_attitude_variance = globalAttitudeVariance(x_, P_.block<3, 3>(kAtt, kAtt));
         for (std::size_t i = 0; i < p_.full_covariance_at.size(); ++i) {
           if (p_.full_covariance_at[i] == k) filtered_full_[i] = P_;
         }
@@ -236,6 +245,7 @@ void filteredResult(ForwardPass& f, FilterResult& r) {
       const double u = static_cast<double>(k - from) / static_cast<double>(to - from);
       r.position_covariance[k] = (1 - u) * a.updated_position_covariance + u * b.updated_position_covariance;
       r.velocity_variance[k] = (1 - u) * a.updated_velocity_variance + u * b.updated_velocity_variance;
+      r.attitude_variance[k] = (1 - u) * a.updated_attitude_variance + u * b.updated_attitude_variance;
     }
   }
   r.full_covariance = f.filteredFull();
@@ -304,6 +314,7 @@ FilterResult runFilter(const FilterProblem& problem) {
   FilterResult result;
   result.position_covariance.resize(n);
   result.velocity_variance.resize(n);
+  result.attitude_variance.resize(n);
   result.full_covariance.resize(problem.full_covariance_at.size());
   ForwardPass forward(problem);
   forward.run();
@@ -330,6 +341,7 @@ FilterResult runFilter(const FilterProblem& problem) {
   ErrorCovariance Lambda = ErrorCovariance::Zero();
   Eigen::Matrix3d next_position_covariance = Eigen::Matrix3d::Zero();
   Eigen::Vector3d next_velocity_variance = Eigen::Vector3d::Zero();
+  Eigen::Vector3d next_attitude_variance = Eigen::Vector3d::Zero();
   ErrorVector next_correction = ErrorVector::Zero();  ///< smoothed error at the next epoch, before its updates
   // The nominal states become the smoothed ones in place, from the end (a stretch reads only its own).
   result.states = forward.takeNominal();
@@ -378,10 +390,15 @@ FilterResult runFilter(const FilterProblem& problem) {
     const Eigen::Vector3d velocity_variance =
         Pv.middleCols<3>(kVel).diagonal() - Pv.lazyProduct(Lambda).cwiseProduct(Pv).rowwise().sum();
     result.velocity_variance[epoch.sample] = velocity_variance;
+    const Eigen::Matrix<double, 3, kErrorStates> Pa = Pk.middleRows<3>(kAtt);
+    const Eigen::Vector3d attitude_variance =
+        globalAttitudeVariance(smoothed, Pa.middleCols<3>(kAtt) - Pa.lazyProduct(Lambda).lazyProduct(Pa.transpose()));
+    result.attitude_variance[epoch.sample] = attitude_variance;
     const ErrorVector start = difference(smoothed, epoch.updated);
     if (e + 1 == epochs.size()) {
       next_position_covariance = position_covariance;
       next_velocity_variance = velocity_variance;
+      next_attitude_variance = attitude_variance;
       next_correction = start;
     }
     for (std::size_t k = epoch.sample + 1; k < to; ++k) {
@@ -389,9 +406,11 @@ FilterResult runFilter(const FilterProblem& problem) {
       result.states[k] = inject(result.states[k], (1 - u) * start + u * next_correction);
       result.position_covariance[k] = (1 - u) * position_covariance + u * next_position_covariance;
       result.velocity_variance[k] = (1 - u) * velocity_variance + u * next_velocity_variance;
+      result.attitude_variance[k] = (1 - u) * attitude_variance + u * next_attitude_variance;
     }
     next_position_covariance = position_covariance;
     next_velocity_variance = velocity_variance;
+    next_attitude_variance = attitude_variance;
     next_correction = correction;
   }
   return result;

@@ -397,6 +397,7 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
   t.accel_global_mps2.resize(n);
   t.sigma_position_m.resize(n);
   t.sigma_velocity_mps.resize(n);
+  t.sigma_attitude_rad.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
     const FilterState& x = r.states[k];
     t.time_s[k] = samples[k].time_s;
@@ -406,6 +407,7 @@ Trajectory trajectoryOf(const std::vector<InertialSample>& samples, const Filter
                              gravity_global_mps2(x.gravity_mps2);
     t.sigma_position_m[k] = r.position_covariance[k].diagonal().cwiseMax(0.0).cwiseSqrt();
     t.sigma_velocity_mps[k] = r.velocity_variance[k].cwiseMax(0.0).cwiseSqrt();
+    t.sigma_attitude_rad[k] = r.attitude_variance[k].cwiseMax(0.0).cwiseSqrt();
   }
   return t;
 }

@@ -22,6 +22,9 @@ struct Trajectory {
   std::vector<Eigen::Vector3d> accel_global_mps2;   ///< kinematic acceleration, gravity removed
   std::vector<Eigen::Vector3d> sigma_position_m;    ///< per axis; empty when there is no uncertainty
   std::vector<Eigen::Vector3d> sigma_velocity_mps;  ///< per axis; empty when there is no uncertainty
+  /// About the global x, y and z axes (two tilts and the heading); empty when there is no
+  /// uncertainty.
+  std::vector<Eigen::Vector3d> sigma_attitude_rad;
 
   [[nodiscard]] std::size_t size() const { return time_s.size(); }
   /// The time of the first sample with a value that is not a finite number, if any.

@@ -145,7 +145,10 @@ struct FilterResult {
   std::vector<FilterState> states;                   ///< smoothed (or filtered, without smoothing), per sample
   std::vector<Eigen::Matrix3d> position_covariance;  ///< of `states`, m²
   std::vector<Eigen::Vector3d> velocity_variance;    ///< of `states`, per axis, (m/s)²
-  std::vector<ErrorCovariance> full_covariance;      ///< at FilterProblem::full_covariance_at, same order
+  /// Of `states`' attitude, as rotations about the global x, y and z axes (two tilts and the
+  /// heading), rad².
+  std::vector<Eigen::Vector3d> attitude_variance;
+  std::vector<ErrorCovariance> full_covariance;  ///< at FilterProblem::full_covariance_at, same order
   std::size_t updates = 0;
   bool cancelled = false;
   /// Set when the run diverged; nothing else is then set.
