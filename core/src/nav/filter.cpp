@@ -89,8 +89,6 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
   return std::nullopt;
 }
 
-/// The smoothed state of an epoch and its position covariance: finite, and the variance not
-/// below zero by more than the single precision the smoother reads H and K in can explain.
 /// The attitude error's variance about the global axes: q = q̂ ⊗ Exp(δθ) with δθ in the IMU's
 /// frame is the global rotation R̂ δθ.
 Eigen::Vector3d globalAttitudeVariance(const FilterState& x, const Eigen::Matrix3d& local_covariance) {
@@ -98,6 +96,8 @@ Eigen::Vector3d globalAttitudeVariance(const FilterState& x, const Eigen::Matrix
   return (R * local_covariance * R.transpose()).diagonal();
 }
 
+/// The smoothed state of an epoch and its position covariance: finite, and the variance not
+/// below zero by more than the single precision the smoother reads H and K in can explain.
 std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::Matrix3d& position_covariance,
                                              const Eigen::Matrix3d& predicted_position_covariance) {
   if (!x.nav.allFinite()) return "the smoothed state is not finite";
