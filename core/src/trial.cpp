@@ -37,7 +37,7 @@ bool Trial::usesCorrectedStreams() const {
 
 std::vector<std::size_t> samplesAtRangeLimit(const SensorStream& stream) {
   constexpr double g = kStandardGravity_mps2;
-  constexpr double deg = kPi / 180.0;
+  constexpr double deg = kDegree_rad;
   std::vector<double> ranges;  // full-scale limits in SI
   switch (stream.kind) {
     case SensorKind::Accelerometer:

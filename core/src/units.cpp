@@ -14,7 +14,7 @@ struct KnownUnit {
 
 const auto& knownUnits() {
   using Q = Quantity;
-  constexpr double deg = kPi / 180.0;
+  constexpr double deg = kDegree_rad;
   static const auto units = std::to_array<KnownUnit>({
       {"g", {Q::Acceleration, kStandardGravity_mps2, 0, "m/s^2"}},
       {"m/s^2", {Q::Acceleration, 1, 0, "m/s^2"}},

@@ -136,7 +136,7 @@ class TestMeasurements : public QObject {
       return largest;
     };
     for (const double tilt_deg : {10.0, 30.0, 60.0, 180.0}) {
-      const double tilt = tilt_deg * kPi / 180, bound = magnetPeakShift_m(tilt, 1.0), found = largestShift(tilt);
+      const double tilt = tilt_deg * kDegree_rad, bound = magnetPeakShift_m(tilt, 1.0), found = largestShift(tilt);
       qInfo("leaning up to %.0f°: the peak shifts up to %.3f of the distance, bound %.3f", tilt_deg, found, bound);
       QVERIFY(found <= bound + 0.003);  // the grid's step is 2.5 mm
       QVERIFY(found >= 0.8 * bound);    // and the bound is tight

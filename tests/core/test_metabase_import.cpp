@@ -98,7 +98,7 @@ class TestMetaBaseImport : public QObject {
     QCOMPARE(gyro->unit, std::string("rad/s"));
     QCOMPARE(mag->unit, std::string("T"));
     IMUTRACE_COMPARE_NEAR(acc->value(0, 0), 0.715 * kStandardGravity_mps2, 1e-12, 0);
-    IMUTRACE_COMPARE_NEAR(gyro->value(0, 1), 4.939 * kPi / 180, 1e-12, 0);
+    IMUTRACE_COMPARE_NEAR(gyro->value(0, 1), 4.939 * kDegree_rad, 1e-12, 0);
     IMUTRACE_COMPARE_NEAR(mag->value(0, 2), -0.000150000, 1e-15, 0);
     IMUTRACE_COMPARE_NEAR(pressure->value(0, 0), 99326.984, 1e-9, 0);
     QCOMPARE(acc->provenance.device_address, std::string("F1E55E2FE95F"));

@@ -263,7 +263,7 @@ class TestSimulator : public QObject {
     // mm tilted).
     const std::vector<double> up = shifts(0), tilted = shifts(60);
     QVERIFY(*std::max_element(up.begin(), up.end()) <= 0.004);
-    QVERIFY(*std::max_element(tilted.begin(), tilted.end()) <= nav::magnetPeakShift_m(kPi / 3, 0.08) + 0.004);
+    QVERIFY(*std::max_element(tilted.begin(), tilted.end()) <= nav::magnetPeakShift_m(60 * kDegree_rad, 0.08) + 0.004);
     QVERIFY(*std::max_element(tilted.begin(), tilted.end()) > 0.008);
   }
 

@@ -99,8 +99,8 @@ class TestStrapdown : public QObject {
     const Quaternion q = levelAttitude(Eigen::Vector3d::UnitZ(), 0.0);
     QVERIFY(q.angularDistance(Quaternion::Identity()) < 1e-15);
     const Quaternion truth(Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()) *
-                           Eigen::AngleAxisd(-35 * kPi / 180, Eigen::Vector3d::UnitY()) *
-                           Eigen::AngleAxisd(20 * kPi / 180, Eigen::Vector3d::UnitX()));
+                           Eigen::AngleAxisd(-35 * kDegree_rad, Eigen::Vector3d::UnitY()) *
+                           Eigen::AngleAxisd(20 * kDegree_rad, Eigen::Vector3d::UnitX()));
     const Eigen::Vector3d f_imu = truth.conjugate() * Eigen::Vector3d(0, 0, 9.81);
     QVERIFY(levelAttitude(f_imu, 0.4).angularDistance(truth) < 1e-12);
   }

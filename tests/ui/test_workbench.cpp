@@ -416,7 +416,7 @@ class TestWorkbench : public QObject {
     // The heading still comes from where the IMU starts to move.
     QVERIFY(before->heading_correction_rad && after->heading_correction_rad);
     QVERIFY2(
-        std::abs(*after->heading_correction_rad - *before->heading_correction_rad) < 0.2 * kPi / 180,
+        std::abs(*after->heading_correction_rad - *before->heading_correction_rad) < 0.2 * kDegree_rad,
         qPrintable(
             QString("%1 against %2 rad").arg(*after->heading_correction_rad).arg(*before->heading_correction_rad)));
     QVERIFY(moved_prior.manual);

@@ -96,7 +96,7 @@ StreamView viewOf(const SensorStream& s) {
     case SensorKind::OrientationQuaternion:
       return {"Board's orientation quaternion (fusion)", "", 1};
     case SensorKind::EulerAngles:
-      return {"Board's Euler angles (fusion)", "°", 180 / kPi};
+      return {"Board's Euler angles (fusion)", "°", 1 / kDegree_rad};
     case SensorKind::LinearAcceleration:
       return {"Board's linear acceleration (fusion, IMU frame)", "m/s²", 1};
     case SensorKind::Gravity:
@@ -210,8 +210,8 @@ std::vector<Plot> plotsOf(const Trial& trial, const nav::ProcessResult* result) 
     PlotLine tilt{"tilt", kAxisColors[0], Qt::SolidLine, f.time_s, {}},
         heading{"heading", kAxisColors[2], Qt::SolidLine, f.time_s, {}};
     for (std::size_t k = 0; k < f.time_s.size(); ++k) {
-      tilt.y.push_back(f.tilt_difference_rad[k] * 180 / kPi);
-      heading.y.push_back(f.heading_difference_rad[k] * 180 / kPi);
+      tilt.y.push_back(f.tilt_difference_rad[k] / kDegree_rad);
+      heading.y.push_back(f.heading_difference_rad[k] / kDegree_rad);
     }
     p.lines = {std::move(tilt), std::move(heading)};
     plots.push_back(std::move(p));

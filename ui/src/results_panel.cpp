@@ -8,12 +8,11 @@
 namespace imutrace::ui {
 namespace {
 
-/// A row of a vector estimate in `scale`d units with its σ. Cells do not wrap (a narrow panel
-/// broke "Accelerometer" inside the word and a value from its σ): the view scrolls instead.
+/// A row of a vector estimate in `scale`d units with its σ.
 QString estimateRow(const QString& what, const nav::Estimate3& e, double scale, const QString& unit, int decimals) {
-  QString row = "<tr><td style='white-space:nowrap'>" + what + "</td>";
+  QString row = "<tr><td>" + what + "</td>";
   for (int a = 0; a < 3; ++a) {
-    row += QString("<td align=right style='white-space:nowrap'>%1 ± %2</td>")
+    row += QString("<td align=right>%1 ± %2</td>")
                .arg(e.value[a] * scale, 0, 'f', decimals)
                .arg(e.sigma[a] * scale, 0, 'f', decimals);
   }
@@ -26,6 +25,9 @@ ResultsPanel::ResultsPanel(TrialDocument* document, QWidget* parent) : QWidget(p
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   view_ = new QTextBrowser(this);
+  // Cells do not wrap (a narrow panel broke "Accelerometer" inside the word and a value from its
+  // σ): the view scrolls instead.
+  view_->document()->setDefaultStyleSheet("td { white-space: nowrap; }");
   layout->addWidget(view_);
   connect(document_, &TrialDocument::resultChanged, this, &ResultsPanel::refresh);
   connect(document_, &TrialDocument::processingStarted, this, &ResultsPanel::refresh);
@@ -70,14 +72,12 @@ QString ResultsPanel::resultHtml(const nav::ProcessResult& result) const {
     html += estimateRow("Final − reference", error, 1e3, "mm", 1);
   }
   const auto plainRow = [&](const QString& what, const Eigen::Vector3d& v) {
-    html += QString(
-                "<tr><td style='white-space:nowrap'>%1</td><td align=right style='white-space:nowrap'>%2</td>"
-                "<td align=right style='white-space:nowrap'>%3</td><td align=right style='white-space:nowrap'>%4</td>"
-                "<td>mm</td></tr>")
-                .arg(what)
-                .arg(v.x() * 1e3, 0, 'f', 1)
-                .arg(v.y() * 1e3, 0, 'f', 1)
-                .arg(v.z() * 1e3, 0, 'f', 1);
+    html +=
+        QString("<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td align=right>%4</td><td>mm</td></tr>")
+            .arg(what)
+            .arg(v.x() * 1e3, 0, 'f', 1)
+            .arg(v.y() * 1e3, 0, 'f', 1)
+            .arg(v.z() * 1e3, 0, 'f', 1);
   };
   if (result.estimate == std::nullopt)
     plainRow("Final position (base)", result.baseline.states[result.final_sample].p_global_m);

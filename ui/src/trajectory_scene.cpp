@@ -310,7 +310,7 @@ void TrajectoryScene::addPath(const TrialFile& file) {
     vtkNew<vtkTransform> place;
     const Eigen::Vector3d centre = 0.5 * path.length_m * path.direction_global;
     place->Translate(centre.x(), centre.y(), centre.z());
-    place->RotateWXYZ(axis_angle.angle() * 180 / kPi, axis_angle.axis().x(), axis_angle.axis().y(),
+    place->RotateWXYZ(axis_angle.angle() / kDegree_rad, axis_angle.axis().x(), axis_angle.axis().y(),
                       axis_angle.axis().z());
     vtkNew<vtkTransformPolyDataFilter> placed;
     placed->SetInputConnection(cylinder->GetOutputPort());
@@ -387,7 +387,7 @@ void TrajectoryScene::setTimeCursor(double t_s) {
   const Eigen::Vector3d at = p_->across_scale * p;
   p_->glyph_pose->Identity();
   p_->glyph_pose->Translate(at.x(), at.y(), at.z());
-  p_->glyph_pose->RotateWXYZ(attitude.angle() * 180 / kPi, attitude.axis().x(), attitude.axis().y(),
+  p_->glyph_pose->RotateWXYZ(attitude.angle() / kDegree_rad, attitude.axis().x(), attitude.axis().y(),
                              attitude.axis().z());
 }
 

@@ -33,6 +33,7 @@ namespace imutrace {
 /// Standard gravity, used only to convert readings in g; the local gravity of a trial is estimated.
 inline constexpr double kStandardGravity_mps2 = 9.80665;
 inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kDegree_rad = kPi / 180;  ///< one degree, in radians
 
 /// A rotation from `From` to `To` frame: the type name says which way it maps.
 using Quaternion = Eigen::Quaterniond;

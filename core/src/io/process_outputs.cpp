@@ -209,7 +209,7 @@ nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
   }
   j["phases"] = phases;
   j["gravity_mps2"] = r.gravity_mps2;
-  if (r.heading_correction_rad) j["heading_correction_deg"] = *r.heading_correction_rad * 180 / kPi;
+  if (r.heading_correction_rad) j["heading_correction_deg"] = *r.heading_correction_rad / kDegree_rad;
   if (r.exit_time_s) j["exit_time_s"] = *r.exit_time_s;
   j["final_time_s"] = r.baseline.time_s[r.final_sample];
   j["baseline"] = solutionJson(r, r.baseline);

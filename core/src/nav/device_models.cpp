@@ -6,10 +6,6 @@
 
 namespace imutrace::nav {
 
-namespace {
-constexpr double kDegree_rad = kPi / 180;
-}  // namespace
-
 const std::vector<DeviceModel>& deviceModels() {
   // σ of what a datasheet bounds: its tolerance (the largest of the axes'); the BMI160's defaults
   // stay somewhat under its own (36 mg for ±40 mg, 0.6 % for ±1 %).

@@ -79,14 +79,20 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
   if (tilt_sigma > kMostTiltSigma_rad) {
     std::ostringstream cause;
     cause.precision(3);
-    cause << "the tilt's σ reached " << tilt_sigma * 180 / kPi
+    cause << "the tilt's σ reached " << tilt_sigma / kDegree_rad
           << "°, beyond what a filter linearised along its estimate follows, so its σ would not mean what they say "
              "(the gyroscope's bias σ is "
-          << std::sqrt(P.block<3, 3>(kGyroBias, kGyroBias).diagonal().maxCoeff()) * 180 / kPi
+          << std::sqrt(P.block<3, 3>(kGyroBias, kGyroBias).diagonal().maxCoeff()) / kDegree_rad
           << " °/s: a still rest, or a calibrated gyroscope, narrows it)";
     return cause.str();
   }
   return std::nullopt;
+}
+
+/// The smoothed covariance of the error block starting at `row`: P⁻ − P⁻ΛP⁻ restricted to it.
+Eigen::Matrix3d smoothedBlock(const ErrorCovariance& predicted, const ErrorCovariance& Lambda, int row) {
+  const Eigen::Matrix<double, 3, kErrorStates> rows = predicted.middleRows<3>(row);
+  return rows.middleCols<3>(row) - rows.lazyProduct(Lambda).lazyProduct(rows.transpose());
 }
 
 /// The attitude error's variance about the global axes: q = q̂ ⊗ Exp(δθ) with δθ in the IMU's
@@ -371,10 +377,8 @@ FilterResult runFilter(const FilterProblem& problem) {
     const ErrorCovariance Pk = unpack(epoch.predicted_covariance);
     const ErrorVector correction = Pk * lambda;
     const FilterState smoothed = inject(result.states[epoch.sample], correction);
-    const Eigen::Matrix<double, 3, kErrorStates> Pp = Pk.middleRows<3>(kPos);
-    const Eigen::Matrix3d position_covariance =
-        Pp.middleCols<3>(kPos) - Pp.lazyProduct(Lambda).lazyProduct(Pp.transpose());
-    if (auto cause = smoothedUnhealthy(smoothed, position_covariance, Pp.middleCols<3>(kPos))) {
+    const Eigen::Matrix3d position_covariance = smoothedBlock(Pk, Lambda, kPos);
+    if (auto cause = smoothedUnhealthy(smoothed, position_covariance, Pk.block<3, 3>(kPos, kPos))) {
       FilterResult stopped;
       stopped.diverged = Divergence{epoch.sample, *cause};
       return stopped;
@@ -390,9 +394,7 @@ FilterResult runFilter(const FilterProblem& problem) {
     const Eigen::Vector3d velocity_variance =
         Pv.middleCols<3>(kVel).diagonal() - Pv.lazyProduct(Lambda).cwiseProduct(Pv).rowwise().sum();
     result.velocity_variance[epoch.sample] = velocity_variance;
-    const Eigen::Matrix<double, 3, kErrorStates> Pa = Pk.middleRows<3>(kAtt);
-    const Eigen::Vector3d attitude_variance =
-        globalAttitudeVariance(smoothed, Pa.middleCols<3>(kAtt) - Pa.lazyProduct(Lambda).lazyProduct(Pa.transpose()));
+    const Eigen::Vector3d attitude_variance = globalAttitudeVariance(smoothed, smoothedBlock(Pk, Lambda, kAtt));
     result.attitude_variance[epoch.sample] = attitude_variance;
     const ErrorVector start = difference(smoothed, epoch.updated);
     if (e + 1 == epochs.size()) {

@@ -286,7 +286,7 @@ std::optional<std::size_t> baselineAndHeading(const std::vector<InertialSample>&
   std::ostringstream note;
   if (result.heading_correction_rad) {
     turnHeading(result.baseline, *result.heading_correction_rad);
-    note << "heading turned by " << *result.heading_correction_rad * 180 / kPi << "° so that the motion's first "
+    note << "heading turned by " << *result.heading_correction_rad / kDegree_rad << "° so that the motion's first "
          << settings.yaw_alignment_s << " s runs along the path";
   } else {
     note << "heading: the IMU's own at the start ("
@@ -621,8 +621,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     const double peak_s = calibrated(mag) ? 0.0 : 0.5 * mag->clock.period_s;
     plan.pass_timing_sigma_s = std::hypot(settings.magnet_timing_sigma_s, alignment_s, peak_s);
   }
-  plan.pass_sigma_m = std::hypot(settings.magnet_sigma_m,
-                                 magnetPeakShift_m(settings.magnet_tilt_max_deg * kPi / 180, settings.magnet_offset_m));
+  plan.pass_sigma_m = std::hypot(
+      settings.magnet_sigma_m, magnetPeakShift_m(settings.magnet_tilt_max_deg * kDegree_rad, settings.magnet_offset_m));
   if (!plan.landmarks.empty() && path && mag == nullptr) {
     result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
   }
@@ -788,7 +788,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     if (!turn || std::abs(*turn) <= settings.initial_yaw_sigma_rad) break;
     heading_rad += *turn;
     std::ostringstream refined;
-    refined << "heading refined by " << *turn * 180 / kPi << "° from the estimate's own motion to its farthest point";
+    refined << "heading refined by " << *turn / kDegree_rad << "° from the estimate's own motion to its farthest point";
     result.notes.push_back(refined.str());
   }
   if (path && path->length_m > 0) {

@@ -7,8 +7,6 @@
 namespace imutrace::sim {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
-
 /// Minimum-jerk step from 0 to 1 over x in [0, 1]: C², zero rate and curvature at both ends.
 double step01(double x) {
   x = std::clamp(x, 0.0, 1.0);
@@ -48,8 +46,8 @@ double get(const Parameters& p, const char* name) {
 
 /// q_global_imu of the IMU as mounted: the mount_roll/pitch/yaw_deg parameters (Z-Y-X order).
 Quaternion mounting(const Parameters& p) {
-  return fromRollPitchYaw(get(p, "mount_roll_deg") * kDeg, get(p, "mount_pitch_deg") * kDeg,
-                          get(p, "mount_yaw_deg") * kDeg);
+  return fromRollPitchYaw(get(p, "mount_roll_deg") * kDegree_rad, get(p, "mount_pitch_deg") * kDegree_rad,
+                          get(p, "mount_yaw_deg") * kDegree_rad);
 }
 
 /// The rigs of thesis chapter 6: a plate on a rail moved by a stepper (A to B, dwell, back),
@@ -68,7 +66,7 @@ class RailMotion final : public Motion {
         direction_(
             unitOr({get(p, "direction_x"), get(p, "direction_y"), get(p, "direction_z")}, Eigen::Vector3d::UnitX())),
         mount_(mounting(p)),
-        roll_max_(get(p, "roll_max_deg") * kDeg),
+        roll_max_(get(p, "roll_max_deg") * kDegree_rad),
         spin_rate_(get(p, "spin_rate_radps")),
         spin_axis_imu_(
             unitOr({get(p, "spin_axis_x"), get(p, "spin_axis_y"), get(p, "spin_axis_z")}, Eigen::Vector3d::UnitZ())),

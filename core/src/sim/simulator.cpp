@@ -12,7 +12,6 @@
 namespace imutrace::sim {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 constexpr double kMu0Over4Pi = 1e-7;            // T·m/A
 constexpr double kStartEpoch_s = 1767225600.0;  // 2026-01-01T00:00:00Z: simulation time 0
 
@@ -109,14 +108,14 @@ ErrorModel errorModel(const Parameters& p, SensorKind kind) {
               p.at("accel_range_g") * g,
               g / p.at("accel_lsb_per_g")};
     case SensorKind::Gyroscope:
-      return {p.at("gyro_noise_dps_per_rthz") * kDeg,
-              p.at("gyro_bias_sigma_dps") * kDeg,
-              p.at("gyro_bias_walk_dps_per_rts") * kDeg,
-              p.at("gyro_turn_on_bias_dps") * kDeg,
+      return {p.at("gyro_noise_dps_per_rthz") * kDegree_rad,
+              p.at("gyro_bias_sigma_dps") * kDegree_rad,
+              p.at("gyro_bias_walk_dps_per_rts") * kDegree_rad,
+              p.at("gyro_turn_on_bias_dps") * kDegree_rad,
               p.at("gyro_scale_sigma"),
               p.at("gyro_misalignment_sigma"),
-              p.at("gyro_range_dps") * kDeg,
-              kDeg / p.at("gyro_lsb_per_dps")};
+              p.at("gyro_range_dps") * kDegree_rad,
+              kDegree_rad / p.at("gyro_lsb_per_dps")};
     default:
       return {p.at("mag_noise_uT_per_rthz") * 1e-6,
               p.at("mag_hard_iron_sigma_uT") * 1e-6,
@@ -356,7 +355,7 @@ Expected<Simulation> simulate(const std::string& scenario, unsigned seed, const 
   std::mt19937_64 magnet_rng(seed ^ 0x6d61676e657473ULL);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   const double depth_min = p.at("magnet_depth_m"), depth_max = std::max(depth_min, p.at("magnet_depth_max_m"));
-  const double tilt_cos_min = std::cos(std::clamp(p.at("magnet_tilt_max_deg"), 0.0, 180.0) * kPi / 180);
+  const double tilt_cos_min = std::cos(std::clamp(p.at("magnet_tilt_max_deg"), 0.0, 180.0) * kDegree_rad);
   for (int i = 0; i < static_cast<int>(p.at("magnet_count")); ++i) {
     const double d = p.at("magnet_first_m") + i * p.at("magnet_spacing_m");
     sim.magnet_distances_m.push_back(d);
