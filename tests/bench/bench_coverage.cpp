@@ -12,7 +12,9 @@
 //   [SETTING=VALUE...]
 // (simulator parameters for every family, filter settings over the trial's)
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -47,7 +49,7 @@ struct RunFigures {
   double worst_sigmas = 0;  ///< the largest |error|/σ over the motion, any axis
   double worst_at_s = 0;
   std::string trace;                    ///< error and σ through the motion, every 50 ms (with `trace`)
-  std::map<std::string, int> rejected;  ///< passes not used, by the reason's first words
+  std::map<std::string, std::array<int, 2>> rejected;  ///< passes not used (all, false), by the reason's first words
 };
 
 /// Along-path distance of the truth at trial time t (linear between its samples).
@@ -70,6 +72,18 @@ int truePasses(const sim::Simulation& s, const Eigen::Vector3d& d) {
     }
   }
   return passes;
+}
+
+/// The frame whose attitude the estimate is, as a turn of the simulator's IMU frame. A calibrated
+/// reading is M̂⁻¹·M times the true one; the calibration's convention (M̂⁻¹ upper triangular)
+/// leaves the rotation part of that product, a few mrad of misalignment, in the calibrated frame.
+/// An uncalibrated device's estimate is of the raw frame, the simulator's own.
+Eigen::Quaterniond estimatedImuFrame(const test::SimulatedRun& run) {
+  if (!run.calibration) return Eigen::Quaterniond::Identity();
+  const Eigen::Matrix3d calibrated_from_true =
+      run.calibration->accelerometer.matrix.inverse() * run.truth.stream(SensorKind::Accelerometer).errors.matrix;
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(calibrated_from_true, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return Eigen::Quaterniond(svd.matrixU() * svd.matrixV().transpose());  // the polar decomposition's rotation
 }
 
 /// What the command line changes: simulator parameters and filter settings.
@@ -124,6 +138,7 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
   double to = test::eventTime(s, "motion_end");
   if (std::isnan(to)) to = test::eventTime(s, "rest");
   const nav::Trajectory& e = *r->estimate;
+  const Eigen::Quaterniond imu_to_estimated = estimatedImuFrame(*run);
   const std::size_t n = std::min(e.size(), s.truth.size());
   for (std::size_t k = 0; k < n; ++k) {
     const Eigen::Vector3d error = e.states[k].p_global_m - s.truth[k].state.p_global_m;
@@ -136,7 +151,8 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
       out.within[m] += (error.array().abs() <= (m + 1) * sigma.array()).cast<int>();
     }
     // The attitude's error as a small rotation in the global frame (x, y tilt; z heading).
-    const Eigen::AngleAxisd turn(e.states[k].q_global_imu * s.truth[k].state.q_global_imu.conjugate());
+    const Eigen::AngleAxisd turn(e.states[k].q_global_imu *
+                                 (s.truth[k].state.q_global_imu * imu_to_estimated.conjugate()).conjugate());
     const Eigen::Vector3d attitude_rad = turn.angle() * turn.axis();
     out.attitude_within_3 += (attitude_rad.array().abs() <= 3 * e.sigma_attitude_rad[k].array()).cast<int>();
     if (k % 5 == 0) {
@@ -167,14 +183,17 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
                            [&](double a, double b) { return std::abs(a - along) < std::abs(b - along); });
       // False: the truth was nowhere near a magnet then. A quarter of the spacing, as for a wrong
       // fix: at 3 m/s a true pass's peak lies 2–3 cm (7–9 ms) from its magnet.
-      if (std::abs(*nearest - along) > 0.25 * spacing) ++out.passes_false;
+      const bool is_false = std::abs(*nearest - along) > 0.25 * spacing;
+      if (is_false) ++out.passes_false;
       char line[300];
       std::snprintf(line, sizeof line, "    pass at %7.2f s: %5.1f µT, the truth at %.3f m (magnet %.2f m), %s %s\n",
                     fix.peak.time_s, 1e6 * fix.peak.excess_T, along, *nearest, fix.used ? "fixed at" : "not used:",
                     fix.used ? std::to_string(*fix.distance_m).c_str() : fix.reason.substr(0, 60).c_str());
       out.trace += line;
       if (!fix.used) {
-        ++out.rejected[fix.reason.substr(0, fix.reason.find_first_of(":(0123456789"))];
+        auto& why = out.rejected[fix.reason.substr(0, fix.reason.find_first_of(":(0123456789"))];
+        ++why[0];
+        if (is_false) ++why[1];
         continue;
       }
       ++out.fixes_used;
@@ -206,7 +225,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
   double nees = 0, samples = 0, worst = 0, worst_at = 0;
   unsigned worst_seed = 0;
   int passes_true = 0, found = 0, false_found = 0, used = 0, wrong = 0;
-  std::map<std::string, int> rejected;
+  std::map<std::string, std::array<int, 2>> rejected;
   for (const RunFigures* r : ok) {
     mean += r->end_error, sigma += r->end_sigma, nees += r->end_nees;
     squared += r->squared_error_sum, samples += r->motion_samples;
@@ -218,7 +237,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
     }
     passes_true += r->passes_true, found += r->passes_found, false_found += r->passes_false;
     used += r->fixes_used, wrong += r->fixes_wrong;
-    for (const auto& [why, count] : r->rejected) rejected[why] += count;
+    for (const auto& [why, count] : r->rejected) rejected[why][0] += count[0], rejected[why][1] += count[1];
   }
   const double n = static_cast<double>(ok.size());
   mean /= n, sigma /= n;
@@ -249,7 +268,8 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
   if (passes_true > 0) {
     std::printf("    magnet passes: %d by the truth, %d found, %d false, %d fixes used, %d wrong\n", passes_true, found,
                 false_found, used, wrong);
-    for (const auto& [why, count] : rejected) std::printf("      not used %d×: %s\n", count, why.c_str());
+    for (const auto& [why, count] : rejected)
+      std::printf("      not used %d× (%d false): %s\n", count[0], count[1], why.c_str());
   }
 }
 
@@ -276,7 +296,7 @@ int main(int argc, char** argv) {
       trace = arg == "trace";
     } else if (arg == "calibrated" || arg == "uncalibrated") {
       devices = {arg == "calibrated" ? test::Device::Calibrated : test::Device::Uncalibrated};
-    } else if (std::all_of(arg.begin(), arg.end(), ::isdigit)) {
+    } else if (!arg.empty() && std::all_of(arg.begin(), arg.end(), ::isdigit)) {
       seeds = static_cast<unsigned>(std::max(1, std::atoi(arg.c_str())));
     } else {
       only = arg;

@@ -36,6 +36,7 @@ struct SimulatedRun {
   sim::Simulation truth;
   TrialFile file;
   Trial trial;
+  std::optional<Calibration> calibration;  ///< applied to `trial`; none for an uncalibrated device
 };
 
 enum class Device { Calibrated, Uncalibrated };
@@ -73,7 +74,7 @@ inline Expected<SimulatedRun> simulatedRun(const std::string& scenario, unsigned
   std::filesystem::remove_all(dir);
   if (!trial) return trial.error();
   if (calibration) applyCalibration(*calibration, *trial);
-  return SimulatedRun{std::move(*simulation), std::move(*file), std::move(*trial)};
+  return SimulatedRun{std::move(*simulation), std::move(*file), std::move(*trial), std::move(calibration)};
 }
 
 inline Expected<SimulatedRun> calibratedRun(const std::string& scenario, unsigned seed, sim::Parameters overrides,
