@@ -48,7 +48,7 @@ struct RunFigures {
   int passes_true = 0, passes_found = 0, passes_false = 0, fixes_used = 0, fixes_wrong = 0;
   double worst_sigmas = 0;  ///< the largest |error|/σ over the motion, any axis
   double worst_at_s = 0;
-  std::string trace;                    ///< error and σ through the motion, every 50 ms (with `trace`)
+  std::string trace;                                   ///< error and σ through the motion, every 50 ms (with `trace`)
   std::map<std::string, std::array<int, 2>> rejected;  ///< passes not used (all, false), by the reason's first words
 };
 

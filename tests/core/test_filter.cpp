@@ -146,6 +146,30 @@ class TestFilter : public QObject {
     QVERIFY(error.cwiseAbs().maxCoeff() < 0.01);
   }
 
+  void aStopBesideAMagnetIsNoPass() {
+    // Stopped at B, 5 cm past the last magnet, an uncalibrated IMU's magnets' field stands on a
+    // plateau that its drifting attitude breaks into maxima: eleven in the 2 s dwell, one of which
+    // was fixed to the magnet, and the way back ended 0.15 m off.
+    auto run =
+        test::simulatedRun("rail-straight", 30, {}, "imutrace-test-filter-stop-beside", test::Device::Uncalibrated);
+    QVERIFY2(run, run ? "" : run.error().str().c_str());
+    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    QVERIFY2(r, r ? "" : r.error().message.c_str());
+    const double stopped = eventTime(run->truth, "arrival_b") + 0.2, moving = eventTime(run->truth, "departure_b");
+    int at_the_stop = 0;
+    for (const auto& f : r->landmarks) {
+      if (f.peak.time_s < stopped || f.peak.time_s > moving) continue;
+      ++at_the_stop;
+      QVERIFY(!f.used);
+      QVERIFY2(f.reason.find("stands still") != std::string::npos, f.reason.c_str());
+    }
+    const Eigen::Vector3d error = r->final_position_m->value - *run->file.reference_final_position_m;
+    qInfo("%d maxima while stopped beside the magnet, none used; final error [%.4f %.4f %.4f] m", at_the_stop,
+          error.x(), error.y(), error.z());
+    QVERIFY(at_the_stop >= 3);
+    QVERIFY(error.cwiseAbs().maxCoeff() < 0.01);
+  }
+
   void pipeExitWithinCentimetres() {
     const Processed p = processed("pipe", 3, {{"magnet_count", 19}});
     QVERIFY(p.result.exit_position_m.has_value());

@@ -115,18 +115,24 @@ std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajecto
   return out;
 }
 
-bool magnetometerConfirmsStill(const SensorStream& mag, const MagnetsField& f, double from_s, double to_s) {
+bool magnetometerStandsStill(const SensorStream& mag, double reading_noise_T, double from_s, double to_s) {
   Eigen::Vector3d low = Eigen::Vector3d::Constant(INFINITY), high = -low;
   std::size_t n = 0;
   for (std::size_t i = 0; i < mag.size(); ++i) {
     if (mag.time_s[i] < from_s || mag.time_s[i] > to_s) continue;
-    if (f.field_T[i] <= f.threshold_T) return false;
     low = low.cwiseMin(mag.vector3(i));
     high = high.cwiseMax(mag.vector3(i));
     ++n;
   }
   constexpr std::size_t kMinSamples = 5;
-  return n >= kMinSamples && (high - low).maxCoeff() <= 8 * f.reading_noise_T;
+  return n >= kMinSamples && (high - low).maxCoeff() <= 8 * reading_noise_T;
+}
+
+bool magnetometerConfirmsStill(const SensorStream& mag, const MagnetsField& f, double from_s, double to_s) {
+  for (std::size_t i = 0; i < mag.size(); ++i) {
+    if (mag.time_s[i] >= from_s && mag.time_s[i] <= to_s && f.field_T[i] <= f.threshold_T) return false;
+  }
+  return magnetometerStandsStill(mag, f.reading_noise_T, from_s, to_s);
 }
 
 Association associate(const std::vector<double>& landmarks, double predicted_m, double sigma_m, double gate) {

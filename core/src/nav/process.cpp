@@ -90,6 +90,23 @@ struct StillRange {
   RestStillness stillness;
 };
 
+/// Whether a magnet peak at `time_s` was seen standing still beside a magnet, not passing it:
+/// within a still stretch (inertially; a steady cruise is one too) the magnetometer's own
+/// reading stays within its noise for up to a second either side. Stopped beside a magnet, the
+/// magnets' field stands on a plateau, which the Earth field's removal at a drifting attitude
+/// breaks into runs with maxima of their own (eight in a 2 s stop on a rail, one fixed to the
+/// magnet 5 cm away); a pass changes the reading by its peak within that second.
+bool standingBesideAMagnet(const SensorStream& mag, double reading_noise_T,
+                           const std::vector<std::pair<double, double>>& still_stretches, double time_s) {
+  constexpr double kReach_s = 1.0;
+  for (const auto& [from, to] : still_stretches) {
+    if (time_s < from || time_s > to) continue;
+    return magnetometerStandsStill(mag, reading_noise_T, std::max(from, time_s - kReach_s),
+                                   std::min(to, time_s + kReach_s));
+  }
+  return false;
+}
+
 /// What a user reads of a static phase that moved (rest_stillness.hpp).
 std::string movedRestNote(const Phase& phase, const RestStillness& rest) {
   std::string kind(phaseKindName(phase.kind));
@@ -662,6 +679,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       fix.reason = "magnet fixes switched off";
     } else if (peak.time_s < dynamic->start_s || peak.time_s > motion_end_s) {
       fix.reason = "outside the motion along the path";
+    } else if (standingBesideAMagnet(*mag, field->reading_noise_T, still_stretches, peak.time_s)) {
+      fix.reason = "the magnetometer's reading stands still around it: stopped near a magnet, not passing one";
     } else {
       plan.magnet_at.emplace_back(nearestSample(samples, peak.time_s), result.landmarks.size());
     }

@@ -50,6 +50,11 @@ struct MagnetsField {
 [[nodiscard]] std::optional<MagnetsField> magnetsField(const SensorStream& magnetometer, const Trajectory& attitude,
                                                        double rest_until_s);
 
+/// Whether the magnetometer's reading (its own, not the magnets' field, which the attitude's
+/// drift moves) stays within its noise over [from, to], in five samples or more.
+[[nodiscard]] bool magnetometerStandsStill(const SensorStream& magnetometer, double reading_noise_T, double from_s,
+                                           double to_s);
+
 /// Whether the IMU stands still over [from, to] by the magnetometer: near a magnet (its field
 /// above the threshold) moving would change the reading, so a reading that stays within its
 /// noise there tells a stop from a steady cruise, which the inertial sensors cannot.
