@@ -88,6 +88,30 @@ class TestMeasurements : public QObject {
     QVERIFY2(r_after < 0.01 && r_after > 0.01 - 1e-3 / 40 * 2, qPrintable(QString::number(r_after, 'g', 10)));
   }
 
+  void cutsRepeatedAtTheWallLeaveTheBoreItsWidth() {
+    // An estimate that stays at a 2 mm rail's wall, σ 1 mm across, cut every interval: each cut
+    // at the wall would take 64 % of the variance, as if the same bound told something new.
+    FilterState x = someState();
+    const Eigen::Vector3d d = Eigen::Vector3d::UnitX();
+    const double radius = 0.002;
+    x.nav.p_global_m = {0.5, radius, 0.0};
+    double variance = 1e-6;
+    const auto first = pipeWall(x, variance * ErrorCovariance::Identity(), d, radius);
+    QVERIFY(first.has_value());
+    const double gain = variance / (variance + first->sigma[0] * first->sigma[0]);
+    const double mean_shift = gain * (first->measured[0] - radius);
+    QVERIFY2(std::abs(mean_shift + 0.798e-3) < 0.01e-3, qPrintable(QString::number(mean_shift)));  // −σ·φ(0)/Φ(0)
+    for (int cut = 0; cut < 600; ++cut) {                                                          // a minute of cuts
+      const auto o = pipeWall(x, variance * ErrorCovariance::Identity(), d, radius);
+      QVERIFY(o.has_value());
+      const double noise = o->sigma[0] * o->sigma[0];
+      variance -= variance * variance / (variance + noise);
+    }
+    qInfo("σ across after 600 cuts at the wall: %.3f mm (radius %.1f mm)", 1e3 * std::sqrt(variance), 1e3 * radius);
+    QVERIFY(std::sqrt(variance) > 0.38 * radius);
+    QVERIFY(std::sqrt(variance) < 0.41 * radius);
+  }
+
   void onAxisMeasuresTheTwoComponentsAcross() {
     FilterState x = someState();
     const Eigen::Vector3d d = Eigen::Vector3d::UnitX();
