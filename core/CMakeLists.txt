@@ -17,6 +17,7 @@ add_library(imutrace_core STATIC
   src/io/trial_file.cpp
   src/nav/axis_agreement.cpp
   src/nav/baseline.cpp
+  src/nav/bias_linearisation.cpp
   src/nav/device_fusion.cpp
   src/nav/device_models.cpp
   src/nav/error_state.cpp

@@ -147,6 +147,59 @@ StartAlongX afterAStartAlongX() {
   return out;
 }
 
+/// σ of the roll (about the rail, x) after a level, uncalibrated BMI160 rests 2 s, is pushed
+/// along x and runs on for 10 s, held on the rail's axis (1 mm) every 0.1 s of its motion, over
+/// σ at the start; and the roll's error in that σ.
+struct RollOnARail {
+  double sigma_ratio = 0, error_sigmas = 0;
+};
+
+RollOnARail afterARunAlongARail() {
+  const Eigen::Vector3d bias(0.12, 0.44, -0.17);
+  const double g = 9.806, rest_s = 2.0, push_s = 0.5, end_s = 12.0, push_mps2 = 0.25;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const double noise_mps2 = 1.77e-3 * std::sqrt(100.0), rate_noise_radps = 1.4e-4 * std::sqrt(100.0);
+  const auto noisy = [&](double sigma) -> Eigen::Vector3d {
+    return Eigen::Vector3d(unit(rng), unit(rng), unit(rng)) * sigma;
+  };
+  std::vector<InertialSample> samples;
+  Eigen::Vector3d mean_force = Eigen::Vector3d::Zero();
+  const std::size_t rest_last = static_cast<std::size_t>(std::lround(rest_s / 0.01)) - 1;
+  for (int k = 0; 0.01 * k <= end_s + 1e-9; ++k) {
+    const double t = 0.01 * k, a = (t >= rest_s && t < rest_s + push_s) ? push_mps2 : 0.0;
+    samples.push_back({t, Eigen::Vector3d(a, 0, g) + bias + noisy(noise_mps2), noisy(rate_noise_radps)});
+    if (static_cast<std::size_t>(k) <= rest_last) mean_force += samples.back().specific_force_imu_mps2;
+  }
+  mean_force /= static_cast<double>(rest_last + 1);
+  const InitialState start =
+      initialState(mean_force, Eigen::Vector3d::Zero(), 0.0, uncalibratedBmi160(), KnownGravity{g, 0.02});
+  FilterProblem problem;
+  problem.samples = &samples;
+  problem.initial = start.state;
+  problem.initial_covariance = start.covariance;
+  problem.initial_rest = RestSpan{0, rest_last, mean_force, Eigen::Vector3d::Zero()};
+  const ProcessNoise noise{1.77e-3, 1.4e-4, 3e-4, 3.5e-5};
+  problem.noise = [&](std::size_t) { return noise; };
+  problem.smooth = false;
+  problem.full_covariance_at = {samples.size() - 1};
+  RollOnARail out;
+  problem.observer = [&](std::size_t k, Update& u) {
+    if (k + 1 == samples.size()) {
+      // The truth is level: the roll's error is the estimate's roll.
+      const Eigen::Vector3d up_imu = u.state().nav.q_global_imu.conjugate() * Eigen::Vector3d::UnitZ();
+      out.error_sigmas = std::asin(up_imu.y()) / std::sqrt(u.covariance()(kAtt, kAtt));
+    }
+    if (k % 10 != 0 || k == 0) return;
+    if (k <= rest_last) u.apply(zeroVelocity(u.state(), 0.0005));
+    if (k > rest_last) u.apply(onAxis(u.state(), Eigen::Vector3d::UnitX(), 0.001));
+  };
+  const FilterResult r = runFilter(problem);
+  if (r.diverged) qFatal("the run diverged: %s", r.diverged->cause.c_str());
+  out.sigma_ratio = std::sqrt(r.full_covariance[0](kAtt, kAtt) / start.covariance(kAtt, kAtt));
+  return out;
+}
+
 /// The stillness of the samples from `from_s` to `to_s` with the filter's default noise.
 RestStillness stillnessBetween(const std::vector<InertialSample>& s, double from_s, double to_s) {
   std::size_t first = 0, last = 0;
@@ -172,9 +225,12 @@ class TestFilterAtRest : public QObject {
         first_estimate.bias_across, first_estimate.heading, each_sample.bias_across, each_sample.heading);
     QVERIFY(first_estimate.bias_across > 0.99);
     QVERIFY(first_estimate.heading > 0.99);
-    // The same rest linearised at each sample and at the updated estimate: it "learns" them.
-    QVERIFY(each_sample.bias_across < 0.7);
-    QVERIFY(each_sample.heading < 0.7);
+    // The same rest linearised at each sample's reading: the bias is still taken at its first
+    // estimate across gravity (bias_linearisation.hpp; at the updated estimate σ fell to 0.35 and
+    // 0.23 of its start), but the readings' noise and the attitude's moves teach a little.
+    QVERIFY(each_sample.bias_across > 0.9);
+    QVERIFY(each_sample.bias_across < 0.99);
+    QVERIFY(each_sample.heading < 0.99);
   }
 
   void aStartAlongTheBiasTellsNothingOfIt() {
@@ -188,6 +244,17 @@ class TestFilterAtRest : public QObject {
     QVERIFY(start.bias_x > 0.97);
     QVERIFY(start.pitch > 0.97);
     QVERIFY(start.fix_sigmas < 3);
+  }
+
+  void aRunAlongARailTellsNothingOfTheRoll() {
+    // A bias across the rail and the roll about it are one unknown while the IMU does not turn;
+    // held on the axis, the run tells their sum only. Linearised at the updated bias, the roll's
+    // σ fell to 0.33 of its start and the roll ended 3.1 σ off.
+    const RollOnARail run = afterARunAlongARail();
+    qInfo("roll σ after a 10 s run held on the rail's axis, over σ at the start: %.3f; its error %.2f σ",
+          run.sigma_ratio, run.error_sigmas);
+    QVERIFY(run.sigma_ratio > 0.9);
+    QVERIFY(std::abs(run.error_sigmas) < 3);
   }
 
   void aHandHeldRestMovesAndATableDoesNot() {

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "imutrace/nav/bias_linearisation.hpp"
+
 namespace imutrace::nav {
 namespace {
 
@@ -118,7 +120,8 @@ std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::
 
 class ForwardPass {
  public:
-  explicit ForwardPass(const FilterProblem& p) : p_(p), x_(p.initial), P_(p.initial_covariance) {}
+  explicit ForwardPass(const FilterProblem& p)
+      : p_(p), x_(p.initial), P_(p.initial_covariance), bias_linearisation_(p.initial.accel_bias_mps2) {}
 
   /// Propagates the covariance to sample k, which starts a new stretch (once per sample).
   void ensureCovariance(std::size_t k) {
@@ -179,8 +182,9 @@ class ForwardPass {
       if (k + 1 == n) break;
       pending_noise_ = p_.noise(k);
       const IntervalMotion motion = intervalMotion(s[k], s[k + 1], x_);
+      bias_linearisation_.turn(motion.mean_rate_imu_radps, motion.h_s);
       pending_ = pending_.then(atInitialRest(k) ? Transition(p_.initial.nav.q_global_imu, initialRestMotion(k))
-                                                : Transition(x_.nav.q_global_imu, motion));
+                                                : Transition(x_.nav.q_global_imu, linearisedMotion(k)));
       x_.nav = propagate(x_.nav, motion, gravity_global_mps2(x_.gravity_mps2));
     }
   }
@@ -198,6 +202,14 @@ class ForwardPass {
     const InertialSample a{s[k].time_s, rest.mean_force_imu_mps2, rest.mean_rate_imu_radps};
     const InertialSample b{s[k + 1].time_s, rest.mean_force_imu_mps2, rest.mean_rate_imu_radps};
     return intervalMotion(a, b, p_.initial);
+  }
+
+  /// The interval from sample k with the accelerometer's bias where the transition is linearised
+  /// (bias_linearisation.hpp).
+  IntervalMotion linearisedMotion(std::size_t k) const {
+    FilterState at = x_;
+    at.accel_bias_mps2 = bias_linearisation_.at(x_.accel_bias_mps2, x_.nav.q_global_imu);
+    return intervalMotion((*p_.samples)[k], (*p_.samples)[k + 1], at);
   }
 
   bool cancelled() const { return cancelled_; }
@@ -225,6 +237,7 @@ class ForwardPass {
   const FilterProblem& p_;
   FilterState x_;
   ErrorCovariance P_;
+  BiasLinearisation bias_linearisation_;
   Transition pending_;
   ProcessNoise pending_noise_;
   std::vector<Epoch> epochs_;

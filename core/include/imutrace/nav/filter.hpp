@@ -118,8 +118,9 @@ struct FilterProblem {
   /// Later rests are linearised as the motion is: their first estimate comes after the motion's
   /// errors, and holding it made the rails worse (measured again with the start linearised at
   /// its corrected force: the uncalibrated rolling rail's height 93 → 76 % within 3σ, and 5 of
-  /// 90 uncalibrated rail runs refused), though a 2 s stop at B, linearised at each sample,
-  /// takes an uncalibrated bias along the rail from σ 0.35 to 0.18 m/s² that it cannot tell.
+  /// 90 uncalibrated rail runs refused). Everywhere after the start the accelerometer's bias is
+  /// linearised where bias_linearisation.hpp says, which keeps what no turn has told at its
+  /// first estimate.
   std::optional<RestSpan> initial_rest;
   FilterState initial;
   ErrorCovariance initial_covariance = ErrorCovariance::Identity();
