@@ -14,7 +14,6 @@
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
 #include <algorithm>
-#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -36,6 +35,11 @@ using namespace imutrace;
 namespace {
 
 /// What one run gives.
+/// Passes not used for one reason: all of them, and those the truth says were no pass.
+struct NotUsed {
+  int all = 0, no_pass = 0;
+};
+
 struct RunFigures {
   bool ok = false, nan = false;
   std::string failure;
@@ -48,8 +52,8 @@ struct RunFigures {
   int passes_true = 0, passes_found = 0, passes_false = 0, fixes_used = 0, fixes_wrong = 0;
   double worst_sigmas = 0;  ///< the largest |error|/σ over the motion, any axis
   double worst_at_s = 0;
-  std::string trace;                                   ///< error and σ through the motion, every 50 ms (with `trace`)
-  std::map<std::string, std::array<int, 2>> rejected;  ///< passes not used (all, false), by the reason's first words
+  std::string trace;                        ///< error and σ through the motion, every 50 ms (with `trace`)
+  std::map<std::string, NotUsed> rejected;  ///< passes not used, by the reason's first words
 };
 
 /// Along-path distance of the truth at trial time t (linear between its samples).
@@ -76,8 +80,11 @@ int truePasses(const sim::Simulation& s, const Eigen::Vector3d& d) {
 
 /// The frame whose attitude the estimate is, as a turn of the simulator's IMU frame. A calibrated
 /// reading is M̂⁻¹·M times the true one; the calibration's convention (M̂⁻¹ upper triangular)
-/// leaves the rotation part of that product, a few mrad of misalignment, in the calibrated frame.
-/// An uncalibrated device's estimate is of the raw frame, the simulator's own.
+/// leaves the rotation part of that product, a few mrad of misalignment, in the calibrated frame
+/// (the accelerometer's: the gyroscope's calibration carries gravity's directions between the
+/// accelerometer's poses, so it is aligned to it). Without a calibration the filter's matrix
+/// errors are states whose prior, zero with σ 0.6 %, includes the misalignment's rotation: its
+/// attitude is of the simulator's frame, and its σ carries that prior.
 Eigen::Quaterniond estimatedImuFrame(const test::SimulatedRun& run) {
   if (!run.calibration) return Eigen::Quaterniond::Identity();
   const Eigen::Matrix3d calibrated_from_true =
@@ -191,9 +198,9 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
                     fix.used ? std::to_string(*fix.distance_m).c_str() : fix.reason.substr(0, 60).c_str());
       out.trace += line;
       if (!fix.used) {
-        auto& why = out.rejected[fix.reason.substr(0, fix.reason.find_first_of(":(0123456789"))];
-        ++why[0];
-        if (is_false) ++why[1];
+        NotUsed& why = out.rejected[fix.reason.substr(0, fix.reason.find_first_of(":(0123456789"))];
+        ++why.all;
+        if (is_false) ++why.no_pass;
         continue;
       }
       ++out.fixes_used;
@@ -225,7 +232,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
   double nees = 0, samples = 0, worst = 0, worst_at = 0;
   unsigned worst_seed = 0;
   int passes_true = 0, found = 0, false_found = 0, used = 0, wrong = 0;
-  std::map<std::string, std::array<int, 2>> rejected;
+  std::map<std::string, NotUsed> rejected;
   for (const RunFigures* r : ok) {
     mean += r->end_error, sigma += r->end_sigma, nees += r->end_nees;
     squared += r->squared_error_sum, samples += r->motion_samples;
@@ -237,7 +244,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
     }
     passes_true += r->passes_true, found += r->passes_found, false_found += r->passes_false;
     used += r->fixes_used, wrong += r->fixes_wrong;
-    for (const auto& [why, count] : r->rejected) rejected[why][0] += count[0], rejected[why][1] += count[1];
+    for (const auto& [why, count] : r->rejected) rejected[why].all += count.all, rejected[why].no_pass += count.no_pass;
   }
   const double n = static_cast<double>(ok.size());
   mean /= n, sigma /= n;
@@ -269,7 +276,7 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
     std::printf("    magnet passes: %d by the truth, %d found, %d false, %d fixes used, %d wrong\n", passes_true, found,
                 false_found, used, wrong);
     for (const auto& [why, count] : rejected)
-      std::printf("      not used %d× (%d false): %s\n", count[0], count[1], why.c_str());
+      std::printf("      not used %d× (%d false): %s\n", count.all, count.no_pass, why.c_str());
   }
 }
 

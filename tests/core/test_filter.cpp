@@ -163,6 +163,7 @@ class TestFilter : public QObject {
       QVERIFY(!f.used);
       QVERIFY2(f.reason.find("stands still") != std::string::npos, f.reason.c_str());
     }
+    QVERIFY(r->final_position_m && run->file.reference_final_position_m);
     const Eigen::Vector3d error = r->final_position_m->value - *run->file.reference_final_position_m;
     qInfo("%d maxima while stopped beside the magnet, none used; final error [%.4f %.4f %.4f] m", at_the_stop,
           error.x(), error.y(), error.z());

@@ -2,9 +2,11 @@
 // and an accelerometer bias across gravity is indistinguishable from a tilt; the filter's start
 // carries that (initial_state.hpp). Zero-velocity updates over a noisy rest must then leave the
 // heading's σ and the σ of the bias across gravity where they began, whatever the updates do to
-// the estimate; an EKF linearised at each noisy sample and at its updated biases learns both
-// (FilterProblem::initial_rest), which this test shows as well, so that it can fail. And a rest
-// is judged by its readings: a hand-held one moves (rest_stillness.hpp).
+// the estimate: the prior rest is linearised at its mean reading and first estimate
+// (FilterProblem::initial_rest), and everywhere the bias across gravity at its first estimate
+// until the IMU turns (bias_linearisation.hpp; at its updated estimate the rest "learnt" it to
+// 35 % of its σ, and a run along a rail the roll to 33 %). And a rest is judged by its readings:
+// a hand-held one moves (rest_stillness.hpp).
 #include <QTest>
 
 #include <random>
@@ -227,10 +229,9 @@ class TestFilterAtRest : public QObject {
     QVERIFY(first_estimate.heading > 0.99);
     // The same rest linearised at each sample's reading: the bias is still taken at its first
     // estimate across gravity (bias_linearisation.hpp; at the updated estimate σ fell to 0.35 and
-    // 0.23 of its start), but the readings' noise and the attitude's moves teach a little.
+    // 0.23 of its start); the readings' noise and the attitude's moves teach the rest.
     QVERIFY(each_sample.bias_across > 0.9);
-    QVERIFY(each_sample.bias_across < 0.99);
-    QVERIFY(each_sample.heading < 0.99);
+    QVERIFY(each_sample.heading > 0.85);
   }
 
   void aStartAlongTheBiasTellsNothingOfIt() {

@@ -107,8 +107,9 @@ class TestMeasurements : public QObject {
       const double noise = o->sigma[0] * o->sigma[0];
       variance -= variance * variance / (variance + noise);
     }
-    qInfo("σ across after 600 cuts at the wall: %.3f mm (radius %.1f mm)", 1e3 * std::sqrt(variance), 1e3 * radius);
-    QVERIFY(std::sqrt(variance) > 0.38 * radius);
+    qInfo("σ across after an hour of cuts at the wall: %.3f mm (radius %.1f mm)", 1e3 * std::sqrt(variance),
+          1e3 * radius);
+    QVERIFY(std::sqrt(variance) > 0.39 * radius);
     QVERIFY(std::sqrt(variance) < 0.41 * radius);
   }
 

@@ -3,21 +3,22 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 
-#include "imutrace/nav/strapdown.hpp"
-
 namespace imutrace::nav {
 
 namespace {
 
 /// ∫ (R − I)ᵀ(R − I) dt at which an axis counts as half turned, rad²·s.
 constexpr double kHalfTurned_rad2s = 5e-4;
+/// Slower intervals are no turn: the gyroscope's noise and its bias's error, not the IMU.
+constexpr double kTurning_radps = 0.01;
 
 }  // namespace
 
-void BiasLinearisation::turn(const Eigen::Vector3d& rate_imu_radps, double h_s) {
-  turn_since_start_ = (turn_since_start_ * rotationFromVector(h_s * rate_imu_radps)).normalized();
+void BiasLinearisation::turn(const IntervalMotion& interval) {
+  if (interval.mean_rate_imu_radps.norm() > kTurning_radps)
+    turn_since_start_ = (turn_since_start_ * interval.q_start_end).normalized();
   const Eigen::Matrix3d moved = turn_since_start_.toRotationMatrix() - Eigen::Matrix3d::Identity();
-  swept_ += h_s * moved.transpose() * moved;
+  swept_ += interval.h_s * moved.transpose() * moved;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> axes(swept_);
   turned_weight_.setZero();
   for (int i = 0; i < 3; ++i) {

@@ -182,7 +182,7 @@ class ForwardPass {
       if (k + 1 == n) break;
       pending_noise_ = p_.noise(k);
       const IntervalMotion motion = intervalMotion(s[k], s[k + 1], x_);
-      bias_linearisation_.turn(motion.mean_rate_imu_radps, motion.h_s);
+      bias_linearisation_.turn(motion);
       pending_ = pending_.then(atInitialRest(k) ? Transition(p_.initial.nav.q_global_imu, initialRestMotion(k))
                                                 : Transition(x_.nav.q_global_imu, linearisedMotion(k)));
       x_.nav = propagate(x_.nav, motion, gravity_global_mps2(x_.gravity_mps2));

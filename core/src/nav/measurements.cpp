@@ -100,17 +100,17 @@ std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance&
   // Moments of N(r, σ²) truncated to (−∞, radius]: λ = φ(α)/Φ(α), the inverse Mills ratio.
   const double ratio = inverseMillsRatio(alpha);
   const double mean = r - sigma * ratio;
-  // The cut narrows r no further than to kWallFloor of the radius (the mean still moves in). An
+  // The cut narrows σ of r to no less than kWallFloor of the radius (the mean still moves in). An
   // estimate that rests at the wall is cut again every interval, each time by 64 % of its
   // variance, as if the same bound told something new: on uncalibrated straight rails (2 mm)
   // σ across fell to 0.0 mm with the error at 2 mm, 96.3 % of the height within 3σ (99.4 % with
-  // the floor). A position spread evenly across the bore has σ 0.58 of the radius.
-  // Below the floor a cut keeps all but a ten-thousandth of the variance: a measurement must
-  // narrow it to move the mean.
-  constexpr double kWallFloor = 0.4, kKeptBelowTheFloor = 1 - 1e-4;
-  const double widest = kKeptBelowTheFloor * variance;
-  const double narrowest = std::min(widest, kWallFloor * kWallFloor * radius * radius);
-  const double truncated = std::clamp(variance * (1 - alpha * ratio - ratio * ratio), narrowest, widest);
+  // the floor). A position spread evenly across the bore has σ 0.58 of the radius. At the floor a
+  // cut keeps all but a millionth of the variance, which it must narrow to move the mean: σ loses
+  // 2 % over an hour of cuts.
+  constexpr double kWallFloor = 0.4, kKeptAtTheFloor = 1 - 1e-6;
+  const double kept_variance = kKeptAtTheFloor * variance;
+  const double floor_variance = std::min(kept_variance, kWallFloor * kWallFloor * radius * radius);
+  const double truncated = std::clamp(variance * (1 - alpha * ratio - ratio * ratio), floor_variance, kept_variance);
   // The scalar measurement of r that turns N(r, variance) into N(mean, truncated).
   const double noise = variance * truncated / (variance - truncated);
   const double gain = variance / (variance + noise);

@@ -94,7 +94,7 @@ struct StillRange {
 /// within a still stretch (inertially; a steady cruise is one too) the magnetometer's own
 /// reading stays within its noise for up to a second either side. Stopped beside a magnet, the
 /// magnets' field stands on a plateau, which the Earth field's removal at a drifting attitude
-/// breaks into runs with maxima of their own (eight in a 2 s stop on a rail, one fixed to the
+/// breaks into runs with maxima of their own (eleven in a 2 s stop on a rail, one fixed to the
 /// magnet 5 cm away); a pass changes the reading by its peak within that second.
 bool standingBesideAMagnet(const SensorStream& mag, double reading_noise_T,
                            const std::vector<std::pair<double, double>>& still_stretches, double time_s) {

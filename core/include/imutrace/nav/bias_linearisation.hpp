@@ -16,7 +16,10 @@
 /// first estimate 0.5 m/s² off then mis-states the coupling (a rolling rail ended 0.15 m off at
 /// 12 σ after 7 wrong magnet fixes). So the bias is taken
 /// - at its first estimate along the IMU axes that have not turned in the global frame since the
-///   start (the gyroscope's own turn, so the updates' moves of the attitude do not count);
+///   start: by the gyroscope's own turn (so the updates' moves of the attitude do not count), and
+///   only over intervals turning faster than 0.01 rad/s (so its noise, 1.4 mrad/s a sample, and
+///   its bias's error do not add up to a turn over a long rest: an hour of noise alone would
+///   count as turned after 3 minutes);
 /// - at its current estimate along the axes that have turned, in proportion to how far and how
 ///   long (an axis counts as half turned after 0.022 rad for 1 s, or 0.1 rad for 0.05 s), and
 ///   along gravity, which the local gravity's magnitude tells.
@@ -24,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "imutrace/conventions.hpp"
+#include "imutrace/nav/strapdown.hpp"
 
 namespace imutrace::nav {
 
@@ -31,8 +35,8 @@ class BiasLinearisation {
  public:
   explicit BiasLinearisation(const Eigen::Vector3d& first_estimate_mps2) : first_(first_estimate_mps2) {}
 
-  /// One interval's turn: the gyroscope's rate less its estimated bias, for `h_s`.
-  void turn(const Eigen::Vector3d& rate_imu_radps, double h_s);
+  /// One interval's turn, corrected for the gyroscope's estimated errors.
+  void turn(const IntervalMotion& interval);
 
   /// The bias to linearise at, given the current estimate and attitude.
   [[nodiscard]] Eigen::Vector3d at(const Eigen::Vector3d& estimate_mps2, const Quaternion& q_global_imu) const;

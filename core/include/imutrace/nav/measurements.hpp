@@ -57,8 +57,9 @@ namespace imutrace::nav {
 /// observation returned moves the mean and shrinks the variance of r to those of the truncated
 /// normal. Measuring r = radius instead would claim the IMU is at the wall, and put it with
 /// confidence on whatever side of the axis the estimate happened to be. Nothing when the wall is
-/// more than one σ away (repeated, a farther cut only shaves the variance); never narrower than
-/// 0.4 of the radius (repeated at the wall, each cut would take 64 % of the variance again).
+/// more than one σ away (repeated, a farther cut only shaves the variance); σ of the distance is
+/// not narrowed below 0.4 of the radius (repeated at the wall, each cut would take 64 % of the
+/// variance again).
 [[nodiscard]] std::optional<Observation> pipeWall(const FilterState& x, const ErrorCovariance& P,
                                                   const Eigen::Vector3d& direction_global, double radius_m);
 
