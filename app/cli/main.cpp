@@ -3,6 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "imutrace/diagnostic.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"imutrace-cli: IMU logs to trustworthy trajectories (headless)", "imutrace-cli"};
@@ -24,11 +25,19 @@ int main(int argc, char** argv) {
     app.exit(e);
     return imutrace::cli::kExitBadInput;
   }
-  if (app.got_subcommand("info")) return run_info();
-  if (app.got_subcommand("simulate")) return run_simulate();
-  if (app.got_subcommand("allan")) return run_allan();
-  if (app.got_subcommand("calibrate")) return run_calibrate();
-  if (app.got_subcommand("process")) return run_process();
-  if (app.got_subcommand("study")) return run_study();
-  return imutrace::cli::kExitBadInput;
+  const auto run = [&] {
+    if (app.got_subcommand("info")) return run_info();
+    if (app.got_subcommand("simulate")) return run_simulate();
+    if (app.got_subcommand("allan")) return run_allan();
+    if (app.got_subcommand("calibrate")) return run_calibrate();
+    if (app.got_subcommand("process")) return run_process();
+    if (app.got_subcommand("study")) return run_study();
+    return imutrace::cli::kExitBadInput;
+  };
+  int code = imutrace::cli::kExitBadInput;
+  if (const auto thrown = imutrace::failureThrownBy([&] { code = run(); })) {
+    std::cerr << "imutrace-cli: " << *thrown << "\n";
+    return imutrace::cli::kExitBadInput;
+  }
+  return code;
 }

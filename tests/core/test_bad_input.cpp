@@ -7,6 +7,7 @@
 #include <functional>
 #include <random>
 #include <set>
+#include <stdexcept>
 
 #include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/calibration_file.hpp"
@@ -184,6 +185,18 @@ class TestBadInput : public QObject {
     QVERIFY(trial_refused > trial_tried / 2);
     QVERIFY(calibration_refused > calibration_tried / 2);
     QVERIFY(noise_refused > noise_tried / 2);
+  }
+
+  void whatSlipsPastTheDiagnosticsIsAFailureNotTheEnd() {
+    // The program's boundaries (each command, the workbench's workers, each trial of a study)
+    // run their work through failureThrownBy.
+    QVERIFY(!failureThrownBy([] {}));
+    QCOMPARE(*failureThrownBy([] { throw std::runtime_error("a reader's slip"); }),
+             std::string("internal error: a reader's slip"));
+    QCOMPARE(*failureThrownBy([] { throw std::bad_alloc(); }), std::string("out of memory"));
+    QCOMPARE(*failureThrownBy([] { throw 3; }), std::string("internal error: an exception of unknown type"));
+    const auto wrong_type = failureThrownBy([] { (void)nlohmann::json("text").get<int>(); });
+    QVERIFY(wrong_type && wrong_type->find("type_error") != std::string::npos);
   }
 
   void missingPathsAreNamed() {

@@ -87,6 +87,15 @@ struct TrialDocument::Imported {
 
 TrialDocument::Imported TrialDocument::importPaths(const QStringList& paths) {
   Imported out;
+  if (const auto thrown = failureThrownBy([&] { out = importPathsOf(paths); })) {
+    out = Imported{};
+    out.error = QString::fromStdString(*thrown);
+  }
+  return out;
+}
+
+TrialDocument::Imported TrialDocument::importPathsOf(const QStringList& paths) {
+  Imported out;
   const auto failed = [&out](const Diagnostic& d) {
     out.error = message(d);
     return out;
@@ -321,30 +330,42 @@ void TrialDocument::startRun() {
     auto outcome = std::make_shared<Outcome>();
     outcome->generation = generation;
     outcome->load = load;
-    nav::ProcessOptions options;
-    options.baseline_only = edits.baseline_only;
-    options.cancelled = [cancel] { return cancel->load(std::memory_order_relaxed); };
-    options.reference_landmarks = reference;
-    if (!reference && nav::landmarksFromReferenceRun(file) && !edits.baseline_only) {
-      // Found once per trial file and kept: the magnets' places do not change with a slider. (When
-      // they cannot be found, processTrial tries again and says why.)
-      if (auto found = nav::referenceRunLandmarks(file, options.cancelled)) {
-        outcome->reference_landmarks = std::make_shared<const std::vector<double>>(std::move(*found));
-        options.reference_landmarks = outcome->reference_landmarks;
-      }
+    // What slips past the engine's own diagnostics is this run's failure, not the program's end
+    // (the watcher's result would rethrow it in the GUI thread).
+    if (const auto thrown =
+            failureThrownBy([&] { computeOutcome(*trial, file, edits, cancel, reference, *outcome); })) {
+      outcome->result.reset();
+      outcome->error = QString::fromStdString(*thrown);
     }
-    auto result = nav::processTrial(*trial, file, edits.settings, options);
-    if (result) {
-      outcome->result = std::make_shared<const nav::ProcessResult>(std::move(*result));
-    } else {
-      outcome->cancelled = result.error().cancelled;
-      outcome->error = message(result.error());
-    }
-    if (!outcome->cancelled)
-      outcome->plots = std::make_shared<const std::vector<Plot>>(plotsOf(*trial, outcome->result.get()));
     return outcome;
   };
   watcher_.setFuture(QtConcurrent::run(job));
+}
+
+void TrialDocument::computeOutcome(const Trial& trial, const TrialFile& file, const TrialEdits& edits,
+                                   const std::shared_ptr<std::atomic<bool>>& cancel,
+                                   const std::shared_ptr<const std::vector<double>>& reference, Outcome& outcome) {
+  nav::ProcessOptions options;
+  options.baseline_only = edits.baseline_only;
+  options.cancelled = [cancel] { return cancel->load(std::memory_order_relaxed); };
+  options.reference_landmarks = reference;
+  if (!reference && nav::landmarksFromReferenceRun(file) && !edits.baseline_only) {
+    // Found once per trial file and kept: the magnets' places do not change with a slider. (When
+    // they cannot be found, processTrial tries again and says why.)
+    if (auto found = nav::referenceRunLandmarks(file, options.cancelled)) {
+      outcome.reference_landmarks = std::make_shared<const std::vector<double>>(std::move(*found));
+      options.reference_landmarks = outcome.reference_landmarks;
+    }
+  }
+  auto result = nav::processTrial(trial, file, edits.settings, options);
+  if (result) {
+    outcome.result = std::make_shared<const nav::ProcessResult>(std::move(*result));
+  } else {
+    outcome.cancelled = result.error().cancelled;
+    outcome.error = message(result.error());
+  }
+  if (!outcome.cancelled)
+    outcome.plots = std::make_shared<const std::vector<Plot>>(plotsOf(trial, outcome.result.get()));
 }
 
 void TrialDocument::runFinished() {

@@ -4,6 +4,8 @@
 /// Diagnostic says where and what, and Expected<T> carries either a result or one.
 
 #include <cstddef>
+#include <exception>
+#include <new>
 #include <optional>
 #include <string>
 #include <utility>
@@ -43,5 +45,22 @@ class Expected {
  private:
   std::variant<T, Diagnostic> state_;
 };
+
+/// What `work` threw, as a message, or nothing when it returned: for the program's boundaries (a
+/// command, a background job of the workbench, a trial of a study), where no input may end the
+/// program. The work itself reports its failures as Diagnostics; this is for what slips past.
+template <typename Work>
+[[nodiscard]] std::optional<std::string> failureThrownBy(Work&& work) {
+  try {
+    std::forward<Work>(work)();
+    return std::nullopt;
+  } catch (const std::bad_alloc&) {
+    return "out of memory";
+  } catch (const std::exception& e) {
+    return std::string("internal error: ") + e.what();
+  } catch (...) {
+    return "internal error: an exception of unknown type";
+  }
+}
 
 }  // namespace imutrace

@@ -30,8 +30,10 @@ std::vector<std::string> studyTrialFiles(const std::vector<std::string>& inputs)
   return files;
 }
 
-StudyTrial processStudyTrial(const std::string& trial_file, const SettingOverrides& overrides,
-                             const ProcessOptions& options) {
+namespace {
+
+StudyTrial processStudyTrialOf(const std::string& trial_file, const SettingOverrides& overrides,
+                               const ProcessOptions& options) {
   StudyTrial row;
   row.trial_file = trial_file;
   const auto failed = [&row](std::string why) {
@@ -53,6 +55,19 @@ StudyTrial processStudyTrial(const std::string& trial_file, const SettingOverrid
   if (!result) return failed(result.error().message);
   row.baseline_final_m = result->baseline.states[result->final_sample].p_global_m;
   row.final_position_m = result->final_position_m;
+  return row;
+}
+
+}  // namespace
+
+StudyTrial processStudyTrial(const std::string& trial_file, const SettingOverrides& overrides,
+                             const ProcessOptions& options) {
+  StudyTrial row;
+  if (auto thrown = failureThrownBy([&] { row = processStudyTrialOf(trial_file, overrides, options); })) {
+    row = StudyTrial{};
+    row.trial_file = trial_file;
+    row.error = *thrown;  // one trial's fault, and the study carries on
+  }
   return row;
 }
 

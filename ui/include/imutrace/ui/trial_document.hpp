@@ -132,7 +132,15 @@ class TrialDocument : public QObject {
  private:
   friend class EditCommand;
   struct Imported;
+  struct Outcome;
+  /// Reads the inputs; anything thrown becomes the import's error.
   [[nodiscard]] static Imported importPaths(const QStringList& paths);
+  [[nodiscard]] static Imported importPathsOf(const QStringList& paths);
+  /// One run's work, in the worker: the reference run's landmarks when needed, the processing
+  /// and the charts' data.
+  static void computeOutcome(const Trial& trial, const TrialFile& file, const TrialEdits& edits,
+                             const std::shared_ptr<std::atomic<bool>>& cancel,
+                             const std::shared_ptr<const std::vector<double>>& reference, Outcome& outcome);
   QString adopt(Imported imported);
   /// Applies edits (from a command's redo or undo).
   void apply(const TrialEdits& edits);
@@ -154,7 +162,6 @@ class TrialDocument : public QObject {
   std::vector<Phase> phases_;
   QUndoStack undo_;
 
-  struct Outcome;
   QTimer debounce_;
   QTimer autosave_timer_;
   QFutureWatcher<std::shared_ptr<Outcome>> watcher_;
