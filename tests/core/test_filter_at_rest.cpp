@@ -38,6 +38,20 @@ InitialUncertainty uncalibratedBmi160() {
   return sigma;
 }
 
+/// The forward filter (no smoother) over `samples` from `start`, with a BMI160's noise, keeping
+/// the whole covariance at the last sample.
+FilterProblem forwardFrom(const std::vector<InertialSample>& samples, const InitialState& start) {
+  FilterProblem problem;
+  problem.samples = &samples;
+  problem.initial = start.state;
+  problem.initial_covariance = start.covariance;
+  const ProcessNoise noise{1.77e-3, 1.4e-4, 3e-4, 3.5e-5};
+  problem.noise = [noise](std::size_t) { return noise; };
+  problem.smooth = false;
+  problem.full_covariance_at = {samples.size() - 1};
+  return problem;
+}
+
 /// σ after eight seconds of rest of the accelerometer's bias across gravity (the larger of its
 /// two components) and of the heading, over σ at the start: 1 when rest told nothing of them.
 struct Learnt {
@@ -65,15 +79,8 @@ Learnt afterRest(bool linearised_at_first_estimate) {
   // 9.806 ± 0.02, as processTrial takes it: 4σ apart, which moves the biases at once.
   const InitialState start = initialState(mean_force, mean_rate, 0.0, sigma, KnownGravity{9.806, 0.02});
 
-  FilterProblem problem;
-  problem.samples = &samples;
-  problem.initial = start.state;
-  problem.initial_covariance = start.covariance;
+  FilterProblem problem = forwardFrom(samples, start);
   if (linearised_at_first_estimate) problem.initial_rest = RestSpan{0, samples.size() - 1, mean_force, mean_rate};
-  const ProcessNoise noise{1.77e-3, 1.4e-4, 3e-4, 3.5e-5};
-  problem.noise = [&](std::size_t) { return noise; };
-  problem.smooth = false;
-  problem.full_covariance_at = {samples.size() - 1};
   problem.observer = [&](std::size_t k, Update& u) {
     if (k % 10 == 0 && k > 0) {
       u.apply(zeroVelocity(u.state(), 0.0005));
@@ -121,15 +128,8 @@ StartAlongX afterAStartAlongX() {
   const InitialUncertainty sigma = uncalibratedBmi160();
   const Eigen::Vector3d mean_force = Eigen::Vector3d(0, 0, g) + bias;
   const InitialState start = initialState(mean_force, Eigen::Vector3d::Zero(), 0.0, sigma, KnownGravity{g, 0.02});
-  FilterProblem problem;
-  problem.samples = &samples;
-  problem.initial = start.state;
-  problem.initial_covariance = start.covariance;
+  FilterProblem problem = forwardFrom(samples, start);
   problem.initial_rest = RestSpan{0, rest_last, mean_force, Eigen::Vector3d::Zero()};
-  const ProcessNoise noise{1.77e-3, 1.4e-4, 3e-4, 3.5e-5};
-  problem.noise = [&](std::size_t) { return noise; };
-  problem.smooth = false;
-  problem.full_covariance_at = {samples.size() - 1};
   StartAlongX out;
   problem.observer = [&](std::size_t k, Update& u) {
     if (k % 10 == 0 && k > 0 && k <= rest_last) u.apply(zeroVelocity(u.state(), 0.0005));
@@ -176,15 +176,8 @@ RollOnARail afterARunAlongARail() {
   mean_force /= static_cast<double>(rest_last + 1);
   const InitialState start =
       initialState(mean_force, Eigen::Vector3d::Zero(), 0.0, uncalibratedBmi160(), KnownGravity{g, 0.02});
-  FilterProblem problem;
-  problem.samples = &samples;
-  problem.initial = start.state;
-  problem.initial_covariance = start.covariance;
+  FilterProblem problem = forwardFrom(samples, start);
   problem.initial_rest = RestSpan{0, rest_last, mean_force, Eigen::Vector3d::Zero()};
-  const ProcessNoise noise{1.77e-3, 1.4e-4, 3e-4, 3.5e-5};
-  problem.noise = [&](std::size_t) { return noise; };
-  problem.smooth = false;
-  problem.full_covariance_at = {samples.size() - 1};
   RollOnARail out;
   problem.observer = [&](std::size_t k, Update& u) {
     if (k + 1 == samples.size()) {
