@@ -8,6 +8,7 @@
 #include <QScreen>
 #include <QTimer>
 #include <cstdio>
+#include <optional>
 
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/signal_charts.hpp"
@@ -31,59 +32,74 @@ int main(int argc, char** argv) {
   const QCommandLineOption size("size", "Window size for --screenshot, WxH.", "WxH", "1400x900");
   const QCommandLineOption cursor("time-cursor", "Put the time cursor (and the 3D view's IMU) at this time, s.",
                                   "seconds");
-  const QCommandLineOption range("time-range", "Show this time range on the charts, FROM:TO in s.", "from:to");
+  const QCommandLineOption range_option("time-range", "Show this time range on the charts, FROM:TO in s.", "from:to");
   const QCommandLineOption export_all("export-all",
                                       "Write every plot (PNG, SVG, PDF), the 3D view and the CSV files "
                                       "into this folder and exit.",
                                       "folder");
-  parser.addOptions({screenshot, size, cursor, range, export_all});
+  parser.addOptions({screenshot, size, cursor, range_option, export_all});
   parser.process(app);
 
   imutrace::ui::MainWindow window;
   const QStringList inputs = parser.positionalArguments();
+  // Errors of opening go to stderr too: the command line's user may not see the status bar.
+  QObject::connect(&window, &imutrace::ui::MainWindow::opened, [](const QString& error) {
+    if (!error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(error));
+  });
   if (!parser.isSet(screenshot) && !parser.isSet(export_all)) {
     // Shown first: opening may ask (an autosave to recover), and a question over a window not
     // yet shown is not seen under some window managers (openbox): the program looked hung.
     window.show();
-    if (!inputs.isEmpty()) {
-      if (const QString error = window.openInputs(inputs); !error.isEmpty())
-        std::fprintf(stderr, "%s\n", qPrintable(error));
-    }
+    if (!inputs.isEmpty()) window.open(inputs);
     return QApplication::exec();
   }
-  window.setInteractive(false);
-  QString error;
-  if (!inputs.isEmpty()) error = window.openInputs(inputs);
-  if (!error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(error));
 
-  if (parser.isSet(export_all)) {
-    window.resize(1600, 1000);
-    window.show();
-    const QString failed = error.isEmpty() ? window.exportAll(parser.value(export_all)) : error;
-    if (!failed.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(failed));
-    return failed.isEmpty() ? 0 : 2;
+  // --export-all and --screenshot: once the inputs are open and processed, on the application's
+  // own event loop (nothing waits inside another).
+  window.setInteractive(false);
+  std::optional<QStringList> range;
+  if (parser.isSet(range_option)) {
+    range = parser.value(range_option).split(':');
+    if (range->size() != 2) {
+      std::fprintf(stderr, "--time-range: expected FROM:TO in seconds, e.g. 7.5:10\n");
+      return 2;
+    }
   }
-  // --screenshot
   const QStringList wh = parser.value(size).split('x');
   if (wh.size() != 2 || wh[0].toInt() <= 0 || wh[1].toInt() <= 0) {
     std::fprintf(stderr, "--size: expected WxH, e.g. 1400x900\n");
     return 2;
   }
-  window.resize(wh[0].toInt(), wh[1].toInt());
-  window.show();
-  window.document().waitForProcessing();
-  if (parser.isSet(cursor)) window.charts().setTimeCursor(parser.value(cursor).toDouble());
-  if (const QStringList r = parser.value(range).split(':'); parser.isSet(range)) {
-    if (r.size() != 2) {
-      std::fprintf(stderr, "--time-range: expected FROM:TO in seconds, e.g. 7.5:10\n");
-      return 2;
+  // Once the inputs are open (or failed to open) and processed: write, then quit.
+  const auto finish = [&](const QString& open_error) {
+    if (parser.isSet(export_all)) {
+      const QString failed = open_error.isEmpty() ? window.exportAll(parser.value(export_all)) : open_error;
+      if (!failed.isEmpty() && open_error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(failed));
+      QApplication::exit(failed.isEmpty() ? 0 : 2);
+      return;
     }
-    window.charts().setTimeRange(r[0].toDouble(), r[1].toDouble());
+    if (parser.isSet(cursor)) window.charts().setTimeCursor(parser.value(cursor).toDouble());
+    if (range) window.charts().setTimeRange((*range)[0].toDouble(), (*range)[1].toDouble());
+    QTimer::singleShot(300, &window, [&, open_error] {
+      const bool saved = window.grab().save(parser.value(screenshot));
+      if (!saved) std::fprintf(stderr, "%s: cannot write the screenshot\n", qPrintable(parser.value(screenshot)));
+      QApplication::exit(saved && open_error.isEmpty() ? 0 : 2);
+    });
+  };
+  const auto whenOpenAndProcessed = [&](const QString& open_error) {
+    window.document().whenProcessed(&window, [&, open_error] { finish(open_error); });
+  };
+  if (parser.isSet(export_all)) {
+    window.resize(1600, 1000);
+  } else {
+    window.resize(wh[0].toInt(), wh[1].toInt());
   }
-  QTimer::singleShot(300, &window, [&] {
-    const bool saved = window.grab().save(parser.value(screenshot));
-    if (!saved) std::fprintf(stderr, "%s: cannot write the screenshot\n", qPrintable(parser.value(screenshot)));
-    QApplication::exit(saved && error.isEmpty() ? 0 : 2);
-  });
+  window.show();
+  QObject::connect(&window, &imutrace::ui::MainWindow::opened, &window, whenOpenAndProcessed);
+  if (inputs.isEmpty()) {
+    QTimer::singleShot(0, &window, [&] { whenOpenAndProcessed({}); });
+  } else {
+    window.open(inputs);
+  }
   return QApplication::exec();
 }

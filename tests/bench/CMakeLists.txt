@@ -18,5 +18,5 @@ target_compile_definitions(bench_process PRIVATE IMUTRACE_CLI="$<TARGET_FILE:imu
 add_dependencies(bench_process imutrace-cli)
 if(TARGET imutrace_ui)
   imutrace_add_bench(bench_workbench bench_workbench.cpp)
-  target_link_libraries(bench_workbench PRIVATE imutrace::ui)
+  target_link_libraries(bench_workbench PRIVATE imutrace::ui Qt6::Test)
 endif()

@@ -25,6 +25,7 @@
 #include "imutrace/ui/trajectory_scene.hpp"
 #include "imutrace/ui/trial_document.hpp"
 #include "imutrace/ui/vtk_view.hpp"
+#include "workbench_support.hpp"
 
 using namespace imutrace;
 
@@ -48,9 +49,10 @@ int sliderToUpdate() {
   window.setInteractive(false);
   window.resize(1600, 1000);
   window.show();
-  if (const QString e = window.openInputs({dir.filePath("trial.json")}); !e.isEmpty()) return fail(e.toStdString());
+  if (const QString e = test::openAndWait(window, {dir.filePath("trial.json")}); !e.isEmpty())
+    return fail(e.toStdString());
   ui::TrialDocument& doc = window.document();
-  doc.waitForProcessing();
+  test::waitForProcessing(doc);
   const double duration = doc.trial()->streams.front().duration_s();
   QSlider* slider = window.filterPanel().slider("magnet_sigma_m");
   std::vector<double> latencies_ms, processing_ms;
@@ -98,8 +100,8 @@ int longestStall() {
   total.start();
   since_tick.start();
   tick.start();
-  if (const QString e = window.openInputs({dir.filePath("trial.json")}); !e.isEmpty()) return 1;
-  window.document().waitForProcessing();
+  if (const QString e = test::openAndWait(window, {dir.filePath("trial.json")}); !e.isEmpty()) return 1;
+  test::waitForProcessing(window.document());
   const double total_s = static_cast<double>(total.nsecsElapsed()) * 1e-9;
   std::printf(
       "one-hour trial (%zu samples) opened, processed and charted in %.1f s; longest GUI stall %.0f ms "

@@ -7,6 +7,7 @@
 #include <QImage>
 #include <QLineEdit>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QStandardPaths>
 #include <QStatusBar>
 #include <QTemporaryDir>
@@ -23,6 +24,7 @@
 #include "imutrace/ui/trial_document.hpp"
 #include "imutrace/ui/trial_panel.hpp"
 #include "test_support.hpp"
+#include "workbench_support.hpp"
 
 using namespace imutrace;
 using imutrace::ui::MainWindow;
@@ -49,7 +51,8 @@ class TestMainWindow : public QObject {
   void opensTheSampleTrialAndShowsItsTimingHealth() {
     MainWindow window;
     window.show();
-    const QString error = window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"});
+    const QString error =
+        test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"});
     QVERIFY2(error.isEmpty(), qPrintable(error));
     const StreamHealthModel& model = window.trialPanel().healthModel();
     QCOMPARE(model.rowCount(), 4);
@@ -67,8 +70,8 @@ class TestMainWindow : public QObject {
     window.setInteractive(false);
     window.resize(1366, 768);
     window.show();
-    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
-    window.document().waitForProcessing();
+    QVERIFY(test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    test::waitForProcessing(window.document());
     const auto fits = [&](const char* when) {
       QString sizes;
       for (const QDockWidget* d : window.findChildren<QDockWidget*>()) {
@@ -91,7 +94,7 @@ class TestMainWindow : public QObject {
     nav::FilterSettings settings = window.document().edits().settings;
     settings.zero_velocity_sigma_mps *= 2;
     window.document().setSettings(settings, "a long description of a change of a filter setting, as an undo text");
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     fits("after a filter edit");
   }
 
@@ -116,14 +119,16 @@ class TestMainWindow : public QObject {
 
   void aBadInputKeepsTheCurrentTrialAndSaysWhy() {
     MainWindow window;
-    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
+    window.setInteractive(false);  // no message box: the status bar and opened() say it
+    QVERIFY(
+        test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
     const QString bad = QString(IMUTRACE_TEST_DATA_DIR) + "/bad/newer-version.json";
-    const QString error = window.openInputs({bad});
+    const QString error = test::openAndWait(window, {bad});
     QCOMPARE(error, bad + ":1: version 2 is newer than this imutrace reads (1); update imutrace to open it");
     QCOMPARE(window.trialPanel().healthModel().rowCount(), 4);
     // A member of the wrong type: a message, not an exception out of the import's thread.
     const QString wrong_type = QString(IMUTRACE_TEST_DATA_DIR) + "/bad/wrong-type-format.json";
-    QCOMPARE(window.openInputs({wrong_type}), wrong_type + ":2: format: expected \"imutrace-trial\"");
+    QCOMPARE(test::openAndWait(window, {wrong_type}), wrong_type + ":2: format: expected \"imutrace-trial\"");
     QCOMPARE(window.trialPanel().healthModel().rowCount(), 4);
   }
 
@@ -132,7 +137,7 @@ class TestMainWindow : public QObject {
     copySample(dir);
     MainWindow window;
     window.setInteractive(false);
-    QVERIFY(window.openInputs({dir.path()}).isEmpty());
+    QVERIFY(test::openAndWait(window, {dir.path()}).isEmpty());
     // The trial file, with its path and landmarks, not the bare recording beside it.
     QCOMPARE(QFileInfo(window.document().filePath()).absoluteFilePath(),
              QFileInfo(dir.filePath("trial.json")).absoluteFilePath());
@@ -180,8 +185,8 @@ class TestMainWindow : public QObject {
     MainWindow window;
     window.setInteractive(false);
     window.show();
-    QVERIFY(window.openInputs({dir.filePath("trial.json")}).isEmpty());
-    window.document().waitForProcessing();
+    QVERIFY(test::openAndWait(window, {dir.filePath("trial.json")}).isEmpty());
+    test::waitForProcessing(window.document());
     QCoreApplication::processEvents();
     QAction* export_one = nullptr;
     for (QAction* a : window.findChildren<QAction*>())
@@ -209,12 +214,42 @@ class TestMainWindow : public QObject {
     QTemporaryDir dir;
     MainWindow window;
     window.setInteractive(false);
-    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    QVERIFY(test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    // Of a finished result only: while the run is on, it says so (the menu's action waits).
+    if (window.document().isProcessing())
+      QVERIFY(window.exportAll(dir.filePath("early")).startsWith("still processing"));
+    test::waitForProcessing(window.document());
     const QString folder = dir.filePath("not/yet/there");
     const QString error = window.exportAll(folder, QSize(600, 250), 100);
     QVERIFY2(error.isEmpty(), qPrintable(error));
     QCOMPARE(QImage(folder + "/position.png").size(), QSize(600, 250));
     QVERIFY(QFileInfo::exists(folder + "/trajectory.csv"));
+  }
+
+  void aNewerOpenWinsAndClosingWhileWorkRunsIsSafe() {
+    const QString pipe = QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json";
+    const QString sit = QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json";
+    {
+      MainWindow window;
+      window.setInteractive(false);
+      QSignalSpy opened(&window, &MainWindow::opened);
+      // Two opens before either finishes: the first one's result is dropped, the second shown.
+      window.open({pipe});
+      window.open({sit});
+      QVERIFY(opened.wait(test::kWorkbenchWait_ms));
+      QCOMPARE(opened.count(), 1);
+      QCOMPARE(opened.takeFirst().at(0).toString(), QString());
+      QCOMPARE(QFileInfo(window.document().filePath()).absoluteFilePath(), QFileInfo(sit).absoluteFilePath());
+      // Gone while the sample's processing runs: its result has nowhere to go, and must not crash.
+      QVERIFY(window.document().isProcessing());
+    }
+    {
+      auto* window = new MainWindow;
+      window->setInteractive(false);
+      window->open({pipe});  // gone while it imports
+      delete window;
+    }
+    QTest::qWait(3000);  // the abandoned import and run end in the background
   }
 
   void helpHasTheMouseAndKeysAndTheGuideWithItsPictures() {
@@ -236,7 +271,7 @@ class TestMainWindow : public QObject {
   void aFolderOfSessionsOffersEachRecording() {
     IMUTRACE_REQUIRE_SHARED("metawear-barbell/data/form", folder);
     MainWindow window;
-    QVERIFY(window.openInputs({QString::fromStdString(folder.string())}).isEmpty());
+    QVERIFY(test::openAndWait(window, {QString::fromStdString(folder.string())}).isEmpty());
     QCOMPARE(window.document().recordingCount(), 2);
     QCOMPARE(window.trialPanel().healthModel().rowCount(), 2);
   }

@@ -38,6 +38,7 @@
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/study_panel.hpp"
 #include "imutrace/ui/trial_document.hpp"
+#include "workbench_support.hpp"
 
 using namespace imutrace;
 using imutrace::ui::MainWindow;
@@ -69,7 +70,8 @@ struct Workbench {
       window.resize(1600, 1000);
       window.show();
     }
-    if (const QString error = window.openInputs({sampleCopy(dir)}); !error.isEmpty()) qFatal("%s", qPrintable(error));
+    if (const QString error = test::openAndWait(window, {sampleCopy(dir)}); !error.isEmpty())
+      qFatal("%s", qPrintable(error));
   }
 };
 
@@ -109,7 +111,7 @@ class TestWorkbench : public QObject {
   void opensTheSampleProcessesItAndChartsIt() {
     Workbench bench(Shown::Yes);
     MainWindow& window = bench.window;
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     const auto result = window.document().result();
     QVERIFY2(result, qPrintable(window.document().processingError()));
     QVERIFY(result->estimate.has_value());
@@ -132,7 +134,7 @@ class TestWorkbench : public QObject {
   void theStackedChartsShareTheirPlotAreasEdgesAndLegendsFit() {
     Workbench bench(Shown::Yes);
     MainWindow& window = bench.window;
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     ui::SignalCharts& charts = window.charts();
     charts.setPlotShown("magnets", true);
     charts.setPlotShown("acceleration", true);
@@ -176,7 +178,7 @@ class TestWorkbench : public QObject {
   void magnetLabelsNeverOverlapAndTheTimeCursorSaysItsTime() {
     Workbench bench(Shown::Yes);
     MainWindow& window = bench.window;
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     ui::SignalCharts& charts = window.charts();
     charts.setPlotShown("magnets", true);
     QCoreApplication::processEvents();
@@ -209,7 +211,7 @@ class TestWorkbench : public QObject {
     QTemporaryDir out;
     Workbench bench(Shown::Yes);
     MainWindow& window = bench.window;
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     ui::SignalCharts& charts = window.charts();
     const auto exported = [&](const QString& name, bool with_cursors) {
       const QString path = out.filePath(name + ".png");
@@ -269,8 +271,8 @@ class TestWorkbench : public QObject {
     QCOMPARE(quaternion.size(), 1);
     MainWindow window;
     window.setInteractive(false);
-    QCOMPARE(window.openInputs({dir.filePath(quaternion.front())}), QString());
-    window.document().waitForProcessing();
+    QCOMPARE(test::openAndWait(window, {dir.filePath(quaternion.front())}), QString());
+    test::waitForProcessing(window.document());
     QVERIFY(window.document().result() == nullptr);
     QVERIFY2(window.document().processingError().contains("accelerometer"),
              qPrintable(window.document().processingError()));
@@ -289,8 +291,8 @@ class TestWorkbench : public QObject {
     QVERIFY(simulation.ok() && !sim::writeSimulation(*simulation, dir.path().toStdString()));
     MainWindow window;
     window.setInteractive(false);
-    QCOMPARE(window.openInputs({dir.filePath("trial.json")}), QString());
-    window.document().waitForProcessing();
+    QCOMPARE(test::openAndWait(window, {dir.filePath("trial.json")}), QString());
+    test::waitForProcessing(window.document());
     const auto result = window.document().result();
     QVERIFY2(result && result->estimate && result->device_fusion, qPrintable(window.document().processingError()));
     const ui::Plot* position = window.charts().plot("position");
@@ -322,9 +324,9 @@ class TestWorkbench : public QObject {
     QVERIFY(!saveTrialFile(*file, file->location));
     MainWindow window;
     window.setInteractive(false);
-    QCOMPARE(window.openInputs({QString::fromStdString(file->location.string())}), QString());
+    QCOMPARE(test::openAndWait(window, {QString::fromStdString(file->location.string())}), QString());
     ui::TrialDocument& doc = window.document();
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto fromReference = [&] {
       const auto result = doc.result();
       return result && std::any_of(result->notes.begin(), result->notes.end(), [](const std::string& n) {
@@ -336,7 +338,7 @@ class TestWorkbench : public QObject {
     std::filesystem::remove_all(root / "reference");
     QSlider* slider = window.filterPanel().slider("magnet_sigma_m");
     slider->setValue(slider->value() + 5);
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     QVERIFY2(doc.result() != before && fromReference(), qPrintable(doc.processingError()));
   }
 
@@ -344,14 +346,14 @@ class TestWorkbench : public QObject {
     Workbench bench(Shown::No);
     MainWindow& window = bench.window;
     ui::TrialDocument& doc = window.document();
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto good = doc.result();
     QVERIFY(good);
     // No prior static phase: nothing to align the attitude with, processing fails.
     auto relabelled = setPhaseKind(*doc.trial(), doc.phases(), 0, PhaseKind::Dynamic);
     QVERIFY(relabelled.ok());
     doc.setManualPhases(*relabelled, "Relabel phase");
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     QVERIFY(doc.result() == nullptr);
     QVERIFY(!doc.processingError().isEmpty());
     QCOMPARE(doc.staleResult(), good);
@@ -361,7 +363,7 @@ class TestWorkbench : public QObject {
     // The charts keep the last good result's lines rather than going blank.
     QVERIFY(window.charts().plot("position") != nullptr);
     doc.undoStack()->undo();
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     QVERIFY(doc.result() != nullptr && doc.staleResult() == nullptr);
     QVERIFY(!window.resultsPanel().text().contains("failed"));
   }
@@ -370,9 +372,10 @@ class TestWorkbench : public QObject {
     // The sit-to-stand sample with its first pause set by hand as the rest at the trial's end:
     // two minutes of handling after it, which the estimate does not follow.
     MainWindow window;
-    QVERIFY(window.openInputs({QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
+    QVERIFY(
+        test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
     ui::TrialDocument& doc = window.document();
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     std::vector<Phase> phases(4);
     const PhaseKind kinds[] = {PhaseKind::PriorStatic, PhaseKind::Dynamic, PhaseKind::PosteriorStatic,
                                PhaseKind::Handling};
@@ -383,7 +386,7 @@ class TestWorkbench : public QObject {
       phases[i].end_s = bounds[i + 1];
     }
     doc.setManualPhases(phases, "Set phases");
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto result = doc.result();
     QVERIFY2(result, qPrintable(doc.processingError()));
     QVERIFY(result->final_sample + 100 < result->baseline.size());
@@ -399,7 +402,7 @@ class TestWorkbench : public QObject {
     Workbench bench(Shown::No);
     MainWindow& window = bench.window;
     ui::TrialDocument& doc = window.document();
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto before = doc.result();
     QVERIFY(before);
     const Phase prior = phaseOf(before->phases, PhaseKind::PriorStatic);
@@ -408,7 +411,7 @@ class TestWorkbench : public QObject {
     QVERIFY(moved.ok());
     doc.setManualPhases(*moved, "Move phase boundary");
     QVERIFY(doc.isModified());
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto after = doc.result();
     QVERIFY2(after && after != before, qPrintable(doc.processingError()));
     const Phase moved_prior = phaseOf(after->phases, PhaseKind::PriorStatic);
@@ -424,7 +427,7 @@ class TestWorkbench : public QObject {
     // The phase table shows the moved phase as set by hand.
     doc.undoStack()->undo();
     QVERIFY(!doc.isModified());
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto undone = doc.result();
     QCOMPARE(phaseOf(undone->phases, PhaseKind::PriorStatic).end_s, prior.end_s);
     QCOMPARE(undone->motion_start_sample, before->motion_start_sample);
@@ -435,7 +438,7 @@ class TestWorkbench : public QObject {
     Workbench bench(Shown::Yes);
     MainWindow& window = bench.window;
     ui::TrialDocument& doc = window.document();
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     auto* view = window.charts().findChild<ui::TimeChartView*>();
     QVERIFY(view != nullptr);
@@ -458,14 +461,14 @@ class TestWorkbench : public QObject {
     Workbench bench(Shown::No);
     MainWindow& window = bench.window;
     ui::TrialDocument& doc = window.document();
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto before = doc.result();
     QSlider* slider = window.filterPanel().slider("exit_sigma_m");
     QVERIFY(slider != nullptr);
     QVERIFY(window.filterPanel().slider("use_exit") == nullptr);  // a switch
     slider->setValue(slider->maximum());                          // 1 m: the exit says almost nothing
     QCOMPARE(doc.edits().settings.exit_sigma_m, 1.0);
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto after = doc.result();
     QVERIFY(after != before);
     QCOMPARE(after->settings.exit_sigma_m, 1.0);
@@ -476,7 +479,7 @@ class TestWorkbench : public QObject {
         after->exit_position_m->sigma.y() > 1.03 * before->exit_position_m->sigma.y(),
         qPrintable(QString("%1 vs %2").arg(after->exit_position_m->sigma.y()).arg(before->exit_position_m->sigma.y())));
     doc.setSolution(ui::Solution::Baseline);
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     QVERIFY(!doc.result()->estimate.has_value());
     // The wheel turned to scroll the panel passes over a slider without focus.
     QSlider* passed = window.filterPanel().slider("zero_velocity_sigma_mps");
@@ -492,7 +495,7 @@ class TestWorkbench : public QObject {
     QTemporaryDir dir;
     ui::TrialDocument doc;
     QVERIFY(doc.open({sampleCopy(dir)}).isEmpty());
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     const auto before = doc.result();
     QVERIFY(before);
     nav::FilterSettings s = doc.edits().settings;
@@ -501,12 +504,12 @@ class TestWorkbench : public QObject {
     QVERIFY(doc.isProcessing());
     doc.cancelProcessing();
     QVERIFY(!doc.isProcessing());
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     QCOMPARE(doc.result(), before);  // the previous inputs' result stays, said to be so
     QVERIFY(doc.processingError().startsWith("processing cancelled"));
     s.magnet_sigma_m = 0.003;
     doc.setSettings(s, "Set magnet_sigma_m");  // the next edit processes again
-    doc.waitForProcessing();
+    test::waitForProcessing(doc);
     QVERIFY(doc.result() != before && doc.processingError().isEmpty());
     QCOMPARE(doc.result()->settings.magnet_sigma_m, 0.003);
 
@@ -548,7 +551,7 @@ class TestWorkbench : public QObject {
     QVERIFY(panel->saveAndApply(saved).isEmpty());
     QCOMPARE(QString::fromStdString(window.document().trial()->calibration), saved);
     QVERIFY(window.document().isModified());
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     QVERIFY2(window.document().result(), qPrintable(window.document().processingError()));
     QVERIFY(window.document().save().isEmpty());
     QCOMPARE(QString::fromStdString(loadTrialFile(dir.filePath("trial.json").toStdString())->calibration->string()),
@@ -588,7 +591,7 @@ class TestWorkbench : public QObject {
     QTemporaryDir out;
     Workbench bench(Shown::Yes);
     MainWindow& window = bench.window;
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     window.findChild<QDockWidget*>("signals")->close();  // exports do not need the charts on screen
     const QString error = window.exportAll(out.path());
     QVERIFY2(error.isEmpty(), qPrintable(error));
@@ -646,7 +649,7 @@ class TestWorkbench : public QObject {
     MainWindow window;
     window.setInteractive(false);
     window.show();
-    QVERIFY(window.openInputs({trial}).isEmpty());
+    QVERIFY(test::openAndWait(window, {trial}).isEmpty());
     auto* poses = window.findChild<ui::CalibrationPanel*>()->findChild<QTableWidget*>();
     QVERIFY(poses != nullptr && poses->rowCount() >= 14);
     QCOMPARE(poses->item(0, 3)->text(), QString("–"));
@@ -671,7 +674,7 @@ class TestWorkbench : public QObject {
     QVERIFY(touched.open(QIODevice::Append));
     touched.write(" ");
     touched.close();
-    QVERIFY(window.openInputs({bench.dir.filePath("trial.json")}).isEmpty());
+    QVERIFY(test::openAndWait(window, {bench.dir.filePath("trial.json")}).isEmpty());
     QVERIFY(QFile::exists(side));
   }
 

@@ -2,10 +2,10 @@
 // random actions a user takes — charts shown and hidden, phase boundaries dragged with the
 // mouse, sliders moved, undo and redo, exports, resizes, the 3D dock floated and docked again
 // (a new GL context), the 3D camera turned and set to its standard views, an edit that makes
-// processing fail, the help dialogs, another trial opened — while processing runs in the
-// background. It passes when the window survives and ends showing a finite result; the
-// figures (actions of each kind, seconds) are printed. IMUTRACE_STRESS_SECONDS sets the budget
-// (20 s in the suite; longer runs, under the sanitizers too, by hand).
+// processing fail, the help dialogs, another trial opened (waiting for it, or going on while it
+// imports) — while processing runs in the background. It passes when the window survives and ends showing a finite
+// result; the figures (actions of each kind, seconds) are printed. IMUTRACE_STRESS_SECONDS sets the budget (20 s in the
+// suite; longer runs, under the sanitizers too, by hand).
 #include <QAction>
 #include <QApplication>
 #include <QDialog>
@@ -32,6 +32,7 @@
 #include "imutrace/ui/time_chart_view.hpp"
 #include "imutrace/ui/trial_document.hpp"
 #include "imutrace/ui/vtk_view.hpp"
+#include "workbench_support.hpp"
 
 using namespace imutrace;
 using ui::MainWindow;
@@ -84,8 +85,8 @@ class TestWorkbenchStress : public QObject {
     window.resize(1366, 768);
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
-    QVERIFY(window.openInputs({trials[0]}).isEmpty());
-    window.document().waitForProcessing();
+    QVERIFY(test::openAndWait(window, {trials[0]}).isEmpty());
+    test::waitForProcessing(window.document());
     // With the 3D view (this is the real platform, not the offscreen one): it fits a laptop.
     const QSize least = window.minimumSizeHint().expandedTo(window.minimumSize());
     qInfo("least window size at the first start, with the 3D view: %dx%d", least.width(), least.height());
@@ -189,14 +190,19 @@ class TestWorkbenchStress : public QObject {
          2},
         {"export everything",
          [&] {
-           // Refused only when there is nothing to export (a failed run), and then it says so.
+           // Refused only while a run is on (the menu's action waits for it) or when there is
+           // nothing to export (a failed run), and then it says so.
+           const bool processing = window.document().isProcessing();
            const QString error = window.exportAll(exports.filePath("all"));
-           QVERIFY2(error.isEmpty() || (window.document().result() == nullptr && error.startsWith("nothing to export")),
+           QVERIFY2(error.isEmpty() || (processing && error.startsWith("still processing")) ||
+                        (window.document().result() == nullptr && error.startsWith("nothing to export")),
                     qPrintable(error));
          },
          1},
         {"open another trial",
-         [&] { QVERIFY(window.openInputs({trials[static_cast<int>(pick(trials.size()))]}).isEmpty()); }, 1},
+         [&] { QVERIFY(test::openAndWait(window, {trials[static_cast<int>(pick(trials.size()))]}).isEmpty()); }, 1},
+        // The other actions then meet the import in progress, and maybe a newer open.
+        {"open another trial, not waiting", [&] { window.open({trials[static_cast<int>(pick(trials.size()))]}); }, 1},
         {"let the window catch up", [&] { QTest::qWait(static_cast<int>(uniform(0, 400))); }},
     };
     std::vector<double> weights;
@@ -218,7 +224,7 @@ class TestWorkbenchStress : public QObject {
       ++total;
       QCoreApplication::processEvents();
     }
-    window.document().waitForProcessing();
+    test::waitForProcessing(window.document());
     for (const auto& [what, n] : counts) qInfo("%5d × %s", n, what.c_str());
     qInfo("%d actions in %.1f s", total, static_cast<double>(clock.elapsed()) / 1e3);
     // Whatever the edits left, the window shows a result or says why there is none.

@@ -7,7 +7,6 @@
 #include <QDockWidget>
 #include <QDragEnterEvent>
 #include <QDropEvent>
-#include <QEventLoop>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QGuiApplication>
@@ -21,6 +20,7 @@
 #include <QToolBar>
 #include <QToolButton>
 #include <array>
+#include <utility>
 
 #include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/process_outputs.hpp"
@@ -87,6 +87,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
     if (!document_->processingError().isEmpty()) statusBar()->showMessage(document_->processingError());
     showResultIn3d();
   });
+  connect(document_, &TrialDocument::opened, this, &MainWindow::finishOpening);
   connect(document_, &TrialDocument::modifiedChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, [this] { frame_3d_ = true; });
@@ -197,9 +198,7 @@ void MainWindow::buildDocks() {
   splitDockWidget(signals_dock, results, Qt::Vertical);
   tabifyDockWidget(results, study);
   results->raise();
-  connect(study_panel_, &StudyPanel::openTrialRequested, this, [this](const QString& path) {
-    if (const QString e = openInputs({path}); !e.isEmpty()) QMessageBox::warning(this, "Cannot open", e);
-  });
+  connect(study_panel_, &StudyPanel::openTrialRequested, this, [this](const QString& path) { open({path}); });
   connect(charts_, &SignalCharts::timeCursorChanged, phase_panel_, &PhasePanel::setTimeCursor);
   connect(charts_, &SignalCharts::statusMessage, statusBar(),
           [this](const QString& m) { statusBar()->showMessage(m); });
@@ -255,7 +254,8 @@ void MainWindow::buildMenus() {
     ExportDialog dialog(ExportDialog::Mode::AllIntoFolder, {}, QDir(trialFolder()).filePath(name + "-export"), this);
     if (dialog.exec() != QDialog::Accepted) return;
     const ExportRequest r = dialog.request();
-    reportExport(r.path, exportAll(r.path, r.pixels, r.dpi));
+    if (document_->isProcessing()) statusBar()->showMessage("Exporting once the processing in progress ends…");
+    document_->whenProcessed(this, [this, r] { reportExport(r.path, exportAll(r.path, r.pixels, r.dpi)); });
   });
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
@@ -297,31 +297,32 @@ void MainWindow::openWithDialog(bool folder) {
     paths = QFileDialog::getOpenFileNames(this, "Open", trialFolder(),
                                           "Trials and CSV files (*.json *.csv);;All files (*)");
   }
-  if (paths.isEmpty()) return;
-  const QString error = openInputs(paths);
-  if (!error.isEmpty()) QMessageBox::warning(this, "Cannot open", error);
+  if (!paths.isEmpty()) open(paths);
 }
 
-QString MainWindow::openInputs(const QStringList& paths) {
-  if (!settleUnsavedEdits()) return "kept the current trial";
-  // Imported in the background: the window stays live (and the import can be cancelled).
+void MainWindow::open(const QStringList& paths) {
+  if (!settleUnsavedEdits()) {
+    emit opened("kept the current trial");
+    return;
+  }
+  // Imported in the background: the window stays live (and the import can be cancelled, or
+  // replaced by a newer open; finishOpening() hears of the newest only).
+  opening_ = paths;
   statusBar()->showMessage("Importing " + paths.join(", ") + "…");
   busy_->setText("importing…");
   cancel_->setEnabled(true);
-  QEventLoop wait;
-  QString error;
-  const auto done = connect(document_, &TrialDocument::opened, &wait, [&](const QString& e) {
-    error = e;
-    wait.quit();
-  });
   document_->openInBackground(paths);
-  wait.exec();
-  disconnect(done);
+}
+
+void MainWindow::finishOpening(const QString& error) {
+  const QStringList paths = std::exchange(opening_, {});
   busy_->setText(document_->isProcessing() ? "processing…" : "");
   cancel_->setEnabled(document_->isProcessing());
   if (!error.isEmpty()) {
     statusBar()->showMessage(error);
-    return error;
+    if (interactive_) QMessageBox::warning(this, "Cannot open", error);
+    emit opened(error);
+    return;
   }
   statusBar()->showMessage(QString("Opened %1 (%2 recording%3)")
                                .arg(paths.join(", "))
@@ -340,7 +341,7 @@ QString MainWindow::openInputs(const QStringList& paths) {
       document_->discardAutosave();  // declined: not asked again
     }
   }
-  return {};
+  emit opened({});
 }
 
 void MainWindow::rememberRecent(const QString& path) {
@@ -357,9 +358,7 @@ void MainWindow::fillRecentMenu() {
   recent_menu_->clear();
   const QStringList recent = QSettings().value("recent_files").toStringList();
   for (const QString& path : recent) {
-    recent_menu_->addAction(path, this, [this, path] {
-      if (const QString e = openInputs({path}); !e.isEmpty()) QMessageBox::warning(this, "Cannot open", e);
-    });
+    recent_menu_->addAction(path, this, [this, path] { open({path}); });
   }
   recent_menu_->setEnabled(!recent.isEmpty());
 }
@@ -465,7 +464,7 @@ void MainWindow::exportWithDialog() {
 }
 
 QString MainWindow::exportAll(const QString& folder, QSize chart_pixels, int dpi) {
-  document_->waitForProcessing();
+  if (document_->isProcessing()) return "still processing: export once the result is there";
   const auto result = document_->result();
   if (!result) return "nothing to export: " + document_->processingError();
   if (!QDir().mkpath(folder)) return folder + ": cannot create the folder";
@@ -505,9 +504,7 @@ void MainWindow::dropEvent(QDropEvent* event) {
   QStringList paths;
   for (const QUrl& url : event->mimeData()->urls())
     if (url.isLocalFile()) paths << url.toLocalFile();
-  if (paths.isEmpty()) return;
-  const QString error = openInputs(paths);
-  if (!error.isEmpty()) QMessageBox::warning(this, "Cannot open", error);
+  if (!paths.isEmpty()) open(paths);
 }
 
 void MainWindow::closeEvent(QCloseEvent* event) {

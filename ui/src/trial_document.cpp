@@ -1,9 +1,7 @@
 #include "imutrace/ui/trial_document.hpp"
 
-#include <QCoreApplication>
 #include <QFileInfo>
 #include <QSettings>
-#include <QThread>
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "imutrace/io/atomic_file.hpp"
@@ -393,12 +391,17 @@ void TrialDocument::runFinished() {
   emit resultChanged();
 }
 
-void TrialDocument::waitForProcessing() {
-  while (isProcessing()) {
-    QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
-    QThread::msleep(1);
+void TrialDocument::whenProcessed(QObject* context, std::function<void()> then) {
+  if (!isProcessing()) {
+    then();
+    return;
   }
-  QCoreApplication::processEvents();
+  auto connection = std::make_shared<QMetaObject::Connection>();
+  *connection = connect(this, &TrialDocument::resultChanged, context, [this, connection, then = std::move(then)] {
+    if (isProcessing()) return;  // a newer run is on its way
+    disconnect(*connection);
+    then();
+  });
 }
 
 QString TrialDocument::save(const QString& path) {

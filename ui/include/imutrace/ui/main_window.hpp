@@ -30,16 +30,19 @@ class MainWindow : public QMainWindow {
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  /// Opens what `paths` name (a trial file, MetaBase files or folders, CSV files). On failure the
-  /// message ("FILE:LINE: what") is returned and shown in the status bar; the current trial stays.
-  QString openInputs(const QStringList& paths);
+  /// Opens what `paths` name (a trial file, MetaBase files or folders, CSV files) in the
+  /// background, the window live meanwhile; opened() tells the outcome. On failure the message
+  /// ("FILE:LINE: what") is shown in the status bar (and a message box, when interactive) and the
+  /// current trial stays.
+  void open(const QStringList& paths);
 
   /// Off for tests and screenshots: no questions asked (unsaved edits, autosaves).
   void setInteractive(bool interactive) { interactive_ = interactive; }
 
   /// Writes every chart (PNG, SVG, PDF; `chart_pixels` at `dpi`), the 3D view (PNG, with a
   /// display) and the trial's CSV files and summary into `folder` (created if need be), named by
-  /// what they hold; the message of what failed, or empty.
+  /// what they hold; the message of what failed, or empty. Of the finished result: while a run
+  /// is in progress it refuses (TrialDocument::whenProcessed waits for it).
   QString exportAll(const QString& folder, QSize chart_pixels = {2400, 1000}, int dpi = 300);
   /// The samples of the shown solution within the charts' time range, as trajectory.csv.
   QString exportVisibleCsv(const QString& path);
@@ -51,6 +54,10 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] PhasePanel& phasePanel() { return *phase_panel_; }
   [[nodiscard]] ResultsPanel& resultsPanel() { return *results_panel_; }
   [[nodiscard]] StudyPanel& studyPanel() { return *study_panel_; }
+
+ signals:
+  /// An open() finished: "" when the inputs are shown, else why not (the trial shown stays).
+  void opened(const QString& error);
 
  protected:
   void dragEnterEvent(QDragEnterEvent* event) override;
@@ -64,6 +71,8 @@ class MainWindow : public QMainWindow {
   void resetLayout();
   void buildMenus();
   void openWithDialog(bool folder);
+  /// The end of an open(): the status bar, the recent files, an autosave to recover.
+  void finishOpening(const QString& error);
   void rememberRecent(const QString& path);
   void fillRecentMenu();
   bool saveAs();
@@ -93,6 +102,7 @@ class MainWindow : public QMainWindow {
   QMenu* view_menu_ = nullptr;
   QLabel* busy_ = nullptr;
   QToolButton* cancel_ = nullptr;
+  QStringList opening_;  ///< what the open in progress names
   bool interactive_ = true;
   double across_scale_ = 10;  ///< of the 3D view
   bool frame_3d_ = true;      ///< the next result shown in 3D is a new trial's: framed

@@ -13,6 +13,7 @@
 #include <QTimer>
 #include <QUndoStack>
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -99,8 +100,9 @@ class TrialDocument : public QObject {
   [[nodiscard]] bool isProcessing() const {
     return started_ != requested_ || (running_ && !cancel_->load(std::memory_order_relaxed));
   }
-  /// Runs the event loop until the newest request has its result (tests, screenshots, exports).
-  void waitForProcessing();
+  /// Calls `then` once no run is wanted or in progress: at once when none is, else when the
+  /// newest run's result (or failure) is there. Nothing is called after `context` is gone.
+  void whenProcessed(QObject* context, std::function<void()> then);
   /// Stops the run in progress; the result shown stays that of the previous inputs, and
   /// processingError() says so. The next edit processes again.
   void cancelProcessing();
