@@ -540,7 +540,10 @@ class TestWorkbench : public QObject {
     QVERIFY(panel != nullptr);
     // The sample's own calibration is applied: its poses are listed with their residuals.
     QVERIFY(panel->poseTable()->rowCount() >= 14);
-    QVERIFY(panel->calibrateFrom({recording.path()}).isEmpty());
+    QSignalSpy fitted(panel, &ui::CalibrationPanel::fitted);
+    panel->calibrateFrom({recording.path()});
+    QVERIFY(fitted.wait(test::kWorkbenchWait_ms));
+    QCOMPARE(fitted.takeFirst().at(0).toString(), QString());
     const QTableWidget* poses = panel->poseTable();
     QVERIFY(poses->rowCount() >= 14);
     for (int row = 0; row < poses->rowCount(); ++row) {
@@ -548,7 +551,10 @@ class TestWorkbench : public QObject {
       QVERIFY2(std::abs(residual) < 0.02, qPrintable(poses->item(row, 3)->text()));  // m/s², a well-fitted pose
     }
     const QString saved = dir.filePath("calibration-new.json");
+    QSignalSpy applied(&window.document(), &ui::TrialDocument::calibrationApplied);
     QVERIFY(panel->saveAndApply(saved).isEmpty());
+    QVERIFY(applied.wait(test::kWorkbenchWait_ms));
+    QCOMPARE(applied.takeFirst().at(0).toString(), QString());
     QCOMPARE(QString::fromStdString(window.document().trial()->calibration), saved);
     QVERIFY(window.document().isModified());
     test::waitForProcessing(window.document());

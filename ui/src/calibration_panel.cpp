@@ -2,6 +2,7 @@
 
 #include <QComboBox>
 #include <QFileDialog>
+#include <QFutureWatcher>
 #include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -11,7 +12,9 @@
 #include <QTableWidget>
 #include <QTextBrowser>
 #include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
 
+#include "imutrace/diagnostic.hpp"
 #include "imutrace/io/calibration_file.hpp"
 #include "imutrace/io/recordings.hpp"
 #include "imutrace/ui/calibration_scene.hpp"
@@ -76,24 +79,34 @@ CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
   split->setStretchFactor(0, 3);  // the fit's picture first
   layout->addWidget(split, 1);
   auto* buttons = new QHBoxLayout;
-  auto* fit = new QPushButton("Calibrate…", this);
-  fit->setToolTip("A recording of 14 or more still poses, turned by hand between them (see the README)");
+  fit_ = new QPushButton("Calibrate…", this);
+  fit_->setToolTip("A recording of 14 or more still poses, turned by hand between them (see the README)");
   auto* apply = new QPushButton("Save and apply…", this);
   apply->setToolTip("Saves the fitted calibration and imports the trial again through it");
-  buttons->addWidget(fit);
+  buttons->addWidget(fit_);
   buttons->addWidget(apply);
   buttons->addStretch(1);
   layout->addLayout(buttons);
-  connect(fit, &QPushButton::clicked, this, [this] {
+  // What the buttons start ends in the background: its failure is told when it is known.
+  const auto warnIfFailed = [this](const QString& error) {
+    if (!error.isEmpty()) QMessageBox::warning(this, "Calibration", error);
+  };
+  connect(fit_, &QPushButton::clicked, this, [this, warnIfFailed] {
     const QString dir = QFileDialog::getExistingDirectory(this, "Calibration recording (MetaBase folder)");
     if (dir.isEmpty()) return;
-    if (const QString error = calibrateFrom({dir}); !error.isEmpty()) QMessageBox::warning(this, "Calibration", error);
+    connect(this, &CalibrationPanel::fitted, this, warnIfFailed, Qt::SingleShotConnection);
+    calibrateFrom({dir});
   });
-  connect(apply, &QPushButton::clicked, this, [this] {
+  connect(apply, &QPushButton::clicked, this, [this, warnIfFailed] {
     if (!fitted_) return;
     const QString path = QFileDialog::getSaveFileName(this, "Save calibration", "calibration.json", "JSON (*.json)");
     if (path.isEmpty()) return;
-    if (const QString error = saveAndApply(path); !error.isEmpty()) QMessageBox::warning(this, "Calibration", error);
+    const auto applied =
+        connect(document_, &TrialDocument::calibrationApplied, this, warnIfFailed, Qt::SingleShotConnection);
+    if (const QString error = saveAndApply(path); !error.isEmpty()) {
+      disconnect(applied);  // nothing was applied
+      QMessageBox::warning(this, "Calibration", error);
+    }
   });
   connect(which_, &QComboBox::activated, this, &CalibrationPanel::refresh);
   connect(sensor_, &QComboBox::activated, this, &CalibrationPanel::refresh);
@@ -117,24 +130,50 @@ const Calibration* CalibrationPanel::shown() const {
   return c ? &*c : nullptr;
 }
 
-QString CalibrationPanel::calibrateFrom(const QStringList& paths) {
+void CalibrationPanel::calibrateFrom(const QStringList& paths) {
   std::vector<std::string> inputs;
   for (const QString& p : paths) inputs.push_back(p.toStdString());
-  auto recordings = importInputs(inputs);
-  if (!recordings) return QString::fromStdString(recordings.error().str());
-  auto fitted = calibrate(recordings->front());
-  if (!fitted) return QString::fromStdString(fitted.error().str());
-  fitted_ = std::move(*fitted);
-  recording_ = std::move(recordings->front());
-  which_->setCurrentIndex(1);
-  refresh();
-  return {};
+  struct Fit {
+    std::optional<Trial> recording;
+    std::optional<Calibration> calibration;
+    QString error;
+  };
+  auto* watcher = new QFutureWatcher<std::shared_ptr<Fit>>(this);
+  connect(watcher, &QFutureWatcher<std::shared_ptr<Fit>>::finished, this, [this, watcher] {
+    watcher->deleteLater();
+    fit_->setEnabled(true);
+    const std::shared_ptr<Fit> fit = watcher->result();
+    if (fit->calibration) {
+      fitted_ = std::move(fit->calibration);
+      recording_ = std::move(fit->recording);
+      which_->setCurrentIndex(1);
+      refresh();
+    }
+    emit fitted(fit->error);
+  });
+  fit_->setEnabled(false);  // one fit at a time
+  watcher->setFuture(QtConcurrent::run([inputs] {
+    auto out = std::make_shared<Fit>();
+    const auto fail = [&](const std::string& why) { out->error = QString::fromStdString(why); };
+    if (const auto thrown = failureThrownBy([&] {
+          auto recordings = importInputs(inputs);
+          if (!recordings) return fail(recordings.error().str());
+          auto calibration = calibrate(recordings->front());
+          if (!calibration) return fail(calibration.error().str());
+          out->calibration = std::move(*calibration);
+          out->recording = std::move(recordings->front());
+        })) {
+      fail(*thrown);
+    }
+    return out;
+  }));
 }
 
 QString CalibrationPanel::saveAndApply(const QString& path) {
   if (!fitted_) return "no calibration fitted yet";
   if (auto error = saveCalibration(*fitted_, path.toStdString())) return QString::fromStdString(error->str());
-  return document_->applyCalibration(path);
+  document_->applyCalibration(path);
+  return {};
 }
 
 void CalibrationPanel::refresh() {

@@ -216,27 +216,60 @@ QString TrialDocument::filePath() const {
   return file_.location.empty() ? QString() : QString::fromStdString(file_.location.string());
 }
 
-QString TrialDocument::applyCalibration(const QString& path) {
-  if (trial() == nullptr) return "no trial to calibrate";
+void TrialDocument::applyCalibration(const QString& path) {
+  if (trial() == nullptr) {
+    emit calibrationApplied("no trial to calibrate");
+    return;
+  }
   TrialFile file = opened_file_;
   file.calibration = std::filesystem::absolute(path.toStdString());
-  if (file.sensors.size() < trial()->streams.size())
-    return "the trial has streams from generic CSV files: name the calibration in its trial file";
-  auto imported = importTrial(file);
-  if (!imported) return message(imported.error());
-  recordings_[static_cast<std::size_t>(current_)] = std::make_shared<const Trial>(std::move(*imported));
-  opened_file_.calibration = file.calibration;
-  file_ = editedFile();
-  auto phases = trialPhases(*trial(), edits_.manual_phases);
-  phases_ = phases ? *phases : std::vector<Phase>{};
-  calibration_changed_ = true;
-  result_.reset();  // of the old calibration
-  plots_.reset();
-  emit trialChanged();
-  emit phasesChanged();
-  emit modifiedChanged(true);
-  requestProcessing();
-  return {};
+  if (file.sensors.size() < trial()->streams.size()) {
+    emit calibrationApplied("the trial has streams from generic CSV files: name the calibration in its trial file");
+    return;
+  }
+  struct Recalibrated {
+    std::optional<Trial> trial;
+    QString error;
+  };
+  const unsigned serial = ++calibration_serial_, loaded = load_serial_;
+  auto* watcher = new QFutureWatcher<std::shared_ptr<Recalibrated>>(this);
+  connect(
+      watcher, &QFutureWatcher<std::shared_ptr<Recalibrated>>::finished, this, [this, watcher, serial, loaded, file] {
+        watcher->deleteLater();
+        if (serial != calibration_serial_) return;  // a newer calibration is on its way
+        const std::shared_ptr<Recalibrated> imported = watcher->result();
+        if (loaded != load_serial_ || !imported->trial) {
+          emit calibrationApplied(loaded != load_serial_ ? "not applied: another recording was loaded meanwhile"
+                                                         : imported->error);
+          return;
+        }
+        recordings_[static_cast<std::size_t>(current_)] = std::make_shared<const Trial>(std::move(*imported->trial));
+        opened_file_.calibration = file.calibration;
+        file_ = editedFile();
+        auto phases = trialPhases(*trial(), edits_.manual_phases);
+        phases_ = phases ? *phases : std::vector<Phase>{};
+        calibration_changed_ = true;
+        result_.reset();  // of the old calibration
+        plots_.reset();
+        emit trialChanged();
+        emit phasesChanged();
+        emit modifiedChanged(true);
+        requestProcessing();
+        emit calibrationApplied({});
+      });
+  watcher->setFuture(QtConcurrent::run([file] {
+    auto out = std::make_shared<Recalibrated>();
+    if (const auto thrown = failureThrownBy([&] {
+          if (auto t = importTrial(file)) {
+            out->trial = std::move(*t);
+          } else {
+            out->error = message(t.error());
+          }
+        })) {
+      out->error = QString::fromStdString(*thrown);
+    }
+    return out;
+  }));
 }
 
 void TrialDocument::setManualPhases(std::vector<Phase> phases, const QString& what, int merge_id) {

@@ -13,6 +13,7 @@
 #include "imutrace/trial.hpp"
 
 class QComboBox;
+class QPushButton;
 class QTableWidget;
 class QTextBrowser;
 
@@ -28,12 +29,18 @@ class CalibrationPanel : public QWidget {
   explicit CalibrationPanel(TrialDocument* document, QWidget* parent = nullptr);
   ~CalibrationPanel() override;
 
-  /// Fits a calibration to the recording `paths` name (what File > Open takes) and shows it;
-  /// the message of what failed, or empty.
-  QString calibrateFrom(const QStringList& paths);
-  /// Saves the fitted calibration and applies it to the trial; the message of what failed.
+  /// Fits a calibration to the recording `paths` name (what File > Open takes), in the
+  /// background, and shows it; fitted() tells the outcome.
+  void calibrateFrom(const QStringList& paths);
+  /// Saves the fitted calibration and applies it to the trial, which is imported again in the
+  /// background (TrialDocument::calibrationApplied tells the outcome); what failed before, or
+  /// empty.
   QString saveAndApply(const QString& path);
 
+ signals:
+  void fitted(const QString& error);  ///< a calibrateFrom finished ("" when the fit is shown)
+
+ public:
   [[nodiscard]] const QTableWidget* poseTable() const { return poses_; }
   [[nodiscard]] const CalibrationScene& scene() const { return *scene_; }
 
@@ -44,6 +51,7 @@ class CalibrationPanel : public QWidget {
   TrialDocument* document_;
   QComboBox* which_ = nullptr;   ///< applied or fitted
   QComboBox* sensor_ = nullptr;  ///< accelerometer, gyroscope, magnetometer
+  QPushButton* fit_ = nullptr;   ///< off while a fit runs
   QTextBrowser* text_ = nullptr;
   QTableWidget* poses_ = nullptr;
   std::unique_ptr<CalibrationScene> scene_;

@@ -68,9 +68,10 @@ class TrialDocument : public QObject {
   [[nodiscard]] bool isModified() const { return !undo_.isClean() || calibration_changed_; }
   [[nodiscard]] QUndoStack* undoStack() { return &undo_; }
 
-  /// Imports the trial again with the calibration file `path` applied, named in the trial file
-  /// (an unsaved change; the edits stay). The message of what failed, or empty.
-  QString applyCalibration(const QString& path);
+  /// Imports the trial again, in the background, with the calibration file `path` applied and
+  /// named in the trial file (an unsaved change; the edits stay); calibrationApplied() tells the
+  /// outcome. Another recording loaded meanwhile, or a newer call, drops it.
+  void applyCalibration(const QString& path);
 
   /// The phases in use (by hand or detected), measured.
   [[nodiscard]] const std::vector<Phase>& phases() const { return phases_; }
@@ -123,8 +124,9 @@ class TrialDocument : public QObject {
   QString recoverAutosave();
 
  signals:
-  void opened(const QString& error);  ///< an openInBackground finished ("" on success)
-  void trialChanged();                ///< a new recording: everything changed
+  void opened(const QString& error);              ///< an openInBackground finished ("" on success)
+  void calibrationApplied(const QString& error);  ///< an applyCalibration finished ("" on success)
+  void trialChanged();                            ///< a new recording: everything changed
   void phasesChanged();
   void settingsChanged();
   void processingStarted();
@@ -173,7 +175,8 @@ class TrialDocument : public QObject {
   bool calibration_changed_ = false;  ///< since the trial file was opened or saved
   bool loading_ = false;              ///< a recording being loaded: its undo stack cleared, not undone
   unsigned open_serial_ = 0;
-  unsigned load_serial_ = 0;  ///< recordings loaded: a run's outcome names the one it belongs to
+  unsigned load_serial_ = 0;         ///< recordings loaded: a run's outcome names the one it belongs to
+  unsigned calibration_serial_ = 0;  ///< applyCalibration calls: the newest one's import is used
   /// The trial file's reference-run landmarks, once a run found them (a reference run is a whole
   /// trial to process: not again at every slider move).
   std::shared_ptr<const std::vector<double>> reference_landmarks_;
