@@ -9,6 +9,7 @@ add_library(imutrace_core STATIC
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
   src/io/generic_csv.cpp
+  src/io/json_access.cpp
   src/io/line_reader.cpp
   src/io/metabase.cpp
   src/io/recordings.cpp

@@ -82,12 +82,9 @@ Expected<Calibration> loadCalibration(const std::string& path) {
   if (!in) return Diagnostic{path, 0, "cannot open"};
   std::ostringstream text;
   text << in.rdbuf();
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    return Diagnostic{path, 0, std::string("not valid JSON: ") + e.what()};
-  }
+  auto parsed = parseJson(text.str(), path);
+  if (!parsed) return parsed.error();
+  const nlohmann::json& j = *parsed;
   if (!j.is_object() || memberOr<std::string>(j, "format", "") != "imutrace-calibration") {
     return Diagnostic{path, 0, "expected \"format\": \"imutrace-calibration\""};
   }

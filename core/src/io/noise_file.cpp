@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 
 #include "imutrace/io/json_access.hpp"
 
@@ -79,10 +80,12 @@ std::string curvesCsv(const NoiseReport& r) {
 namespace imutrace::nav {
 
 std::optional<Diagnostic> applyNoiseFile(FilterSettings& s, const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) return Diagnostic{path, 0, "cannot open the noise file"};
-  const nlohmann::json doc = nlohmann::json::parse(in, nullptr, false);
-  if (doc.is_discarded() || !doc.is_object() || memberOr<std::string>(doc, "format", "") != "imutrace-noise") {
+  const auto parsed = parseJson({std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()}, path);
+  if (!parsed) return parsed.error();
+  const nlohmann::json& doc = *parsed;
+  if (!doc.is_object() || memberOr<std::string>(doc, "format", "") != "imutrace-noise") {
     return Diagnostic{path, 0, "expected an imutrace-noise document (from imutrace-cli allan)"};
   }
   if (!doc.contains("filter_settings")) return Diagnostic{path, 0, "the noise file has no \"filter_settings\""};

@@ -129,15 +129,9 @@ Expected<TrialFile> parseTrialFile(const std::string& text, const fs::path& loca
   TrialFile trial;
   trial.location = fs::absolute(location).lexically_normal();
   const fs::path folder = trial.location.parent_path();
-  try {
-    trial.document = json::parse(text);
-  } catch (const json::parse_error& e) {
-    const auto line =
-        std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(e.byte, text.size())), '\n');
-    std::string what = e.what();
-    what = what.substr(what.find(']') + 2);
-    return Diagnostic{file, static_cast<std::size_t>(line) + 1, "not valid JSON: " + what};
-  }
+  auto parsed = parseJson(text, file);
+  if (!parsed) return parsed.error();
+  trial.document = std::move(*parsed);
   const Reader r{text, file};
   const json& doc = trial.document;
   if (!doc.is_object()) return Diagnostic{file, 1, "expected a JSON object with \"format\": \"imutrace-trial\""};

@@ -1,13 +1,20 @@
 #pragma once
-// Checked reads of optional JSON members: nlohmann's value() and get() throw on a member of
-// another type, past the Expected results every reader returns. These say which key, instead.
+// Checked reads of JSON: nlohmann's parse(), value() and get() throw (on bad syntax, on a number
+// too large for a double, on a member of another type), past the Expected results every reader
+// returns. These say where, and which key, instead.
 
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <type_traits>
 
+#include "imutrace/diagnostic.hpp"
+
 namespace imutrace {
+
+/// `text`, the content of `file`, parsed; else the Diagnostic "not valid JSON: ..." at the line
+/// of the fault (when the parser knows it).
+[[nodiscard]] Expected<nlohmann::json> parseJson(const std::string& text, const std::string& file);
 
 /// Whether `j` holds a T (a number for double, an unsigned integer for std::size_t, ...).
 template <class T>
