@@ -142,9 +142,12 @@ class ForwardPass {
     const std::size_t n = s.size();
     nominal_.resize(n);
     filtered_full_.resize(p_.full_covariance_at.size());
-    // Stretches end at the interval, at measurements and at changes of noise: reserve generously.
+    // Stretches end at the interval, at measurements and at changes of noise: reserve generously,
+    // though never more than one a sample (an interval of 0 asks for that).
     const double period = n > 1 ? (s.back().time_s - s.front().time_s) / static_cast<double>(n - 1) : 1.0;
-    epochs_.reserve(static_cast<std::size_t>(static_cast<double>(n) * period / p_.covariance_interval_s) + n / 8 + 16);
+    const double intervals =
+        std::min(static_cast<double>(n), static_cast<double>(n) * period / std::max(p_.covariance_interval_s, 1e-9));
+    epochs_.reserve(std::min(n + 1, static_cast<std::size_t>(intervals) + n / 8 + 16));
     records_.reserve(epochs_.capacity());
     for (std::size_t k = 0; k < n; ++k) {
       constexpr std::size_t kCancelCheckEvery = 4096;
