@@ -1,9 +1,15 @@
 // The trial file: the minimal form other tools write, round trips that keep unknown keys,
-// relative paths, atomic saves, and the sensors it names.
+// relative paths, atomic saves (a writer killed mid-save too), and the sensors it names.
+#include <sys/wait.h>
+#include <unistd.h>
 #include <QTest>
+#include <chrono>
+#include <csignal>
 #include <fstream>
+#include <random>
 
 #include "imutrace/conventions.hpp"
+#include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/trial_file.hpp"
 #include "test_support.hpp"
 
@@ -21,6 +27,11 @@ const char* kMinimal = R"({
   "landmarks": {"distances_m": [0.08, 0.24, 0.40]},
   "reference": {"final_position_m": [1.25, 0, 0]}
 })";
+
+std::string contentOf(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 fs::path freshDir(const char* name) {
   const fs::path dir = fs::temp_directory_path() / name;
@@ -117,6 +128,49 @@ class TestTrialFile : public QObject {
     const auto failed = saveTrialFile(*t, dir / "no-such-folder" / "trial.json");
     QVERIFY(failed);
     QVERIFY(failed->message.starts_with("cannot write beside it"));
+    fs::remove_all(dir);
+  }
+
+  void aWriterKilledMidwayLeavesTheOldVersionOrTheNewWhole() {
+    const fs::path dir = freshDir("imutrace-test-killed-writer");
+    const fs::path target = dir / "trial.json";
+    // Versions of 8 MB: a write takes milliseconds, and a kill at a random moment lands inside one.
+    const std::string a(8 << 20, 'a'), b(8 << 20, 'b');
+    QVERIFY(!writeFileKeepingBackup(target.string(), a));
+    // Kills spread over a few saves' time, however fast this machine's disk is.
+    const auto start = std::chrono::steady_clock::now();
+    QVERIFY(!writeFileKeepingBackup(target.string(), a));
+    const auto save_us =
+        std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
+    std::mt19937 rng(7);
+    std::uniform_int_distribution<long> delay_us(save_us.count() / 2, 4 * save_us.count() + 1000);
+    int rounds_killed_inside_a_write = 0;
+    for (int round = 0; round < 25; ++round) {
+      const pid_t writer = fork();
+      QVERIFY(writer >= 0);
+      if (writer == 0) {
+        for (int i = 0;; ++i) (void)writeFileKeepingBackup(target.string(), i % 2 == 0 ? b : a);
+      }
+      usleep(static_cast<useconds_t>(delay_us(rng)));
+      kill(writer, SIGKILL);
+      waitpid(writer, nullptr, 0);
+      for (const fs::path& f : {target, fs::path(target.string() + "~")}) {
+        const std::string now = contentOf(f);
+        QVERIFY2(now == a || now == b, qPrintable(QString("%1 holds %2 bytes").arg(f.c_str()).arg(now.size())));
+      }
+      // What the kill interrupted is left as a hidden temporary file; it says the kill landed
+      // inside a write, and is cleared for the next round.
+      bool interrupted = false;
+      for (const auto& e : fs::directory_iterator(dir)) {
+        if (e.path().filename().string().starts_with(".")) {
+          interrupted = true;
+          fs::remove(e.path());
+        }
+      }
+      rounds_killed_inside_a_write += interrupted ? 1 : 0;
+    }
+    qInfo("%d of 25 kills landed inside a write", rounds_killed_inside_a_write);
+    QVERIFY(rounds_killed_inside_a_write >= 5);
     fs::remove_all(dir);
   }
 
