@@ -42,10 +42,14 @@ int main(int argc, char** argv) {
 
   imutrace::ui::MainWindow window;
   const QStringList inputs = parser.positionalArguments();
-  // Errors of opening go to stderr too: the command line's user may not see the status bar.
-  QObject::connect(&window, &imutrace::ui::MainWindow::opened, [](const QString& error) {
-    if (!error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(error));
-  });
+  // The command line's inputs failing to open say so on stderr too (its user may not look at
+  // the status bar); later opens are the window's business.
+  QObject::connect(
+      &window, &imutrace::ui::MainWindow::opened, &window,
+      [](const QString& error) {
+        if (!error.isEmpty()) std::fprintf(stderr, "%s\n", qPrintable(error));
+      },
+      Qt::SingleShotConnection);
   if (!parser.isSet(screenshot) && !parser.isSet(export_all)) {
     // Shown first: opening may ask (an autosave to recover), and a question over a window not
     // yet shown is not seen under some window managers (openbox): the program looked hung.
@@ -96,10 +100,13 @@ int main(int argc, char** argv) {
   }
   window.show();
   QObject::connect(&window, &imutrace::ui::MainWindow::opened, &window, whenOpenAndProcessed);
-  if (inputs.isEmpty()) {
-    QTimer::singleShot(0, &window, [&] { whenOpenAndProcessed({}); });
-  } else {
-    window.open(inputs);
-  }
+  // Started from within the event loop, so that even an outcome told at once can end it.
+  QTimer::singleShot(0, &window, [&] {
+    if (inputs.isEmpty()) {
+      whenOpenAndProcessed({});
+    } else {
+      window.open(inputs);
+    }
+  });
   return QApplication::exec();
 }

@@ -240,7 +240,13 @@ class TestMainWindow : public QObject {
       QCOMPARE(opened.count(), 1);
       QCOMPARE(opened.takeFirst().at(0).toString(), QString());
       QCOMPARE(QFileInfo(window.document().filePath()).absoluteFilePath(), QFileInfo(sit).absoluteFilePath());
+      // The older import, had it finished later, is dropped: nothing more is opened.
+      QTest::qWait(1500);
+      QCOMPARE(opened.count(), 0);
+      QCOMPARE(QFileInfo(window.document().filePath()).absoluteFilePath(), QFileInfo(sit).absoluteFilePath());
       // Gone while the sample's processing runs: its result has nowhere to go, and must not crash.
+      window.open({pipe});
+      QVERIFY(opened.wait(test::kWorkbenchWait_ms));
       QVERIFY(window.document().isProcessing());
     }
     {

@@ -191,11 +191,11 @@ class TestWorkbenchStress : public QObject {
         {"export everything",
          [&] {
            // Refused only while a run is on (the menu's action waits for it) or when there is
-           // nothing to export (a failed run), and then it says so.
+           // nothing of these inputs to export (a failed or cancelled run), and then it says so.
            const bool processing = window.document().isProcessing();
            const QString error = window.exportAll(exports.filePath("all"));
            QVERIFY2(error.isEmpty() || (processing && error.startsWith("still processing")) ||
-                        (window.document().result() == nullptr && error.startsWith("nothing to export")),
+                        (!window.document().processingError().isEmpty() && error.startsWith("nothing to export")),
                     qPrintable(error));
          },
          1},

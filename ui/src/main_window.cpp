@@ -255,7 +255,11 @@ void MainWindow::buildMenus() {
     if (dialog.exec() != QDialog::Accepted) return;
     const ExportRequest r = dialog.request();
     if (document_->isProcessing()) statusBar()->showMessage("Exporting once the processing in progress ends…");
-    document_->whenProcessed(this, [this, r] { reportExport(r.path, exportAll(r.path, r.pixels, r.dpi)); });
+    // Of the trial it was asked for: another opened (or recalibrated) meanwhile is not exported.
+    document_->whenProcessed(this, [this, r, asked_of = document_->trial()] {
+      reportExport(r.path, document_->trial() == asked_of ? exportAll(r.path, r.pixels, r.dpi)
+                                                          : "not exported: the trial changed while it was processing");
+    });
   });
   file->addSeparator();
   file->addAction("&Quit", QKeySequence::Quit, this, &QWidget::close);
@@ -465,8 +469,9 @@ void MainWindow::exportWithDialog() {
 
 QString MainWindow::exportAll(const QString& folder, QSize chart_pixels, int dpi) {
   if (document_->isProcessing()) return "still processing: export once the result is there";
+  // A result beside an error is of earlier inputs (the newest run was cancelled): not theirs.
   const auto result = document_->result();
-  if (!result) return "nothing to export: " + document_->processingError();
+  if (!result || !document_->processingError().isEmpty()) return "nothing to export: " + document_->processingError();
   if (!QDir().mkpath(folder)) return folder + ": cannot create the folder";
   if (auto error = nav::writeProcessOutputs(*result, document_->file(), folder.toStdString()))
     return QString::fromStdString(error->str());
