@@ -144,7 +144,7 @@ class ForwardPass {
     filtered_full_.resize(p_.full_covariance_at.size());
     // Stretches end at the interval, at measurements and at changes of noise: reserve generously,
     // though never more than one a sample (an interval of 0 asks for that).
-    const double period = n > 1 ? (s.back().time_s - s.front().time_s) / static_cast<double>(n - 1) : 1.0;
+    const double period = n > 1 ? std::max(0.0, s.back().time_s - s.front().time_s) / static_cast<double>(n - 1) : 1.0;
     const double intervals =
         std::min(static_cast<double>(n), static_cast<double>(n) * period / std::max(p_.covariance_interval_s, 1e-9));
     epochs_.reserve(std::min(n + 1, static_cast<std::size_t>(intervals) + n / 8 + 16));

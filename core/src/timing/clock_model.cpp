@@ -376,11 +376,14 @@ void fitWander(Member& m, std::size_t count) {
   Line& line = m.line;
   const double span = m.clockIndex(count - 1);
   line.knot = kWanderKnot_s / line.period;
-  const auto knots = static_cast<std::size_t>(std::floor(span / line.knot)) + 1;
-  if (knots < 3) {
+  const double knots_spanned = std::floor(span / line.knot) + 1;
+  // More knots than packets (a gap of days in seconds of data, or epochs that are not epochs):
+  // nothing to follow between them, and their count could be anything.
+  if (knots_spanned < 3 || knots_spanned > static_cast<double>(count)) {
     line.wander.clear();
     return;
   }
+  const auto knots = static_cast<std::size_t>(knots_spanned);
   std::vector<std::vector<double>> near(knots + 1);
   for (std::size_t p = 0; p < count; ++p) {
     const double k = m.clockIndex(p);
