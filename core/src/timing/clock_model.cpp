@@ -127,10 +127,13 @@ class ResidualCost {
   [[nodiscard]] double highest() const { return low_ + bin_ * static_cast<double>(cost_.size() - 1); }
 
  private:
-  /// The table of `shape` over [low, high] in steps of `bin`, rising by `slope` per second
-  /// beyond, shifted so that exp(−cost) integrates to one.
+  /// The table of `shape` over [low, high] in steps of `bin` (coarser when that would take more
+  /// than kMostBins: epochs that are not epochs can ask for a spread of years), rising by
+  /// `slope` per second beyond, shifted so that exp(−cost) integrates to one.
   template <typename Shape>
   static ResidualCost tabulate(double low, double high, double bin, double slope, Shape&& shape) {
+    constexpr double kMostBins = 1e5;
+    bin = std::max(bin, (high - low) / kMostBins);
     ResidualCost c;
     c.low_ = low, c.bin_ = bin, c.slope_ = slope;
     for (double r = low; r <= high + 1e-15; r += bin) c.cost_.push_back(shape(r));
