@@ -82,6 +82,17 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
                           "a second " + s.name + " stream; the first is " + streams[j].provenance.file};
       }
     }
+    // A recording's rows lie within years of each other: a time far beyond is a corrupt field
+    // (and would overflow the clock model's count of periods).
+    constexpr double kLongestRecording_s = 1e9;  // about 31 years
+    const auto far = std::find_if(s.raw_epoch_s.begin(), s.raw_epoch_s.end(), [&](double t) {
+      return !std::isfinite(t) || std::abs(t - s.raw_epoch_s.front()) > kLongestRecording_s;
+    });
+    if (far != s.raw_epoch_s.end()) {
+      const auto row = static_cast<std::size_t>(far - s.raw_epoch_s.begin());
+      return Diagnostic{s.provenance.file, s.provenance.lines.lineOf(row),
+                        "a time more than 30 years from the first row's; expected the times of one recording"};
+    }
     if (const auto back = firstBackwardJump(s.raw_epoch_s, options.backwards_tolerance_s)) {
       const double latest =
           *std::max_element(s.raw_epoch_s.begin(), s.raw_epoch_s.begin() + static_cast<std::ptrdiff_t>(*back));
