@@ -44,6 +44,4 @@ if(IMUTRACE_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
-set(CPACK_PACKAGE_CONTACT "imutrace developers")
-set(CPACK_GENERATOR TGZ)
-include(CPack)
+include(packaging/package.cmake)

@@ -6,11 +6,16 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   clang-format
+  # The fuzz targets: clang with libFuzzer and the sanitizers' runtime (only a recommendation of clang).
+  clang libclang-rt-14-dev
   libeigen3-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libgl-dev libglx-dev libgl1-mesa-dri
   libvtk9-dev
   xvfb xauth
+  # The Debian package (packaging/dev.sh deb): manual pages, and the checks of the package, its
+  # desktop entry and its metainfo.
+  help2man lintian desktop-file-utils appstream
 )
 
 missing=()
