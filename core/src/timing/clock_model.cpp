@@ -158,6 +158,13 @@ struct GapCost {
   }
 };
 
+/// A count of periods as an integer: whole, and within ±2^53 (where a double still counts by
+/// ones), whatever epochs that are not epochs make of it.
+std::int64_t wholePeriods(double periods) {
+  constexpr double kMost = 9007199254740992.0;  // 2^53
+  return std::isnan(periods) ? 0 : static_cast<std::int64_t>(std::clamp(periods, -kMost, kMost));
+}
+
 /// The most likely path over the first `count` packets (Viterbi). Per packet the candidate
 /// counts of missing samples, in whole multiples of `step` (a packet's samples, when losses take
 /// whole packets), are those whose residual lies within the cost's table. The first packet is
@@ -176,9 +183,9 @@ Path mostLikelyPath(const Stream& s, std::size_t count, const Line& line, const 
   std::vector<std::uint8_t> argmin_below;
   for (std::size_t p = 0; p < count; ++p) {
     const double x = (s.epoch(p) - line.at(static_cast<double>(s.lastSample(p)))) / unit;
-    const std::int64_t centre = std::llround(x);
-    std::int64_t lo = static_cast<std::int64_t>(std::floor(x - cost.highest() / unit)) - 1;
-    std::int64_t hi = static_cast<std::int64_t>(std::ceil(x - cost.lowest() / unit)) + 1;
+    const std::int64_t centre = wholePeriods(std::round(x));
+    std::int64_t lo = wholePeriods(std::floor(x - cost.highest() / unit)) - 1;
+    std::int64_t hi = wholePeriods(std::ceil(x - cost.lowest() / unit)) + 1;
     lo = std::max(lo, centre - kMaxStates / 2);
     hi = std::min(hi, centre + kMaxStates / 2);
     if (p > 0) lo = std::max(lo, low[p - 1]);  // a path never loses missing samples
@@ -233,7 +240,7 @@ double roundedPath(const Stream& s, double period, Path& path) {
   double worst = 0;
   for (std::size_t p = 1; p < s.packets(); ++p) {
     const double steps = (s.epoch(p) - s.epoch(p - 1)) / period;
-    const auto whole = static_cast<std::int64_t>(std::llround(steps));
+    const std::int64_t whole = wholePeriods(std::round(steps));
     const auto consecutive = static_cast<std::int64_t>(s.lastSample(p) - s.lastSample(p - 1));
     worst = std::max(worst, std::abs(steps - static_cast<double>(whole)));
     path[p] = path[p - 1] + std::max<std::int64_t>(0, whole - consecutive);
