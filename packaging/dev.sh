@@ -9,7 +9,8 @@
 #                            a report fails its test. IMUTRACE_SANITIZE_GUI=OFF leaves the GUI out
 #                            (core, CLI and their tests: what CI runs)
 #   packaging/dev.sh fuzz    build the libFuzzer targets in build/sanitize and run each for a
-#                            million executions (FUZZ_SECONDS=N: for N seconds instead)
+#                            million executions (FUZZ_SECONDS=N: for N seconds instead; FUZZ_SEED=N
+#                            repeats a run)
 #   packaging/dev.sh deb     build (Release) and make build/release/package/imutrace_VERSION_ARCH.deb
 #                            with CPack; check it with lintian, its desktop entry and metainfo
 #                            with their validators
@@ -95,17 +96,19 @@ case "${1:-}" in
     [ -w /dev/shm ] && export TMPDIR=/dev/shm
     budget=(-runs=1000000)
     [ -n "${FUZZ_SECONDS:-}" ] && budget=(-max_total_time="$FUZZ_SECONDS")
+    # FUZZ_SEED=N repeats a run's mutations (CI fixes it: a failure there is reproducible); 0: new ones.
     for seeds in tests/fuzz/corpus/*/; do
       target=$(basename "$seeds")
       # New inputs go to the build's corpus, never into the sources' seeds.
       mkdir -p "build/sanitize/fuzz-corpus/$target" build/sanitize/fuzz-artifacts
       echo "== $target"
-      "build/sanitize/tests/fuzz/$target" "${budget[@]}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      "build/sanitize/tests/fuzz/$target" "${budget[@]}" -seed="${FUZZ_SEED:-0}" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
         -artifact_prefix=build/sanitize/fuzz-artifacts/ "build/sanitize/fuzz-corpus/$target" "$seeds"
     done
     ;;
   deb)
     build
+    rm -f "$build_dir"/package/*.deb  # only this version's, for the checks below
     (cd "$build_dir" && cpack -B package)
     appstreamcli validate --no-net packaging/linux/org.imutrace.imutrace.metainfo.xml
     desktop-file-validate packaging/linux/org.imutrace.imutrace.desktop

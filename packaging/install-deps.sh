@@ -15,7 +15,7 @@ packages=(
   xvfb xauth
   # The Debian package (packaging/dev.sh deb): manual pages, and the checks of the package, its
   # desktop entry and its metainfo.
-  help2man lintian desktop-file-utils appstream
+  help2man lintian desktop-file-utils appstream file
 )
 
 missing=()

@@ -8,7 +8,7 @@ install(FILES ${linux}/${IMUTRACE_APP_ID}.desktop DESTINATION ${CMAKE_INSTALL_DA
 install(FILES ${linux}/${IMUTRACE_APP_ID}.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 install(FILES ${linux}/${IMUTRACE_APP_ID}.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/samples/simulated-pipe
-        DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrace/samples PATTERN "*.autosave" EXCLUDE)
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/imutrace/samples PATTERN "*.autosave" EXCLUDE PATTERN "*~" EXCLUDE)
 install(FILES ${linux}/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # Debian wants its manual pages and changelog compressed, without a time stamp (gzip -n).

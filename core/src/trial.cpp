@@ -3,11 +3,29 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <span>
+#include <vector>
 
 #include "imutrace/conventions.hpp"
 
 namespace imutrace {
+namespace {
+
+/// The first sample whose time is not finite or lies more than 30 years from the median time.
+std::optional<std::size_t> timeFarFromTheOthers(const std::vector<double>& times_s) {
+  constexpr double kLongestRecording_s = 1e9;  // about 31 years
+  if (times_s.empty()) return std::nullopt;
+  std::vector<double> sorted = times_s;
+  const auto middle = sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2);
+  std::nth_element(sorted.begin(), middle, sorted.end());
+  const double median = *middle;
+  for (std::size_t i = 0; i < times_s.size(); ++i)
+    if (!(std::abs(times_s[i] - median) <= kLongestRecording_s)) return i;  // NaN too
+  return std::nullopt;
+}
+
+}  // namespace
 
 const SensorStream* Trial::find(SensorKind kind) const {
   for (const auto& s : streams)
@@ -82,16 +100,11 @@ Expected<Trial> assembleTrial(std::string name, std::vector<SensorStream> stream
                           "a second " + s.name + " stream; the first is " + streams[j].provenance.file};
       }
     }
-    // A recording's rows lie within years of each other: a time far beyond is a corrupt field
-    // (and would overflow the clock model's count of periods).
-    constexpr double kLongestRecording_s = 1e9;  // about 31 years
-    const auto far = std::find_if(s.raw_epoch_s.begin(), s.raw_epoch_s.end(), [&](double t) {
-      return !std::isfinite(t) || std::abs(t - s.raw_epoch_s.front()) > kLongestRecording_s;
-    });
-    if (far != s.raw_epoch_s.end()) {
-      const auto row = static_cast<std::size_t>(far - s.raw_epoch_s.begin());
-      return Diagnostic{s.provenance.file, s.provenance.lines.lineOf(row),
-                        "a time more than 30 years from the first row's; expected the times of one recording"};
+    // A recording's rows lie within years of each other: a time far from the middle one is a
+    // corrupt field (and would overflow the clock model's count of periods).
+    if (const auto far = timeFarFromTheOthers(s.raw_epoch_s)) {
+      return Diagnostic{s.provenance.file, s.provenance.lines.lineOf(*far),
+                        "a time more than 30 years from the recording's others; expected the times of one recording"};
     }
     if (const auto back = firstBackwardJump(s.raw_epoch_s, options.backwards_tolerance_s)) {
       const double latest =

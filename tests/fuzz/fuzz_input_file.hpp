@@ -11,13 +11,19 @@
 
 namespace imutrace::fuzz {
 
+/// The process's own folder, removed when the process ends.
+struct InputFolder {
+  std::filesystem::path path = std::filesystem::temp_directory_path() / ("imutrace-fuzz-" + std::to_string(::getpid()));
+  InputFolder() { std::filesystem::create_directories(path); }
+  ~InputFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path, ignored);
+  }
+};
+
 inline std::string inputFile(const std::string& name, const std::uint8_t* data, std::size_t size) {
-  static const std::filesystem::path folder = [] {
-    const auto f = std::filesystem::temp_directory_path() / ("imutrace-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(f);
-    return f;
-  }();
-  const std::filesystem::path file = folder / name;
+  static const InputFolder folder;
+  const std::filesystem::path file = folder.path / name;
   std::ofstream(file, std::ios::binary | std::ios::trunc)
       .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   return file.string();

@@ -389,7 +389,7 @@ void fitWander(Member& m, std::size_t count) {
   const double knots_spanned = std::floor(span / line.knot) + 1;
   // More knots than packets (a gap of days in seconds of data, or epochs that are not epochs):
   // nothing to follow between them, and their count could be anything.
-  if (knots_spanned < 3 || knots_spanned > static_cast<double>(count)) {
+  if (!(knots_spanned >= 3 && knots_spanned <= static_cast<double>(count))) {  // NaN too
     line.wander.clear();
     return;
   }
