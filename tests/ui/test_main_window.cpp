@@ -14,6 +14,7 @@
 #include <QTest>
 #include <QTextBrowser>
 #include <QTimer>
+#include <QToolButton>
 #include <filesystem>
 
 #include "imutrace/ui/export_dialog.hpp"
@@ -256,6 +257,36 @@ class TestMainWindow : public QObject {
       delete window;
     }
     QTest::qWait(3000);  // the abandoned import and run end in the background
+  }
+
+  void cancellingAnImportKeepsTheTrialAndAsksNothing() {
+    MainWindow window;  // interactive: a failed open would show a message box
+    QVERIFY(
+        test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
+    test::waitForProcessing(window.document());
+    const QString shown = window.document().filePath();
+    QToolButton* cancel = nullptr;
+    for (QToolButton* b : window.findChildren<QToolButton*>())
+      if (b->text() == "Cancel") cancel = b;
+    QVERIFY(cancel != nullptr);
+    // A box would block inside the click: a timer closes whatever modal window comes up.
+    QString box;
+    QTimer::singleShot(3000, &window, [&] {
+      if (QWidget* modal = QApplication::activeModalWidget()) {
+        box = modal->windowTitle();
+        modal->close();
+      }
+    });
+    QSignalSpy opened(&window, &MainWindow::opened);
+    window.open({QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"});
+    QVERIFY(window.document().isOpening());
+    cancel->click();
+    QCOMPARE(opened.count(), 1);
+    QCOMPARE(opened.takeFirst().at(0).toString(), QString("import cancelled"));
+    QCOMPARE(window.statusBar()->currentMessage(), QString("import cancelled"));
+    QTest::qWait(3500);
+    QCOMPARE(box, QString());
+    QCOMPARE(window.document().filePath(), shown);  // the dropped import changed nothing
   }
 
   void helpHasTheMouseAndKeysAndTheGuideWithItsPictures() {

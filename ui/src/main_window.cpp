@@ -66,6 +66,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   cancel_->setEnabled(false);
   connect(cancel_, &QToolButton::clicked, this, [this] {
     if (document_->isOpening()) {
+      open_cancelled_ = true;  // asked for: finishOpening() says so in the status bar only
       document_->cancelOpen();
     } else {
       document_->cancelProcessing();
@@ -320,11 +321,12 @@ void MainWindow::open(const QStringList& paths) {
 
 void MainWindow::finishOpening(const QString& error) {
   const QStringList paths = std::exchange(opening_, {});
+  const bool cancelled = std::exchange(open_cancelled_, false);
   busy_->setText(document_->isProcessing() ? "processing…" : "");
   cancel_->setEnabled(document_->isProcessing());
   if (!error.isEmpty()) {
     statusBar()->showMessage(error);
-    if (interactive_) QMessageBox::warning(this, "Cannot open", error);
+    if (interactive_ && !cancelled) QMessageBox::warning(this, "Cannot open", error);
     emit opened(error);
     return;
   }

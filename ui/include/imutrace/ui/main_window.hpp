@@ -102,7 +102,8 @@ class MainWindow : public QMainWindow {
   QMenu* view_menu_ = nullptr;
   QLabel* busy_ = nullptr;
   QToolButton* cancel_ = nullptr;
-  QStringList opening_;  ///< what the open in progress names
+  QStringList opening_;          ///< what the open in progress names
+  bool open_cancelled_ = false;  ///< the user cancelled the open in progress
   bool interactive_ = true;
   double across_scale_ = 10;  ///< of the 3D view
   bool frame_3d_ = true;      ///< the next result shown in 3D is a new trial's: framed
