@@ -30,6 +30,7 @@ imutrace_add_test(test_calibration SOURCES core/test_calibration.cpp LABELS "cor
 imutrace_add_test(test_phases SOURCES core/test_phases.cpp LABELS "core;numeric")
 imutrace_add_test(test_strapdown SOURCES core/test_strapdown.cpp LABELS "core;numeric")
 imutrace_add_test(test_measurements SOURCES core/test_measurements.cpp LABELS "core;numeric")
+imutrace_add_test(test_magnet_field SOURCES core/test_magnet_field.cpp LABELS "core;numeric")
 imutrace_add_test(test_bias_linearisation SOURCES core/test_bias_linearisation.cpp LABELS "core;numeric")
 imutrace_add_test(test_initial_state SOURCES core/test_initial_state.cpp LABELS "core;numeric")
 imutrace_add_test(test_smoother SOURCES core/test_smoother.cpp LABELS "core;numeric")

@@ -193,8 +193,10 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
       const bool is_false = std::abs(*nearest - along) > 0.25 * spacing;
       if (is_false) ++out.passes_false;
       char line[300];
-      std::snprintf(line, sizeof line, "    pass at %7.2f s: %5.1f µT, the truth at %.3f m (magnet %.2f m), %s %s\n",
-                    fix.peak.time_s, 1e6 * fix.peak.excess_T, along, *nearest, fix.used ? "fixed at" : "not used:",
+      std::snprintf(line, sizeof line,
+                    "    pass at %7.2f s: %5.1f µT over %zu samples, the truth at %.3f m (magnet %.2f m), %s %s\n",
+                    fix.peak.time_s, 1e6 * fix.peak.excess_T, fix.peak.samples, along, *nearest,
+                    fix.used ? "fixed at" : "not used:",
                     fix.used ? std::to_string(*fix.distance_m).c_str() : fix.reason.substr(0, 60).c_str());
       out.trace += line;
       if (!fix.used) {

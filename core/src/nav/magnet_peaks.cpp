@@ -10,13 +10,90 @@ namespace imutrace::nav {
 
 namespace {
 
-/// |m_imu − q_imu_global · earth_global| at each magnetometer sample, tesla.
-std::vector<double> magnetField(const SensorStream& mag, const Trajectory& attitude, const Eigen::Vector3d& earth) {
+/// The Earth's field (global frame) and the reading's constant offset (IMU frame) as the
+/// magnetometer reads them: m_imu = q_imu_global · earth_global + offset_imu.
+struct FieldModel {
+  Eigen::Vector3d earth_global = Eigen::Vector3d::Zero();
+  Eigen::Vector3d offset_imu = Eigen::Vector3d::Zero();
+};
+
+/// |m_imu − q_imu_global · earth_global − offset_imu| at each magnetometer sample, tesla.
+std::vector<double> magnetField(const SensorStream& mag, const Trajectory& attitude, const FieldModel& model) {
   std::vector<double> out(mag.size());
   for (std::size_t i = 0; i < mag.size(); ++i) {
-    out[i] = (mag.vector3(i) - attitudeAt(attitude, mag.time_s[i]).conjugate() * earth).norm();
+    out[i] = (mag.vector3(i) - attitudeAt(attitude, mag.time_s[i]).conjugate() * model.earth_global - model.offset_imu)
+                 .norm();
   }
   return out;
+}
+
+double median(std::vector<double> v) {
+  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), middle, v.end());
+  return *middle;
+}
+
+/// The reading's offset fitted over the whole trial, the Earth's field then the rest's reading
+/// less it: an uncalibrated magnetometer's hard-iron offset turns with the IMU while the Earth's
+/// field does not, and the rest's reading alone cannot tell them apart, so every turn away from
+/// the rest's attitude showed a part of the offset (up to 2×) as a magnets' field, read as
+/// passes. With the model exact at the rest, a sample's residual is today's less
+/// (I − R_imu_global(t)·R_global_imu(rest))·offset, zero at the rest's attitude: least squares
+/// for the offset over the samples the magnets leave alone (trimmed again and again at four times
+/// the median residual, which the passes, being short, do not move), each weighted by how far the
+/// IMU turned since the sample before (full for a degree: samples at one attitude repeat one
+/// equation with one soft-iron and attitude error, and a stop beside a magnet would pull the
+/// offset onto its field), the offset drawn towards zero by its prior σ where the turns cannot
+/// tell it (along the one axis a carriage rolls about).
+constexpr double kTurnForFullWeight_rad = 1 * kDegree_rad;
+constexpr double kLeastWeight = 0.02;
+
+FieldModel fitOffset(const SensorStream& mag, const Trajectory& attitude, std::size_t resting,
+                     const FieldModel& from_rest, double offset_sigma_T, double reading_noise_T) {
+  const std::size_t n = mag.size();
+  Eigen::Matrix3d rest_to_global = Eigen::Matrix3d::Zero();  // the mean over the rest
+  for (std::size_t i = 0; i < resting; ++i)
+    rest_to_global += attitudeAt(attitude, mag.time_s[i]).toRotationMatrix() / static_cast<double>(resting);
+  std::vector<Eigen::Matrix3d> sensitivity(n);  // of the residual to the offset
+  std::vector<double> weight(n, kLeastWeight);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Quaterniond q = attitudeAt(attitude, mag.time_s[i]);
+    sensitivity[i] = Eigen::Matrix3d::Identity() - q.conjugate().toRotationMatrix() * rest_to_global;
+    if (i > 0) {
+      const double turned = attitudeAt(attitude, mag.time_s[i - 1]).angularDistance(q);
+      weight[i] = std::clamp(turned / kTurnForFullWeight_rad, kLeastWeight, 1.0);
+    }
+  }
+  const auto model = [&](const Eigen::Vector3d& offset) {
+    return FieldModel{from_rest.earth_global - rest_to_global * offset, offset};
+  };
+  const std::vector<double> before = magnetField(mag, attitude, from_rest);
+  std::vector<Eigen::Vector3d> unexplained(n);  // by the rest's model
+  for (std::size_t i = 0; i < n; ++i)
+    unexplained[i] = mag.vector3(i) - attitudeAt(attitude, mag.time_s[i]).conjugate() * from_rest.earth_global;
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+  constexpr int kTrimRounds = 6;
+  for (int round = 0; round < kTrimRounds; ++round) {
+    const std::vector<double> residual = round == 0 ? before : magnetField(mag, attitude, model(offset));
+    const double typical = median(residual);
+    const double keep_below = std::max(4 * typical, 10 * reading_noise_T);
+    // The residual's σ per axis (the median of a 3-D Gaussian's norm is 1.54 σ) weighs the
+    // samples against the prior: the soft iron and the attitude's drift, not the reading's noise,
+    // are what the model leaves, and a fit that trusted each sample to its noise would take a
+    // drift of a few milliradians for a hundred µT of offset.
+    const double residual_sigma = std::max(typical / 1.54, reading_noise_T);
+    Eigen::Matrix3d normal = std::pow(residual_sigma / offset_sigma_T, 2) * Eigen::Matrix3d::Identity();
+    Eigen::Vector3d right = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (residual[i] > keep_below) continue;
+      normal += weight[i] * sensitivity[i].transpose() * sensitivity[i];
+      right += weight[i] * sensitivity[i].transpose() * unexplained[i];
+    }
+    const Eigen::Vector3d next = normal.ldlt().solve(right);
+    if (!next.allFinite()) return from_rest;
+    offset = next;
+  }
+  return model(offset);
 }
 
 /// The local maxima of field[first..last] that stand out by `prominence` above the lowest point
@@ -92,26 +169,35 @@ std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& t, const st
   return peaks;
 }
 
-std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajectory& baseline, double rest_until_s) {
-  Eigen::Vector3d earth = Eigen::Vector3d::Zero(), mean = Eigen::Vector3d::Zero();
+std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajectory& baseline, double rest_until_s,
+                                         double offset_sigma_T) {
+  FieldModel from_rest;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   std::size_t resting = 0;
   for (; resting < mag.size() && mag.time_s[resting] <= rest_until_s; ++resting) {
-    earth += attitudeAt(baseline, mag.time_s[resting]) * mag.vector3(resting);
+    from_rest.earth_global += attitudeAt(baseline, mag.time_s[resting]) * mag.vector3(resting);
     mean += mag.vector3(resting);
   }
   if (resting < 2) return std::nullopt;
-  earth /= static_cast<double>(resting);
+  from_rest.earth_global /= static_cast<double>(resting);
   mean /= static_cast<double>(resting);
   MagnetsField out;
-  out.field_T = magnetField(mag, baseline, earth);
+  const std::vector<double> at_rest = magnetField(mag, baseline, from_rest);
   double noise_sq = 0;
   Eigen::Vector3d component_sq = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < resting; ++i) {
-    noise_sq += out.field_T[i] * out.field_T[i];
+    noise_sq += at_rest[i] * at_rest[i];
     component_sq += (mag.vector3(i) - mean).cwiseAbs2();
   }
-  out.threshold_T = std::max(10 * std::sqrt(noise_sq / static_cast<double>(resting)), 0.1 * earth.norm());
   out.reading_noise_T = std::sqrt(component_sq.maxCoeff() / static_cast<double>(resting - 1));
+  const FieldModel model = offset_sigma_T > 0
+                               ? fitOffset(mag, baseline, resting, from_rest, offset_sigma_T, out.reading_noise_T)
+                               : from_rest;
+  out.field_T = magnetField(mag, baseline, model);
+  out.offset_T = model.offset_imu;
+  // A tenth of the field the rest reads: the fitted Earth's field may take a poorly told offset.
+  out.threshold_T =
+      std::max(10 * std::sqrt(noise_sq / static_cast<double>(resting)), 0.1 * from_rest.earth_global.norm());
   return out;
 }
 

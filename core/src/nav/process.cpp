@@ -229,12 +229,22 @@ class TrialObserver {
       return;
     }
     const double predicted = probe->predicted[0];
+    const double innovation_sigma = std::sqrt(u.innovationCovariance(*probe)(0, 0));
     fix.sigma_m = probe->sigma[0];
-    if (plan_.assigned[index]) {
-      fix.distance_m = plan_.assigned[index];
+    if (const std::optional<double> placed = plan_.assigned[index]) {
+      // A place given by an earlier run is checked against this run's prediction like any fix:
+      // that run's estimate may have been pulled by a pass placed wrongly, and a place far from
+      // what this run knows would be applied with the confidence of a good one.
+      if (std::abs(*placed - predicted) > settings_.magnet_gate_sigmas * innovation_sigma) {
+        std::ostringstream why;
+        why << "placed at " << *placed << " m by an earlier run, but "
+            << std::abs(*placed - predicted) / innovation_sigma << " σ from this run's predicted " << predicted << " m";
+        fix.reason = why.str();
+        return;
+      }
+      fix.distance_m = placed;
     } else {
-      const Association a = associate(plan_.landmarks, predicted, std::sqrt(u.innovationCovariance(*probe)(0, 0)),
-                                      settings_.magnet_gate_sigmas);
+      const Association a = associate(plan_.landmarks, predicted, innovation_sigma, settings_.magnet_gate_sigmas);
       fix.distance_m = a.distance_m;
       fix.reason = a.reason;
     }
@@ -607,7 +617,11 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // Which sensors a fitted calibration corrected (a fusion recording's: the board's own).
   const auto calibrated = [&](const SensorStream* s) { return trial.usesCorrectedStreams() || (s && s->calibrated); };
   const double window = PhaseOptions{}.window_s;
-  const auto field = mag ? magnetsField(*mag, result.baseline, prior->end_s - window) : std::nullopt;
+  // An uncalibrated magnetometer's hard-iron offset: tens of µT on a BMM150.
+  constexpr double kUncalibratedOffsetSigma_T = 50e-6;
+  const auto field = mag ? magnetsField(*mag, result.baseline, prior->end_s - window,
+                                        calibrated(mag) ? 0.0 : kUncalibratedOffsetSigma_T)
+                         : std::nullopt;
   const std::vector<MagnetPeak> peaks =
       field ? detectMagnetPeaks(mag->time_s, field->field_T, field->threshold_T) : std::vector<MagnetPeak>{};
   if (options.baseline_only) {

@@ -38,17 +38,20 @@ struct MagnetPeak {
 [[nodiscard]] std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& time_s,
                                                         const std::vector<double>& field_T, double threshold_T);
 
-/// The magnets' field along a trial, with the Earth's field (global frame) and the noise measured
-/// while the IMU rests before `rest_until_s`, the attitude from `attitude` (the base algorithm).
-/// The threshold is ten noise σ, or a tenth of the Earth's field if larger (calibration residuals
-/// turn with the IMU).
+/// The magnets' field along a trial, with the noise measured while the IMU rests before
+/// `rest_until_s` and the attitude from `attitude` (the base algorithm). The Earth's field
+/// (global frame) is the rest's reading; with `offset_sigma_T` > 0 (an uncalibrated
+/// magnetometer: the prior σ of its hard-iron offset per axis) it is fitted again over the whole
+/// trial together with that offset. The threshold is ten noise σ, or a tenth of the Earth's
+/// field if larger (calibration residuals turn with the IMU).
 struct MagnetsField {
   std::vector<double> field_T;  ///< per magnetometer sample
   double threshold_T = 0;
-  double reading_noise_T = 0;  ///< σ of one component of a reading at rest
+  double reading_noise_T = 0;                          ///< σ of one component of a reading at rest
+  Eigen::Vector3d offset_T = Eigen::Vector3d::Zero();  ///< the fitted hard-iron offset, IMU frame
 };
 [[nodiscard]] std::optional<MagnetsField> magnetsField(const SensorStream& magnetometer, const Trajectory& attitude,
-                                                       double rest_until_s);
+                                                       double rest_until_s, double offset_sigma_T = 0);
 
 /// Whether the magnetometer's reading (its own, not the magnets' field, which the attitude's
 /// drift moves) stays within its noise over [from, to], in five samples or more.
