@@ -1,6 +1,6 @@
 // The Qt 6 host of a VTK scene, on a real X server (xvfb-run in CI; Qt's offscreen platform cannot
 // show OpenGL widgets): it draws the scene into the widget, turns the camera with the mouse,
-// survives being re-parented (a new context) and being destroyed.
+// survives being re-parented (a new context) and being destroyed, before or after its scene.
 #include <QApplication>
 #include <QDir>
 #include <QImage>
@@ -13,6 +13,7 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 
+#include <memory>
 #include <set>
 
 #include "imutrace/ui/trajectory_scene.hpp"
@@ -101,6 +102,30 @@ class TestVtkView : public QObject {
     const QImage after = view.grabFramebuffer();
     QVERIFY(drawnPixels(after) > 640 * 400 / 100);
     QCOMPARE(after, before);
+  }
+
+  void aSceneAndItsViewGoInEitherOrder() {
+    // The view keeps the renderer it shows: no window or panel has to delete its view before
+    // its scene (under the sanitizers a wrong order is a use after free).
+    const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
+    const auto result = nav::processTrial(*importTrial(*file), *file, *nav::settingsForTrial(*file));
+    QVERIFY(result.ok());
+    for (const bool scene_first : {true, false}) {
+      auto scene = std::make_unique<ui::TrajectoryScene>();
+      scene->show(*result, *file);
+      auto view = std::make_unique<ui::VtkView>();
+      view->setRenderer(scene->renderer());
+      view->resize(320, 200);
+      view->show();
+      QVERIFY(QTest::qWaitForWindowExposed(view.get()));
+      QVERIFY(drawnPixels(view->grabFramebuffer()) > 320 * 200 / 100);
+      if (scene_first) {
+        scene.reset();
+        // Still drawn from the renderer it keeps, then released with its context.
+        QVERIFY(drawnPixels(view->grabFramebuffer()) > 320 * 200 / 100);
+      }
+      view.reset();
+    }
   }
 
  private:

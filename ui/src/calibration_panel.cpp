@@ -121,9 +121,8 @@ CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
   refresh();
 }
 
-CalibrationPanel::~CalibrationPanel() {
-  delete view_;  // before the scene whose renderer it shows
-}
+// Defined where the scene is a complete type.
+CalibrationPanel::~CalibrationPanel() = default;
 
 const Calibration* CalibrationPanel::shown() const {
   const std::optional<Calibration>& c = which_->currentIndex() == 0 ? applied_ : fitted_;

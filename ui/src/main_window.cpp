@@ -125,10 +125,8 @@ void MainWindow::resetLayout() {
               Qt::Vertical);
 }
 
-MainWindow::~MainWindow() {
-  // The view goes before the scene whose renderer it shows.
-  delete view_;
-}
+// Defined where the scene is a complete type.
+MainWindow::~MainWindow() = default;
 
 void MainWindow::buildDocks() {
   const auto dock = [this](const QString& title, const QString& name, QWidget* content, Qt::DockWidgetArea area) {

@@ -26,7 +26,8 @@ class VtkView : public QOpenGLWidget {
   explicit VtkView(QWidget* parent = nullptr);
   ~VtkView() override;
 
-  /// Shows `renderer` (owned by its scene) instead of the current one.
+  /// Shows `renderer` (its scene's) instead of the current one, and keeps it while it does: a
+  /// scene and its view may be destroyed in either order.
   void setRenderer(vtkRenderer* renderer);
 
  protected:
@@ -49,7 +50,7 @@ class VtkView : public QOpenGLWidget {
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
   vtkSmartPointer<vtkOrientationMarkerWidget> orientation_;  ///< the corner triad, over renderer_
-  vtkRenderer* renderer_ = nullptr;
+  vtkSmartPointer<vtkRenderer> renderer_;
 };
 
 }  // namespace imutrace::ui
