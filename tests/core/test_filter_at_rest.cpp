@@ -251,6 +251,30 @@ class TestFilterAtRest : public QObject {
     QVERIFY(std::abs(run.error_sigmas) < 3);
   }
 
+  void aCovarianceThatIsNoneIsADivergence() {
+    // A correlation beyond ±1 between two velocity errors (positive variances, an indefinite P),
+    // and a P that is not symmetric, are caught at the first stretch; the same P made whole is not.
+    std::vector<InertialSample> samples(200);
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      samples[k] = {0.01 * static_cast<double>(k), Eigen::Vector3d(0, 0, 9.806), Eigen::Vector3d::Zero()};
+    const InitialState start = initialState(Eigen::Vector3d(0, 0, 9.806), Eigen::Vector3d::Zero(), 0.0,
+                                            uncalibratedBmi160(), KnownGravity{9.806, 0.02});
+    const auto causeWith = [&](double upper, double lower) -> std::string {
+      FilterProblem problem = forwardFrom(samples, start);
+      const double variance = problem.initial_covariance(kVel, kVel);
+      problem.initial_covariance(kVel + 1, kVel + 1) = variance;
+      problem.initial_covariance(kVel, kVel + 1) = upper * variance;
+      problem.initial_covariance(kVel + 1, kVel) = lower * variance;
+      const FilterResult r = runFilter(problem);
+      if (!r.diverged) return "";
+      return std::to_string(r.diverged->sample) + ": " + r.diverged->cause;
+    };
+    QCOMPARE(causeWith(1.5, 1.5),
+             std::string("0: the covariance is not positive semi-definite (a correlation beyond ±1)"));
+    QCOMPARE(causeWith(0.5, 0.0), std::string("0: the covariance is not symmetric"));
+    QCOMPARE(causeWith(0.5, 0.5), std::string());
+  }
+
   void aHandHeldRestMovesAndATableDoesNot() {
     // sunsided's recordings (SOURCE.md): two turns by hand about z, its first and last seconds
     // held, not set down (3–5 °/s); and the board unmoved on a table for two minutes.

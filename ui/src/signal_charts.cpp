@@ -318,8 +318,9 @@ void SignalCharts::buildCharts() {
       s->attachAxis(c->y);
     };
     for (const PlotBand& band : plot.bands) {
-      auto* lower = new QLineSeries;
-      auto* upper = new QLineSeries;
+      // An area series does not own its edges: the chart does, so they go with it.
+      auto* lower = new QLineSeries(c->chart);
+      auto* upper = new QLineSeries(c->chart);
       auto* area = new QAreaSeries(upper, lower);
       area->setName(band.name);
       area->setColor(band.color);

@@ -150,6 +150,8 @@ TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
 TrajectoryScene::~TrajectoryScene() {
   // The renderer may outlive the scene (a view's window holds it): it must not call back.
   p_->renderer->RemoveObserver(p_->before_render);
+  // VTK 9.1's cube axes never release the labels they were given (a leak under the sanitizers).
+  for (int axis = 0; axis < 3; ++axis) p_->axes->SetAxisLabels(axis, nullptr);
 }
 
 vtkRenderer* TrajectoryScene::renderer() const {

@@ -1,5 +1,6 @@
 #include "imutrace/nav/filter.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <algorithm>
@@ -55,6 +56,27 @@ const char* blockName(int i) {
   return kNames[i / 3];
 }
 
+constexpr double kUnitNormTolerance = 1e-9;
+
+/// Whether P, its diagonal finite and not negative, is symmetric and positive semi-definite, to
+/// a millionth of its correlations: its correlation matrix plus 1e-6·I must have a Cholesky
+/// factor, that is no eigenvalue below −1e-6 (on the variances themselves, which span eight
+/// decades for an uncalibrated IMU, and with an LDLᵀ's pivots, the start's exact correlations of
+/// ±1 between tilt and bias across gravity failed by rounding alone).
+std::optional<std::string> notACovariance(const ErrorCovariance& P) {
+  const ErrorVector sigma = P.diagonal().cwiseSqrt();
+  const ErrorVector inverse = (sigma.array() > 0).select(sigma.cwiseInverse(), 1.0);
+  const ErrorCovariance correlation = inverse.asDiagonal() * P * inverse.asDiagonal();
+  constexpr double kTolerance = 1e-6;
+  if ((correlation - correlation.transpose()).cwiseAbs().maxCoeff() > kTolerance)
+    return "the covariance is not symmetric";
+  const ErrorCovariance shifted = correlation + kTolerance * ErrorCovariance::Identity();
+  if (Eigen::LLT<ErrorCovariance>(shifted).info() != Eigen::Success) {
+    return "the covariance is not positive semi-definite (a correlation beyond ±1)";
+  }
+  return std::nullopt;
+}
+
 /// The state and the covariance at a stretch's start (after its updates): the cause names the
 /// block, e.g. "the variance of the velocity is not finite".
 std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P) {
@@ -62,10 +84,13 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
       !x.accel_matrix_error.allFinite() || !x.gyro_matrix_error.allFinite() || !std::isfinite(x.gravity_mps2)) {
     return "the state is not finite";
   }
+  if (std::abs(x.nav.q_global_imu.norm() - 1) > kUnitNormTolerance)
+    return "the attitude's quaternion is not of unit norm";
   for (int i = 0; i < kErrorStates; ++i) {
     if (!std::isfinite(P(i, i))) return std::string("the variance of the ") + blockName(i) + " is not finite";
     if (P(i, i) < 0) return std::string("the variance of the ") + blockName(i) + " is negative";
   }
+  if (auto why = notACovariance(P)) return why;
   // Linearised along its own estimate, the filter holds tilt errors of some degrees: at a σ of
   // 0.5 rad an error of 2σ is a radian, where the small-angle terms it drops are half of it and a
   // tilt error puts gravity into the motion, so its σ no longer say what the error can be: a
