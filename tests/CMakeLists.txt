@@ -59,10 +59,6 @@ if(TARGET imutrace_ui)
            -DGUI=$<TARGET_FILE:imutrace> -DTRIAL=${PROJECT_SOURCE_DIR}/resources/samples/classyglass-sit-to-stand/trial.json
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png -P ${CMAKE_CURRENT_SOURCE_DIR}/build/gui_screenshot.cmake)
   set_tests_properties(gui_starts_renders_and_exits PROPERTIES LABELS "ui")
-  if(IMUTRACE_SANITIZE)
-    set_tests_properties(gui_starts_renders_and_exits PROPERTIES
-                         ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
-  endif()
 endif()
 
 # The layering is enforced by the build: a Qt include in core's context must not compile.
@@ -71,6 +67,22 @@ target_link_libraries(core_qt_probe PRIVATE imutrace::core)
 add_test(NAME core_cannot_include_qt COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/build/qt_include_in_core.cmake)
 set_tests_properties(core_cannot_include_qt PROPERTIES LABELS "core")
+
+# Under the sanitizers every test leaves out the leaks of the system libraries Qt loads. Mesa's
+# software driver, which the GUI tests draw with, is unloaded before the leak check, and what it
+# allocated then has no module to be told by: preloaded, it stays, and lsan.supp names it.
+if(IMUTRACE_SANITIZE)
+  get_property(every_test DIRECTORY PROPERTY TESTS)
+  set_property(TEST ${every_test} APPEND PROPERTY ENVIRONMENT
+               "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  find_file(MESA_SOFTWARE_DRIVER swrast_dri.so PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri NO_DEFAULT_PATH)
+  foreach(t ${every_test})
+    get_test_property(${t} LABELS labels)
+    if(MESA_SOFTWARE_DRIVER AND labels MATCHES "ui")
+      set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT "LD_PRELOAD=${MESA_SOFTWARE_DRIVER}")
+    endif()
+  endforeach()
+endif()
 
 if(IMUTRACE_BUILD_BENCH)
   add_subdirectory(bench)
