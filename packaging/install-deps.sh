@@ -7,8 +7,9 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   clang-format
   # The fuzz targets: clang with libFuzzer and the sanitizers' runtime (only a recommendation of clang),
-  # and llvm-symbolizer, which gives a sanitizer's report its files and lines.
-  clang libclang-rt-14-dev llvm-14
+  # and llvm-symbolizer by the name the sanitizers look for (llvm's, not llvm-14's), which gives
+  # a sanitizer's report its files and lines.
+  clang libclang-rt-14-dev llvm
   libeigen3-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libgl-dev libglx-dev libgl1-mesa-dri

@@ -1,10 +1,12 @@
 // The magnets' field of an uncalibrated magnetometer against a closed form: a reading made of
-// the Earth's field turned into the IMU frame, a constant hard-iron offset and one magnet's pass,
-// on a carriage rolling ±30° about the path, with a stop beside a magnet at another attitude.
+// the Earth's field turned into the IMU frame, a constant hard-iron offset, one magnet's pass and
+// white noise (0.3 µT), on a carriage rolling ±30° about the path, with a stop beside a magnet at
+// another attitude, then resting at the start's attitude (4 s, or 54 s: most of the recording).
 // The field model of the rest alone shows a share of the offset as a magnets' field at every
 // turn; the model fitted over the trial must leave the magnets' field alone.
 #include <QTest>
 #include <cmath>
+#include <random>
 
 #include "imutrace/conventions.hpp"
 #include "imutrace/nav/magnet_peaks.hpp"
@@ -46,19 +48,25 @@ struct Recording {
   Trajectory attitude;
 };
 
-Recording rollingCarriage() {
+constexpr double kNoise_T = 0.3e-6;
+
+Recording rollingCarriage(double duration_s = 30) {
   Recording r;
   r.mag.kind = SensorKind::Magnetometer;
   r.mag.channel_names = {"x", "y", "z"};
-  for (int k = 0; k <= 30 * 25; ++k) {  // 30 s at 25 Hz
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, kNoise_T);
+  for (int k = 0; k <= static_cast<int>(duration_s * 25); ++k) {  // at 25 Hz
     const double t = k / 25.0;
     const Quaternion q = attitudeAt(t);
-    const Eigen::Vector3d reading = q.conjugate() * kEarth_global_T + kOffset_imu_T + magnetsAt(t);
+    const Eigen::Vector3d reading = q.conjugate() * kEarth_global_T + kOffset_imu_T + magnetsAt(t) +
+                                    Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
     r.mag.raw_epoch_s.push_back(t);
     r.mag.time_s.push_back(t);
     r.mag.values.insert(r.mag.values.end(), reading.data(), reading.data() + 3);
   }
-  for (int k = 0; k <= 30 * 100; ++k) {  // the attitude at 100 Hz, as the base algorithm gives it
+  for (int k = 0; k <= static_cast<int>(duration_s * 100);
+       ++k) {  // the attitude at 100 Hz, as the base algorithm gives it
     const double t = k / 100.0;
     r.attitude.time_s.push_back(t);
     NavState s;
@@ -98,8 +106,15 @@ class TestMagnetField : public QObject {
     QVERIFY(detectMagnetPeaks(r.mag.time_s, f->field_T, f->threshold_T).size() > 5);
   }
 
+  void theFittedOffsetLeavesOnlyTheMagnets_data() {
+    QTest::addColumn<double>("duration_s");
+    QTest::newRow("a short rest after the motion") << 30.0;
+    QTest::newRow("a rest after the motion longer than the rest of it") << 80.0;
+  }
+
   void theFittedOffsetLeavesOnlyTheMagnets() {
-    const Recording r = rollingCarriage();
+    QFETCH(double, duration_s);
+    const Recording r = rollingCarriage(duration_s);
     const auto f = magnetsField(r.mag, r.attitude, 7.5, 50e-6);
     QVERIFY(f.has_value());
     // The offset across the roll axis is told by the turns; along it, with a 3° nod, hardly,
@@ -107,16 +122,17 @@ class TestMagnetField : public QObject {
     QVERIFY2(
         std::abs(f->offset_T.y() - kOffset_imu_T.y()) < 1e-6 && std::abs(f->offset_T.z() - kOffset_imu_T.z()) < 1e-6,
         qPrintable(QString("offset y, z: %1 %2 µT").arg(1e6 * f->offset_T.y()).arg(1e6 * f->offset_T.z())));
-    QVERIFY2(largestWhereNoMagnet(r, *f) < 0.5e-6,
+    // What is left where no magnet is: the noise (a 3-D norm of 0.3 µT per axis, under 2 µT).
+    QVERIFY2(largestWhereNoMagnet(r, *f) < 2e-6,
              qPrintable(QString("largest %1 µT").arg(1e6 * largestWhereNoMagnet(r, *f))));
     // The pass keeps its size and its time, and the stop beside a magnet its field: samples at
     // one attitude must not pull the fit onto a magnet.
-    QVERIFY(std::abs(fieldAt(*f, kMagnetPassAt_s) - kMagnetPeak_T) < 0.5e-6);
-    QVERIFY2(std::abs(fieldAt(*f, 0.5 * (kStopFrom_s + kStopTo_s)) - kBesideMagnet_T) < 0.5e-6,
+    QVERIFY(std::abs(fieldAt(*f, kMagnetPassAt_s) - kMagnetPeak_T) < 1.5e-6);
+    QVERIFY2(std::abs(fieldAt(*f, 0.5 * (kStopFrom_s + kStopTo_s)) - kBesideMagnet_T) < 1.5e-6,
              qPrintable(QString("beside the magnet: %1 µT").arg(1e6 * fieldAt(*f, 17.0))));
     const auto peaks = detectMagnetPeaks(r.mag.time_s, f->field_T, f->threshold_T);
     QCOMPARE(peaks.size(), std::size_t{2});  // the pass and the stop
-    QVERIFY(std::abs(peaks[0].time_s - kMagnetPassAt_s) < 0.005);
+    QVERIFY(std::abs(peaks[0].time_s - kMagnetPassAt_s) < 0.01);
   }
 
   void aCalibratedMagnetometerKeepsTheRestsModel() {
@@ -124,7 +140,7 @@ class TestMagnetField : public QObject {
     const Recording r = rollingCarriage();
     const auto f = magnetsField(r.mag, r.attitude, 7.5);
     QVERIFY(f->offset_T.isZero());
-    QVERIFY2(fieldAt(*f, 4.0) < 1e-12, qPrintable(QString::number(fieldAt(*f, 4.0))));
+    QVERIFY(fieldAt(*f, 4.0) < 2e-6);
   }
 };
 

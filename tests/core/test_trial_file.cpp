@@ -144,8 +144,10 @@ class TestTrialFile : public QObject {
         std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - start);
     std::mt19937 rng(7);
     std::uniform_int_distribution<long> delay_us(save_us.count() / 2, 4 * save_us.count() + 1000);
-    int rounds_killed_inside_a_write = 0;
-    for (int round = 0; round < 25; ++round) {
+    // Until five kills have landed inside a write: a fixed 25 rounds landed 8–14 alone, and a
+    // busy machine (the suite's other tests beside this one) may land fewer.
+    int rounds_killed_inside_a_write = 0, rounds = 0;
+    for (; rounds < 400 && rounds_killed_inside_a_write < 5; ++rounds) {
       const pid_t writer = fork();
       QVERIFY(writer >= 0);
       if (writer == 0) {
@@ -169,7 +171,7 @@ class TestTrialFile : public QObject {
       }
       rounds_killed_inside_a_write += interrupted ? 1 : 0;
     }
-    qInfo("%d of 25 kills landed inside a write", rounds_killed_inside_a_write);
+    qInfo("%d of %d kills landed inside a write", rounds_killed_inside_a_write, rounds);
     QVERIFY(rounds_killed_inside_a_write >= 5);
     fs::remove_all(dir);
   }

@@ -64,10 +64,12 @@ constexpr double kUnitNormTolerance = 1e-9;
 /// decades for an uncalibrated IMU, and with an LDLᵀ's pivots, the start's exact correlations of
 /// ±1 between tilt and bias across gravity failed by rounding alone).
 std::optional<std::string> notACovariance(const ErrorCovariance& P) {
+  if (!P.allFinite()) return "the covariance is not finite";
   const ErrorVector sigma = P.diagonal().cwiseSqrt();
   const ErrorVector inverse = (sigma.array() > 0).select(sigma.cwiseInverse(), 1.0);
   const ErrorCovariance correlation = inverse.asDiagonal() * P * inverse.asDiagonal();
   constexpr double kTolerance = 1e-6;
+  // (Updates keep P symmetric: this catches a start, or a covariance handed in, that is not.)
   if ((correlation - correlation.transpose()).cwiseAbs().maxCoeff() > kTolerance)
     return "the covariance is not symmetric";
   const ErrorCovariance shifted = correlation + kTolerance * ErrorCovariance::Identity();

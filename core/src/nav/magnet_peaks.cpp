@@ -1,5 +1,6 @@
 #include "imutrace/nav/magnet_peaks.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -37,51 +38,57 @@ double median(std::vector<double> v) {
 /// less it: an uncalibrated magnetometer's hard-iron offset turns with the IMU while the Earth's
 /// field does not, and the rest's reading alone cannot tell them apart, so every turn away from
 /// the rest's attitude showed a part of the offset (up to 2×) as a magnets' field, read as
-/// passes. With the model exact at the rest, a sample's residual is today's less
+/// passes. With the model exact at the rest, a sample's residual is the rest model's less
 /// (I − R_imu_global(t)·R_global_imu(rest))·offset, zero at the rest's attitude: least squares
 /// for the offset over the samples the magnets leave alone (trimmed again and again at four times
-/// the median residual, which the passes, being short, do not move), each weighted by how far the
-/// IMU turned since the sample before (full for a degree: samples at one attitude repeat one
+/// the median residual of the turning samples, which the passes, being short, do not move), each
+/// weighted by how fast the IMU turned (full from 25 °/s: samples at one attitude repeat one
 /// equation with one soft-iron and attitude error, and a stop beside a magnet would pull the
 /// offset onto its field), the offset drawn towards zero by its prior σ where the turns cannot
 /// tell it (along the one axis a carriage rolls about).
-constexpr double kTurnForFullWeight_rad = 1 * kDegree_rad;
+constexpr double kTurnRateForFullWeight_radps = 25 * kDegree_rad;
 constexpr double kLeastWeight = 0.02;
 
 FieldModel fitOffset(const SensorStream& mag, const Trajectory& attitude, std::size_t resting,
                      const FieldModel& from_rest, double offset_sigma_T, double reading_noise_T) {
   const std::size_t n = mag.size();
+  std::vector<Eigen::Quaterniond> q_global_imu(n);
+  for (std::size_t i = 0; i < n; ++i) q_global_imu[i] = attitudeAt(attitude, mag.time_s[i]);
   Eigen::Matrix3d rest_to_global = Eigen::Matrix3d::Zero();  // the mean over the rest
   for (std::size_t i = 0; i < resting; ++i)
-    rest_to_global += attitudeAt(attitude, mag.time_s[i]).toRotationMatrix() / static_cast<double>(resting);
+    rest_to_global += q_global_imu[i].toRotationMatrix() / static_cast<double>(resting);
   std::vector<Eigen::Matrix3d> sensitivity(n);  // of the residual to the offset
+  std::vector<Eigen::Vector3d> unexplained(n);  // by the rest's model
   std::vector<double> weight(n, kLeastWeight);
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Quaterniond q = attitudeAt(attitude, mag.time_s[i]);
-    sensitivity[i] = Eigen::Matrix3d::Identity() - q.conjugate().toRotationMatrix() * rest_to_global;
-    if (i > 0) {
-      const double turned = attitudeAt(attitude, mag.time_s[i - 1]).angularDistance(q);
-      weight[i] = std::clamp(turned / kTurnForFullWeight_rad, kLeastWeight, 1.0);
+    const Eigen::Matrix3d to_imu = q_global_imu[i].conjugate().toRotationMatrix();
+    sensitivity[i] = Eigen::Matrix3d::Identity() - to_imu * rest_to_global;
+    unexplained[i] = mag.vector3(i) - to_imu * from_rest.earth_global;
+    const double dt = i > 0 ? mag.time_s[i] - mag.time_s[i - 1] : 0.0;
+    if (dt > 0) {
+      const double rate = q_global_imu[i - 1].angularDistance(q_global_imu[i]) / dt;
+      weight[i] = std::clamp(rate / kTurnRateForFullWeight_radps, kLeastWeight, 1.0);
     }
   }
-  const auto model = [&](const Eigen::Vector3d& offset) {
-    return FieldModel{from_rest.earth_global - rest_to_global * offset, offset};
-  };
-  const std::vector<double> before = magnetField(mag, attitude, from_rest);
-  std::vector<Eigen::Vector3d> unexplained(n);  // by the rest's model
-  for (std::size_t i = 0; i < n; ++i)
-    unexplained[i] = mag.vector3(i) - attitudeAt(attitude, mag.time_s[i]).conjugate() * from_rest.earth_global;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   constexpr int kTrimRounds = 6;
   for (int round = 0; round < kTrimRounds; ++round) {
-    const std::vector<double> residual = round == 0 ? before : magnetField(mag, attitude, model(offset));
-    const double typical = median(residual);
+    std::vector<double> residual(n);
+    for (std::size_t i = 0; i < n; ++i) residual[i] = (unexplained[i] - sensitivity[i] * offset).norm();
+    // Over the samples that turned: at the rest's attitude the residual is zero whatever the
+    // offset, and long rests would set the trim at the noise and cut away every turn.
+    std::vector<double> turning;
+    for (std::size_t i = 0; i < n; ++i)
+      if (weight[i] > kLeastWeight) turning.push_back(residual[i]);
+    if (turning.empty()) return from_rest;
+    const double typical = median(turning);
     const double keep_below = std::max(4 * typical, 10 * reading_noise_T);
     // The residual's σ per axis (the median of a 3-D Gaussian's norm is 1.54 σ) weighs the
     // samples against the prior: the soft iron and the attitude's drift, not the reading's noise,
     // are what the model leaves, and a fit that trusted each sample to its noise would take a
-    // drift of a few milliradians for a hundred µT of offset.
-    const double residual_sigma = std::max(typical / 1.54, reading_noise_T);
+    // drift of a few milliradians for a hundred µT of offset. (10 nT at least: noise-free data.)
+    constexpr double kLeastResidualSigma_T = 1e-8;
+    const double residual_sigma = std::max({typical / 1.54, reading_noise_T, kLeastResidualSigma_T});
     Eigen::Matrix3d normal = std::pow(residual_sigma / offset_sigma_T, 2) * Eigen::Matrix3d::Identity();
     Eigen::Vector3d right = Eigen::Vector3d::Zero();
     for (std::size_t i = 0; i < n; ++i) {
@@ -93,7 +100,7 @@ FieldModel fitOffset(const SensorStream& mag, const Trajectory& attitude, std::s
     if (!next.allFinite()) return from_rest;
     offset = next;
   }
-  return model(offset);
+  return {from_rest.earth_global - rest_to_global * offset, offset};
 }
 
 /// The local maxima of field[first..last] that stand out by `prominence` above the lowest point

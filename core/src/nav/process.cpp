@@ -791,7 +791,6 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
           plan.assigned[i] = fix.distance_m;
           continue;
         }
-        if (plan.assigned[i]) continue;  // placed before, not usable in the run since
         // fix.sigma_m holds the pass's own σ (the magnet's offset included) from the forward run,
         // when that got so far.
         const double fix_sigma = fix.sigma_m > 0 ? fix.sigma_m : plan.pass_sigma_m;
@@ -800,7 +799,10 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         if (!probe) continue;
         const Eigen::Vector3d h_p = probe->H.block<1, 3>(0, kPos).transpose();
         const double sigma = std::sqrt(h_p.dot(filtered.position_covariance[k] * h_p) + fix_sigma * fix_sigma);
-        if (auto a = associate(plan.landmarks, probe->predicted[0], sigma, settings.magnet_gate_sigmas); a.distance_m) {
+        // A pass placed before and not usable in the run since (its place gated off, or its
+        // motion across the path) is placed again only where the newer estimate puts it elsewhere.
+        if (auto a = associate(plan.landmarks, probe->predicted[0], sigma, settings.magnet_gate_sigmas);
+            a.distance_m && a.distance_m != plan.assigned[i]) {
           plan.assigned[i] = a.distance_m;
           placed_more = true;
         }

@@ -41,9 +41,10 @@ struct MagnetPeak {
 /// The magnets' field along a trial, with the noise measured while the IMU rests before
 /// `rest_until_s` and the attitude from `attitude` (the base algorithm). The Earth's field
 /// (global frame) is the rest's reading; with `offset_sigma_T` > 0 (an uncalibrated
-/// magnetometer: the prior σ of its hard-iron offset per axis) it is fitted again over the whole
-/// trial together with that offset. The threshold is ten noise σ, or a tenth of the Earth's
-/// field if larger (calibration residuals turn with the IMU).
+/// magnetometer: the prior σ of its hard-iron offset per axis) a constant offset is fitted over
+/// the whole trial and the Earth's field is the rest's reading less it. The threshold is ten
+/// noise σ, or a tenth of the field the rest reads (offset included) if larger (calibration
+/// residuals turn with the IMU).
 struct MagnetsField {
   std::vector<double> field_T;  ///< per magnetometer sample
   double threshold_T = 0;
