@@ -81,7 +81,7 @@ std::optional<std::string> notACovariance(const ErrorCovariance& P) {
 
 /// The state and the covariance at a stretch's start (after its updates): the cause names the
 /// block, e.g. "the variance of the velocity is not finite".
-std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P) {
+std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance& P, bool whole_covariance) {
   if (!x.nav.allFinite() || !x.accel_bias_mps2.allFinite() || !x.gyro_bias_radps.allFinite() ||
       !x.accel_matrix_error.allFinite() || !x.gyro_matrix_error.allFinite() || !std::isfinite(x.gravity_mps2)) {
     return "the state is not finite";
@@ -92,7 +92,9 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
     if (!std::isfinite(P(i, i))) return std::string("the variance of the ") + blockName(i) + " is not finite";
     if (P(i, i) < 0) return std::string("the variance of the ") + blockName(i) + " is negative";
   }
-  if (auto why = notACovariance(P)) return why;
+  if (whole_covariance) {
+    if (auto why = notACovariance(P)) return why;
+  }
   // Linearised along its own estimate, the filter holds tilt errors of some degrees: at a σ of
   // 0.5 rad an error of 2σ is a radian, where the small-angle terms it drops are half of it and a
   // tilt error puts gravity into the motion, so its σ no longer say what the error can be: a
@@ -195,7 +197,12 @@ class ForwardPass {
         return;
       }
       if (epochs_.back().sample == k) {
-        if (auto cause = unhealthy(x_, P_)) {
+        // The whole covariance once a second of trial time, at the first stretch and at the last:
+        // its 34×34 Cholesky at every 0.1 s stretch would be some 13 kflop × 36,000 an hour.
+        const double t = s[k].time_s;
+        const bool whole = k == 0 || k + 1 == n || t >= next_covariance_check_s_;
+        if (whole) next_covariance_check_s_ = t + kCovarianceCheckInterval_s;
+        if (auto cause = unhealthy(x_, P_, whole)) {
           diverged_ = Divergence{k, *cause};
           return;
         }
@@ -273,6 +280,8 @@ class ForwardPass {
   std::vector<Epoch> epochs_;
   bool cancelled_ = false;
   std::optional<Divergence> diverged_;
+  static constexpr double kCovarianceCheckInterval_s = 1.0;
+  double next_covariance_check_s_ = -INFINITY;
   std::optional<std::string> inconsistency_;  ///< an update's (Update), ending the run
   std::vector<FilterState> nominal_;          ///< before the updates of each sample
   std::vector<UpdateRecord> records_;
