@@ -60,6 +60,7 @@ FieldModel fitOffset(const SensorStream& mag, const Trajectory& attitude, std::s
   std::vector<Eigen::Matrix3d> sensitivity(n);  // of the residual to the offset
   std::vector<Eigen::Vector3d> unexplained(n);  // by the rest's model
   std::vector<double> weight(n, kLeastWeight);
+  std::vector<std::size_t> turning;  // the samples weighted above the least
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Matrix3d to_imu = q_global_imu[i].conjugate().toRotationMatrix();
     sensitivity[i] = Eigen::Matrix3d::Identity() - to_imu * rest_to_global;
@@ -68,8 +69,10 @@ FieldModel fitOffset(const SensorStream& mag, const Trajectory& attitude, std::s
     if (dt > 0) {
       const double rate = q_global_imu[i - 1].angularDistance(q_global_imu[i]) / dt;
       weight[i] = std::clamp(rate / kTurnRateForFullWeight_radps, kLeastWeight, 1.0);
+      if (weight[i] > kLeastWeight) turning.push_back(i);
     }
   }
+  if (turning.empty()) return from_rest;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   constexpr int kTrimRounds = 6;
   for (int round = 0; round < kTrimRounds; ++round) {
@@ -77,11 +80,9 @@ FieldModel fitOffset(const SensorStream& mag, const Trajectory& attitude, std::s
     for (std::size_t i = 0; i < n; ++i) residual[i] = (unexplained[i] - sensitivity[i] * offset).norm();
     // Over the samples that turned: at the rest's attitude the residual is zero whatever the
     // offset, and long rests would set the trim at the noise and cut away every turn.
-    std::vector<double> turning;
-    for (std::size_t i = 0; i < n; ++i)
-      if (weight[i] > kLeastWeight) turning.push_back(residual[i]);
-    if (turning.empty()) return from_rest;
-    const double typical = median(turning);
+    std::vector<double> turning_residual;
+    for (const std::size_t i : turning) turning_residual.push_back(residual[i]);
+    const double typical = median(turning_residual);
     const double keep_below = std::max(4 * typical, 10 * reading_noise_T);
     // The residual's σ per axis (the median of a 3-D Gaussian's norm is 1.54 σ) weighs the
     // samples against the prior: the soft iron and the attitude's drift, not the reading's noise,
@@ -200,7 +201,7 @@ std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajecto
   const FieldModel model = offset_sigma_T > 0
                                ? fitOffset(mag, baseline, resting, from_rest, offset_sigma_T, out.reading_noise_T)
                                : from_rest;
-  out.field_T = magnetField(mag, baseline, model);
+  out.field_T = offset_sigma_T > 0 ? magnetField(mag, baseline, model) : at_rest;
   out.offset_T = model.offset_imu;
   // A tenth of the field the rest reads: the fitted Earth's field may take a poorly told offset.
   out.threshold_T =
