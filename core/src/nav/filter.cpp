@@ -134,13 +134,13 @@ Eigen::Vector3d globalAttitudeVariance(const FilterState& x, const Eigen::Matrix
 }
 
 /// The smoothed state of an epoch and its position covariance: finite, and the variance not
-/// below zero by more than the single precision the smoother reads H and K in can explain.
+/// below zero by more than rounding can explain.
 std::optional<std::string> smoothedUnhealthy(const FilterState& x, const Eigen::Matrix3d& position_covariance,
                                              const Eigen::Matrix3d& predicted_position_covariance) {
   if (!x.nav.allFinite()) return "the smoothed state is not finite";
   for (int i = 0; i < 3; ++i) {
     if (!std::isfinite(position_covariance(i, i))) return "the smoothed variance of the position is not finite";
-    if (position_covariance(i, i) < -1e-5 * predicted_position_covariance(i, i)) {
+    if (position_covariance(i, i) < -1e-9 * predicted_position_covariance(i, i)) {
       return "the smoothed variance of the position is negative (the forward run's covariance is inconsistent)";
     }
   }
@@ -344,8 +344,8 @@ void Update::apply(const Observation& o) {
   for (int i = m; i < 3; ++i) r.S_inverse.row(i).setZero(), r.S_inverse.col(i).setZero();
   const Eigen::Matrix<double, kErrorStates, 3> PHt = P_.lazyProduct(H.transpose());
   const Eigen::Matrix<double, kErrorStates, 3> K = PHt * r.S_inverse;
-  r.H = H.cast<float>();
-  r.K = K.cast<float>();
+  r.H = H;
+  r.K = K;
   r.innovation = Eigen::Vector3d::Zero();
   r.innovation.head(m) = (o.measured - o.predicted).head(m);
   // (An innovation that is not a number is left to the state's and covariance's checks.)
@@ -412,8 +412,8 @@ FilterResult runFilter(const FilterProblem& problem) {
     for (std::size_t i = epoch.first_update + epoch.updates; i-- > epoch.first_update;) {
       // Rows beyond record.rows are zero in H, K and S⁻¹, so the fixed 3-row forms hold.
       const UpdateRecord& record = records[i];
-      const Eigen::Matrix<double, 3, kErrorStates> H = record.H.cast<double>();
-      const Eigen::Matrix<double, kErrorStates, 3> K = record.K.cast<double>();
+      const Eigen::Matrix<double, 3, kErrorStates> H = record.H;
+      const Eigen::Matrix<double, kErrorStates, 3> K = record.K;
       // (Small fixed-size products: lazyProduct keeps Eigen from its blocked general kernel.)
       const Eigen::Matrix<double, kErrorStates, 3> HtSinv = H.transpose().lazyProduct(record.S_inverse);
       // λ ← (I−KH)ᵀλ + HᵀS⁻¹ν;  Λ ← (I−KH)ᵀΛ(I−KH) + HᵀS⁻¹H.

@@ -39,13 +39,15 @@ struct Observation {
   Eigen::Vector3d sigma = Eigen::Vector3d::Ones();  ///< of each row's noise
 };
 
-/// An update as the smoother needs it (rows beyond `rows` are zero); H and K kept in single
-/// precision, which the smoother's sums do not notice.
+/// An update as the smoother needs it (rows beyond `rows` are zero). H and K in double
+/// precision: kept in single, the smoothed variance along an uncalibrated spinning rail, where a
+/// stop's zero-velocity updates take σ from 0.2 m to 3 mm, cancelled to zero for two seconds of
+/// the motion (σ 0.0 mm, the error 4 mm).
 struct UpdateRecord {
   std::size_t sample = 0;
   int rows = 0;
-  Eigen::Matrix<float, 3, kErrorStates> H;
-  Eigen::Matrix<float, kErrorStates, 3> K;
+  Eigen::Matrix<double, 3, kErrorStates> H;
+  Eigen::Matrix<double, kErrorStates, 3> K;
   Eigen::Matrix3d S_inverse;
   Eigen::Vector3d innovation;
 };
