@@ -63,6 +63,32 @@ Expected<nav::ProcessResult> processedCorrupted(test::SimulatedRun& run,
   return nav::processTrial(run.trial, run.file, *nav::settingsForTrial(run.file));
 }
 
+/// The share of the motion's samples (from its start to the event `to`) whose position is within
+/// 3σ on every axis, over the seeds of a scenario simulated with an uncalibrated device.
+double uncalibratedShareWithin3Sigma(const std::string& scenario, const std::vector<unsigned>& seeds,
+                                     const sim::Parameters& overrides, const char* to) {
+  std::size_t samples = 0, within = 0;
+  for (const unsigned seed : seeds) {
+    auto run =
+        test::simulatedRun(scenario, seed, overrides, "imutrace-test-filter-uncalibrated", test::Device::Uncalibrated);
+    if (!run) qFatal("%s", run.error().str().c_str());
+    const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+    if (!r) qFatal("%s", r.error().str().c_str());
+    const double from = eventTime(run->truth, "motion_start"), until = eventTime(run->truth, to);
+    const nav::Trajectory& e = *r->estimate;
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      if (e.time_s[k] < from || e.time_s[k] > until) continue;
+      const Eigen::Vector3d error = e.states[k].p_global_m - truthAt(run->truth, e.time_s[k]).p_global_m;
+      ++samples;
+      within += (error.cwiseAbs().array() <= 3 * e.sigma_position_m[k].array()).all() ? 1 : 0;
+    }
+  }
+  const double share = static_cast<double>(within) / static_cast<double>(samples);
+  qInfo("%s: position within 3σ on every axis at %.2f %% of %zu motion samples", scenario.c_str(), 100 * share,
+        samples);
+  return share;
+}
+
 }  // namespace
 
 class TestFilter : public QObject {
@@ -193,24 +219,17 @@ class TestFilter : public QObject {
     // every sample of the motion, not only at the end. Linearised at each sample of its prior
     // rest, the filter learnt the heading and the bias across gravity there, and 22 % of these
     // samples were outside 3σ on some axis (FilterProblem::initial_rest).
-    std::size_t samples = 0, within = 0;
-    for (unsigned seed = 1; seed <= 4; ++seed) {
-      auto run = test::simulatedRun("pipe", seed, {{"magnet_count", 19}}, "imutrace-test-filter-uncalibrated",
-                                    test::Device::Uncalibrated);
-      if (!run) qFatal("%s", run.error().str().c_str());
-      const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
-      if (!r) qFatal("%s", r.error().str().c_str());
-      const double from = eventTime(run->truth, "motion_start"), to = eventTime(run->truth, "rest");
-      const nav::Trajectory& e = *r->estimate;
-      for (std::size_t k = 0; k < e.size(); ++k) {
-        if (e.time_s[k] < from || e.time_s[k] > to) continue;
-        const Eigen::Vector3d error = e.states[k].p_global_m - truthAt(run->truth, e.time_s[k]).p_global_m;
-        ++samples;
-        within += (error.cwiseAbs().array() <= 3 * e.sigma_position_m[k].array()).all() ? 1 : 0;
-      }
-    }
-    const double share = static_cast<double>(within) / static_cast<double>(samples);
-    qInfo("position within 3σ on every axis at %.2f %% of %zu motion samples", 100 * share, samples);
+    const double share = uncalibratedShareWithin3Sigma("pipe", {1, 2, 3, 4}, {{"magnet_count", 19}}, "rest");
+    QVERIFY(share > 0.99);
+  }
+
+  void anUncalibratedSpinningRailIsCoveredOverItsWholeMotion() {
+    // The IMU spins at 2 rad/s on a rolling rail: its uncalibrated accelerometer's bias (0.3 m/s²)
+    // turns with it and the forward run ends metres off. Its first run, linearised at no sensor
+    // errors, had the height within 3σ on 79 % of the motion (30 seeds, 18 σ at worst); later
+    // runs linearised where the smoothed estimate put the sensor errors hold it (these seeds:
+    // 89 % within 3σ on every axis before).
+    const double share = uncalibratedShareWithin3Sigma("rail-spin", {1, 2, 4, 5}, {}, "motion_end");
     QVERIFY(share > 0.99);
   }
 

@@ -119,6 +119,38 @@ class TestInitialState : public QObject {
     QVERIFY(std::abs(std::sqrt(across.dot(start.covariance.block<3, 3>(kAccelBias, kAccelBias) * across)) - 0.3) <
             1e-3);
   }
+  void aStartLinearisedAtTheTrueSensorErrorsIsTheTruth() {
+    // A later run starts from sensor errors learnt earlier: at the truth's (with gravity known
+    // exactly), the rest's reading tells nothing new, and the start is the truth up to its yaw.
+    const Quaternion q_true(Eigen::AngleAxisd(0.2, Eigen::Vector3d(1, 2, 0).normalized()));
+    const double g = 9.806;
+    SensorErrorEstimate truth;
+    truth.accel_bias_mps2 << 0.25, -0.1, 0.22;
+    truth.accel_matrix_error << 0.004, -0.002, 0.003, 0.001, -0.005, 0.002, -0.003, 0.002, 0.006;
+    truth.gyro_matrix_error << 0.003, 0.001, 0, -0.001, -0.002, 0, 0, 0.002, 0.001;
+    const Eigen::Vector3d f = (Eigen::Matrix3d::Identity() + truth.accel_matrix_error).inverse() *
+                                  (q_true.conjugate() * Eigen::Vector3d(0, 0, g)) +
+                              truth.accel_bias_mps2;
+    InitialUncertainty sigma;
+    sigma.accel_bias_mps2 = 0.3;
+    sigma.accel_matrix = 0.006;
+    sigma.gyro_matrix = 0.005;
+    sigma.yaw_rad = 0.1;
+    const InitialState start = initialState(f, Eigen::Vector3d::Zero(), 0.0, sigma, KnownGravity{g, 0.02}, truth);
+    const FilterState& x = start.state;
+    QVERIFY((x.accel_bias_mps2 - truth.accel_bias_mps2).norm() < 1e-12);
+    QVERIFY((x.accel_matrix_error - truth.accel_matrix_error).norm() < 1e-12);
+    QVERIFY((x.gyro_matrix_error - truth.gyro_matrix_error).norm() < 1e-15);
+    QVERIFY(std::abs(x.gravity_mps2 - g) < 1e-12);
+    // Levelled: the truth's tilt (its yaw aside), where the rest at no sensor errors is 36 mrad off.
+    const Eigen::Vector3d up_true = q_true.conjugate() * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d up = x.nav.q_global_imu.conjugate() * Eigen::Vector3d::UnitZ();
+    QVERIFY((up - up_true).norm() < 1e-12);
+    const Eigen::Vector3d up_unlinearised =
+        initialState(f, Eigen::Vector3d::Zero(), 0.0, sigma).state.nav.q_global_imu.conjugate() *
+        Eigen::Vector3d::UnitZ();
+    QVERIFY((up_unlinearised - up_true).norm() > 0.02);
+  }
 };
 
 QTEST_GUILESS_MAIN(TestInitialState)

@@ -38,7 +38,8 @@ UnknownsMap errorsOfUnknowns(const Eigen::Vector3d& f, const Eigen::Vector3d& un
 }  // namespace
 
 InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_rate, double yaw_rad,
-                          const InitialUncertainty& sigma, const std::optional<KnownGravity>& gravity) {
+                          const InitialUncertainty& sigma, const std::optional<KnownGravity>& gravity,
+                          const SensorErrorEstimate& linearised_at) {
   Unknowns variance;
   variance << Eigen::Vector3d::Constant(sigma.position_m * sigma.position_m),
       Eigen::Vector3d::Constant(sigma.velocity_mps * sigma.velocity_mps),
@@ -47,20 +48,21 @@ InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_
       Eigen::Matrix<double, 9, 1>::Constant(sigma.accel_matrix * sigma.accel_matrix),
       Eigen::Matrix<double, 9, 1>::Constant(sigma.gyro_matrix * sigma.gyro_matrix);
   Eigen::Matrix<double, kUnknowns, kUnknowns> D = variance.asDiagonal();
-  Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d matrix_error = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d bias = linearised_at.accel_bias_mps2;
+  Eigen::Matrix3d matrix_error = linearised_at.accel_matrix_error;
+  const Eigen::Vector3d linearised_force = (Eigen::Matrix3d::Identity() + matrix_error) * (f - bias);
   // The local gravity's magnitude tells the bias along it: z given |f̄| + δg = g (unless
   // nothing is uncertain).
-  const Eigen::Matrix<double, 1, kUnknowns> h = errorsOfUnknowns(f, f).row(kGravity);
+  const Eigen::Matrix<double, 1, kUnknowns> h = errorsOfUnknowns(linearised_force, f - bias).row(kGravity);
   const double innovation_variance =
       gravity ? (h * D * h.transpose())(0, 0) + gravity->sigma_mps2 * gravity->sigma_mps2 : 0.0;
   if (innovation_variance > 0) {
     const Unknowns gain = D * h.transpose() / innovation_variance;
-    const Unknowns z = gain * (gravity->mps2 - f.norm());
+    const Unknowns z = gain * (gravity->mps2 - linearised_force.norm());
     D -= gain * h * D;
     D = 0.5 * (D + D.transpose()).eval();
-    bias = z.segment<3>(zBias);
-    matrix_error = Eigen::Map<const Eigen::Matrix3d>(z.data() + zAccelMatrix);
+    bias += z.segment<3>(zBias);
+    matrix_error += Eigen::Map<const Eigen::Matrix3d>(z.data() + zAccelMatrix);
   }
   // The force at rest as the sensor's errors so far estimated correct it: the start levels it
   // and the covariance is linearised at it, as the motion's transitions will be. Linearised at
@@ -74,6 +76,7 @@ InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_
   x.gyro_bias_radps = mean_rate;
   x.accel_bias_mps2 = bias;
   x.accel_matrix_error = matrix_error;
+  x.gyro_matrix_error = linearised_at.gyro_matrix_error;
   x.gravity_mps2 = force.norm();
   const UnknownsMap T = errorsOfUnknowns(force, f - bias);
   out.covariance = T * D * T.transpose();

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -26,6 +27,60 @@ std::size_t nearestSample(const std::vector<InertialSample>& s, double t) {
   if (it == s.end()) return s.size() - 1;
   const auto i = static_cast<std::size_t>(it - s.begin());
   return (t - s[i - 1].time_s < s[i].time_s - t) ? i - 1 : i;
+}
+
+/// The sensors' errors a run's start is linearised at, as one vector θ = (b_a, S_a, S_g), and
+/// their places in the error state.
+constexpr int kSensorErrors = 21;
+using SensorErrorVector = Eigen::Matrix<double, kSensorErrors, 1>;
+constexpr std::array<int, kSensorErrors> kSensorErrorRows = [] {
+  std::array<int, kSensorErrors> rows{};
+  for (int i = 0; i < 3; ++i) rows[i] = kAccelBias + i;
+  for (int i = 0; i < 9; ++i) rows[3 + i] = kAccelMatrix + i, rows[12 + i] = kGyroMatrix + i;
+  return rows;
+}();
+
+SensorErrorVector asVector(const SensorErrorEstimate& e) {
+  SensorErrorVector v;
+  v << e.accel_bias_mps2, e.accel_matrix_error.reshaped(), e.gyro_matrix_error.reshaped();
+  return v;
+}
+
+SensorErrorEstimate asEstimate(const SensorErrorVector& v) {
+  return {v.head<3>(), v.segment<9>(3).reshaped(3, 3), v.tail<9>().reshaped(3, 3)};
+}
+
+/// The next run's linearisation point, a Gauss–Newton step from this run's (θ_k): the smoothed
+/// estimate at the first sample, less what its prior, centred on θ_k rather than on the prior's
+/// mean 0, pulled it by: θ̂ − P_s P₀⁻¹ θ_k (exact for a linear model). Without that term the runs
+/// converge to what the data alone say, which the σ, counting the prior, do not describe (the
+/// uncalibrated spinning rail, 30 seeds: its height within 3σ on 99.4 % of the motion, at worst
+/// 4.4 σ off; with it 99.8 %, 3.3 σ).
+SensorErrorEstimate nextLinearisation(const SensorErrorEstimate& linearised_at, const FilterState& smoothed_start,
+                                      const ErrorCovariance& smoothed_covariance, const InitialUncertainty& sigma) {
+  SensorErrorVector prior_variance;
+  prior_variance << Eigen::Vector3d::Constant(sigma.accel_bias_mps2 * sigma.accel_bias_mps2),
+      Eigen::Matrix<double, 9, 1>::Constant(sigma.accel_matrix * sigma.accel_matrix),
+      Eigen::Matrix<double, 9, 1>::Constant(sigma.gyro_matrix * sigma.gyro_matrix);
+  Eigen::Matrix<double, kSensorErrors, kSensorErrors> P_s;
+  for (int i = 0; i < kSensorErrors; ++i) {
+    for (int j = 0; j < kSensorErrors; ++j) P_s(i, j) = smoothed_covariance(kSensorErrorRows[i], kSensorErrorRows[j]);
+  }
+  const SensorErrorVector theta = asVector(linearised_at);
+  const SensorErrorVector pulled = P_s * theta.cwiseQuotient(prior_variance.cwiseMax(1e-30));
+  return asEstimate(
+      asVector({smoothed_start.accel_bias_mps2, smoothed_start.accel_matrix_error, smoothed_start.gyro_matrix_error}) -
+      pulled);
+}
+
+/// How far the linearisation point moves, in σ of the prior: the largest element's step.
+double relinearisationStep(const SensorErrorEstimate& from, const SensorErrorEstimate& to,
+                           const InitialUncertainty& sigma) {
+  SensorErrorVector prior_sigma;
+  prior_sigma << Eigen::Vector3d::Constant(sigma.accel_bias_mps2),
+      Eigen::Matrix<double, 9, 1>::Constant(sigma.accel_matrix),
+      Eigen::Matrix<double, 9, 1>::Constant(sigma.gyro_matrix);
+  return (asVector(to) - asVector(from)).cwiseAbs().cwiseQuotient(prior_sigma.cwiseMax(1e-30)).maxCoeff();
 }
 
 /// The sample in [from, last] farthest from `from` across the horizontal.
@@ -745,6 +800,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     problem.initial_rest = RestSpan{prior_range.first, prior_range.last, mean_force, mean_rate};
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
+  problem.full_covariance_at.push_back(0);  // last: the start, for the next run's linearisation
   const std::vector<LandmarkFix> detected = result.landmarks;
   const auto run = [&] {
     result.landmarks = detected;
@@ -770,11 +826,24 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // an acceleration). The smoothed estimate has learnt the biases: its own motion, to its
   // farthest point, gives the heading again, and the filter runs again from it while that turns
   // it by more than its σ.
-  constexpr int kHeadingRounds = 3;
+  // An uncalibrated IMU's first run is linearised at no sensor errors, tenths of a m/s² and of a
+  // percent from the truth: a spinning rail's forward run ends metres off, and its smoothed
+  // estimate is not what a run linearised near the truth gives (its height within 3σ on 79 % of
+  // the motion). Later runs start from what the smoothed estimate learnt of them (a Gauss–Newton
+  // step, nextLinearisation) while that moves them by more than kRelinearise_sigmas of their
+  // prior. A calibrated IMU's first run is near already, and later runs, whose prior is centred
+  // on the earlier run's estimate, count some of the data twice (spinning rail: 99.1 → 97.9 %
+  // along it within 3σ): it keeps its first. So does a recording without a path: the hand-held
+  // rotations' ends went from within 3σ to 3.5-6.4 σ (their stops, held by hand, still move: the
+  // later runs fit that model as well or better, by their likelihood, and the truth worse).
+  constexpr int kRounds = 4;
+  constexpr double kRelinearise_sigmas = 0.3;
+  const bool relinearise = path && (!accel_calibrated || !gyro_calibrated);
   double heading_rad = result.heading_correction_rad.value_or(0.0);
+  SensorErrorEstimate sensor_errors;
   FilterResult filtered;
   for (int round = 1;; ++round) {
-    const InitialState start = initialState(mean_force, gyro_bias0, heading_rad, sigma0, gravity);
+    const InitialState start = initialState(mean_force, gyro_bias0, heading_rad, sigma0, gravity, sensor_errors);
     problem.initial = start.state;
     problem.initial_covariance = start.covariance;
     plan.assigned.assign(detected.size(), std::nullopt);
@@ -811,20 +880,39 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       filtered = run();
       if (auto failure = unusable(filtered)) return *failure;
     }
-    if (round == kHeadingRounds || !settings.smoother || !result.heading_correction_rad) break;
-    // From the onset to the farthest point of the motion, not over the alignment's first part:
-    // the smoothed estimate keeps its whole motion, and a carriage that rolls as it starts moves
-    // across the path by a tenth of its way along it in that part (0.09 rad on a rolling rail).
-    const std::size_t from = *heading_from;
-    const auto turn =
-        headingCorrection(filtered.states[farthestSample(filtered.states, from, motion_end_sample)].nav.p_global_m -
-                              filtered.states[from].nav.p_global_m,
-                          path->direction_global);
-    if (!turn || std::abs(*turn) <= settings.initial_yaw_sigma_rad) break;
-    heading_rad += *turn;
-    std::ostringstream refined;
-    refined << "heading refined by " << *turn / kDegree_rad << "° from the estimate's own motion to its farthest point";
-    result.notes.push_back(refined.str());
+    if (round == kRounds || !settings.smoother) break;
+    bool again = false;
+    if (result.heading_correction_rad) {
+      // From the onset to the farthest point of the motion, not over the alignment's first part:
+      // the smoothed estimate keeps its whole motion, and a carriage that rolls as it starts moves
+      // across the path by a tenth of its way along it in that part (0.09 rad on a rolling rail).
+      const std::size_t from = *heading_from;
+      const auto turn =
+          headingCorrection(filtered.states[farthestSample(filtered.states, from, motion_end_sample)].nav.p_global_m -
+                                filtered.states[from].nav.p_global_m,
+                            path->direction_global);
+      if (turn && std::abs(*turn) > settings.initial_yaw_sigma_rad) {
+        heading_rad += *turn;
+        again = true;
+        std::ostringstream refined;
+        refined << "heading refined by " << *turn / kDegree_rad
+                << "° from the estimate's own motion to its farthest point";
+        result.notes.push_back(refined.str());
+      }
+    }
+    if (relinearise) {
+      const SensorErrorEstimate learnt =
+          nextLinearisation(sensor_errors, filtered.states.front(), filtered.full_covariance.back(), sigma0);
+      if (const double moved = relinearisationStep(sensor_errors, learnt, sigma0); moved > kRelinearise_sigmas) {
+        sensor_errors = learnt;
+        again = true;
+        std::ostringstream relinearised;
+        relinearised << "run again, linearised at the sensor errors the smoothed estimate learnt (a step of " << moved
+                     << " σ of their prior)";
+        result.notes.push_back(relinearised.str());
+      }
+    }
+    if (!again) break;
   }
   if (path && path->length_m > 0) {
     if (auto why = outsideThePath(samples, *path, filtered, result.motion_start_sample, motion_end_sample))

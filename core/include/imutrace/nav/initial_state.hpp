@@ -37,6 +37,15 @@ struct InitialUncertainty {
   double yaw_rad = 0;          ///< about gravity
 };
 
+/// The sensors' errors a start is linearised at: none on a first run. A later run starts where
+/// the previous run's smoothed estimate put them at the first sample, having learnt them from the
+/// whole motion, with the same σ about them (see process.cpp: the prior's mean is not kept).
+struct SensorErrorEstimate {
+  Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d accel_matrix_error = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d gyro_matrix_error = Eigen::Matrix3d::Zero();
+};
+
 /// What is known of the local gravity's magnitude (the Earth's range, or a value given).
 struct KnownGravity {
   double mps2 = 0;
@@ -51,6 +60,7 @@ struct InitialState {
 [[nodiscard]] InitialState initialState(const Eigen::Vector3d& mean_force_imu_mps2,
                                         const Eigen::Vector3d& mean_rate_imu_radps, double yaw_rad,
                                         const InitialUncertainty& sigma,
-                                        const std::optional<KnownGravity>& gravity = std::nullopt);
+                                        const std::optional<KnownGravity>& gravity = std::nullopt,
+                                        const SensorErrorEstimate& linearised_at = {});
 
 }  // namespace imutrace::nav
