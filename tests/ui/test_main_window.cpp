@@ -2,6 +2,7 @@
 #include <QAction>
 #include <QApplication>
 #include <QDialog>
+#include <QDir>
 #include <QDockWidget>
 #include <QFileInfo>
 #include <QImage>
@@ -287,6 +288,52 @@ class TestMainWindow : public QObject {
     QTest::qWait(3500);
     QCOMPARE(box, QString());
     QCOMPARE(window.document().filePath(), shown);  // the dropped import changed nothing
+  }
+
+  void editsMadeWhileAnotherTrialImportsAreKept() {
+    QTemporaryDir dir;
+    copySample(dir);
+    const QString copy = dir.path() + "/trial.json";
+    const QString sit = QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json";
+    MainWindow window;
+    window.setInteractive(false);
+    QVERIFY(test::openAndWait(window, {copy}).isEmpty());
+    test::waitForProcessing(window.document());
+    // Another trial opens in the background; the current one is edited meanwhile.
+    QSignalSpy opened(&window, &MainWindow::opened);
+    window.open({sit});
+    QVERIFY(window.document().isOpening());
+    nav::FilterSettings edited = window.document().edits().settings;
+    edited.zero_velocity_sigma_mps *= 3;
+    window.document().setSettings(edited, "Zero-velocity σ", -1);
+    QVERIFY(opened.wait(test::kWorkbenchWait_ms));
+    QCOMPARE(opened.takeFirst().at(0).toString(), QString());
+    QCOMPARE(QFileInfo(window.document().filePath()).absoluteFilePath(), QFileInfo(sit).absoluteFilePath());
+    QVERIFY2(window.statusBar()->currentMessage().contains(copy + ".autosave"),
+             qPrintable(window.statusBar()->currentMessage()));
+    // Opened again, the trial offers them, and they are what was edited.
+    QVERIFY(test::openAndWait(window, {copy}).isEmpty());
+    QVERIFY(window.document().hasRecoverableAutosave());
+    QCOMPARE(window.document().recoverAutosave(), QString());
+    QCOMPARE(window.document().edits().settings.zero_velocity_sigma_mps, edited.zero_velocity_sigma_mps);
+    test::waitForProcessing(window.document());
+
+    // A recording never saved as a trial file has no autosave to keep them in: it stays.
+    QStringList csvs;
+    for (const QFileInfo& f : QDir(dir.path()).entryInfoList({"sim_*.csv"})) csvs << f.absoluteFilePath();
+    QVERIFY(test::openAndWait(window, csvs).isEmpty());
+    QVERIFY(window.document().filePath().isEmpty());
+    test::waitForProcessing(window.document());
+    opened.clear();  // of the opens above
+    window.open({sit});
+    edited = window.document().edits().settings;
+    edited.zero_velocity_sigma_mps *= 3;
+    window.document().setSettings(edited, "Zero-velocity σ", -1);
+    QVERIFY(opened.wait(test::kWorkbenchWait_ms));
+    QVERIFY(opened.takeFirst().at(0).toString().startsWith("not opened:"));
+    QVERIFY(window.document().filePath().isEmpty());
+    QCOMPARE(window.document().edits().settings.zero_velocity_sigma_mps, edited.zero_velocity_sigma_mps);
+    test::waitForProcessing(window.document());
   }
 
   void helpHasTheMouseAndKeysAndTheGuideWithItsPictures() {

@@ -328,10 +328,11 @@ void MainWindow::finishOpening(const QString& error) {
     emit opened(error);
     return;
   }
-  statusBar()->showMessage(QString("Opened %1 (%2 recording%3)")
+  statusBar()->showMessage(QString("Opened %1 (%2 recording%3)%4")
                                .arg(paths.join(", "))
                                .arg(document_->recordingCount())
-                               .arg(document_->recordingCount() == 1 ? "" : "s"));
+                               .arg(document_->recordingCount() == 1 ? "" : "s")
+                               .arg(document_->openNote().isEmpty() ? "" : "; " + document_->openNote()));
   for (const QString& p : paths) rememberRecent(QFileInfo(p).absoluteFilePath());
   const QFileInfo first(paths.front());
   QSettings().setValue("last_folder", first.isDir() ? first.absoluteFilePath() : first.absolutePath());

@@ -129,7 +129,22 @@ void TrialDocument::setCalibrationsFolder(const QString& folder) {
 }
 
 QString TrialDocument::adopt(Imported imported) {
+  open_note_.clear();
+  const std::optional<std::string> edited_at_open = std::exchange(edited_at_open_, std::nullopt);
   if (!imported.error.isEmpty()) return imported.error;
+  if (const std::string edited = trial() != nullptr ? editedText() : ""; edited_at_open && *edited_at_open != edited) {
+    // Edited while the import ran (the open settled the edits made before it).
+    if (autosavePath().isEmpty()) {
+      return "not opened: " + QString::fromStdString(trial()->name) +
+             " was edited while the import ran and was never saved as a trial file; save it (File ▸ Save "
+             "as…) or undo the edits, then open again";
+    }
+    if (auto error = writeFileAtomically(autosavePath().toStdString(), edited)) {
+      return "not opened: the edits made while the import ran could not be kept: " + message(*error);
+    }
+    open_note_ = "the edits made to " + filePath() + " while the import ran are kept in " + autosavePath() +
+                 ": open it again to recover them";
+  }
   recordings_.clear();
   for (Trial& t : imported.trials) recordings_.push_back(std::make_shared<const Trial>(std::move(t)));
   loadRecording(0, imported.file ? *imported.file : trialFileOf(*recordings_.front()));
@@ -150,6 +165,8 @@ void TrialDocument::openInBackground(const QStringList& paths) {
     emit opened(adopt(std::move(*watcher->result())));
   });
   opening_ = true;
+  edited_at_open_.reset();
+  if (trial() != nullptr) edited_at_open_ = editedText();
   watcher->setFuture(QtConcurrent::run([paths] { return std::make_shared<Imported>(importPaths(paths)); }));
 }
 
@@ -157,6 +174,7 @@ void TrialDocument::cancelOpen() {
   if (!opening_) return;
   ++open_serial_;  // the import runs on; its result is dropped
   opening_ = false;
+  edited_at_open_.reset();
   emit opened("import cancelled");
 }
 
@@ -462,6 +480,12 @@ QString TrialDocument::save(const QString& path) {
   return {};
 }
 
+std::string TrialDocument::editedText() const {
+  // A recording never saved has no place of its own: its files are named from the root.
+  return serializeTrialFile(editedFile(),
+                            file_.location.empty() ? std::filesystem::path("/trial.json") : file_.location);
+}
+
 QString TrialDocument::autosavePath() const {
   const QString path = filePath();
   return path.isEmpty() ? QString() : path + ".autosave";
@@ -471,7 +495,7 @@ void TrialDocument::autosave() {
   const QString side = autosavePath();
   if (!isModified() || side.isEmpty()) return;
   // Best effort: a failed autosave must not interrupt the user; the next tick tries again.
-  (void)writeFileAtomically(side.toStdString(), serializeTrialFile(editedFile(), file_.location));
+  (void)writeFileAtomically(side.toStdString(), editedText());
 }
 
 bool TrialDocument::hasRecoverableAutosave() const {
@@ -481,7 +505,7 @@ bool TrialDocument::hasRecoverableAutosave() const {
   // An autosave that holds what the trial file holds recovers nothing.
   QFile f(autosavePath());
   if (!f.open(QIODevice::ReadOnly)) return false;
-  return f.readAll().toStdString() != serializeTrialFile(editedFile(), file_.location);
+  return f.readAll().toStdString() != editedText();
 }
 
 void TrialDocument::discardAutosave() {

@@ -52,8 +52,13 @@ class TrialDocument : public QObject {
   [[nodiscard]] static QString calibrationsFolder();
   static void setCalibrationsFolder(const QString& folder);
   /// The same in a background thread: opened() tells the outcome. A newer open, or
-  /// cancelOpen(), drops a running import's result (the import itself runs to its end).
+  /// cancelOpen(), drops a running import's result (the import itself runs to its end). The
+  /// current trial stays editable meanwhile; edits made to it then are written to its autosave
+  /// as it is replaced (openNote() says so), or, for a recording never saved as a trial file,
+  /// keep it: the import's result is then dropped and opened() says why.
   void openInBackground(const QStringList& paths);
+  /// What the last open adds to its outcome (edits kept in an autosave), or empty.
+  [[nodiscard]] const QString& openNote() const { return open_note_; }
   void cancelOpen();
   [[nodiscard]] bool isOpening() const { return opening_; }
   [[nodiscard]] int recordingCount() const { return static_cast<int>(recordings_.size()); }
@@ -155,6 +160,8 @@ class TrialDocument : public QObject {
   void runFinished();
   /// The trial file with the edits: phases by hand and the settings that differ from the trial's.
   [[nodiscard]] TrialFile editedFile() const;
+  /// editedFile() as its JSON text (what an autosave holds).
+  [[nodiscard]] std::string editedText() const;
 
   std::vector<std::shared_ptr<const Trial>> recordings_;
   int current_ = -1;
@@ -175,6 +182,9 @@ class TrialDocument : public QObject {
   bool calibration_changed_ = false;  ///< since the trial file was opened or saved
   bool loading_ = false;              ///< a recording being loaded: its undo stack cleared, not undone
   unsigned open_serial_ = 0;
+  /// The trial file with its edits when a background open began, to tell edits made meanwhile.
+  std::optional<std::string> edited_at_open_;
+  QString open_note_;
   unsigned load_serial_ = 0;         ///< recordings loaded: a run's outcome names the one it belongs to
   unsigned calibration_serial_ = 0;  ///< applyCalibration calls: the newest one's import is used
   /// The trial file's reference-run landmarks, once a run found them (a reference run is a whole
