@@ -540,10 +540,19 @@ class TestWorkbench : public QObject {
     QVERIFY(panel != nullptr);
     // The sample's own calibration is applied: its poses are listed with their residuals.
     QVERIFY(panel->poseTable()->rowCount() >= 14);
+    // The lab's figures, as the CLI's --gravity and --field-uT take them, go into the fit and
+    // are remembered for the next session's panel.
+    CalibrationOptions lab;
+    lab.gravity_mps2 = 9.8017;
+    lab.field_T = 48.5e-6;
+    panel->setFitOptions(lab);
     QSignalSpy fitted(panel, &ui::CalibrationPanel::fitted);
     panel->calibrateFrom({recording.path()});
     QVERIFY(fitted.wait(test::kWorkbenchWait_ms));
     QCOMPARE(fitted.takeFirst().at(0).toString(), QString());
+    QCOMPARE(panel->shown()->inputs.gravity_mps2, lab.gravity_mps2);
+    QCOMPARE(panel->shown()->inputs.field_T, lab.field_T);
+    QCOMPARE(ui::CalibrationPanel(&window.document()).fitOptions().gravity_mps2, lab.gravity_mps2);
     const QTableWidget* poses = panel->poseTable();
     QVERIFY(poses->rowCount() >= 14);
     for (int row = 0; row < poses->rowCount(); ++row) {

@@ -1,13 +1,16 @@
 #include "imutrace/ui/calibration_panel.hpp"
 
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFutureWatcher>
 #include <QGuiApplication>
 #include <QHBoxLayout>
 #include <QHeaderView>
+#include <QLabel>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QSettings>
 #include <QSplitter>
 #include <QTableWidget>
 #include <QTextBrowser>
@@ -78,6 +81,32 @@ CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
   split->addWidget(poses_);
   split->setStretchFactor(0, 3);  // the fit's picture first
   layout->addWidget(split, 1);
+  // The lab's figures the fit holds the poses to, kept between sessions.
+  auto* figures = new QHBoxLayout;
+  const CalibrationOptions defaults;
+  gravity_ = new QDoubleSpinBox(this);
+  gravity_->setRange(9.7, 9.9);
+  gravity_->setDecimals(5);
+  gravity_->setSingleStep(0.0001);
+  gravity_->setSuffix(" m/s²");
+  gravity_->setToolTip("Local gravity the accelerometer's poses are fitted to (e.g. from a gravity model of the lab)");
+  field_ = new QDoubleSpinBox(this);
+  field_->setRange(20, 70);
+  field_->setDecimals(2);
+  field_->setSuffix(" µT");
+  field_->setToolTip("Local magnetic field magnitude the magnetometer is fitted to (e.g. from NOAA's WMM)");
+  const QSettings settings;
+  gravity_->setValue(settings.value("calibration/gravity_mps2", defaults.gravity_mps2).toDouble());
+  field_->setValue(settings.value("calibration/field_uT", defaults.field_T * 1e6).toDouble());
+  figures->addWidget(new QLabel("Gravity", this));
+  figures->addWidget(gravity_, 1);
+  figures->addWidget(new QLabel("Field", this));
+  figures->addWidget(field_, 1);
+  layout->addLayout(figures);
+  connect(gravity_, &QDoubleSpinBox::valueChanged, this,
+          [](double value) { QSettings().setValue("calibration/gravity_mps2", value); });
+  connect(field_, &QDoubleSpinBox::valueChanged, this,
+          [](double value) { QSettings().setValue("calibration/field_uT", value); });
   auto* buttons = new QHBoxLayout;
   fit_ = new QPushButton("Calibrate…", this);
   fit_->setToolTip("A recording of 14 or more still poses, turned by hand between them (see the README)");
@@ -129,7 +158,20 @@ const Calibration* CalibrationPanel::shown() const {
   return c ? &*c : nullptr;
 }
 
+CalibrationOptions CalibrationPanel::fitOptions() const {
+  CalibrationOptions options;
+  options.gravity_mps2 = gravity_->value();
+  options.field_T = field_->value() * 1e-6;
+  return options;
+}
+
+void CalibrationPanel::setFitOptions(const CalibrationOptions& options) {
+  gravity_->setValue(options.gravity_mps2);
+  field_->setValue(options.field_T * 1e6);
+}
+
 void CalibrationPanel::calibrateFrom(const QStringList& paths) {
+  const CalibrationOptions options = fitOptions();
   std::vector<std::string> inputs;
   for (const QString& p : paths) inputs.push_back(p.toStdString());
   struct Fit {
@@ -151,13 +193,13 @@ void CalibrationPanel::calibrateFrom(const QStringList& paths) {
     emit fitted(fit->error);
   });
   fit_->setEnabled(false);  // one fit at a time
-  watcher->setFuture(QtConcurrent::run([inputs] {
+  watcher->setFuture(QtConcurrent::run([inputs, options] {
     auto out = std::make_shared<Fit>();
     const auto fail = [&](const std::string& why) { out->error = QString::fromStdString(why); };
     if (const auto thrown = failureThrownBy([&] {
           auto recordings = importInputs(inputs);
           if (!recordings) return fail(recordings.error().str());
-          auto calibration = calibrate(recordings->front());
+          auto calibration = calibrate(recordings->front(), options);
           if (!calibration) return fail(calibration.error().str());
           out->calibration = std::move(*calibration);
           out->recording = std::move(recordings->front());
