@@ -12,6 +12,7 @@
 #include <QPushButton>
 #include <QSettings>
 #include <QSplitter>
+#include <QTabWidget>
 #include <QTableWidget>
 #include <QTextBrowser>
 #include <QVBoxLayout>
@@ -65,20 +66,26 @@ CalibrationPanel::CalibrationPanel(TrialDocument* document, QWidget* parent)
   auto* split = new QSplitter(Qt::Vertical, this);
   if (QGuiApplication::platformName() != "offscreen") {
     view_ = new VtkView(split);
-    view_->setMinimumSize(120, 90);  // the panel shares a laptop screen's height with the trial's
+    // The panel shares a laptop screen's height with the filter's: under 140 px the fit's axes
+    // and their labels overlap.
+    view_->setMinimumSize(120, 140);
     view_->setRenderer(scene_->renderer());
     split->addWidget(view_);
   }
-  text_ = new QTextBrowser(split);
+  // The fit's figures and its poses share the space under the picture.
+  auto* details = new QTabWidget(split);
+  details->setDocumentMode(true);
+  text_ = new QTextBrowser(details);
   text_->setMinimumHeight(40);
-  poses_ = new QTableWidget(0, 4, split);
-  poses_->setMinimumHeight(50);
+  poses_ = new QTableWidget(0, 4, details);
+  poses_->setMinimumHeight(40);
+  details->addTab(text_, "Fit");
+  details->addTab(poses_, "Poses");
   poses_->setHorizontalHeaderLabels({"Pose", "From (s)", "To (s)", "Residual (m/s²)"});
   poses_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
   poses_->verticalHeader()->hide();
   poses_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  split->addWidget(text_);
-  split->addWidget(poses_);
+  split->addWidget(details);
   split->setStretchFactor(0, 3);  // the fit's picture first
   layout->addWidget(split, 1);
   // The lab's figures the fit holds the poses to, kept between sessions.

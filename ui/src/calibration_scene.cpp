@@ -1,6 +1,7 @@
 #include "imutrace/ui/calibration_scene.hpp"
 
 #include <vtkActor.h>
+#include <vtkCallbackCommand.h>
 #include <vtkCellArray.h>
 #include <vtkCubeAxesActor.h>
 #include <vtkDoubleArray.h>
@@ -20,17 +21,38 @@
 #include <vtkTransformPolyDataFilter.h>
 
 #include <Eigen/LU>
+#include <algorithm>
 
 #include "imutrace/ui/offscreen_render.hpp"
 
 namespace imutrace::ui {
 
+namespace {
+
+/// The axes' tick labels only where they fit: in a laptop's docked panel (140 px high) the
+/// labels of ten ticks overlapped into one smudge; the titles keep the units.
+void labelTicksWhereTheyFit(vtkObject* caller, unsigned long, void* axes, void*) {
+  if (axes == nullptr) return;
+  const int* size = static_cast<vtkRenderer*>(caller)->GetSize();
+  constexpr int kRoomForLabels_px = 240;
+  const bool room = std::min(size[0], size[1]) >= kRoomForLabels_px;
+  auto* a = static_cast<vtkCubeAxesActor*>(axes);
+  a->SetXAxisLabelVisibility(room);
+  a->SetYAxisLabelVisibility(room);
+  a->SetZAxisLabelVisibility(room);
+}
+
+}  // namespace
+
 struct CalibrationScene::Pipeline {
   vtkNew<vtkRenderer> renderer;
+  vtkNew<vtkCallbackCommand> label_ticks;  ///< its client data: the scene's axes, or none
 };
 
 CalibrationScene::CalibrationScene() : p_(std::make_unique<Pipeline>()) {
   p_->renderer->SetBackground(1, 1, 1);
+  p_->label_ticks->SetCallback(labelTicksWhereTheyFit);
+  p_->renderer->AddObserver(vtkCommand::StartEvent, p_->label_ticks);
 }
 
 CalibrationScene::~CalibrationScene() = default;
@@ -42,6 +64,7 @@ vtkRenderer* CalibrationScene::renderer() const {
 void CalibrationScene::show(const std::vector<Eigen::Vector3d>& raw, const SensorCalibration& fit, double magnitude_si,
                             double scale, const QString& unit) {
   vtkRenderer* ren = p_->renderer;
+  p_->label_ticks->SetClientData(nullptr);  // the axes go with the props
   ren->RemoveAllViewProps();
   if (raw.empty()) return;
   // The points, coloured by how far the calibrated value's magnitude is from the expected one.
@@ -129,6 +152,7 @@ void CalibrationScene::show(const std::vector<Eigen::Vector3d>& raw, const Senso
   }
   axes->SetFlyModeToOuterEdges();
   ren->AddActor(axes);
+  p_->label_ticks->SetClientData(axes.GetPointer());
   ren->ResetCamera();
 }
 
