@@ -227,9 +227,10 @@ class TestFilter : public QObject {
     // The IMU spins at 2 rad/s on a rolling rail: its uncalibrated accelerometer's bias (0.3 m/s²)
     // turns with it and the forward run ends metres off. Its first run, linearised at no sensor
     // errors, had the height within 3σ on 79 % of the motion (30 seeds, 18 σ at worst); later
-    // runs linearised where the smoothed estimate put the sensor errors hold it (these seeds:
-    // 89 % within 3σ on every axis before).
-    const double share = uncalibratedShareWithin3Sigma("rail-spin", {1, 2, 4, 5}, {}, "motion_end");
+    // runs linearised where the smoothed estimate put the sensor errors hold it (seeds 1, 2 and
+    // 4: 89 % within 3σ on every axis before). Seed 3's first run broke at the stop at B (28 σ)
+    // and was refused; run again as a seed for the next linearisation, it is answered.
+    const double share = uncalibratedShareWithin3Sigma("rail-spin", {1, 2, 3, 4}, {}, "motion_end");
     QVERIFY(share > 0.99);
   }
 

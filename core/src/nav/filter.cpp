@@ -190,10 +190,10 @@ class ForwardPass {
       }
       nominal_[k] = x_;
       Update update(
-          x_, P_, records_, k, [this, k] { ensureCovariance(k); }, inconsistency_);
+          x_, P_, records_, k, [this, k] { ensureCovariance(k); }, inconsistency_, p_.refuse_inconsistent_updates);
       if (p_.observer) p_.observer(k, update);
       if (inconsistency_) {
-        diverged_ = Divergence{k, *inconsistency_};
+        diverged_ = Divergence{k, *inconsistency_, true};
         return;
       }
       if (epochs_.back().sample == k) {
@@ -349,7 +349,8 @@ void Update::apply(const Observation& o) {
   r.innovation = Eigen::Vector3d::Zero();
   r.innovation.head(m) = (o.measured - o.predicted).head(m);
   // (An innovation that is not a number is left to the state's and covariance's checks.)
-  if (const double nis = r.innovation.dot(r.S_inverse * r.innovation); o.checked && nis > kMostInnovationSquared) {
+  if (const double nis = r.innovation.dot(r.S_inverse * r.innovation);
+      refuse_inconsistent_ && o.checked && nis > kMostInnovationSquared) {
     std::ostringstream why;
     why.precision(3);
     why << "a " << o.name << " update lay " << std::sqrt(nis) << " σ from the filter's prediction (√(νᵀS⁻¹ν) over " << m

@@ -848,11 +848,29 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     problem.initial_covariance = start.covariance;
     plan.assigned.assign(detected.size(), std::nullopt);
     filtered = run();
+    // A first run of an uncalibrated IMU whose linearisation at no sensor errors breaks (the
+    // spinning rail's stop at B 24-28 σ from its prediction) runs again accepting every update,
+    // only to say where the next run is linearised; that run, and every one after, is held to
+    // its predictions again, and the seed's estimate is never a result.
+    bool seed = false;
+    if (round == 1 && relinearise && filtered.diverged && filtered.diverged->beyond_prediction) {
+      const FilterResult refused = std::move(filtered);
+      problem.refuse_inconsistent_updates = false;
+      filtered = run();
+      problem.refuse_inconsistent_updates = true;
+      if (filtered.cancelled) return stopped();
+      if (filtered.diverged) return *unusable(refused);
+      seed = true;
+      std::ostringstream why;
+      why << "the first run, linearised at no sensor errors, broke at " << samples[refused.diverged->sample].time_s
+          << " s: run again accepting every update, as a seed";
+      result.notes.push_back(why.str());
+    }
     if (auto failure = unusable(filtered)) return *failure;
     // Passes the forward prediction could not place are placed again from the smoothed estimate,
     // which also knows what came after them; then the filter runs again, while that places more.
     constexpr int kAssociationRuns = 4;
-    for (int again = 1; settings.smoother && again < kAssociationRuns; ++again) {
+    for (int again = 1; settings.smoother && !seed && again < kAssociationRuns; ++again) {
       bool placed_more = false;
       for (const auto& [k, i] : plan.magnet_at) {
         const LandmarkFix& fix = result.landmarks[i];
@@ -881,7 +899,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       if (auto failure = unusable(filtered)) return *failure;
     }
     if (round == kRounds || !settings.smoother) break;
-    bool again = false;
+    bool again = seed;
     if (result.heading_correction_rad) {
       // From the onset to the farthest point of the motion, not over the alignment's first part:
       // the smoothed estimate keeps its whole motion, and a carriage that rolls as it starts moves
@@ -903,7 +921,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     if (relinearise) {
       const SensorErrorEstimate learnt =
           nextLinearisation(sensor_errors, filtered.states.front(), filtered.full_covariance.back(), sigma0);
-      if (const double moved = relinearisationStep(sensor_errors, learnt, sigma0); moved > kRelinearise_sigmas) {
+      if (const double moved = relinearisationStep(sensor_errors, learnt, sigma0);
+          seed || moved > kRelinearise_sigmas) {
         sensor_errors = learnt;
         again = true;
         std::ostringstream relinearised;

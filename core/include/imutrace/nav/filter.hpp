@@ -58,14 +58,17 @@ class Update {
  public:
   /// `inconsistency` is set, and the observation not applied, when its innovation lies beyond
   /// kMostInnovationSquared of its own covariance.
+  /// Unless `refuse_inconsistent` is false: then every observation is applied.
   Update(FilterState& x, ErrorCovariance& P, std::vector<UpdateRecord>& records, std::size_t sample,
-         std::function<void()> bring_covariance_here, std::optional<std::string>& inconsistency)
+         std::function<void()> bring_covariance_here, std::optional<std::string>& inconsistency,
+         bool refuse_inconsistent = true)
       : x_(x),
         P_(P),
         records_(records),
         sample_(sample),
         ensure_(std::move(bring_covariance_here)),
-        inconsistency_(inconsistency) {}
+        inconsistency_(inconsistency),
+        refuse_inconsistent_(refuse_inconsistent) {}
   /// νᵀS⁻¹ν beyond which an innovation says that the filter no longer describes its error (its
   /// linearisation broke, or a σ claims what the data deny): 20σ on one row, where a Gaussian
   /// gives odds below 10⁻⁸⁰. A net for gross failures, not a test of fine consistency: the
@@ -91,6 +94,7 @@ class Update {
   std::size_t sample_;
   std::function<void()> ensure_;
   std::optional<std::string>& inconsistency_;
+  bool refuse_inconsistent_;
 };
 
 /// Called once per sample, before the interval that starts there is propagated.
@@ -129,6 +133,9 @@ struct FilterProblem {
   NoiseOfInterval noise;
   Observer observer;
   bool smooth = true;
+  /// false: an update far beyond its prediction is applied all the same, for a run whose
+  /// estimate only says where a later run is linearised, never a result.
+  bool refuse_inconsistent_updates = true;
   double covariance_interval_s = 0.1;           ///< longest stretch between covariance propagations
   std::vector<std::size_t> full_covariance_at;  ///< samples whose whole covariance is wanted
   /// Asked now and then (every few thousand samples); true stops the run, which then returns
@@ -142,6 +149,7 @@ struct FilterProblem {
 struct Divergence {
   std::size_t sample = 0;
   std::string cause;
+  bool beyond_prediction = false;  ///< an update's innovation, not a state or a variance
 };
 
 struct FilterResult {
