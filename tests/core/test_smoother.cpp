@@ -1,5 +1,5 @@
 // The smoother (Bierman's modified Bryson–Frazier form, block transitions, H and K kept in
-// single precision) against a dense Rauch–Tung–Striebel smoother of the same linear problem: a tilted
+// double precision) against a dense Rauch–Tung–Striebel smoother of the same linear problem: a tilted
 // IMU at rest whose readings its state explains exactly, so every innovation is zero and the
 // nominal never moves, with zero-velocity and along-path updates.
 #include <QTest>
@@ -77,8 +77,8 @@ class TestSmoother : public QObject {
       worst = std::max(worst, (r.position_covariance[k] - dense).cwiseAbs().maxCoeff() / dense.cwiseAbs().maxCoeff());
     }
     qInfo("smoothed position covariance against dense RTS: largest difference %.2g of the block", worst);
-    // The block form stores H and K in single precision (7 digits).
-    QVERIFY(worst < 1e-6);
+    // Rounding only (3·10⁻¹⁴): H and K kept in single precision gave 2·10⁻⁸ here.
+    QVERIFY(worst < 1e-11);
     // And the smoother did something: at the first sample it knows more than the filter did.
     const double filtered_trace = filtered[0].block<3, 3>(kPos, kPos).trace();
     QVERIFY(r.position_covariance[0].trace() < 0.9 * filtered_trace);

@@ -12,6 +12,7 @@
 #include <QMenu>
 #include <QPdfWriter>
 #include <QPushButton>
+#include <QSettings>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStandardPaths>
@@ -527,6 +528,7 @@ class TestWorkbench : public QObject {
   }
 
   void aCalibrationFittedInThePanelIsShownSavedAndApplied() {
+    QSettings().remove("calibration");  // what an earlier run of this test remembered
     QTemporaryDir recording;
     // The sample's device (resources/samples/simulated-pipe/README.md): another's calibration would
     // make its rest read a gravity the filter refuses.
@@ -542,6 +544,7 @@ class TestWorkbench : public QObject {
     QVERIFY(panel->poseTable()->rowCount() >= 14);
     // The lab's figures, as the CLI's --gravity and --field-uT take them, go into the fit and
     // are remembered for the next session's panel.
+    QCOMPARE(ui::CalibrationPanel(&window.document()).fitOptions().gravity_mps2, CalibrationOptions{}.gravity_mps2);
     CalibrationOptions lab;
     lab.gravity_mps2 = 9.8017;
     lab.field_T = 48.5e-6;

@@ -130,16 +130,16 @@ void TrialDocument::setCalibrationsFolder(const QString& folder) {
 
 QString TrialDocument::adopt(Imported imported) {
   open_note_.clear();
-  const std::optional<std::string> edited_at_open = std::exchange(edited_at_open_, std::nullopt);
+  const std::optional<unsigned> edits_at_open = std::exchange(edits_at_open_, std::nullopt);
   if (!imported.error.isEmpty()) return imported.error;
-  if (const std::string edited = trial() != nullptr ? editedText() : ""; edited_at_open && *edited_at_open != edited) {
-    // Edited while the import ran (the open settled the edits made before it).
+  // Edited while the import ran, and not saved since (the open settled the edits made before).
+  if (edits_at_open && *edits_at_open != edits_applied_ && isModified()) {
     if (autosavePath().isEmpty()) {
       return "not opened: " + QString::fromStdString(trial()->name) +
              " was edited while the import ran and was never saved as a trial file; save it (File ▸ Save "
              "as…) or undo the edits, then open again";
     }
-    if (auto error = writeFileAtomically(autosavePath().toStdString(), edited)) {
+    if (auto error = writeFileAtomically(autosavePath().toStdString(), editedText())) {
       return "not opened: the edits made while the import ran could not be kept: " + message(*error);
     }
     open_note_ = "the edits made to " + filePath() + " while the import ran are kept in " + autosavePath() +
@@ -165,8 +165,7 @@ void TrialDocument::openInBackground(const QStringList& paths) {
     emit opened(adopt(std::move(*watcher->result())));
   });
   opening_ = true;
-  edited_at_open_.reset();
-  if (trial() != nullptr) edited_at_open_ = editedText();
+  edits_at_open_ = edits_applied_;
   watcher->setFuture(QtConcurrent::run([paths] { return std::make_shared<Imported>(importPaths(paths)); }));
 }
 
@@ -174,7 +173,7 @@ void TrialDocument::cancelOpen() {
   if (!opening_) return;
   ++open_serial_;  // the import runs on; its result is dropped
   opening_ = false;
-  edited_at_open_.reset();
+  edits_at_open_.reset();
   emit opened("import cancelled");
 }
 
@@ -326,6 +325,7 @@ void TrialDocument::apply(const TrialEdits& edits) {
                                            return a.kind == b.kind && a.start_s == b.start_s && a.end_s == b.end_s;
                                          });
   edits_ = edits;
+  ++edits_applied_;
   file_ = editedFile();
   if (phases_differ) {
     auto phases = trialPhases(*trial(), edits_.manual_phases);

@@ -413,8 +413,8 @@ FilterResult runFilter(const FilterProblem& problem) {
     for (std::size_t i = epoch.first_update + epoch.updates; i-- > epoch.first_update;) {
       // Rows beyond record.rows are zero in H, K and S⁻¹, so the fixed 3-row forms hold.
       const UpdateRecord& record = records[i];
-      const Eigen::Matrix<double, 3, kErrorStates> H = record.H;
-      const Eigen::Matrix<double, kErrorStates, 3> K = record.K;
+      const Eigen::Matrix<double, 3, kErrorStates>& H = record.H;
+      const Eigen::Matrix<double, kErrorStates, 3>& K = record.K;
       // (Small fixed-size products: lazyProduct keeps Eigen from its blocked general kernel.)
       const Eigen::Matrix<double, kErrorStates, 3> HtSinv = H.transpose().lazyProduct(record.S_inverse);
       // λ ← (I−KH)ᵀλ + HᵀS⁻¹ν;  Λ ← (I−KH)ᵀΛ(I−KH) + HᵀS⁻¹H.

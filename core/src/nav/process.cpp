@@ -50,37 +50,44 @@ SensorErrorEstimate asEstimate(const SensorErrorVector& v) {
   return {v.head<3>(), v.segment<9>(3).reshaped(3, 3), v.tail<9>().reshaped(3, 3)};
 }
 
+/// σ of the prior of each sensor error, in SensorErrorVector's order.
+SensorErrorVector priorSigma(const InitialUncertainty& sigma) {
+  SensorErrorVector out;
+  out << Eigen::Vector3d::Constant(sigma.accel_bias_mps2), Eigen::Matrix<double, 9, 1>::Constant(sigma.accel_matrix),
+      Eigen::Matrix<double, 9, 1>::Constant(sigma.gyro_matrix);
+  return out.cwiseMax(1e-15);  // a σ of zero (a setting) moves nothing: its step is zero
+}
+
 /// The next run's linearisation point, a Gauss–Newton step from this run's (θ_k): the smoothed
 /// estimate at the first sample, less what its prior, centred on θ_k rather than on the prior's
-/// mean 0, pulled it by: θ̂ − P_s P₀⁻¹ θ_k (exact for a linear model). Without that term the runs
-/// converge to what the data alone say, which the σ, counting the prior, do not describe (the
-/// uncalibrated spinning rail, 30 seeds: its height within 3σ on 99.4 % of the motion, at worst
-/// 4.4 σ off; with it 99.8 %, 3.3 σ).
+/// mean 0, pulled it by: θ̂ − P_s P₀⁻¹ θ_k (for a linear model the point the prior centred on 0
+/// gives). Without that term the runs converge to what the data alone say, which the σ,
+/// counting the prior, do not describe (the uncalibrated spinning rail, 30 seeds: its height
+/// within 3σ on 99.4 % of the motion, at worst 4.4 σ off; with it 99.8 %, 3.3 σ). Each run's
+/// own estimate keeps its prior centred on its point: it lies P_s P₀⁻¹ θ_k from that, little
+/// where the data tell the sensor errors well. Only the uncalibrated sensors' errors move.
 SensorErrorEstimate nextLinearisation(const SensorErrorEstimate& linearised_at, const FilterState& smoothed_start,
-                                      const ErrorCovariance& smoothed_covariance, const InitialUncertainty& sigma) {
-  SensorErrorVector prior_variance;
-  prior_variance << Eigen::Vector3d::Constant(sigma.accel_bias_mps2 * sigma.accel_bias_mps2),
-      Eigen::Matrix<double, 9, 1>::Constant(sigma.accel_matrix * sigma.accel_matrix),
-      Eigen::Matrix<double, 9, 1>::Constant(sigma.gyro_matrix * sigma.gyro_matrix);
-  Eigen::Matrix<double, kSensorErrors, kSensorErrors> P_s;
-  for (int i = 0; i < kSensorErrors; ++i) {
-    for (int j = 0; j < kSensorErrors; ++j) P_s(i, j) = smoothed_covariance(kSensorErrorRows[i], kSensorErrorRows[j]);
-  }
+                                      const ErrorCovariance& smoothed_covariance, const InitialUncertainty& sigma,
+                                      bool accel_calibrated, bool gyro_calibrated) {
+  const Eigen::Matrix<double, kSensorErrors, kSensorErrors> P_s =
+      smoothed_covariance(kSensorErrorRows, kSensorErrorRows);
   const SensorErrorVector theta = asVector(linearised_at);
-  const SensorErrorVector pulled = P_s * theta.cwiseQuotient(prior_variance.cwiseMax(1e-30));
-  return asEstimate(
+  const SensorErrorVector pulled = P_s * theta.cwiseQuotient(priorSigma(sigma).cwiseAbs2());
+  SensorErrorEstimate next = asEstimate(
       asVector({smoothed_start.accel_bias_mps2, smoothed_start.accel_matrix_error, smoothed_start.gyro_matrix_error}) -
       pulled);
+  if (accel_calibrated) {
+    next.accel_bias_mps2 = linearised_at.accel_bias_mps2;
+    next.accel_matrix_error = linearised_at.accel_matrix_error;
+  }
+  if (gyro_calibrated) next.gyro_matrix_error = linearised_at.gyro_matrix_error;
+  return next;
 }
 
 /// How far the linearisation point moves, in σ of the prior: the largest element's step.
 double relinearisationStep(const SensorErrorEstimate& from, const SensorErrorEstimate& to,
                            const InitialUncertainty& sigma) {
-  SensorErrorVector prior_sigma;
-  prior_sigma << Eigen::Vector3d::Constant(sigma.accel_bias_mps2),
-      Eigen::Matrix<double, 9, 1>::Constant(sigma.accel_matrix),
-      Eigen::Matrix<double, 9, 1>::Constant(sigma.gyro_matrix);
-  return (asVector(to) - asVector(from)).cwiseAbs().cwiseQuotient(prior_sigma.cwiseMax(1e-30)).maxCoeff();
+  return (asVector(to) - asVector(from)).cwiseAbs().cwiseQuotient(priorSigma(sigma)).maxCoeff();
 }
 
 /// The sample in [from, last] farthest from `from` across the horizontal.
@@ -920,7 +927,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     }
     if (relinearise) {
       const SensorErrorEstimate learnt =
-          nextLinearisation(sensor_errors, filtered.states.front(), filtered.full_covariance.back(), sigma0);
+          nextLinearisation(sensor_errors, filtered.states.front(), filtered.full_covariance.back(), sigma0,
+                            accel_calibrated, gyro_calibrated);
       if (const double moved = relinearisationStep(sensor_errors, learnt, sigma0);
           seed || moved > kRelinearise_sigmas) {
         sensor_errors = learnt;

@@ -37,9 +37,9 @@ struct InitialUncertainty {
   double yaw_rad = 0;          ///< about gravity
 };
 
-/// The sensors' errors a start is linearised at: none on a first run. A later run starts where
-/// the previous run's smoothed estimate put them at the first sample, having learnt them from the
-/// whole motion, with the same σ about them (see process.cpp: the prior's mean is not kept).
+/// The sensors' errors a start is linearised at: none on a first run. A later run starts near
+/// where the previous run's smoothed estimate put them at the first sample, having learnt them
+/// from the whole motion, with the same σ about that point (process.cpp, nextLinearisation).
 struct SensorErrorEstimate {
   Eigen::Vector3d accel_bias_mps2 = Eigen::Vector3d::Zero();
   Eigen::Matrix3d accel_matrix_error = Eigen::Matrix3d::Zero();

@@ -53,9 +53,10 @@ class TrialDocument : public QObject {
   static void setCalibrationsFolder(const QString& folder);
   /// The same in a background thread: opened() tells the outcome. A newer open, or
   /// cancelOpen(), drops a running import's result (the import itself runs to its end). The
-  /// current trial stays editable meanwhile; edits made to it then are written to its autosave
-  /// as it is replaced (openNote() says so), or, for a recording never saved as a trial file,
-  /// keep it: the import's result is then dropped and opened() says why.
+  /// current trial stays editable meanwhile; its phases and settings edited then, and not saved
+  /// since, are written to its autosave as it is replaced (openNote() says so), or, for a
+  /// recording never saved as a trial file, keep it: the import's result is then dropped and
+  /// opened() says why. (A calibration applied meanwhile is not kept.)
   void openInBackground(const QStringList& paths);
   /// What the last open adds to its outcome (edits kept in an autosave), or empty.
   [[nodiscard]] const QString& openNote() const { return open_note_; }
@@ -182,8 +183,8 @@ class TrialDocument : public QObject {
   bool calibration_changed_ = false;  ///< since the trial file was opened or saved
   bool loading_ = false;              ///< a recording being loaded: its undo stack cleared, not undone
   unsigned open_serial_ = 0;
-  /// The trial file with its edits when a background open began, to tell edits made meanwhile.
-  std::optional<std::string> edited_at_open_;
+  unsigned edits_applied_ = 0;             ///< edits applied (made, undone, redone), to tell those made during an open
+  std::optional<unsigned> edits_at_open_;  ///< edits_applied_ when a background open began
   QString open_note_;
   unsigned load_serial_ = 0;         ///< recordings loaded: a run's outcome names the one it belongs to
   unsigned calibration_serial_ = 0;  ///< applyCalibration calls: the newest one's import is used
