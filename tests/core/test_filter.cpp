@@ -234,6 +234,20 @@ class TestFilter : public QObject {
     QVERIFY(share > 0.99);
   }
 
+  void aSeedRunIsNeverTheResult() {
+    // Seed 3's first run breaks at the stop at B; without the smoother there is no later run to
+    // linearise at the seed, so the trial is refused rather than given the seed's estimate.
+    auto run = test::simulatedRun("rail-spin", 3, {}, "imutrace-test-filter-uncalibrated", test::Device::Uncalibrated);
+    QVERIFY(run.ok());
+    auto settings = nav::settingsForTrial(run->file);
+    QVERIFY(!nav::setSetting(*settings, "smoother", 0));
+    const auto filtered = nav::processTrial(run->trial, run->file, *settings);
+    QVERIFY(!filtered);
+    QVERIFY2(filtered.error().message.find("from the filter's prediction") != std::string::npos,
+             filtered.error().message.c_str());
+    QVERIFY(nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file)).ok());  // smoothed: answered
+  }
+
   void aReferenceRunAtConstantSpeedGivesTheLandmarks() {
     // Thesis ch. 7: the magnets' positions from a run at a known constant speed (the same device,
     // calibrated), instead of measured distances.

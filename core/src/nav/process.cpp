@@ -860,7 +860,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     // only to say where the next run is linearised; that run, and every one after, is held to
     // its predictions again, and the seed's estimate is never a result.
     bool seed = false;
-    if (round == 1 && relinearise && filtered.diverged && filtered.diverged->beyond_prediction) {
+    if (round == 1 && relinearise && settings.smoother && filtered.diverged && filtered.diverged->beyond_prediction) {
       const FilterResult refused = std::move(filtered);
       problem.refuse_inconsistent_updates = false;
       filtered = run();
