@@ -807,7 +807,6 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     problem.initial_rest = RestSpan{prior_range.first, prior_range.last, mean_force, mean_rate};
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
-  problem.full_covariance_at.push_back(0);  // last: the start, for the next run's linearisation
   const std::vector<LandmarkFix> detected = result.landmarks;
   const auto run = [&] {
     result.landmarks = detected;
@@ -846,6 +845,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   constexpr int kRounds = 4;
   constexpr double kRelinearise_sigmas = 0.3;
   const bool relinearise = path && (!accel_calibrated || !gyro_calibrated);
+  if (relinearise) problem.full_covariance_at.push_back(0);  // last: the start, for nextLinearisation
   double heading_rad = result.heading_correction_rad.value_or(0.0);
   SensorErrorEstimate sensor_errors;
   FilterResult filtered;
