@@ -8,8 +8,8 @@
 // and NaN are counted, never skipped silently; magnet passes found, false and wrongly fixed.
 // A harness printing figures, not a timing benchmark.
 //
-//   bench_coverage [SEEDS] [FAMILY-SUBSTRING] [calibrated|uncalibrated] [verbose] [sim:PARAMETER=VALUE...]
-//   [SETTING=VALUE...]
+//   bench_coverage [SEEDS] [FAMILY-SUBSTRING] [calibrated|uncalibrated|gyro-bias-only] [verbose]
+//   [sim:PARAMETER=VALUE...] [SETTING=VALUE...]
 // (simulator parameters for every family, filter settings over the trial's)
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
@@ -101,8 +101,8 @@ struct Overrides {
 
 RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device, const Overrides& overrides) {
   RunFigures out;
-  const std::string name = std::string("imutrace-bench-coverage-") + f.scenario + "-" + std::to_string(seed) +
-                           (device == test::Device::Calibrated ? "-c" : "-u");
+  const std::string name = std::string("imutrace-bench-coverage-") + f.scenario + "-" + std::to_string(seed) + "-" +
+                           test::deviceName(device);
   sim::Parameters parameters = f.overrides;
   for (const auto& [key, value] : overrides.simulation) parameters[key] = value;
   auto run = test::simulatedRun(f.scenario, seed, parameters, name, device);
@@ -223,8 +223,8 @@ void report(const test::RigFamily& f, test::Device device, const std::vector<Run
     else
       ++failures[r.failure.substr(0, 90)];
   }
-  std::printf("%s, %s device: %zu runs, %zu processed, %d with NaN\n", f.label,
-              device == test::Device::Calibrated ? "calibrated" : "uncalibrated", runs.size(), ok.size(), nan);
+  std::printf("%s, %s device: %zu runs, %zu processed, %d with NaN\n", f.label, test::deviceName(device), runs.size(),
+              ok.size(), nan);
   for (const auto& [why, count] : failures) std::printf("    failed %d×: %s\n", count, why.c_str());
   if (ok.empty()) return;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero(), sd = Eigen::Vector3d::Zero(), sigma = Eigen::Vector3d::Zero(),
@@ -303,8 +303,10 @@ int main(int argc, char** argv) {
     } else if (arg == "verbose" || arg == "trace") {
       verbose = true;
       trace = arg == "trace";
-    } else if (arg == "calibrated" || arg == "uncalibrated") {
-      devices = {arg == "calibrated" ? test::Device::Calibrated : test::Device::Uncalibrated};
+    } else if (arg == "calibrated" || arg == "uncalibrated" || arg == "gyro-bias-only") {
+      devices = {arg == "calibrated"     ? test::Device::Calibrated
+                 : arg == "uncalibrated" ? test::Device::Uncalibrated
+                                         : test::Device::GyroscopeBiasOnly};
     } else if (!arg.empty() && std::all_of(arg.begin(), arg.end(), ::isdigit)) {
       seeds = static_cast<unsigned>(std::max(1, std::atoi(arg.c_str())));
     } else {

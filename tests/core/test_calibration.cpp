@@ -211,12 +211,43 @@ class TestCalibration : public QObject {
              QString("6 static poses: at least 9, well spread, are needed for a bias and a 3x3 matrix"));
     QCOMPARE(c->accelerometer.matrix, Eigen::Matrix3d::Identity());
     // Applied, it leaves the accelerometer marked as not calibrated (the filter then starts from
-    // an uncalibrated device's σ), the fitted gyroscope as calibrated.
+    // an uncalibrated device's σ), the gyroscope's bias as calibrated and its matrix not: without
+    // a calibrated accelerometer its turns cannot tell scale and misalignment.
     Trial applied = r.trial;
     applyCalibration(*c, applied);
     QVERIFY(!applied.find(SensorKind::Accelerometer)->calibrated);
-    QCOMPARE(applied.find(SensorKind::Gyroscope)->calibrated, c->gyroscope.fitted);
     QVERIFY(c->gyroscope.fitted);
+    QVERIFY(!c->gyroscope.matrix_fitted);
+    QVERIFY(applied.find(SensorKind::Gyroscope)->calibrated);
+    QVERIFY(!applied.find(SensorKind::Gyroscope)->matrix_calibrated);
+  }
+
+  void aBiasOnlyGyroscopeStaysSoThroughItsFile() {
+    const Recording r = simulatedRecording(3, {{"poses", 6}});
+    const auto c = calibrate(r.trial);
+    QVERIFY(c.ok() && c->gyroscope.fitted && !c->gyroscope.matrix_fitted);
+    const fs::path file = fs::temp_directory_path() / "imutrace-test-calibration-bias-only.json";
+    QVERIFY(!saveCalibration(*c, file.string()));
+    auto loaded = loadCalibration(file.string());
+    QVERIFY(loaded.ok() && loaded->gyroscope.fitted && !loaded->gyroscope.matrix_fitted);
+    // A file written before "matrix_fitted" says so in its verdict alone; one without a verdict
+    // (written by hand) claims what "fitted" claims.
+    nlohmann::json old = nlohmann::json::parse(std::ifstream(file));
+    old["gyroscope"].erase("matrix_fitted");
+    std::ofstream(file) << old.dump();
+    loaded = loadCalibration(file.string());
+    QVERIFY(loaded.ok() && loaded->gyroscope.fitted && !loaded->gyroscope.matrix_fitted);
+    old["gyroscope"].erase("verdict");
+    std::ofstream(file) << old.dump();
+    loaded = loadCalibration(file.string());
+    QVERIFY(loaded.ok() && loaded->gyroscope.matrix_fitted);
+    old["gyroscope"]["matrix_fitted"] = "no";
+    std::ofstream(file) << old.dump();
+    loaded = loadCalibration(file.string());
+    QVERIFY(!loaded.ok());
+    QVERIFY2(loaded.error().message.find("gyroscope.matrix_fitted: expected true or false") != std::string::npos,
+             loaded.error().message.c_str());
+    fs::remove(file);
   }
 
   void xsensRecordingAgreesWithItsDatasheet() {

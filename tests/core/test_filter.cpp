@@ -65,12 +65,14 @@ Expected<nav::ProcessResult> processedCorrupted(test::SimulatedRun& run,
 
 /// The share of the motion's samples (from its start to the event `to`) whose position is within
 /// 3σ on every axis, over the seeds of a scenario simulated with an uncalibrated device.
-double uncalibratedShareWithin3Sigma(const std::string& scenario, const std::vector<unsigned>& seeds,
-                                     const sim::Parameters& overrides, const char* to) {
+/// The share of motion samples (from the motion's start to the event `to`) whose position is
+/// within 3σ on every axis, over `seeds`, with `device` uncalibrated unless said otherwise.
+double shareWithin3Sigma(const std::string& scenario, const std::vector<unsigned>& seeds,
+                         const sim::Parameters& overrides, const char* to,
+                         test::Device device = test::Device::Uncalibrated) {
   std::size_t samples = 0, within = 0;
   for (const unsigned seed : seeds) {
-    auto run =
-        test::simulatedRun(scenario, seed, overrides, "imutrace-test-filter-uncalibrated", test::Device::Uncalibrated);
+    auto run = test::simulatedRun(scenario, seed, overrides, "imutrace-test-filter-coverage", device);
     if (!run) qFatal("%s", run.error().str().c_str());
     const auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
     if (!r) qFatal("%s", r.error().str().c_str());
@@ -84,8 +86,8 @@ double uncalibratedShareWithin3Sigma(const std::string& scenario, const std::vec
     }
   }
   const double share = static_cast<double>(within) / static_cast<double>(samples);
-  qInfo("%s: position within 3σ on every axis at %.2f %% of %zu motion samples", scenario.c_str(), 100 * share,
-        samples);
+  qInfo("%s, %s device: position within 3σ on every axis at %.2f %% of %zu motion samples", scenario.c_str(),
+        test::deviceName(device), 100 * share, samples);
   return share;
 }
 
@@ -219,8 +221,45 @@ class TestFilter : public QObject {
     // every sample of the motion, not only at the end. Linearised at each sample of its prior
     // rest, the filter learnt the heading and the bias across gravity there, and 22 % of these
     // samples were outside 3σ on some axis (FilterProblem::initial_rest).
-    const double share = uncalibratedShareWithin3Sigma("pipe", {1, 2, 3, 4}, {{"magnet_count", 19}}, "rest");
+    const double share = shareWithin3Sigma("pipe", {1, 2, 3, 4}, {{"magnet_count", 19}}, "rest");
     QVERIFY(share > 0.99);
+  }
+
+  void aGyroscopeCalibratedForItsBiasAloneIsCoveredInThePipe() {
+    // A calibration whose poses' turns do not determine the gyroscope's matrix measures its bias
+    // alone; the filter gives its scale and misalignment the device's σ (0.5 %), not a
+    // calibration's (0.1 %: 4 wrong magnet fixes in 30 seeds, attitude within 3σ on 75-83 %). In
+    // the pipe at 3 m/s the 25 Hz magnetometer samples every 12 cm: a pass's peak, timed as if a
+    // parabola resolved it (a twentieth of a sample), then pulled that wider attitude along with
+    // it (2 of 5 fixes wrong in each seed, along the pipe within 3σ on 32 %). Timed to what the
+    // samples resolve (passTimingSigma_s), the passes are held.
+    const double share =
+        shareWithin3Sigma("pipe", {1, 2, 3, 4}, {{"magnet_count", 19}}, "rest", test::Device::GyroscopeBiasOnly);
+    QVERIFY(share > 0.99);
+  }
+
+  void aGyroscopeCalibratedForItsBiasAloneSaysSoAndKeepsTheDevicesSigma() {
+    const auto processed = [](test::Device device) {
+      auto run = test::simulatedRun("rail-straight", 2, {{"round_trip", 0}}, "imutrace-test-filter-bias-only", device);
+      if (!run) qFatal("%s", run.error().str().c_str());
+      auto r = nav::processTrial(run->trial, run->file, *nav::settingsForTrial(run->file));
+      if (!r) qFatal("%s", r.error().str().c_str());
+      return std::move(*r);
+    };
+    const nav::ProcessResult calibrated = processed(test::Device::Calibrated);
+    const nav::ProcessResult bias_only = processed(test::Device::GyroscopeBiasOnly);
+    const auto says = [](const nav::ProcessResult& r, const std::string& what) {
+      return std::any_of(r.notes.begin(), r.notes.end(),
+                         [&](const std::string& n) { return n.find(what) != std::string::npos; });
+    };
+    QVERIFY(!says(calibrated, "no calibration measured"));
+    QVERIFY(says(bias_only,
+                 "no calibration measured the gyroscope's scale and misalignment (σ 0.5 %); the "
+                 "gyroscope's calibration measured its bias only"));
+    // The rail tells the scale about its vertical axis little: what is left of the prior shows.
+    qInfo("gyroscope scale σ at the end: %.5f calibrated, %.5f its bias alone", calibrated.gyro_scale->sigma.z(),
+          bias_only.gyro_scale->sigma.z());
+    QVERIFY(bias_only.gyro_scale->sigma.minCoeff() > 2 * calibrated.gyro_scale->sigma.maxCoeff());
   }
 
   void anUncalibratedSpinningRailIsCoveredOverItsWholeMotion() {
@@ -230,7 +269,7 @@ class TestFilter : public QObject {
     // runs linearised where the smoothed estimate put the sensor errors hold it (seeds 1, 2 and
     // 4: 89 % within 3σ on every axis before). Seed 3's first run broke at the stop at B (28 σ)
     // and was refused; run again as a seed for the next linearisation, it is answered.
-    const double share = uncalibratedShareWithin3Sigma("rail-spin", {1, 2, 3, 4}, {}, "motion_end");
+    const double share = shareWithin3Sigma("rail-spin", {1, 2, 3, 4}, {}, "motion_end");
     QVERIFY(share > 0.99);
   }
 

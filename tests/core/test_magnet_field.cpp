@@ -3,7 +3,8 @@
 // white noise (0.3 µT), on a carriage rolling ±30° about the path, with a stop beside a magnet at
 // another attitude, then resting at the start's attitude (4 s, or 54 s: most of the recording).
 // The field model of the rest alone shows a share of the offset as a magnets' field at every
-// turn; the model fitted over the trial must leave the magnets' field alone.
+// turn; the model fitted over the trial must leave the magnets' field alone. And a pass's time
+// against a dipole's field sampled at every phase: its σ is what the samples resolve.
 #include <QTest>
 #include <cmath>
 #include <random>
@@ -141,6 +142,49 @@ class TestMagnetField : public QObject {
     const auto f = magnetsField(r.mag, r.attitude, 7.5);
     QVERIFY(f->offset_T.isZero());
     QVERIFY(fieldAt(*f, 4.0) < 2e-6);
+  }
+
+  void aPassIsTimedToWhatItsSamplesResolve_data() {
+    QTest::addColumn<double>("speed_mps");
+    QTest::newRow("a rail's carriage, 2 cm a sample") << 0.5;
+    QTest::newRow("the pipe, 12 cm a sample") << 3.0;
+  }
+  void aPassIsTimedToWhatItsSamplesResolve() {
+    // |B| ∝ (a² + x²)^(−3/2) of a magnet 3 cm from the track, sampled at 25 Hz, its closest
+    // approach at 400 phases of the samples: the vertices' RMS error is the σ given.
+    QFETCH(double, speed_mps);
+    constexpr double kOffset_m = 0.03, kPeriod_s = 0.04, kPeak_T = 50e-6;
+    double squared = 0;
+    std::vector<double> sigmas;
+    constexpr int kPhases = 400;
+    for (int i = 0; i < kPhases; ++i) {
+      const double closest_s = 1.0 + kPeriod_s * i / kPhases;
+      std::vector<double> t, field;
+      for (int k = 0; k < 50; ++k) {
+        t.push_back(k * kPeriod_s);
+        const double x = speed_mps * (t.back() - closest_s) / kOffset_m;
+        field.push_back(kPeak_T * std::pow(1 + x * x, -1.5));
+      }
+      const auto peaks = detectMagnetPeaks(t, field, 1e-3 * kPeak_T);
+      QCOMPARE(peaks.size(), std::size_t{1});
+      QVERIFY(peaks[0].interpolated);
+      squared += std::pow(peaks[0].time_s - closest_s, 2);
+      sigmas.push_back(passTimingSigma_s(peaks[0], speed_mps, kOffset_m));
+    }
+    const double rms_s = std::sqrt(squared / kPhases);
+    qInfo("at %.1f m/s: the vertex's RMS error %.2f ms, its σ %.2f ms", speed_mps, 1e3 * rms_s, 1e3 * sigmas[0]);
+    QVERIFY(std::abs(sigmas[0] - rms_s) < 0.1 * rms_s);
+    // As a parabola through the three samples alone would claim (a twentieth of a sample), the
+    // pipe's passes were timed 4 times too well.
+    if (speed_mps > 1) QVERIFY(rms_s > 4 * 0.05 * kPeriod_s);
+  }
+
+  void aPassSeenInTwoSamplesIsTimedWithinItsSample() {
+    const std::vector<double> t{0, 0.04, 0.08, 0.12}, field{0, 2e-6, 3e-6, 0};
+    const auto peaks = detectMagnetPeaks(t, field, 1e-6);
+    QCOMPARE(peaks.size(), std::size_t{1});
+    QVERIFY(!peaks[0].interpolated);
+    QCOMPARE(passTimingSigma_s(peaks[0], 3.0, 0.03), kWithinIntervalSigma * 0.04);
   }
 };
 

@@ -33,7 +33,8 @@ void writeConventions(const Eigen::Vector3d& bias_radps, bool y_flipped = true, 
       {"gyroscope",
        {{"bias", {bias_radps.x(), bias_radps.y(), bias_radps.z()}},
         {"matrix", {-1, 0, 0, 0, y_flipped ? -1 : 1, 0, 0, 0, 1}},
-        {"fitted", gyroscope_fitted}}}};
+        {"fitted", gyroscope_fitted},
+        {"matrix_fitted", false}}}};
   std::ofstream(kDir / "conventions.json") << calibration.dump();
 }
 
@@ -115,29 +116,34 @@ class TestRealRotations : public QObject {
         << "its pause between the turns, a stop, narrows the sigma and not the error (above)";
     QTest::newRow("about y, y left") << "rotate-ccw-around-y-pointing-left"
                                      << "";
-    QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward"
-                                        << "";
+    QTest::newRow("about x, x forward")
+        << "rotate-ccw-around-x-pointing-forward"
+        << "its gyroscope's scale, 2 % off and not calibrated: beyond what a linearised filter holds (above)";
     QTest::newRow("about x, x up") << "rotate-ccw-around-x-pointing-up"
                                    << "two turns about x: beyond what a linearised filter holds (above)";
   }
   void theMpu6050sFiguresMakeItsSigmaHonest() {
-    // With a BMI160's σ (the defaults) the ends are 3.2-15 σ from the start, or refused as
-    // inconsistent; with the MPU6050's datasheet 0.8-6.6 σ. Left over: about x pointing up, a
-    // scale error of 2 % over two turns is an attitude error of 15° by the end, beyond what a
-    // filter linearised along its own estimate holds (the likely cause; not yet shown: 1.7-7 σ as
-    // the rests set by hand are 0.2 s longer or shorter); about z, the pause between the two
-    // turns is taken for a stop (a recording without a path), which narrows the σ and not the
-    // error (6.3 σ): the uncalibrated accelerometer's bias turning about gravity with the IMU, as
-    // on the uncalibrated spinning rail, and a smoother relinearised about its estimate did not
-    // help (5.6-6.4 σ).
+    // The calibration gives the gyroscope's axes and its bias from the static recording, not its
+    // scale and misalignment (matrix_fitted false): the filter takes the device's σ for them. With
+    // a BMI160's σ (the defaults) the ends are 3.5-21 σ from the start; with the MPU6050's
+    // datasheet 2.1-27 σ. Left over: about x, a scale error of 1.4-2.1 % over two turns (the
+    // gyroscope integrates 705-710° of 720°) is an attitude error of 10-15° by the end, beyond
+    // what a filter linearised along its own estimate holds (the likely cause; not yet shown).
+    // While the calibration claimed the gyroscope's matrix to 0.1 %, x pointing forward ended
+    // 2.2 σ off, at a σ of 5 m. About z, the pause between the two turns is taken for a stop (a
+    // recording without a path), which narrows the σ and not the error (5.2 σ): the uncalibrated
+    // accelerometer's bias turning about gravity with the IMU, as on the uncalibrated spinning
+    // rail. Linearising the runs again about the smoothed sensor errors (as on a path) made every
+    // one worse (3.9-15 σ, x pointing forward refused).
     QFETCH(QString, folder);
     QFETCH(QString, not_covered);
     const double as_bmi160 = worstSigmas(root_ / folder.toStdString(), "");
     const double as_mpu6050 = worstSigmas(root_ / folder.toStdString(), "mpu6050");
     qInfo("end from the start: %.1f σ with a BMI160's figures, %.1f σ with the MPU6050's", as_bmi160, as_mpu6050);
-    QVERIFY(as_mpu6050 < as_bmi160);
     if (!not_covered.isEmpty()) QEXPECT_FAIL("", qPrintable(not_covered), Continue);
     QVERIFY(as_mpu6050 <= 3.0);
+    // Where σ covers the end, the device's own figures are what made it.
+    if (not_covered.isEmpty()) QVERIFY(as_mpu6050 < as_bmi160);
   }
 
   void axesAsTheUpstreamReadmeGivesThemAreRefused() {

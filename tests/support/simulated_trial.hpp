@@ -39,7 +39,28 @@ struct SimulatedRun {
   std::optional<Calibration> calibration;  ///< applied to `trial`; none for an uncalibrated device
 };
 
-enum class Device { Calibrated, Uncalibrated };
+/// GyroscopeBiasOnly: calibrated, but the gyroscope's matrix left as it came, as a calibration
+/// whose poses' turns do not determine it gives (the gyroscope's bias alone measured).
+enum class Device { Calibrated, Uncalibrated, GyroscopeBiasOnly };
+
+inline const char* deviceName(Device device) {
+  return device == Device::Calibrated     ? "calibrated"
+         : device == Device::Uncalibrated ? "uncalibrated"
+                                          : "gyro-bias-only";
+}
+
+/// `calibration` as if its turns had not determined the gyroscope's matrix: identity, and the
+/// bias the poses' mean raw rate.
+inline void keepGyroscopeBiasOnly(Calibration& calibration) {
+  Eigen::Vector3d rate_sum = Eigen::Vector3d::Zero();
+  double samples = 0;
+  for (const StaticPose& p : calibration.poses) {
+    rate_sum += p.gyro_mean * static_cast<double>(p.samples), samples += static_cast<double>(p.samples);
+  }
+  calibration.gyroscope.matrix.setIdentity();
+  calibration.gyroscope.bias = rate_sum / samples;
+  calibration.gyroscope.matrix_fitted = false;
+}
 
 /// The calibration of the simulated device `seed` from its own simulated calibration recording.
 inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string& name) {
@@ -58,10 +79,11 @@ inline Expected<SimulatedRun> simulatedRun(const std::string& scenario, unsigned
                                            const std::string& name, Device device = Device::Calibrated) {
   overrides["sensor_seed"] = seed;
   std::optional<Calibration> calibration;
-  if (device == Device::Calibrated) {
+  if (device != Device::Uncalibrated) {
     auto fitted = deviceCalibration(seed, name);
     if (!fitted) return fitted.error();
     calibration = std::move(*fitted);
+    if (device == Device::GyroscopeBiasOnly) keepGyroscopeBiasOnly(*calibration);
   }
   auto simulation = sim::simulate(scenario, seed, overrides);
   if (!simulation) return simulation.error();

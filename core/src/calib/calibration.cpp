@@ -37,7 +37,7 @@ SensorCalibration fromFit(const EllipsoidFit& fit, double magnitude) {
   SensorCalibration c;
   c.matrix = fit.matrix;
   c.bias = fit.bias;
-  c.fitted = true;
+  c.fitted = c.matrix_fitted = true;
   c.verdict = "ok";
   c.quality["rms_residual"] = fit.rms_residual;
   c.quality["rms_residual_percent"] = 100 * fit.rms_residual / magnitude;
@@ -179,6 +179,7 @@ SensorCalibration calibrateGyroscope(const std::vector<StaticPose>& poses, const
   if (!accel.fitted) {
     c.verdict = "ok: bias only; scale and misalignment need a calibrated accelerometer, identity kept";
   } else if (fitGyroscopeMatrix(poses, accel, gyro, raw_at_rest, c)) {
+    c.matrix_fitted = true;
     c.verdict = "ok";
   } else {
     c.verdict = describe(
@@ -254,6 +255,7 @@ void applyCalibration(const Calibration& calibration, Trial& trial) {
                                                                       : nullptr;
     if (c == nullptr || s.channels() != 3) continue;
     s.calibrated = c->fitted;
+    s.matrix_calibrated = c->matrix_fitted;
     const Eigen::Matrix3d m_inverse = c->matrix.inverse();
     for (std::size_t i = 0; i < s.size(); ++i) {
       Eigen::Vector3d::Map(&s.values[i * 3]) = m_inverse * s.vector3(i) - c->bias;

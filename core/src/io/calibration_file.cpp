@@ -18,6 +18,7 @@ nlohmann::json sensorJson(const SensorCalibration& s) {
   return {{"bias", {s.bias.x(), s.bias.y(), s.bias.z()}},
           {"matrix", {m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1), m(2, 2)}},
           {"fitted", s.fitted},
+          {"matrix_fitted", s.matrix_fitted},
           {"verdict", s.verdict},
           {"quality", s.quality}};
 }
@@ -47,7 +48,11 @@ std::optional<Diagnostic> sensorFromJson(const nlohmann::json& j, const std::str
   if (!verdict) return bad("verdict: expected a text");
   const auto quality = memberOr<nlohmann::json>(s, "quality", nlohmann::json::object());
   if (!quality) return bad("quality: expected an object");
-  out.fitted = *fitted, out.verdict = *verdict, out.quality = *quality;
+  // Files written before "matrix_fitted" said a bias-only gyroscope's M in its verdict alone.
+  const bool bias_only = verdict->find("bias only") != std::string::npos;
+  const auto matrix_fitted = memberOr<bool>(s, "matrix_fitted", *fitted && !bias_only);
+  if (!matrix_fitted) return bad("matrix_fitted: expected true or false");
+  out.fitted = *fitted, out.matrix_fitted = *fitted && *matrix_fitted, out.verdict = *verdict, out.quality = *quality;
   return std::nullopt;
 }
 

@@ -172,7 +172,7 @@ std::string landmarksCsv(const std::vector<LandmarkFix>& fixes) {
     out += "\"" + f.reason + "\",";
     put(out, f.distance_m ? f.innovation_m : NAN);
     put(out, f.sigma_m > 0 ? f.sigma_m : NAN);
-    put(out, f.peak.timing_sigma_s);
+    put(out, f.timing_sigma_s > 0 ? f.timing_sigma_s : NAN);
     put(out, f.peak.excess_T * 1e6);
     out += std::to_string(f.peak.samples) + "\n";
   }

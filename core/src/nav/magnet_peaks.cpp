@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -161,20 +162,47 @@ std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& t, const st
       peak.samples = last - i + 1;
       peak.excess_T = field[top];
       peak.time_s = t[top];
-      peak.timing_sigma_s = kWithinIntervalSigma * period;
+      peak.sample_interval_s = period;
       if (top > 0 && top + 1 < n) {
         const double y0 = field[top - 1], y1 = field[top], y2 = field[top + 1];
         const double curvature = y0 - 2 * y1 + y2;
         const double h = 0.5 * (t[top + 1] - t[top - 1]);
         if (curvature < 0) peak.time_s += h * std::clamp(0.5 * (y0 - y2) / curvature, -0.5, 0.5);
-        // A parabola through three samples of a pass places its vertex to a small part of a sample.
-        if (peak.samples >= 3) peak.timing_sigma_s = 0.05 * h;
+        peak.sample_interval_s = h;
+        peak.interpolated = peak.samples >= 3;
       }
       peaks.push_back(peak);
     }
     i = last + 1;
   }
   return peaks;
+}
+
+double passTimingSigma_s(const MagnetPeak& peak, double along_speed_mps, double offset_m) {
+  const double h = peak.sample_interval_s;
+  if (!peak.interpolated) return kWithinIntervalSigma * h;
+  // The vertex's RMS error in samples against the offset in samples travelled (a = offset / (v h)),
+  // computed over 201 phases of the samples about the peak; beyond the table it falls as 1/a².
+  struct Row {
+    double offset_samples, rms_samples;
+  };
+  static constexpr std::array<Row, 8> kVertexError{
+      {{0.1, 0.217}, {0.3, 0.198}, {0.5, 0.168}, {0.7, 0.137}, {1.0, 0.097}, {1.5, 0.057}, {2.0, 0.036}, {3.0, 0.018}}};
+  const double a = offset_m / std::max(along_speed_mps * h, 1e-9);
+  double rms = kVertexError.front().rms_samples;
+  if (a >= kVertexError.back().offset_samples) {
+    rms = kVertexError.back().rms_samples * std::pow(kVertexError.back().offset_samples / a, 2);
+  } else {
+    for (std::size_t i = 1; i < kVertexError.size(); ++i) {
+      const Row& lo = kVertexError[i - 1];
+      const Row& hi = kVertexError[i];
+      if (a > hi.offset_samples) continue;
+      const double w = std::clamp((a - lo.offset_samples) / (hi.offset_samples - lo.offset_samples), 0.0, 1.0);
+      rms = lo.rms_samples + w * (hi.rms_samples - lo.rms_samples);
+      break;
+    }
+  }
+  return rms * h;
 }
 
 std::optional<MagnetsField> magnetsField(const SensorStream& mag, const Trajectory& baseline, double rest_until_s,

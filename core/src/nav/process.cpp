@@ -40,6 +40,14 @@ constexpr std::array<int, kSensorErrors> kSensorErrorRows = [] {
   return rows;
 }();
 
+/// Which of the inertial sensors' errors a fitted calibration measured. A gyroscope calibrated
+/// from poses whose turns do not determine its matrix has its bias alone: its scale errors are
+/// still the device's own (an MPU6050's 2 %, where a calibrated matrix is claimed to 0.1 %).
+struct CalibratedErrors {
+  bool accel_bias = false, accel_matrix = false, gyro_bias = false, gyro_matrix = false;
+  [[nodiscard]] bool all() const { return accel_bias && accel_matrix && gyro_bias && gyro_matrix; }
+};
+
 SensorErrorVector asVector(const SensorErrorEstimate& e) {
   SensorErrorVector v;
   v << e.accel_bias_mps2, e.accel_matrix_error.reshaped(), e.gyro_matrix_error.reshaped();
@@ -68,7 +76,7 @@ SensorErrorVector priorSigma(const InitialUncertainty& sigma) {
 /// where the data tell the sensor errors well. Only the uncalibrated sensors' errors move.
 SensorErrorEstimate nextLinearisation(const SensorErrorEstimate& linearised_at, const FilterState& smoothed_start,
                                       const ErrorCovariance& smoothed_covariance, const InitialUncertainty& sigma,
-                                      bool accel_calibrated, bool gyro_calibrated) {
+                                      const CalibratedErrors& calibrated) {
   const Eigen::Matrix<double, kSensorErrors, kSensorErrors> P_s =
       smoothed_covariance(kSensorErrorRows, kSensorErrorRows);
   const SensorErrorVector theta = asVector(linearised_at);
@@ -76,11 +84,9 @@ SensorErrorEstimate nextLinearisation(const SensorErrorEstimate& linearised_at, 
   SensorErrorEstimate next = asEstimate(
       asVector({smoothed_start.accel_bias_mps2, smoothed_start.accel_matrix_error, smoothed_start.gyro_matrix_error}) -
       pulled);
-  if (accel_calibrated) {
-    next.accel_bias_mps2 = linearised_at.accel_bias_mps2;
-    next.accel_matrix_error = linearised_at.accel_matrix_error;
-  }
-  if (gyro_calibrated) next.gyro_matrix_error = linearised_at.gyro_matrix_error;
+  if (calibrated.accel_bias) next.accel_bias_mps2 = linearised_at.accel_bias_mps2;
+  if (calibrated.accel_matrix) next.accel_matrix_error = linearised_at.accel_matrix_error;
+  if (calibrated.gyro_matrix) next.gyro_matrix_error = linearised_at.gyro_matrix_error;
   return next;
 }
 
@@ -282,8 +288,10 @@ class TrialObserver {
     const Eigen::Vector3d& d = file_.path->direction_global;
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
-    const double timing_s = std::hypot(fix.peak.timing_sigma_s, plan_.pass_timing_sigma_s);
-    const double sigma = std::hypot(plan_.pass_sigma_m, std::abs(d.dot(x.nav.v_global_mps)) * timing_s);
+    const double along_mps = std::abs(d.dot(x.nav.v_global_mps));
+    fix.timing_sigma_s = passTimingSigma_s(fix.peak, along_mps, settings_.magnet_offset_m);
+    const double timing_s = std::hypot(fix.timing_sigma_s, plan_.pass_timing_sigma_s);
+    const double sigma = std::hypot(plan_.pass_sigma_m, along_mps * timing_s);
     const auto pass = [&](double distance) { return magnetPass(x, d, dt, distance, sigma, settings_.magnet_offset_m); };
     const std::optional<Observation> probe = pass(0.0);
     if (!probe) {
@@ -385,15 +393,16 @@ std::optional<std::size_t> baselineAndHeading(const std::vector<InertialSample>&
   return heading_from;
 }
 
-/// The filter's start's σ: those of a calibrated device, or of one as it comes.
-InitialUncertainty initialUncertainty(const FilterSettings& s, bool accel_calibrated, bool gyro_calibrated) {
+/// The filter's start's σ: for each sensor error, a calibration's, or the device's as it comes.
+InitialUncertainty initialUncertainty(const FilterSettings& s, const CalibratedErrors& calibrated) {
   InitialUncertainty sigma;
   sigma.position_m = s.initial_position_sigma_m;
   sigma.velocity_mps = s.zero_velocity_sigma_mps;
-  sigma.accel_bias_mps2 = accel_calibrated ? s.initial_accel_bias_sigma_mps2 : s.uncalibrated_accel_bias_sigma_mps2;
+  sigma.accel_bias_mps2 =
+      calibrated.accel_bias ? s.initial_accel_bias_sigma_mps2 : s.uncalibrated_accel_bias_sigma_mps2;
   sigma.gyro_bias_radps = s.initial_gyro_bias_sigma_radps;
-  sigma.accel_matrix = accel_calibrated ? s.initial_accel_matrix_sigma : s.uncalibrated_accel_matrix_sigma;
-  sigma.gyro_matrix = gyro_calibrated ? s.initial_gyro_matrix_sigma : s.uncalibrated_gyro_matrix_sigma;
+  sigma.accel_matrix = calibrated.accel_matrix ? s.initial_accel_matrix_sigma : s.uncalibrated_accel_matrix_sigma;
+  sigma.gyro_matrix = calibrated.gyro_matrix ? s.initial_gyro_matrix_sigma : s.uncalibrated_gyro_matrix_sigma;
   sigma.yaw_rad = s.initial_yaw_sigma_rad;
   return sigma;
 }
@@ -416,19 +425,29 @@ std::string axesNote(const AxisAgreement& axes) {
   return note.str();
 }
 
-/// What a user reads of a trial processed without a calibration of its inertial sensors.
-std::string uncalibratedNote(bool accel_calibrated, bool gyro_calibrated, double gravity_mps2,
-                             const InitialUncertainty& sigma) {
+/// What a user reads of a trial whose inertial sensors' errors a calibration did not all measure:
+/// which, and the σ the filter gives them instead.
+std::string uncalibratedNote(const CalibratedErrors& calibrated, double gravity_mps2, const InitialUncertainty& sigma) {
+  std::vector<std::string> missing;
+  std::ostringstream part;
+  const auto add = [&](bool measured, const char* what, double sigma_shown, const char* unit) {
+    if (measured) return;
+    part.str("");
+    part << what << " (σ " << sigma_shown << unit << ")";
+    missing.push_back(part.str());
+  };
+  add(calibrated.accel_bias, "the accelerometer's bias", sigma.accel_bias_mps2, " m/s²");
+  add(calibrated.accel_matrix, "the accelerometer's scale and misalignment", 100 * sigma.accel_matrix, " %");
+  add(calibrated.gyro_matrix, "the gyroscope's scale and misalignment", 100 * sigma.gyro_matrix, " %");
   std::ostringstream note;
-  note << "no calibration applied to the "
-       << (!accel_calibrated && !gyro_calibrated ? "accelerometer and gyroscope"
-           : !accel_calibrated                   ? "accelerometer"
-                                                 : "gyroscope")
-       << " (the static phases read " << gravity_mps2
-       << " m/s² of gravity): the filter allows an accelerometer bias of " << sigma.accel_bias_mps2
-       << " m/s² and scale and misalignment errors of " << 100 * sigma.accel_matrix << " % (accelerometer) and "
-       << 100 * sigma.gyro_matrix
-       << " % (gyroscope) (σ), so its σ are wide; calibrate the sensors (imutrace-cli calibrate) to narrow them";
+  note << "no calibration measured ";
+  for (std::size_t i = 0; i < missing.size(); ++i) {
+    note << (i == 0 ? "" : i + 1 == missing.size() ? " or " : ", ") << missing[i];
+  }
+  if (calibrated.gyro_bias && !calibrated.gyro_matrix) note << "; the gyroscope's calibration measured its bias only";
+  note << " (the static phases read " << gravity_mps2
+       << " m/s² of gravity): the filter allows the device's own errors there, so its σ are wide; calibrate the "
+          "sensors (imutrace-cli calibrate, with turns between the poses for the gyroscope's) to narrow them";
   return note.str();
 }
 
@@ -687,8 +706,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   const std::vector<MagnetPeak> peaks =
       field ? detectMagnetPeaks(mag->time_s, field->field_T, field->threshold_T) : std::vector<MagnetPeak>{};
   if (options.baseline_only) {
-    for (const MagnetPeak& peak : peaks)
-      result.landmarks.push_back({peak, std::nullopt, 0, 0, 0, false, "base algorithm only"});
+    for (const MagnetPeak& peak : peaks) result.landmarks.push_back({.peak = peak, .reason = "base algorithm only"});
     addDeviceFusion(trial, result.baseline, result);
     return result;
   }
@@ -769,17 +787,21 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
 
   // The filter, from the prior static phase, with the uncertainty of a calibrated device or of
   // one as it comes.
-  const bool accel_calibrated = calibrated(trial.specificForce()), gyro_calibrated = calibrated(trial.angularRate());
-  InitialUncertainty sigma0 = initialUncertainty(settings, accel_calibrated, gyro_calibrated);
-  if (!accel_calibrated || !gyro_calibrated) {
-    result.notes.push_back(uncalibratedNote(accel_calibrated, gyro_calibrated, result.gravity_mps2, sigma0));
+  const auto matrix_calibrated = [&](const SensorStream* s) {
+    return trial.usesCorrectedStreams() || (s && s->calibrated && s->matrix_calibrated);
+  };
+  const CalibratedErrors calibrated_errors{calibrated(trial.specificForce()), matrix_calibrated(trial.specificForce()),
+                                           calibrated(trial.angularRate()), matrix_calibrated(trial.angularRate())};
+  InitialUncertainty sigma0 = initialUncertainty(settings, calibrated_errors);
+  if (!calibrated_errors.all()) {
+    result.notes.push_back(uncalibratedNote(calibrated_errors, result.gravity_mps2, sigma0));
   }
   // The gyroscope's bias starts as the prior rest's mean rate. A rest that moved tells it only to
   // its rate's spread: a calibrated gyroscope keeps its calibration's bias, an uncalibrated one
   // the mean rate with that spread as σ.
   Eigen::Vector3d gyro_bias0 = mean_rate;
   if (prior_stillness.moved()) {
-    if (gyro_calibrated) {
+    if (calibrated_errors.gyro_bias) {
       gyro_bias0.setZero();
       result.notes.push_back(
           "the gyroscope's bias is its calibration's: the prior static phase moved too much to tell it");
@@ -844,7 +866,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // later runs fit that model as well or better, by their likelihood, and the truth worse).
   constexpr int kRounds = 4;
   constexpr double kRelinearise_sigmas = 0.3;
-  const bool relinearise = path && (!accel_calibrated || !gyro_calibrated);
+  const bool relinearise = path && !calibrated_errors.all();
   if (relinearise) problem.full_covariance_at.push_back(0);  // last: the start, for nextLinearisation
   double heading_rad = result.heading_correction_rad.value_or(0.0);
   SensorErrorEstimate sensor_errors;
@@ -926,9 +948,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       }
     }
     if (relinearise) {
-      const SensorErrorEstimate learnt =
-          nextLinearisation(sensor_errors, filtered.states.front(), filtered.full_covariance.back(), sigma0,
-                            accel_calibrated, gyro_calibrated);
+      const SensorErrorEstimate learnt = nextLinearisation(sensor_errors, filtered.states.front(),
+                                                           filtered.full_covariance.back(), sigma0, calibrated_errors);
       if (const double moved = relinearisationStep(sensor_errors, learnt, sigma0);
           seed || moved > kRelinearise_sigmas) {
         sensor_errors = learnt;

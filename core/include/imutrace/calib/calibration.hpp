@@ -29,8 +29,12 @@ struct SensorCalibration {
   Eigen::Matrix3d matrix = Eigen::Matrix3d::Identity();  ///< M
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();        ///< SI
   bool fitted = false;                                   ///< false: identity and zero bias
-  std::string verdict;                                   ///< "ok", or why the data do not determine the model
-  nlohmann::json quality = nlohmann::json::object();     ///< fit figures (residuals, coverage, ...)
+  /// M was measured too (scale and misalignment). A gyroscope calibrated from poses whose turns
+  /// do not determine M has its bias alone (`fitted`, this false): its M is identity, or the axes
+  /// a user gave, and its scale errors are what the device came with (an MPU6050's 2 %).
+  bool matrix_fitted = false;
+  std::string verdict;                                ///< "ok", or why the data do not determine the model
+  nlohmann::json quality = nlohmann::json::object();  ///< fit figures (residuals, coverage, ...)
 
   /// true = M⁻¹ · raw − bias.
   [[nodiscard]] Eigen::Vector3d apply(const Eigen::Vector3d& raw) const { return matrix.inverse() * raw - bias; }

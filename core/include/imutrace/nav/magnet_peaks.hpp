@@ -12,6 +12,9 @@
 /// stop near it between them, make one run with two such maxima); its
 /// time is the vertex of the parabola through the largest sample and its neighbours, and a pass
 /// seen in fewer than three samples is timed with the σ of a uniform position in its sample.
+/// The vertex is as good as the samples resolve the peak: a pass at 3 m/s, sampled every 12 cm,
+/// of a magnet 3 cm from the track is timed to a fifth of a sample, at 0.5 m/s to a twentieth
+/// (passTimingSigma_s).
 
 #include <Eigen/Core>
 #include <optional>
@@ -28,11 +31,18 @@ namespace imutrace::nav {
 inline constexpr double kWithinIntervalSigma = 0.28867513459;
 
 struct MagnetPeak {
-  double time_s = 0;          ///< trial time of the peak
-  double timing_sigma_s = 0;  ///< σ of that time
-  double excess_T = 0;        ///< the magnets' field at the peak
-  std::size_t samples = 0;    ///< magnetometer samples in the run above the threshold
+  double time_s = 0;             ///< trial time of the peak
+  double excess_T = 0;           ///< the magnets' field at the peak
+  std::size_t samples = 0;       ///< magnetometer samples in the run above the threshold
+  double sample_interval_s = 0;  ///< the magnetometer's sample spacing about the peak
+  bool interpolated = false;     ///< the time is a parabola's vertex (three samples or more)
 };
+
+/// σ of a pass's time: within its sample (1/√12 of it) when not interpolated; else the RMS error,
+/// over every phase of the samples, of the vertex of a parabola through three samples of a
+/// dipole's field (|B| ∝ (a² + x²)^(−3/2)) passing at `offset_m` from the track at
+/// `along_speed_mps` (the parabola is exact only where the samples resolve the peak).
+[[nodiscard]] double passTimingSigma_s(const MagnetPeak& peak, double along_speed_mps, double offset_m);
 
 /// The passes: runs of `field_T` above `threshold_T`.
 [[nodiscard]] std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& time_s,

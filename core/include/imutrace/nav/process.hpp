@@ -30,6 +30,7 @@ struct LandmarkFix {
   MagnetPeak peak;
   std::optional<double> distance_m;  ///< the landmark it was assigned to
   double sigma_m = 0;                ///< of the fix along the path, timing included
+  double timing_sigma_s = 0;         ///< of the peak's time, at the speed the filter had there
   double innovation_m = 0;           ///< assigned distance − the filter's prediction
   double residual_m = 0;             ///< the final estimate's distance at the peak − assigned distance
   bool used = false;
