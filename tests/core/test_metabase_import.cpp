@@ -189,6 +189,20 @@ class TestMetaBaseImport : public QObject {
     for (const auto& t : *trials) QCOMPARE(t.streams.front().kind, SensorKind::Accelerometer);
   }
 
+  void anEightHundredHertzStreamStampedToTheMillisecondLosesNothing() {
+    // SOURCE.md: a cart test at 800 Hz. Its epochs step by 0, 1 and 2 ms (a mean of 1.2532 ms):
+    // their median step, 1 ms, is the stamps' tick, and read as the period it made the stream
+    // 1000 Hz with 2849 samples dropped in 1681 gaps.
+    IMUTRACE_REQUIRE_SHARED(
+        "metawear-metamotionr-accel-asu/Jan 29 2019 Data/Semester 2 -X Test1 800Hz +- 4Gs Jan 29 2019.csv", file);
+    auto trial = importSingleCsv(file.string());
+    QVERIFY(trial.ok());
+    const StreamHealth h = streamHealth(trial->streams.front());
+    qInfo("%.3f Hz, %zu dropped", h.rate_hz, h.dropped);
+    IMUTRACE_COMPARE_NEAR(h.rate_hz, 1 / 1.2532e-3, 1.0, 0);
+    QCOMPARE(h.dropped, std::size_t{0});
+  }
+
   void aNinetySecondLoggingGapIsReportedAsDroppedSamples() {
     IMUTRACE_REQUIRE_SHARED("metawear-metamotionr-accel-asu/April 8 2019 Data/Bigfieldsquare.csv", file);
     auto trial = importSingleCsv(file.string());
