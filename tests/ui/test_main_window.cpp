@@ -7,6 +7,7 @@
 #include <QFileInfo>
 #include <QImage>
 #include <QLineEdit>
+#include <QMessageBox>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QStandardPaths>
@@ -358,6 +359,30 @@ class TestMainWindow : public QObject {
     QVERIFY(test::openAndWait(window, {QString::fromStdString(folder.string())}).isEmpty());
     QCOMPARE(window.document().recordingCount(), 2);
     QCOMPARE(window.trialPanel().healthModel().rowCount(), 2);
+    // Another recording chosen while this one has edits asks first (it replaced them silently):
+    // cancelled, the edits and the recording stay; discarded, the other recording opens.
+    test::waitForProcessing(window.document());
+    nav::FilterSettings edited = window.document().edits().settings;
+    edited.magnet_sigma_m = 0.004;
+    window.document().setSettings(edited, "Set magnet_sigma_m");
+    QVERIFY(window.document().isModified());
+    const auto chooseAnswering = [&](QMessageBox::StandardButton answer) {
+      QString asked;
+      QTimer::singleShot(500, &window, [&] {
+        if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+          asked = box->windowTitle();
+          box->button(answer)->click();
+        }
+      });
+      emit window.trialPanel().recordingChosen(1);
+      return asked;
+    };
+    QCOMPARE(chooseAnswering(QMessageBox::Cancel), QString("Unsaved edits"));
+    QCOMPARE(window.document().currentRecording(), 0);
+    QCOMPARE(window.document().edits().settings.magnet_sigma_m, 0.004);
+    QCOMPARE(chooseAnswering(QMessageBox::Discard), QString("Unsaved edits"));
+    QCOMPARE(window.document().currentRecording(), 1);
+    QVERIFY(!window.document().isModified());
   }
 };
 

@@ -738,6 +738,28 @@ class TestWorkbench : public QObject {
     QVERIFY(accel.open(QIODevice::ReadOnly));
     QCOMPARE(accel.readAll(), raw_before);  // raw data untouched
 
+    // A calibration applied since the save, and autosaved, comes back with the edits.
+    QVERIFY(QFile::copy(dir.filePath("calibration.json"), dir.filePath("calibration-lab.json")));
+    {
+      ui::TrialDocument edited;
+      QVERIFY(edited.open({path}).isEmpty());
+      QSignalSpy applied(&edited, &ui::TrialDocument::calibrationApplied);
+      edited.applyCalibration(dir.filePath("calibration-lab.json"));
+      QVERIFY(applied.wait(test::kWorkbenchWait_ms));
+      edited.autosave();
+    }
+    {
+      ui::TrialDocument recovered;
+      QVERIFY(recovered.open({path}).isEmpty());
+      QVERIFY(recovered.hasRecoverableAutosave());
+      QSignalSpy applied(&recovered, &ui::TrialDocument::calibrationApplied);
+      QVERIFY(recovered.recoverAutosave().isEmpty());
+      QVERIFY(applied.wait(test::kWorkbenchWait_ms));
+      QCOMPARE(applied.takeFirst().at(0).toString(), QString());
+      QCOMPARE(QString::fromStdString(recovered.trial()->calibration), dir.filePath("calibration-lab.json"));
+      recovered.discardAutosave();
+    }
+
     // An autosave that holds what the trial file holds is not offered; one declined is removed.
     QVERIFY(QFile::copy(path, path + ".autosave"));
     {

@@ -138,6 +138,7 @@ void MainWindow::buildDocks() {
     return d;
   };
   trial_panel_ = new TrialPanel(document_);
+  connect(trial_panel_, &TrialPanel::recordingChosen, this, &MainWindow::selectRecording);
   charts_ = new SignalCharts(document_);
   phase_panel_ = new PhasePanel(document_);
   filter_panel_ = new FilterPanel(document_);
@@ -384,8 +385,13 @@ void MainWindow::reportExport(const QString& path, const QString& error) {
 }
 
 bool MainWindow::saveAs() {
-  const QString start =
-      document_->filePath().isEmpty() ? QDir(trialFolder()).filePath("trial.json") : document_->filePath();
+  // A folder's trial.json is the trial the folder opens as: a recording of a folder of several is
+  // offered a name of its own, so that the folder still opens as all of them.
+  const QString name =
+      document_->recordingCount() > 1
+          ? QString::fromStdString(document_->trial()->name).replace(QChar('/'), QChar('_')) + ".trial.json"
+          : QString("trial.json");
+  const QString start = document_->filePath().isEmpty() ? QDir(trialFolder()).filePath(name) : document_->filePath();
   const QString path = QFileDialog::getSaveFileName(this, "Save trial file", start, "Trial files (*.json)");
   if (path.isEmpty()) return false;
   if (const QString error = document_->save(path); !error.isEmpty()) {
@@ -500,6 +506,16 @@ QString MainWindow::exportVisibleCsv(const QString& path) {
   const auto [t0, t1] = charts_->timeRange();
   const auto error = writeFileAtomically(path.toStdString(), nav::trajectoryCsv(nav::trajectoryBetween(shown, t0, t1)));
   return error ? QString::fromStdString(error->str()) : QString();
+}
+
+void MainWindow::selectRecording(int index) {
+  if (index == document_->currentRecording()) return;
+  // The recordings of a folder are never saved as they are read: only edits are asked about.
+  if (document_->isModified() && !settleUnsavedEdits()) {
+    trial_panel_->showCurrentRecording();
+    return;
+  }
+  document_->selectRecording(index);
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* event) {

@@ -526,6 +526,11 @@ QString TrialDocument::recoverAutosave() {
   recovered.manual_phases = saved->phases;
   recovered.settings = *settings;
   pushEdit(std::move(recovered), "Recover autosaved edits", -1);
+  // A calibration applied since the last save (Calibration ▸ Save and apply) is applied again,
+  // in the background as it was (calibrationApplied says when).
+  if (saved->calibration && saved->calibration != opened_file_.calibration) {
+    applyCalibration(QString::fromStdString(saved->calibration->string()));
+  }
   return {};
 }
 

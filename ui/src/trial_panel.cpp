@@ -40,7 +40,7 @@ TrialPanel::TrialPanel(TrialDocument* document, QWidget* parent)
   layout->addWidget(summary_);
   layout->addWidget(new QLabel("<b>Timing health</b> (clock model per stream)", this));
   layout->addWidget(splitter, 1);
-  connect(recordings_, &QComboBox::activated, document_, &TrialDocument::selectRecording);
+  connect(recordings_, &QComboBox::activated, this, &TrialPanel::recordingChosen);
   connect(document_, &TrialDocument::trialChanged, this, &TrialPanel::refresh);
 }
 
@@ -48,6 +48,11 @@ QStringList TrialPanel::warnings() const {
   QStringList out;
   for (int i = 0; i < warning_list_->count(); ++i) out << warning_list_->item(i)->text();
   return out;
+}
+
+void TrialPanel::showCurrentRecording() {
+  const QSignalBlocker block(recordings_);
+  recordings_->setCurrentIndex(document_->currentRecording());
 }
 
 void TrialPanel::refresh() {

@@ -79,6 +79,8 @@ class MainWindow : public QMainWindow {
   /// Asks what to do with unsaved edits, or with a recording never saved as a trial file; false
   /// when the user cancels.
   bool settleUnsavedEdits();
+  /// Switches to recording `index` of what was opened, once the current one's edits are settled.
+  void selectRecording(int index);
   /// The export dialog, then the export it asks for.
   void exportWithDialog();
   /// Says in the status bar what was exported, or what failed (also in a message box).

@@ -22,6 +22,13 @@ class TrialPanel : public QWidget {
 
   [[nodiscard]] const StreamHealthModel& healthModel() const { return *health_model_; }
   [[nodiscard]] QStringList warnings() const;
+  /// Shows the document's current recording in the list again (a switch that was cancelled).
+  void showCurrentRecording();
+
+ signals:
+  /// The user chose recording `index` of what was opened; the window settles the current one's
+  /// edits before the document switches.
+  void recordingChosen(int index);
 
  private:
   void refresh();
