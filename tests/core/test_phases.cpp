@@ -133,6 +133,16 @@ class TestPhases : public QObject {
     const auto phases = detectPhases(s.trial);
     QVERIFY(!phases.ok());
     QVERIFY(phases.error().message.find("no prior static phase") != std::string::npos);
+    QVERIFY(phases.error().message.find("the workbench's Phases panel splits the recording") != std::string::npos);
+    // Where none were found the user starts from the whole recording, split at the cursor.
+    const auto [start_s, end_s] = trialTimeSpan(s.trial);
+    const auto split = splitPhase(s.trial, {}, 3.0);
+    QVERIFY2(split.ok(), split.ok() ? "" : split.error().message.c_str());
+    QCOMPARE(split->size(), std::size_t{2});
+    QCOMPARE(split->front().start_s, start_s);
+    QCOMPARE(split->front().end_s, 3.0);
+    QCOMPARE(split->back().end_s, end_s);
+    QVERIFY(split->front().manual && split->front().accel_mean_mps2 > 9);  // measured like any phase set by hand
   }
 
   void phasesSetByHandWinAndSurviveASave() {

@@ -89,9 +89,11 @@ void PhasePanel::refresh() {
   const QSignalBlocker block(table_);
   const std::vector<Phase>& phases = document_->phases();
   const bool manual = !document_->edits().manual_phases.empty();
-  origin_->setText(manual ? "Phases set by hand (saved in the trial file; processing uses them)."
-                          : "Phases detected from the recording: drag a boundary on a chart or edit a row to set "
-                            "them by hand.");
+  origin_->setText(phases.empty() ? "No phases were found in the recording. To set them by hand, put the time "
+                                    "cursor where the first one ends and press Split, then choose each row's kind."
+                   : manual       ? "Phases set by hand (saved in the trial file; processing uses them)."
+                            : "Phases detected from the recording: drag a boundary on a chart or edit a row to set "
+                              "them by hand.");
   const int selected = table_->currentRow();
   table_->setRowCount(static_cast<int>(phases.size()));
   for (int row = 0; row < static_cast<int>(phases.size()); ++row) {

@@ -71,6 +71,10 @@ Expected<std::vector<Phase>> moveBoundary(const Trial& trial, std::vector<Phase>
 }
 
 Expected<std::vector<Phase>> splitPhase(const Trial& trial, std::vector<Phase> phases, double at_s) {
+  if (phases.empty()) {
+    const auto [start_s, end_s] = trialTimeSpan(trial);
+    phases.push_back(Phase{.kind = PhaseKind::Dynamic, .start_s = start_s, .end_s = end_s});
+  }
   const auto it = std::find_if(phases.begin(), phases.end(), [&](const Phase& p) {
     return at_s >= p.start_s + kShortestPhase_s && at_s <= p.end_s - kShortestPhase_s;
   });

@@ -59,7 +59,9 @@ void measurePhase(const Trial& trial, Phase& phase) {
 namespace {
 
 /// Where phases can be set by hand, for the messages that refuse a detection.
-constexpr const char* kByHand = " (phases can be set by hand in the trial file)";
+constexpr const char* kByHand =
+    " (phases can be set by hand: the workbench's Phases panel splits the recording at the time cursor, or the "
+    "trial file's \"phases\")";
 
 Expected<Stillness> trialStillness(const Trial& trial, const PhaseOptions& options) {
   const SensorStream* accel = trial.specificForce();

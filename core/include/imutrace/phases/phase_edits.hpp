@@ -22,7 +22,8 @@ inline constexpr double kShortestPhase_s = 0.02;
 [[nodiscard]] Expected<std::vector<Phase>> moveBoundary(const Trial& trial, std::vector<Phase> phases, double from_s,
                                                         double to_s);
 
-/// Splits the phase that holds `at_s` into two of its kind.
+/// Splits the phase that holds `at_s` into two of its kind. A trial without phases (none
+/// detected) is split as one dynamic phase over its time span: the start of setting them by hand.
 [[nodiscard]] Expected<std::vector<Phase>> splitPhase(const Trial& trial, std::vector<Phase> phases, double at_s);
 
 /// Removes phase `index`; the phase before it (or else the one after) grows over its time when
