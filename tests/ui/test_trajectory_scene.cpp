@@ -157,6 +157,8 @@ class TestTrajectoryScene : public QObject {
       QVERIFY(l.size() >= 2 && l.size() <= 4);
       QCOMPARE(QSet<QString>(l.begin(), l.end()).size(), l.size());  // no two alike
       for (const QString& text : l) QVERIFY(text.endsWith(" m") || text.endsWith(" mm"));
+      // Each starts clear of its tick (two spaces: a minus sign hid under the tick's line).
+      for (const QString& text : l) QVERIFY(text.startsWith("  ") && text.at(2) != ' ');
     }
     // Each axis is at least a quarter of the longest in the scene, so its labels have room.
     const double* b = axes->GetBounds();
@@ -171,8 +173,8 @@ class TestTrajectoryScene : public QObject {
     QVERIFY(axes->GetZAxisVisibility() && axes->GetZAxisLabelVisibility() && !axes->GetXAxisVisibility());
     // An axis runs from its first label to its last.
     const double* x_range = axes->GetXAxisRange();
-    QVERIFY(std::abs(labels(0).front().section(' ', 0, 0).toDouble() - x_range[0]) < 1e-9);
-    QVERIFY(std::abs(labels(0).back().section(' ', 0, 0).toDouble() - x_range[1]) < 1e-9);
+    QVERIFY(std::abs(labels(0).front().trimmed().section(' ', 0, 0).toDouble() - x_range[0]) < 1e-9);
+    QVERIFY(std::abs(labels(0).back().trimmed().section(' ', 0, 0).toDouble() - x_range[1]) < 1e-9);
   }
 
   void axisTicksAreFewRoundAndEncloseTheirRange() {

@@ -456,7 +456,8 @@ void TrajectoryScene::placeAxes() {
     const AxisTicks& t = ticks[i];
     (axes->*ranges[i])(t.first, t.last());
     vtkNew<vtkStringArray> labels;
-    for (const std::string& text : axisTickLabels(t, mm[i] ? "mm" : "m")) labels->InsertNextValue(text);
+    // VTK starts a label at its tick: a space keeps a minus sign clear of the tick's line.
+    for (const std::string& text : axisTickLabels(t, mm[i] ? "mm" : "m")) labels->InsertNextValue("  " + text);
     axes->SetAxisLabels(static_cast<int>(i), labels);
   }
   const Eigen::Vector3d a = p_->across_scale * low, c = p_->across_scale * high;
