@@ -9,6 +9,7 @@
 #include <QImage>
 #include <QLabel>
 #include <QLegend>
+#include <QLineEdit>
 #include <QMenu>
 #include <QPdfWriter>
 #include <QPushButton>
@@ -16,6 +17,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStandardPaths>
+#include <QStatusBar>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
@@ -242,6 +244,27 @@ class TestWorkbench : public QObject {
     devices.at(0)->trigger();
     QCOMPARE(doc.edits().settings.uncalibrated_accel_matrix_sigma,
              nav::FilterSettings{}.uncalibrated_accel_matrix_sigma);
+  }
+
+  void aValueTypedOutOfRangeSaysWhyAndShowsTheOneInEffect() {
+    // A validator's range kept "-5" (then "5") in the box without a word, another value in effect.
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
+    QLineEdit* box = window.filterPanel().valueBox("accel_noise_density_mps2_per_rthz");
+    QVERIFY(box != nullptr);
+    const QString in_effect = box->text();
+    for (const QString& typed : {QString("-5"), QString("5"), QString("1e")}) {
+      box->setText(typed);
+      emit box->editingFinished();
+      QCOMPARE(box->text(), in_effect);
+      const QString said = window.statusBar()->currentMessage();
+      QVERIFY2(said.contains("kept"), qPrintable(said));
+      if (typed != "1e") QVERIFY2(said.contains("expected a value in [1e-05, 0.1]"), qPrintable(said));
+    }
+    QVERIFY(!window.document().isModified());
+    box->setText("0.01");
+    emit box->editingFinished();
+    QCOMPARE(window.document().edits().settings.accel_noise_density_mps2_per_rthz, 0.01);
   }
 
   void undoTextsAndSwitchesSpeakWords() {

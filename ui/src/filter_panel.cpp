@@ -105,7 +105,9 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
                                  .arg(info.logarithmic ? " (logarithmic)" : ""));
       row.value = new QLineEdit(inner);
       // Numbers as the trial file and the CLI write them (a point, whatever the desktop's locale).
-      auto* validator = new QDoubleValidator(info.minimum, info.maximum, 12, row.value);
+      // Any number is let through to change(), which says why one out of range is not taken: a
+      // validator's range kept "-5" or "5" in the box silently, with another value in effect.
+      auto* validator = new QDoubleValidator(row.value);
       validator->setLocale(QLocale::c());
       validator->setNotation(QDoubleValidator::ScientificNotation);
       row.value->setValidator(validator);
@@ -121,7 +123,12 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
       connect(row.value, &QLineEdit::editingFinished, this, [this, name, edit = row.value] {
         bool ok = false;
         const double v = edit->text().toDouble(&ok);
-        if (ok) change(name, v);
+        if (ok) {
+          change(name, v);
+        } else {
+          emit statusMessage("\"" + edit->text() + "\" is not a number: " + QString::fromStdString(name) + " kept");
+          refresh();
+        }
       });
       form->addRow(label, line);
     }
@@ -169,6 +176,11 @@ QSlider* FilterPanel::slider(const std::string& name) const {
   return it == rows_.end() ? nullptr : it->second.slider;
 }
 
+QLineEdit* FilterPanel::valueBox(const std::string& name) const {
+  const auto it = rows_.find(name);
+  return it == rows_.end() ? nullptr : it->second.value;
+}
+
 void FilterPanel::refresh() {
   refreshing_ = true;
   const nav::FilterSettings& s = document_->edits().settings;
@@ -194,6 +206,8 @@ void FilterPanel::change(const std::string& name, double value) {
   if (refreshing_) return;
   nav::FilterSettings s = document_->edits().settings;
   if (auto error = nav::setSetting(s, name, value)) {
+    emit statusMessage(QString::fromStdString(error->message) + ": kept " +
+                       QString::number(*nav::settingValue(document_->edits().settings, name), 'g', 4));
     refresh();
     return;
   }

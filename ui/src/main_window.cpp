@@ -204,6 +204,8 @@ void MainWindow::buildDocks() {
           [this](const QString& m) { statusBar()->showMessage(m); });
   connect(phase_panel_, &PhasePanel::statusMessage, statusBar(),
           [this](const QString& m) { statusBar()->showMessage(m); });
+  connect(filter_panel_, &FilterPanel::statusMessage, statusBar(),
+          [this](const QString& m) { statusBar()->showMessage(m); });
 }
 
 void MainWindow::buildMenus() {

@@ -25,6 +25,12 @@ class FilterPanel : public QWidget {
 
   /// The slider of a numeric setting (object name "slider-NAME"); null for a switch.
   [[nodiscard]] QSlider* slider(const std::string& name) const;
+  /// The value box of a numeric setting; null for a switch.
+  [[nodiscard]] QLineEdit* valueBox(const std::string& name) const;
+
+ signals:
+  /// A value typed that cannot be taken, and why (the box shows the value in effect again).
+  void statusMessage(const QString& message);
 
  private:
   struct Row {
