@@ -10,6 +10,7 @@
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/device_fusion.hpp"
 #include "imutrace/nav/process.hpp"
+#include "imutrace/phases/phase_edits.hpp"
 #include "simulated_trial.hpp"
 #include "test_support.hpp"
 
@@ -65,6 +66,12 @@ Expected<nav::ProcessResult> processedCorrupted(test::SimulatedRun& run,
 
 /// The share of the motion's samples (from its start to the event `to`) whose position is within
 /// 3σ on every axis, over the seeds of a scenario simulated with an uncalibrated device.
+const Phase& phaseNamed(const std::vector<Phase>& phases, PhaseKind kind) {
+  const auto it = std::find_if(phases.begin(), phases.end(), [&](const Phase& p) { return p.kind == kind; });
+  if (it == phases.end()) qFatal("no such phase");
+  return *it;
+}
+
 /// The share of motion samples (from the motion's start to the event `to`) whose position is
 /// within 3σ on every axis, over `seeds`, with `device` uncalibrated unless said otherwise.
 double shareWithin3Sigma(const std::string& scenario, const std::vector<unsigned>& seeds,
@@ -260,6 +267,34 @@ class TestFilter : public QObject {
     qInfo("gyroscope scale σ at the end: %.5f calibrated, %.5f its bias alone", calibrated.gyro_scale->sigma.z(),
           bias_only.gyro_scale->sigma.z());
     QVERIFY(bias_only.gyro_scale->sigma.minCoeff() > 2 * calibrated.gyro_scale->sigma.maxCoeff());
+  }
+
+  void aFreeFallStartSetByHandMovesTheExit() {
+    // It snapped back to the half-g crossing up to 0.4 s away, whatever the user set.
+    auto run = test::calibratedRun("pipe", 3, {}, "imutrace-test-filter-exit-by-hand");
+    QVERIFY(run.ok());
+    const auto settings = nav::settingsForTrial(run->file);
+    const auto detected = nav::processTrial(run->trial, run->file, *settings);
+    QVERIFY(detected.ok() && detected->exit_time_s);
+    const double crossing_s = *detected->exit_time_s;
+    const auto phases = detectPhases(run->trial);
+    QVERIFY(phases.ok());
+    const auto by_hand = [&](double start_s) {
+      TrialFile file = run->file;
+      auto moved = moveBoundary(run->trial, *phases, phaseNamed(*phases, PhaseKind::FreeFall).start_s, start_s);
+      if (!moved) qFatal("%s", moved.error().message.c_str());
+      file.phases = *moved;
+      auto r = nav::processTrial(run->trial, file, *settings);
+      if (!r || !r->exit_time_s) qFatal("no exit");
+      return *r;
+    };
+    const nav::ProcessResult later = by_hand(crossing_s + 0.05);
+    IMUTRACE_COMPARE_NEAR(*later.exit_time_s, crossing_s + 0.05, 0, 1e-9);  // no crossing there: as set
+    QVERIFY(std::any_of(later.notes.begin(), later.notes.end(), [](const std::string& n) {
+      return n.find("the free fall's start set by hand") != std::string::npos;
+    }));
+    const nav::ProcessResult near = by_hand(crossing_s + 0.01);
+    IMUTRACE_COMPARE_NEAR(*near.exit_time_s, crossing_s, 0, 1e-9);  // the crossing next to it
   }
 
   void anUncalibratedSpinningRailIsCoveredOverItsWholeMotion() {

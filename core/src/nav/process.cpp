@@ -190,18 +190,19 @@ std::string movedRestNote(const Phase& phase, const RestStillness& rest) {
   return note.str();
 }
 
-/// When the accelerometer's magnitude first falls through half of gravity near `around_s`:
-/// the exit of the pipe (the free fall's start), interpolated between samples.
-double freeFallStart(const std::vector<InertialSample>& s, double around_s, double gravity) {
-  const double window = 2 * PhaseOptions{}.window_s;
-  const std::size_t from = nearestSample(s, around_s - window), to = nearestSample(s, around_s + window);
+/// When the accelerometer's magnitude first falls through half of gravity within `window_s` of
+/// `around_s`: the exit of the pipe (the free fall's start), interpolated between samples; none
+/// when it does not.
+std::optional<double> freeFallStart(const std::vector<InertialSample>& s, double around_s, double gravity,
+                                    double window_s) {
+  const std::size_t from = nearestSample(s, around_s - window_s), to = nearestSample(s, around_s + window_s);
   for (std::size_t k = std::max<std::size_t>(from, 1); k <= to; ++k) {
     const double a = s[k - 1].specific_force_imu_mps2.norm(), b = s[k].specific_force_imu_mps2.norm();
     if (a >= 0.5 * gravity && b < 0.5 * gravity) {
       return s[k - 1].time_s + (s[k].time_s - s[k - 1].time_s) * (a - 0.5 * gravity) / (a - b);
     }
   }
-  return around_s;
+  return std::nullopt;
 }
 
 Estimate3 estimate3(const Eigen::Vector3d& value, const Eigen::Matrix3d& covariance) {
@@ -671,7 +672,23 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   const std::optional<PathSpec>& path = file.path;
   double motion_end_s = dynamic->end_s;
   if (path && path->exit_at_end && free_fall) {
-    result.exit_time_s = freeFallStart(samples, free_fall->start_s, result.gravity_mps2);
+    // A detected fall's start is sought within two windows; one set by hand within two samples,
+    // so that moving it moves the exit (it snapped back to the crossing 0.4 s away).
+    const double h = samples.size() > 1
+                         ? (samples.back().time_s - samples.front().time_s) / static_cast<double>(samples.size() - 1)
+                         : 0.0;
+    const double window_s = free_fall->manual ? 2.5 * h : 2 * PhaseOptions{}.window_s;
+    const auto crossing = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, window_s);
+    result.exit_time_s = crossing.value_or(free_fall->start_s);
+    if (free_fall->manual) {
+      std::ostringstream note;
+      note << "the exit is at " << *result.exit_time_s << " s: "
+           << (crossing ? "where the specific force falls through half of gravity, next to the free fall's start set "
+                          "by hand"
+                        : "the free fall's start set by hand (the specific force does not fall through half of "
+                          "gravity within two samples of it)");
+      result.notes.push_back(note.str());
+    }
     result.exit_sample = nearestSample(samples, *result.exit_time_s);
     motion_end_s = *result.exit_time_s;
   }
