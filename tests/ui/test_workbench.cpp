@@ -37,6 +37,7 @@
 #include "imutrace/ui/decimation.hpp"
 #include "imutrace/ui/filter_panel.hpp"
 #include "imutrace/ui/main_window.hpp"
+#include "imutrace/ui/phase_panel.hpp"
 #include "imutrace/ui/results_panel.hpp"
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/study_panel.hpp"
@@ -265,6 +266,25 @@ class TestWorkbench : public QObject {
     box->setText("0.01");
     emit box->editingFinished();
     QCOMPARE(window.document().edits().settings.accel_noise_density_mps2_per_rthz, 0.01);
+  }
+
+  void aPhaseEndTypedBeforeItsStartSaysWhereItWent() {
+    // Clamped to the shortest phase without a word, the boundary was not where it was typed.
+    Workbench bench(Shown::No);
+    MainWindow& window = bench.window;
+    auto* panel = window.findChild<ui::PhasePanel*>();
+    auto* table = panel->findChild<QTableWidget*>();
+    QSignalSpy said(panel, &ui::PhasePanel::statusMessage);
+    const std::vector<Phase>& phases = window.document().phases();
+    int row = 0;
+    while (phases[static_cast<std::size_t>(row)].kind != PhaseKind::Dynamic) ++row;
+    const double start_s = phases[static_cast<std::size_t>(row)].start_s;
+    table->item(row, 2)->setText(QString::number(start_s - 1.0));
+    QVERIFY(said.wait(1000));  // the edit is queued
+    const QString message = said.takeFirst().at(0).toString();
+    QVERIFY2(message.startsWith("the boundary went to"), qPrintable(message));
+    QVERIFY(std::abs(window.document().phases()[static_cast<std::size_t>(row)].end_s - (start_s + kShortestPhase_s)) <
+            1e-9);
   }
 
   void undoTextsAndSwitchesSpeakWords() {

@@ -9,6 +9,7 @@
 #include <QToolButton>
 #include <QUndoStack>
 #include <QVBoxLayout>
+#include <cmath>
 
 #include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/ui/time_chart_view.hpp"
@@ -153,7 +154,18 @@ void PhasePanel::cellEdited(int row, int column) {
     refresh();
     return;
   }
+  // moveBoundary keeps every phase at least kShortestPhase_s long and within the recording: say
+  // where the boundary went when that is not where it was asked to.
+  const Phase& now = (*moved)[static_cast<std::size_t>(row)];
+  const double placed = column == Start ? now.start_s : now.end_s;
   document_->setManualPhases(std::move(*moved), "Move phase boundary");
+  if (std::abs(placed - to) > 1e-9) {
+    emit statusMessage(QString("the boundary went to %1 s, not %2 s: a phase is at least %3 s long and within the "
+                               "recording, and keeps its neighbours")
+                           .arg(placed, 0, 'f', 3)
+                           .arg(to, 0, 'f', 3)
+                           .arg(kShortestPhase_s));
+  }
 }
 
 }  // namespace imutrace::ui
