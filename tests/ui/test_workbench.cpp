@@ -285,6 +285,15 @@ class TestWorkbench : public QObject {
     QVERIFY2(message.startsWith("the boundary went to"), qPrintable(message));
     QVERIFY(std::abs(window.document().phases()[static_cast<std::size_t>(row)].end_s - (start_s + kShortestPhase_s)) <
             1e-9);
+    // So short a motion breaks the filter; undone, its message leaves the status bar with it.
+    test::waitForProcessing(window.document());
+    const QString failure = window.document().processingError();
+    QVERIFY(!failure.isEmpty());
+    QCOMPARE(window.statusBar()->currentMessage(), failure);
+    window.document().undoStack()->undo();
+    test::waitForProcessing(window.document());
+    QVERIFY(window.document().processingError().isEmpty());
+    QVERIFY(window.statusBar()->currentMessage() != failure);
   }
 
   void undoTextsAndSwitchesSpeakWords() {

@@ -85,7 +85,15 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
                                                             : "failed");
       cancel_->setEnabled(false);
     }
-    if (!document_->processingError().isEmpty()) statusBar()->showMessage(document_->processingError());
+    // A failure stays in the status bar until a run succeeds (an undo, a better setting): then it
+    // no longer describes what is shown.
+    if (const QString error = document_->processingError(); !error.isEmpty()) {
+      statusBar()->showMessage(error);
+      shown_processing_error_ = error;
+    } else if (!document_->isProcessing() && !shown_processing_error_.isEmpty()) {
+      if (statusBar()->currentMessage() == shown_processing_error_) statusBar()->clearMessage();
+      shown_processing_error_.clear();
+    }
     showResultIn3d();
   });
   connect(document_, &TrialDocument::opened, this, &MainWindow::finishOpening);

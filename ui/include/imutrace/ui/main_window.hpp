@@ -92,6 +92,7 @@ class MainWindow : public QMainWindow {
 
   TrialDocument* document_ = nullptr;
   TrialPanel* trial_panel_ = nullptr;
+  QString shown_processing_error_;  ///< the failure the status bar was given, while it stands
   SignalCharts* charts_ = nullptr;
   PhasePanel* phase_panel_ = nullptr;
   FilterPanel* filter_panel_ = nullptr;
