@@ -24,6 +24,7 @@
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/stream_health_model.hpp"
+#include "imutrace/ui/trajectory_scene.hpp"
 #include "imutrace/ui/trial_document.hpp"
 #include "imutrace/ui/trial_panel.hpp"
 #include "test_support.hpp"
@@ -351,6 +352,26 @@ class TestMainWindow : public QObject {
     QImage image;
     QVERIFY(image.loadFromData(picture.toByteArray()));
     QVERIFY(image.width() >= 1366);
+  }
+
+  void theThreeDViewShowsANewTrialAsProcessingUntilItsResult() {
+    // It kept the last trial's "processing failed" (or its trajectory) while the next one ran.
+    MainWindow window;
+    window.setInteractive(false);
+    window.show();
+    QVERIFY(test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    test::waitForProcessing(window.document());
+    const ui::TrajectoryScene* scene = window.trajectoryScene();
+    QVERIFY(scene != nullptr);
+    QCOMPARE(scene->caption(), QString());
+    QString while_processing;
+    connect(&window.document(), &ui::TrialDocument::trialChanged, &window,
+            [&] { while_processing = scene->caption(); });
+    QVERIFY(
+        test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
+    QCOMPARE(while_processing, QString("Processing…"));
+    test::waitForProcessing(window.document());
+    QCOMPARE(scene->caption(), QString());
   }
 
   void aFolderOfSessionsOffersEachRecording() {

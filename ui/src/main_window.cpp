@@ -99,7 +99,16 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   connect(document_, &TrialDocument::opened, this, &MainWindow::finishOpening);
   connect(document_, &TrialDocument::modifiedChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, &MainWindow::updateTitle);
-  connect(document_, &TrialDocument::trialChanged, this, [this] { frame_3d_ = true; });
+  connect(document_, &TrialDocument::trialChanged, this, [this] {
+    frame_3d_ = true;
+    // Until its first result the 3D view shows the new trial's path, not the last trial's
+    // trajectory or failure.
+    if (view_ == nullptr || document_->trial() == nullptr) return;
+    scene_->showPath(document_->file());
+    scene_->setAcrossPathScale(across_scale_);
+    scene_->setCaption("Processing…");
+    view_->update();
+  });
 
   default_state_ = saveState(kLayoutVersion);
   QSettings settings;

@@ -183,6 +183,10 @@ void TrajectoryScene::setCaption(const QString& text) {
   p_->caption->SetVisibility(!text.isEmpty());
 }
 
+QString TrajectoryScene::caption() const {
+  return p_->caption->GetVisibility() ? QString::fromUtf8(p_->caption->GetInput()) : QString();
+}
+
 void TrajectoryScene::showPath(const TrialFile& file) {
   clear();
   Eigen::AlignedBox3d box(Eigen::Vector3d::Zero());

@@ -54,6 +54,8 @@ class MainWindow : public QMainWindow {
   [[nodiscard]] PhasePanel& phasePanel() { return *phase_panel_; }
   [[nodiscard]] ResultsPanel& resultsPanel() { return *results_panel_; }
   [[nodiscard]] StudyPanel& studyPanel() { return *study_panel_; }
+  /// The 3D view's scene; null where there is no 3D view.
+  [[nodiscard]] const TrajectoryScene* trajectoryScene() const { return scene_.get(); }
 
  signals:
   /// An open() finished: "" when the inputs are shown, else why not (the trial shown stays).

@@ -40,6 +40,7 @@ class TrajectoryScene {
   /// A line of text over the scene's top left corner (why there is no trajectory, or that the one
   /// shown is of earlier inputs); empty: none.
   void setCaption(const QString& text);
+  [[nodiscard]] QString caption() const;
 
   enum class View {
     Side,       ///< perpendicular to the path, horizontal, a little from above
