@@ -49,6 +49,8 @@ if(TARGET imutrace_ui)
                     LABELS "ui")
   # VTK renders with GLX: the X server of the session (xvfb-run in CI), not Qt's offscreen platform.
   set_tests_properties(test_trajectory_scene PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+  imutrace_add_test(test_main_window_3d SOURCES ui/test_main_window_3d.cpp LIBS imutrace::ui LABELS "ui")
+  set_tests_properties(test_main_window_3d PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
   imutrace_add_test(test_vtk_view SOURCES ui/test_vtk_view.cpp LIBS imutrace::ui LABELS "ui")
   set_tests_properties(test_vtk_view PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_XCB_GL_INTEGRATION=xcb_glx")
   imutrace_add_test(test_workbench_stress SOURCES ui/test_workbench_stress.cpp LIBS imutrace::ui LABELS "ui")

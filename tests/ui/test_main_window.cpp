@@ -354,26 +354,6 @@ class TestMainWindow : public QObject {
     QVERIFY(image.width() >= 1366);
   }
 
-  void theThreeDViewShowsANewTrialAsProcessingUntilItsResult() {
-    // It kept the last trial's "processing failed" (or its trajectory) while the next one ran.
-    MainWindow window;
-    window.setInteractive(false);
-    window.show();
-    QVERIFY(test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
-    test::waitForProcessing(window.document());
-    const ui::TrajectoryScene* scene = window.trajectoryScene();
-    QVERIFY(scene != nullptr);
-    QCOMPARE(scene->caption(), QString());
-    QString while_processing;
-    connect(&window.document(), &ui::TrialDocument::trialChanged, &window,
-            [&] { while_processing = scene->caption(); });
-    QVERIFY(
-        test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"}).isEmpty());
-    QCOMPARE(while_processing, QString("Processing…"));
-    test::waitForProcessing(window.document());
-    QCOMPARE(scene->caption(), QString());
-  }
-
   void aFolderOfSessionsOffersEachRecording() {
     IMUTRACE_REQUIRE_SHARED("metawear-barbell/data/form", folder);
     MainWindow window;
