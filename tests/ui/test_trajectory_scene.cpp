@@ -157,8 +157,8 @@ class TestTrajectoryScene : public QObject {
       QVERIFY(l.size() >= 2 && l.size() <= 4);
       QCOMPARE(QSet<QString>(l.begin(), l.end()).size(), l.size());  // no two alike
       for (const QString& text : l) QVERIFY(text.endsWith(" m") || text.endsWith(" mm"));
-      // Each starts clear of its tick (two spaces: a minus sign hid under the tick's line).
-      for (const QString& text : l) QVERIFY(text.startsWith("  ") && text.at(2) != ' ');
+      // A negative one starts clear of its tick (a space: a minus sign hid under the tick's line).
+      for (const QString& text : l) QVERIFY(text.trimmed().startsWith('-') ? text.startsWith(" -") : text.at(0) != ' ');
     }
     // Each axis is at least a quarter of the longest in the scene, so its labels have room.
     const double* b = axes->GetBounds();

@@ -460,8 +460,10 @@ void TrajectoryScene::placeAxes() {
     const AxisTicks& t = ticks[i];
     (axes->*ranges[i])(t.first, t.last());
     vtkNew<vtkStringArray> labels;
-    // VTK starts a label at its tick: a space keeps a minus sign clear of the tick's line.
-    for (const std::string& text : axisTickLabels(t, mm[i] ? "mm" : "m")) labels->InsertNextValue("  " + text);
+    // VTK starts a label beside an upright axis at its tick, whose line hid a minus sign: a space
+    // keeps it clear (only there: the labels of an axis across the screen are wider by it).
+    for (const std::string& text : axisTickLabels(t, mm[i] ? "mm" : "m"))
+      labels->InsertNextValue(text.starts_with('-') ? " " + text : text);
     axes->SetAxisLabels(static_cast<int>(i), labels);
   }
   const Eigen::Vector3d a = p_->across_scale * low, c = p_->across_scale * high;
