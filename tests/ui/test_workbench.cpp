@@ -419,6 +419,8 @@ class TestWorkbench : public QObject {
     test::waitForProcessing(doc);
     QVERIFY(doc.result() != nullptr && doc.staleResult() == nullptr);
     QVERIFY(!window.resultsPanel().text().contains("failed"));
+    // Each row names its unit first: a narrow panel cuts the table's right side.
+    QVERIFY(window.resultsPanel().text().contains("Final position (mm)"));
   }
 
   void aStretchAfterTheTrialsEndDoesNotSetTheChartsScale() {

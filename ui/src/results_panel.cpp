@@ -8,15 +8,21 @@
 namespace imutrace::ui {
 namespace {
 
+/// The row's label with its unit: first, so that a narrow panel, which cuts the table's right
+/// side, never shows a number without it.
+QString labelCell(const QString& what, const QString& unit) {
+  return "<td>" + what + " (" + unit + ")</td>";
+}
+
 /// A row of a vector estimate in `scale`d units with its σ.
 QString estimateRow(const QString& what, const nav::Estimate3& e, double scale, const QString& unit, int decimals) {
-  QString row = "<tr><td>" + what + "</td>";
+  QString row = "<tr>" + labelCell(what, unit);
   for (int a = 0; a < 3; ++a) {
     row += QString("<td align=right>%1 ± %2</td>")
                .arg(e.value[a] * scale, 0, 'f', decimals)
                .arg(e.sigma[a] * scale, 0, 'f', decimals);
   }
-  return row + "<td>" + unit + "</td></tr>";
+  return row + "</tr>";
 }
 
 }  // namespace
@@ -62,7 +68,7 @@ QString ResultsPanel::resultHtml(const nav::ProcessResult& result) const {
   html += QString("<p><b>Solution:</b> %1; gravity %2 m/s²</p>")
               .arg(solution[static_cast<int>(document_->edits().solution())])
               .arg(result.gravity_mps2, 0, 'f', 4);
-  html += "<table cellspacing=6><tr><th></th><th>X</th><th>Y</th><th>Z</th><th></th></tr>";
+  html += "<table cellspacing=6><tr><th></th><th>X</th><th>Y</th><th>Z</th></tr>";
   if (result.final_position_m) html += estimateRow("Final position", *result.final_position_m, 1e3, "mm", 1);
   if (result.exit_position_m) html += estimateRow("Exit position", *result.exit_position_m, 1e3, "mm", 1);
   const auto& reference = document_->file().reference_final_position_m;
@@ -72,12 +78,11 @@ QString ResultsPanel::resultHtml(const nav::ProcessResult& result) const {
     html += estimateRow("Final − reference", error, 1e3, "mm", 1);
   }
   const auto plainRow = [&](const QString& what, const Eigen::Vector3d& v) {
-    html +=
-        QString("<tr><td>%1</td><td align=right>%2</td><td align=right>%3</td><td align=right>%4</td><td>mm</td></tr>")
-            .arg(what)
-            .arg(v.x() * 1e3, 0, 'f', 1)
-            .arg(v.y() * 1e3, 0, 'f', 1)
-            .arg(v.z() * 1e3, 0, 'f', 1);
+    html += QString("<tr>%1<td align=right>%2</td><td align=right>%3</td><td align=right>%4</td></tr>")
+                .arg(labelCell(what, "mm"))
+                .arg(v.x() * 1e3, 0, 'f', 1)
+                .arg(v.y() * 1e3, 0, 'f', 1)
+                .arg(v.z() * 1e3, 0, 'f', 1);
   };
   if (result.estimate == std::nullopt)
     plainRow("Final position (base)", result.baseline.states[result.final_sample].p_global_m);
