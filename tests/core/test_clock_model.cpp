@@ -164,6 +164,39 @@ class TestClockModel : public QObject {
     compareDrops(f, s);
   }
 
+  void eightHundredHertzStampedToTheMillisecondLosesNothing() {
+    // Steps of 0, 1 and 2 ms: their median, the stamps' 1 ms, is not the period (read as it, the
+    // stream was 1000 Hz with a fifth of its samples dropped).
+    StampingSpec spec;
+    spec.rate_hz = 800;
+    spec.drift_ppm = 200;
+    spec.jitter_s = 3e-4;
+    spec.samples = 11000;
+    const auto s = stampEpochs(spec);
+    const ClockFit f = fit(s, 0);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 100.0, 0);
+    QCOMPARE(f.dropped, std::size_t{0});
+  }
+
+  void lossesWithoutANominalRateKeepThePeriod_data() {
+    QTest::addColumn<std::size_t>("burst");
+    QTest::newRow("one sample a stamp") << std::size_t{1};
+    QTest::newRow("packets of 3") << std::size_t{3};
+  }
+  void lossesWithoutANominalRateKeepThePeriod() {
+    // Stamps to the millisecond that resolve the period: the median step is the period, and a
+    // windowed one (for stamps coarser than it) would be 5 % long with 5 % of the samples lost.
+    QFETCH(std::size_t, burst);
+    StampingSpec spec;
+    spec.burst = burst;
+    spec.loss_fraction = 0.05;
+    spec.seed = 7;
+    const auto s = stampEpochs(spec);
+    const ClockFit f = fit(s, 0);
+    IMUTRACE_COMPARE_NEAR(periodErrorPpm(f, s), 0.0, 1000.0, 0);
+    QVERIFY(f.dropped > 0);
+  }
+
   void aBufferReadByAHostGivesTheSampleRateNotTheReadRate_data() { nominalRateRows(); }
   void aBufferReadByAHostGivesTheSampleRateNotTheReadRate() {
     // sunsided's MPU6050 logs: steps of 2.2 ms (one sample read after another) between reads

@@ -737,20 +737,31 @@ bool readInBursts(std::span<const double> e, double median_step, double mean_ste
   return many && std::hypot(sum_cos, sum_sin) < 0.3 * static_cast<double>(gaps);
 }
 
+/// The resolution of the epochs: the coarsest of 1 ms, 0.1 ms, … 1 µs of which every step is a
+/// whole multiple (to 1 % of it); 0 when none is.
+double stampResolution(std::span<const double> e) {
+  const std::size_t stride = std::max<std::size_t>(1, e.size() / kOrderSamples);
+  for (double resolution = 1e-3; resolution >= 0.99e-6; resolution /= 10) {
+    bool whole = true;
+    for (std::size_t i = 1; i < e.size() && whole; i += stride) {
+      const double ticks = (e[i] - e[i - 1]) / resolution;
+      whole = std::abs(ticks - std::round(ticks)) < 0.01;
+    }
+    if (whole) return resolution;
+  }
+  return 0;
+}
+
 /// The period of epochs stamped more coarsely than the samples come (an 800 Hz stream stamped
-/// to the millisecond: steps of 0, 1 and 2 ms, whose median, 1 ms, is a tick of the stamps, not
-/// the period), or 0 where the stamps resolve it: when the median step is within two of the
-/// smallest step that is not zero, the median over windows of kWindow samples of their steps
-/// per sample (each a 1/kWindow of a tick from the truth, and a loss inside one of a minority of
-/// the windows leaves the median alone).
+/// to the millisecond: steps of 0, 1 and 2 ms, whose median, 1 ms, is the stamps' resolution,
+/// not the period), or 0 where the stamps resolve it (a median step of more than two of their
+/// resolution): the median over windows of kWindow samples of their steps per sample, each a
+/// 1/kWindow of a tick from the truth. Not asked of packets (their runs are the median's own).
 double quantisedPeriod(std::span<const double> e, double median_step) {
   constexpr std::size_t kWindow = 32;
   if (e.size() < 4 * kWindow) return 0;
-  double tick = kInfinity;
-  for (std::size_t i = 1; i < e.size(); ++i) {
-    if (const double step = e[i] - e[i - 1]; step > 1e-7) tick = std::min(tick, step);
-  }
-  if (!(median_step <= 2 * tick * (1 + 1e-6))) return 0;
+  const double resolution = stampResolution(e);
+  if (!(resolution > 0 && median_step <= 2 * resolution * (1 + 1e-6))) return 0;
   std::vector<double> windows;
   const std::size_t stride = std::max<std::size_t>(1, e.size() / kOrderSamples);
   for (std::size_t i = 0; i + kWindow < e.size(); i += std::max(stride, kWindow)) {
@@ -788,7 +799,8 @@ FirstPeriod firstPeriod(std::span<const double> e, double nominal_period, bool p
   if (usable && !packets && !nominal_holds && readInBursts(e, data, mean_step)) {
     data = mean_step;
     first.read_in_bursts = true;
-  } else if (const double quantised = usable && !nominal_holds ? quantisedPeriod(e, data) : 0.0; quantised > 0) {
+  } else if (const double quantised = usable && !packets && !nominal_holds ? quantisedPeriod(e, data) : 0.0;
+             quantised > 0) {
     data = quantised;
   }
   if (nominal_period > 0 && (!usable || std::abs(data / nominal_period - 1.0) <= 0.1)) {
