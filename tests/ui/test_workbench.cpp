@@ -248,23 +248,26 @@ class TestWorkbench : public QObject {
   }
 
   void aValueTypedOutOfRangeSaysWhyAndShowsTheOneInEffect() {
-    // A validator's range kept "-5" (then "5") in the box without a word, another value in effect.
+    // A validator kept "-5" (then "5", or an unfinished "1e") in the box without a word, another
+    // value in effect. Typed as a user types them.
     Workbench bench(Shown::No);
     MainWindow& window = bench.window;
     QLineEdit* box = window.filterPanel().valueBox("accel_noise_density_mps2_per_rthz");
     QVERIFY(box != nullptr);
     const QString in_effect = box->text();
     for (const QString& typed : {QString("-5"), QString("5"), QString("1e")}) {
-      box->setText(typed);
-      emit box->editingFinished();
+      box->selectAll();
+      QTest::keyClicks(box, typed);
+      QTest::keyClick(box, Qt::Key_Return);
       QCOMPARE(box->text(), in_effect);
       const QString said = window.statusBar()->currentMessage();
       QVERIFY2(said.contains("kept"), qPrintable(said));
       if (typed != "1e") QVERIFY2(said.contains("expected a value in [1e-05, 0.1]"), qPrintable(said));
     }
     QVERIFY(!window.document().isModified());
-    box->setText("0.01");
-    emit box->editingFinished();
+    box->selectAll();
+    QTest::keyClicks(box, "0.01");
+    QTest::keyClick(box, Qt::Key_Return);
     QCOMPARE(window.document().edits().settings.accel_noise_density_mps2_per_rthz, 0.01);
   }
 

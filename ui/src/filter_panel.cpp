@@ -2,7 +2,6 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QDoubleValidator>
 #include <QFormLayout>
 #include <QHBoxLayout>
 #include <QLabel>
@@ -104,13 +103,9 @@ FilterPanel::FilterPanel(TrialDocument* document, QWidget* parent) : QWidget(par
                                  .arg(QString::fromStdString(std::string(info.unit)))
                                  .arg(info.logarithmic ? " (logarithmic)" : ""));
       row.value = new QLineEdit(inner);
-      // Numbers as the trial file and the CLI write them (a point, whatever the desktop's locale).
-      // Any number is let through to change(), which says why one out of range is not taken: a
-      // validator's range kept "-5" or "5" in the box silently, with another value in effect.
-      auto* validator = new QDoubleValidator(row.value);
-      validator->setLocale(QLocale::c());
-      validator->setNotation(QDoubleValidator::ScientificNotation);
-      row.value->setValidator(validator);
+      // No validator: one would keep text it finds unfinished ("1e", "-") or out of its range in
+      // the box without a word, another value in effect. change() takes any number (parsed
+      // with a point, whatever the desktop's locale) and says why one is not taken.
       row.value->setMaximumWidth(90);
       // Never narrower than a value it shows (squeezed, it showed "005" for 0.005).
       row.value->setMinimumWidth(row.value->fontMetrics().horizontalAdvance("0.0001396") + 12);
