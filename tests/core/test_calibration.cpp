@@ -231,13 +231,22 @@ class TestCalibration : public QObject {
     auto loaded = loadCalibration(file.string());
     QVERIFY(loaded.ok() && loaded->gyroscope.fitted && !loaded->gyroscope.matrix_fitted);
     // A file written before "matrix_fitted" says so in its verdict alone; one without a verdict
-    // (written by hand) claims what "fitted" claims.
+    // (written by hand) claims M when it is not the axes alone (a signed permutation).
     nlohmann::json old = nlohmann::json::parse(std::ifstream(file));
     old["gyroscope"].erase("matrix_fitted");
     std::ofstream(file) << old.dump();
     loaded = loadCalibration(file.string());
     QVERIFY(loaded.ok() && loaded->gyroscope.fitted && !loaded->gyroscope.matrix_fitted);
     old["gyroscope"].erase("verdict");
+    for (const auto& axes : {std::vector<double>{1, 0, 0, 0, 1, 0, 0, 0, 1},
+                             {-1, 0, 0, 0, -1, 0, 0, 0, 1},
+                             {0, 1, 0, -1, 0, 0, 0, 0, 1}}) {
+      old["gyroscope"]["matrix"] = axes;
+      std::ofstream(file) << old.dump();
+      loaded = loadCalibration(file.string());
+      QVERIFY(loaded.ok() && loaded->gyroscope.fitted && !loaded->gyroscope.matrix_fitted);
+    }
+    old["gyroscope"]["matrix"] = {1.004, 0.002, 0, -0.001, 0.997, 0.003, 0, 0, 1.001};
     std::ofstream(file) << old.dump();
     loaded = loadCalibration(file.string());
     QVERIFY(loaded.ok() && loaded->gyroscope.matrix_fitted);

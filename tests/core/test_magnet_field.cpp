@@ -158,7 +158,7 @@ class TestMagnetField : public QObject {
     std::vector<double> sigmas;
     constexpr int kPhases = 400;
     for (int i = 0; i < kPhases; ++i) {
-      const double closest_s = 1.0 + kPeriod_s * i / kPhases;
+      const double closest_s = 1.0 + kPeriod_s * (i + 0.5) / kPhases;  // never a tie of two samples
       std::vector<double> t, field;
       for (int k = 0; k < 50; ++k) {
         t.push_back(k * kPeriod_s);
@@ -179,12 +179,15 @@ class TestMagnetField : public QObject {
     if (speed_mps > 1) QVERIFY(rms_s > 4 * 0.05 * kPeriod_s);
   }
 
-  void aPassSeenInTwoSamplesIsTimedWithinItsSample() {
-    const std::vector<double> t{0, 0.04, 0.08, 0.12}, field{0, 2e-6, 3e-6, 0};
-    const auto peaks = detectMagnetPeaks(t, field, 1e-6);
-    QCOMPARE(peaks.size(), std::size_t{1});
-    QVERIFY(!peaks[0].interpolated);
-    QCOMPARE(passTimingSigma_s(peaks[0], 3.0, 0.03), kWithinIntervalSigma * 0.04);
+  void aPassSeenInTwoSamplesOrFlatIsTimedWithinItsSample() {
+    const std::vector<double> t{0, 0.04, 0.08, 0.12, 0.16};
+    for (const std::vector<double>& field : {std::vector<double>{0, 2e-6, 3e-6, 0, 0},        // two samples
+                                             std::vector<double>{0, 3e-6, 3e-6, 3e-6, 0}}) {  // a flat top
+      const auto peaks = detectMagnetPeaks(t, field, 1e-6);
+      QCOMPARE(peaks.size(), std::size_t{1});
+      QVERIFY(!peaks[0].interpolated);
+      QCOMPARE(passTimingSigma_s(peaks[0], 3.0, 0.03), kWithinIntervalSigma * 0.04);
+    }
   }
 };
 

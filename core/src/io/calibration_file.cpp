@@ -48,9 +48,13 @@ std::optional<Diagnostic> sensorFromJson(const nlohmann::json& j, const std::str
   if (!verdict) return bad("verdict: expected a text");
   const auto quality = memberOr<nlohmann::json>(s, "quality", nlohmann::json::object());
   if (!quality) return bad("quality: expected an object");
-  // Files written before "matrix_fitted" said a bias-only gyroscope's M in its verdict alone.
+  // Without "matrix_fitted" (files written before it, or by hand) M counts as measured unless
+  // the verdict says "bias only" (as imutrace wrote of such a gyroscope) or M is a signed
+  // permutation, the axes alone, which no fit gives.
   const bool bias_only = verdict->find("bias only") != std::string::npos;
-  const auto matrix_fitted = memberOr<bool>(s, "matrix_fitted", *fitted && !bias_only);
+  const bool axes_only = ((out.matrix.array().abs() == 1).cast<int>().colwise().sum().array() == 1).all() &&
+                         ((out.matrix.array().abs() == 1) || (out.matrix.array() == 0)).all();
+  const auto matrix_fitted = memberOr<bool>(s, "matrix_fitted", *fitted && !bias_only && !axes_only);
   if (!matrix_fitted) return bad("matrix_fitted: expected true or false");
   out.fitted = *fitted, out.matrix_fitted = *fitted && *matrix_fitted, out.verdict = *verdict, out.quality = *quality;
   return std::nullopt;

@@ -167,9 +167,11 @@ std::vector<MagnetPeak> detectMagnetPeaks(const std::vector<double>& t, const st
         const double y0 = field[top - 1], y1 = field[top], y2 = field[top + 1];
         const double curvature = y0 - 2 * y1 + y2;
         const double h = 0.5 * (t[top + 1] - t[top - 1]);
-        if (curvature < 0) peak.time_s += h * std::clamp(0.5 * (y0 - y2) / curvature, -0.5, 0.5);
         peak.sample_interval_s = h;
-        peak.interpolated = peak.samples >= 3;
+        if (curvature < 0) peak.time_s += h * std::clamp(0.5 * (y0 - y2) / curvature, -0.5, 0.5);
+        // A flat top (a clipped reading: the top sample equals a neighbour) has no vertex: it is
+        // timed within its sample.
+        peak.interpolated = peak.samples >= 3 && curvature < 0 && y0 != y1 && y2 != y1;
       }
       peaks.push_back(peak);
     }
