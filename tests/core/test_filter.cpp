@@ -288,13 +288,27 @@ class TestFilter : public QObject {
       if (!r || !r->exit_time_s) qFatal("no exit");
       return *r;
     };
+    const auto says = [](const nav::ProcessResult& r) {
+      return std::any_of(r.notes.begin(), r.notes.end(), [](const std::string& n) {
+        return n.find("the free fall's start set by hand") != std::string::npos;
+      });
+    };
     const nav::ProcessResult later = by_hand(crossing_s + 0.05);
     IMUTRACE_COMPARE_NEAR(*later.exit_time_s, crossing_s + 0.05, 0, 1e-9);  // no crossing there: as set
-    QVERIFY(std::any_of(later.notes.begin(), later.notes.end(), [](const std::string& n) {
-      return n.find("the free fall's start set by hand") != std::string::npos;
-    }));
+    QVERIFY(says(later));
     const nav::ProcessResult near = by_hand(crossing_s + 0.01);
     IMUTRACE_COMPARE_NEAR(*near.exit_time_s, crossing_s, 0, 1e-9);  // the crossing next to it
+    QVERIFY(!says(near));
+    // Another boundary moved marks every phase manual: the exit stays the crossing, unannounced.
+    TrialFile other = run->file;
+    const Phase& prior = phaseNamed(*phases, PhaseKind::PriorStatic);
+    auto moved = moveBoundary(run->trial, *phases, prior.end_s, prior.end_s - 0.2);
+    QVERIFY(moved.ok() && phaseNamed(*moved, PhaseKind::FreeFall).manual);
+    other.phases = *moved;
+    const auto untouched = nav::processTrial(run->trial, other, *settings);
+    QVERIFY(untouched.ok() && untouched->exit_time_s);
+    IMUTRACE_COMPARE_NEAR(*untouched->exit_time_s, crossing_s, 1e-6, 0);  // half of a gravity from a shorter rest
+    QVERIFY(!says(*untouched));
   }
 
   void anUncalibratedSpinningRailIsCoveredOverItsWholeMotion() {

@@ -672,22 +672,27 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   const std::optional<PathSpec>& path = file.path;
   double motion_end_s = dynamic->end_s;
   if (path && path->exit_at_end && free_fall) {
-    // A detected fall's start is sought within two windows; one set by hand within two samples,
-    // so that moving it moves the exit (it snapped back to the crossing 0.4 s away).
-    const double h = samples.size() > 1
-                         ? (samples.back().time_s - samples.front().time_s) / static_cast<double>(samples.size() - 1)
-                         : 0.0;
-    const double window_s = free_fall->manual ? 2.5 * h : 2 * PhaseOptions{}.window_s;
-    const auto crossing = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, window_s);
+    // The exit is the crossing within two windows of the fall's start; of a start set by hand,
+    // within two and a half samples of it, or else the start as set (moving it moved nothing:
+    // the exit snapped back to a crossing up to 0.4 s away). Any edit marks every phase manual,
+    // so a note tells only of a start that moved the exit.
+    const double detected_window_s = 2 * PhaseOptions{}.window_s;
+    const auto crossing = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, detected_window_s);
     result.exit_time_s = crossing.value_or(free_fall->start_s);
     if (free_fall->manual) {
-      std::ostringstream note;
-      note << "the exit is at " << *result.exit_time_s << " s: "
-           << (crossing ? "where the specific force falls through half of gravity, next to the free fall's start set "
-                          "by hand"
-                        : "the free fall's start set by hand (the specific force does not fall through half of "
-                          "gravity within two samples of it)");
-      result.notes.push_back(note.str());
+      const std::size_t k = std::min(nearestSample(samples, free_fall->start_s), samples.size() - 2);
+      const double h = samples[k + 1].time_s - samples[k].time_s;
+      const auto near = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, 2.5 * h);
+      const double by_hand = near.value_or(free_fall->start_s);
+      if (!crossing || std::abs(by_hand - *crossing) > 1e-9) {
+        std::ostringstream note;
+        note << "the exit is at " << by_hand
+             << " s, the free fall's start set by hand (the specific force's fall through half of gravity "
+             << (near ? "next to it" : "is not within 2.5 samples of it") << "), not the crossing at "
+             << result.exit_time_s.value_or(0) << " s";
+        result.notes.push_back(note.str());
+      }
+      result.exit_time_s = by_hand;
     }
     result.exit_sample = nearestSample(samples, *result.exit_time_s);
     motion_end_s = *result.exit_time_s;
