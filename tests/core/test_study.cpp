@@ -1,8 +1,10 @@
 // A study's table: closed-form statistics, rows that cannot count, and simulated trials whose
 // truth is known (the filter's errors against the base algorithm's).
 #include <QTest>
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "imutrace/io/simulation_files.hpp"
 #include "imutrace/io/study_outputs.hpp"
@@ -84,6 +86,17 @@ class TestStudy : public QObject {
     QVERIFY(summary.estimate_error_m.mean.norm() < 0.005);
     QVERIFY(summary.estimate_error_m.sd.maxCoeff() < 0.005);
     QVERIFY(summary.baseline_error_m.mean.cwiseAbs().maxCoeff() > 10 * summary.estimate_error_m.mean.norm());
+    // A recording of a folder of several saved by the workbench as NAME.trial.json is found, and
+    // named NAME; other JSON files are not trials.
+    std::filesystem::copy_file(dir / "run-1" / "trial.json", dir / "run-1" / "bench-high.trial.json");
+    std::ofstream(dir / "run-1" / "notes.json") << "{}";
+    const std::vector<std::string> found = nav::studyTrialFiles({dir.string()});
+    QCOMPARE(found.size(), std::size_t{4});
+    QVERIFY(std::count_if(found.begin(), found.end(),
+                          [](const std::string& f) { return f.ends_with("bench-high.trial.json"); }) == 1);
+    const auto named = nav::processStudyTrial((dir / "run-1" / "bench-high.trial.json").string(), {});
+    QVERIFY2(named.processed(), named.error.c_str());
+    QCOMPARE(QString::fromStdString(named.name), QString("bench-high"));
     std::filesystem::remove_all(dir);
   }
 };

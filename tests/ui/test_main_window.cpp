@@ -1,6 +1,7 @@
 // The workbench window on the bundled sample trial, offscreen.
 #include <QAction>
 #include <QApplication>
+#include <QComboBox>
 #include <QDialog>
 #include <QDir>
 #include <QDockWidget>
@@ -378,12 +379,26 @@ class TestMainWindow : public QObject {
       emit window.trialPanel().recordingChosen(1);
       return asked;
     };
+    auto* list = window.trialPanel().findChild<QComboBox*>();
+    QVERIFY(list != nullptr);
+    list->setCurrentIndex(1);  // as the user's pick shows it
     QCOMPARE(chooseAnswering(QMessageBox::Cancel), QString("Unsaved edits"));
     QCOMPARE(window.document().currentRecording(), 0);
+    QCOMPARE(list->currentIndex(), 0);
     QCOMPARE(window.document().edits().settings.magnet_sigma_m, 0.004);
     QCOMPARE(chooseAnswering(QMessageBox::Discard), QString("Unsaved edits"));
     QCOMPARE(window.document().currentRecording(), 1);
     QVERIFY(!window.document().isModified());
+    // A recording saved as its trial file opens as that file when chosen again, edits and all.
+    QTemporaryDir saved;
+    const QString path = saved.filePath("A-bench-half.trial.json");
+    window.document().setSettings(edited, "Set magnet_sigma_m");
+    QCOMPARE(window.document().save(path), QString());
+    emit window.trialPanel().recordingChosen(0);
+    QCOMPARE(window.document().currentRecording(), 0);
+    emit window.trialPanel().recordingChosen(1);
+    QCOMPARE(window.document().filePath(), path);
+    QCOMPARE(window.document().edits().settings.magnet_sigma_m, 0.004);
   }
 };
 

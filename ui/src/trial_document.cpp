@@ -146,6 +146,7 @@ QString TrialDocument::adopt(Imported imported) {
                  ": open it again to recover them";
   }
   recordings_.clear();
+  saved_files_.clear();
   for (Trial& t : imported.trials) recordings_.push_back(std::make_shared<const Trial>(std::move(t)));
   loadRecording(0, imported.file ? *imported.file : trialFileOf(*recordings_.front()));
   return {};
@@ -189,7 +190,9 @@ void TrialDocument::cancelProcessing() {
 
 void TrialDocument::selectRecording(int index) {
   if (index < 0 || index >= recordingCount() || index == current_) return;
-  loadRecording(index, trialFileOf(*recordings_[static_cast<std::size_t>(index)]));
+  const auto saved = saved_files_.find(index);
+  loadRecording(
+      index, saved != saved_files_.end() ? saved->second : trialFileOf(*recordings_[static_cast<std::size_t>(index)]));
 }
 
 void TrialDocument::loadRecording(int index, const TrialFile& file) {
@@ -470,6 +473,7 @@ QString TrialDocument::save(const QString& path) {
   if (auto error = saveTrialFile(file, location)) return message(*error);
   file.location = location;
   opened_file_ = file;
+  saved_files_[current_] = file;
   file_ = editedFile();
   trial_settings_ = edits_.settings;
   calibration_changed_ = false;

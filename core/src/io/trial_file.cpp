@@ -381,7 +381,10 @@ Expected<Trial> importTrial(const TrialFile& trial, const ImportOptions& options
     streams.push_back(std::move(*it));
   }
   // "trial.json" says little: then the folder names the trial.
-  const std::string stem = trial.location.stem().string();
+  // A folder's trial.json is named by its folder; a recording's of a folder of several,
+  // NAME.trial.json (the workbench's proposal), by NAME.
+  std::string stem = trial.location.stem().string();
+  if (stem.ends_with(".trial")) stem.resize(stem.size() - 6);
   auto assembled = assembleTrial(stem == "trial" ? trial.location.parent_path().filename().string() : stem,
                                  std::move(streams), options);
   if (!assembled) return assembled;

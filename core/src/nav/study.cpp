@@ -22,7 +22,10 @@ std::vector<std::string> studyTrialFiles(const std::vector<std::string>& inputs)
     }
     std::vector<std::string> found;
     for (const auto& entry : std::filesystem::recursive_directory_iterator(input, ec)) {
-      if (entry.is_regular_file() && entry.path().filename() == "trial.json") found.push_back(entry.path().string());
+      // A folder's trial.json, and the NAME.trial.json of each recording of a folder of several.
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file() && (name == "trial.json" || name.ends_with(".trial.json")))
+        found.push_back(entry.path().string());
     }
     std::sort(found.begin(), found.end());
     files.insert(files.end(), found.begin(), found.end());

@@ -14,6 +14,7 @@
 #include <QUndoStack>
 #include <atomic>
 #include <functional>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -165,6 +166,9 @@ class TrialDocument : public QObject {
   [[nodiscard]] std::string editedText() const;
 
   std::vector<std::shared_ptr<const Trial>> recordings_;
+  /// The trial files recordings of what was opened were saved as, by index: chosen again, a
+  /// recording opens as its file (its edits), not as read.
+  std::map<int, TrialFile> saved_files_;
   int current_ = -1;
   TrialFile opened_file_;  ///< as opened (for a session: naming its files)
   TrialFile file_;         ///< with the edits applied
