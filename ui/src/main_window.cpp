@@ -97,6 +97,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
     showResultIn3d();
   });
   connect(document_, &TrialDocument::opened, this, &MainWindow::finishOpening);
+  // A calibration applied in the background (the Calibration panel's, or an autosave's on
+  // recovery) that could not be is said, whoever asked for it.
+  connect(document_, &TrialDocument::calibrationApplied, this, [this](const QString& error) {
+    if (!error.isEmpty()) statusBar()->showMessage("calibration not applied: " + error);
+  });
   connect(document_, &TrialDocument::modifiedChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, [this] {

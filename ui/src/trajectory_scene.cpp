@@ -461,7 +461,8 @@ void TrajectoryScene::placeAxes() {
     (axes->*ranges[i])(t.first, t.last());
     vtkNew<vtkStringArray> labels;
     // VTK starts a label beside an upright axis at its tick, whose line hid a minus sign: a space
-    // keeps it clear (only there: the labels of an axis across the screen are wider by it).
+    // before a negative label keeps it clear (before every label, the labels of an axis across
+    // a narrow view ran into each other).
     for (const std::string& text : axisTickLabels(t, mm[i] ? "mm" : "m"))
       labels->InsertNextValue(text.starts_with('-') ? " " + text : text);
     axes->SetAxisLabels(static_cast<int>(i), labels);
