@@ -23,9 +23,13 @@ void printSensor(const char* name, const SensorCalibration& c, const char* unit)
   std::printf("%s: %s\n", name, c.verdict.c_str());
   if (!c.fitted) return;
   std::printf("  bias   [% .6g % .6g % .6g] %s\n", c.bias.x(), c.bias.y(), c.bias.z(), unit);
-  for (int r = 0; r < 3; ++r) {
-    std::printf("  %s [% .6f % .6f % .6f]\n", r == 0 ? "matrix" : "      ", c.matrix(r, 0), c.matrix(r, 1),
-                c.matrix(r, 2));
+  if (!c.matrix_fitted) {
+    std::printf("  matrix not measured (scale and misalignment keep the device's sigma)\n");
+  } else {
+    for (int r = 0; r < 3; ++r) {
+      std::printf("  %s [% .6f % .6f % .6f]\n", r == 0 ? "matrix" : "      ", c.matrix(r, 0), c.matrix(r, 1),
+                  c.matrix(r, 2));
+    }
   }
   for (const char* key : {"rms_residual", "rms_residual_percent", "coverage", "condition"}) {
     if (c.quality.contains(key)) std::printf("  %-22s %.4g\n", key, c.quality[key].get<double>());
