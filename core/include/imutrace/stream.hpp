@@ -56,9 +56,10 @@ struct SensorStream {
   ClockFit clock;                          ///< fit of raw_epoch_s, see clock_model.hpp
   std::vector<std::size_t> saturated;      ///< samples with a channel at the sensor's range limit (as read)
   /// A fitted calibration was applied to `values` (a fusion recording's corrected streams are
-  /// the board's own calibration: see Trial::usesCorrectedStreams), and it measured the scale
-  /// and misalignment too, not the bias alone (SensorCalibration::matrix_fitted).
+  /// the board's own calibration: see Trial::usesCorrectedStreams).
   bool calibrated = false;
+  /// That calibration measured the scale and misalignment too, not the bias alone
+  /// (SensorCalibration::matrix_fitted).
   bool matrix_calibrated = false;
   StreamProvenance provenance;
 
