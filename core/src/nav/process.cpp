@@ -688,8 +688,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         std::ostringstream note;
         note << "the exit is at " << by_hand
              << " s, the free fall's start set by hand (the specific force's fall through half of gravity "
-             << (near ? "next to it" : "is not within 2.5 samples of it") << "), not the crossing at "
-             << result.exit_time_s.value_or(0) << " s";
+             << (near ? "next to it" : "is not within 2.5 samples of it") << ")";
+        if (crossing) note << ", not the crossing at " << *crossing << " s";
         result.notes.push_back(note.str());
       }
       result.exit_time_s = by_hand;
