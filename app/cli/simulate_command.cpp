@@ -65,7 +65,9 @@ int runSimulate(const SimulateOptions& o) {
 std::function<int()> addSimulateCommand(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand("simulate", "Write a simulated trial with its truth (MetaBase export)");
-  cmd->add_option("scenario", options->scenario, "rail-straight, rail-roll, rail-spin, calibration, static");
+  std::string names;
+  for (const std::string& name : sim::scenarioNames()) names += (names.empty() ? "" : ", ") + name;
+  cmd->add_option("scenario", options->scenario, names);
   cmd->add_option("--seed", options->seed, "Random seed: the same seed gives the same bytes")->capture_default_str();
   cmd->add_option("--out", options->out, "Folder to write (created)");
   cmd->add_option("--set", options->sets, "Override a parameter, NAME=VALUE (see --list)");

@@ -306,7 +306,8 @@ class TestSimulator : public QObject {
     QCOMPARE(
         QString::fromStdString(simulate("pipe-organ", 1).error().message),
         QString(
-            "unknown scenario 'pipe-organ' (known: calibration, pipe, rail-roll, rail-spin, rail-straight, static)"));
+            "unknown scenario 'pipe-organ' (known: calibration, hand-turns, pipe, rail-roll, rail-spin, rail-straight, "
+            "static)"));
     QCOMPARE(QString::fromStdString(simulate("static", 1, {{"length_m", 2}}).error().message),
              QString("scenario 'static' has no parameter 'length_m'"));
   }

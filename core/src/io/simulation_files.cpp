@@ -156,6 +156,18 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
     path.exit_at_end = sim.scenario == "pipe";
     trial.path = path;
   }
+  if (sim.scenario == "hand-turns" && !sim.truth.empty()) {
+    // Held in the hand, its rests are not still enough to be detected: its user sets them, at the
+    // turns' start and end.
+    const auto at = [&](const char* name) {
+      for (const MotionEvent& e : sim.events)
+        if (e.name == name) return e.time_s;
+      return 0.0;
+    };
+    trial.phases = {{PhaseKind::PriorStatic, 0, at("motion_start"), true},
+                    {PhaseKind::Dynamic, at("motion_start"), at("motion_end"), true},
+                    {PhaseKind::PosteriorStatic, at("motion_end"), sim.truth.back().time_s, true}};
+  }
   trial.landmark_distances_m = sim.magnet_distances_m;
   // The rest at the end: before the IMU is taken out, when the trial has handling.
   if (!sim.truth.empty()) {

@@ -187,6 +187,59 @@ class CalibrationMotion final : public Motion {
   std::vector<Quaternion> poses_;
 };
 
+/// Turns in the hand, in place, as in sunsided's rotation recordings: held by hand, turned
+/// `turns` times through 360° about an IMU axis (a minimum-jerk turn each, a pause after all but
+/// the last) and brought back where it started. The hand's tremor moves and turns it a little
+/// throughout, rests included; the IMU sits `lever_m` off the turn's axis (a wrist's), so each
+/// turn carries it round a small circle.
+class HandTurnsMotion final : public Motion {
+ public:
+  explicit HandTurnsMotion(const Parameters& p)
+      : prior_(get(p, "prior_static_s")),
+        turn_(get(p, "turn_s")),
+        pause_(get(p, "pause_s")),
+        turns_(std::max(1.0, std::round(get(p, "turns")))),
+        posterior_(get(p, "posterior_static_s")),
+        axis_imu_(
+            unitOr({get(p, "turn_axis_x"), get(p, "turn_axis_y"), get(p, "turn_axis_z")}, Eigen::Vector3d::UnitX())),
+        mount_(mounting(p)),
+        tremor_rad_(get(p, "tremor_rad")),
+        tremor_m_(get(p, "tremor_m")),
+        tremor_w_(2 * kPi * get(p, "tremor_hz")) {
+    // The lever: perpendicular to the turn's axis, in the IMU frame.
+    const Eigen::Vector3d other = std::abs(axis_imu_.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+    lever_imu_m_ = get(p, "lever_m") * axis_imu_.cross(other).normalized();
+  }
+
+  void pose(double t, Eigen::Vector3d& p, Quaternion& q) const override {
+    double angle = 0;
+    for (int i = 0; i < static_cast<int>(turns_); ++i) angle += 2 * kPi * step01((t - turnStart(i)) / turn_);
+    const double w = tremor_w_ * t;
+    const Eigen::Vector3d shake_rad =
+        tremor_rad_ * Eigen::Vector3d(std::sin(w), std::sin(1.31 * w + 1.0), std::sin(0.73 * w + 2.0));
+    const Quaternion shake(Eigen::AngleAxisd(shake_rad.norm(), unitOr(shake_rad, Eigen::Vector3d::UnitX())));
+    q = shake * mount_ * Quaternion(Eigen::AngleAxisd(angle, axis_imu_));
+    // The turn's axis stays put: the IMU goes round it at the lever's distance.
+    p = mount_ * (Quaternion(Eigen::AngleAxisd(angle, axis_imu_)) * lever_imu_m_ - lever_imu_m_) +
+        tremor_m_ * Eigen::Vector3d(std::sin(1.13 * w + 0.3), std::sin(0.89 * w + 1.7), std::sin(1.21 * w + 2.5));
+  }
+
+  [[nodiscard]] double duration_s() const override { return motionEnd() + posterior_; }
+  [[nodiscard]] std::vector<MotionEvent> events() const override {
+    return {{"motion_start", prior_}, {"motion_end", motionEnd()}};
+  }
+
+ private:
+  [[nodiscard]] double turnStart(int i) const { return prior_ + i * (turn_ + pause_); }
+  [[nodiscard]] double motionEnd() const { return turnStart(static_cast<int>(turns_) - 1) + turn_; }
+
+  double prior_, turn_, pause_, turns_, posterior_;
+  Eigen::Vector3d axis_imu_;
+  Quaternion mount_;
+  double tremor_rad_, tremor_m_, tremor_w_;
+  Eigen::Vector3d lever_imu_m_;
+};
+
 /// The pneumatic rig of thesis chapters 3 and 5: the IMU at rest in the pipe, pushed by the
 /// particle plug to its conveying speed while tumbling, surging and wandering sideways within
 /// the pipe, leaving it at its end, falling into the bucket, landing (hard: the impact exceeds
@@ -336,6 +389,13 @@ const std::map<std::string, Parameters>& defaults() {
         {"handling_s", 0},       {"direction_x", 0},     {"direction_y", 1},        {"direction_z", 0},
         {"mount_roll_deg", 0},   {"mount_pitch_deg", 0}, {"mount_yaw_deg", 0},      {"inner_diameter_m", 0.02}};
     m["static"] = {{"duration_s", 1200}, {"mount_roll_deg", 0}, {"mount_pitch_deg", 0}, {"mount_yaw_deg", 0}};
+    // Two turns of 8 s (peak 1.5 rad/s) about the IMU's x, pointing forward, with a hand's
+    // tremor of 2 mrad and 0.3 mm at 3.7 Hz: its rests' rates spread by 0.04 rad/s and their
+    // specific force by 0.17 m/s² (sunsided's by 0.05-0.26 rad/s and 0.24-0.98 m/s²).
+    m["hand-turns"] = {{"prior_static_s", 3},     {"turn_s", 8},          {"pause_s", 2.5},     {"turns", 2},
+                       {"posterior_static_s", 3}, {"turn_axis_x", 1},     {"turn_axis_y", 0},   {"turn_axis_z", 0},
+                       {"lever_m", 0.03},         {"tremor_rad", 0.002},  {"tremor_m", 0.0003}, {"tremor_hz", 3.7},
+                       {"mount_roll_deg", 0},     {"mount_pitch_deg", 0}, {"mount_yaw_deg", 0}};
     m["calibration"] = {{"poses", 14}, {"pose_s", 4}, {"turn_s", 2}, {"hand_wobble_m", 0.01}};
     return m;
   }();
@@ -387,6 +447,11 @@ Expected<std::shared_ptr<const Motion>> makeMotion(const std::string& scenario, 
   }
   if (scenario == "static") return std::shared_ptr<const Motion>(std::make_shared<StaticMotion>(*parameters));
   if (scenario == "calibration") return std::shared_ptr<const Motion>(std::make_shared<CalibrationMotion>(*parameters));
+  if (scenario == "hand-turns") {
+    if (parameters->at("turn_s") <= 0 || parameters->at("pause_s") < 0)
+      return Diagnostic{"", 0, "hand-turns: expected turn_s > 0 and pause_s >= 0"};
+    return std::shared_ptr<const Motion>(std::make_shared<HandTurnsMotion>(*parameters));
+  }
   if (scenario == "pipe") {
     const Parameters& p = *parameters;
     if (p.at("speed_mps") <= 0 || p.at("length_m") <= 0 || p.at("push_s") <= 0 || p.at("landing_s") <= 0 ||

@@ -46,7 +46,8 @@ class Motion {
 /// Scenario parameters: names with numeric values (see scenarioParameters for each default).
 using Parameters = std::map<std::string, double>;
 
-/// Names of the scenarios: "rail-straight", "rail-roll", "rail-spin", "pipe", "calibration", "static".
+/// Names of the scenarios: "rail-straight", "rail-roll", "rail-spin", "pipe", "hand-turns", "calibration",
+/// "static".
 [[nodiscard]] std::vector<std::string> scenarioNames();
 /// The parameters of a scenario with their defaults (and the units in their names).
 [[nodiscard]] Expected<Parameters> scenarioParameters(const std::string& scenario);
