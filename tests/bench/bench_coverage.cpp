@@ -25,6 +25,7 @@
 #include <thread>
 #include <vector>
 
+#include "imutrace/nav/device_models.hpp"
 #include "imutrace/nav/process.hpp"
 #include "rig_families.hpp"
 #include "simulated_trial.hpp"
@@ -111,6 +112,12 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
     return out;
   }
   auto settings = nav::settingsForTrial(run->file);
+  if (*f.device != '\0') {
+    if (auto error = nav::applyDevice(*settings, f.device, f.label)) {
+      out.failure = error->message;
+      return out;
+    }
+  }
   for (const auto& [key, value] : overrides.settings) {
     if (auto error = nav::setSetting(*settings, key, value)) {
       out.failure = error->message;
@@ -313,7 +320,7 @@ int main(int argc, char** argv) {
       only = arg;
     }
   }
-  const std::vector<test::RigFamily> families = test::rigFamilies();
+  const std::vector<test::RigFamily> families = test::coverageFamilies();
   const auto start = std::chrono::steady_clock::now();
   std::printf("σ coverage over %u seeds per family and device (seed k: sensor_seed k).\n\n", seeds);
   for (const test::RigFamily& f : families) {

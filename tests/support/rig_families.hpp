@@ -1,7 +1,8 @@
 #pragma once
 // The simulated rig families the benchmarks judge the estimator on: each rail as a round trip
 // (A→B→A with a stop at B; the straight one also with magnets at any depth and moments any way),
-// the pipe with 19 magnets and without, and the pipe with software stamps and lost packets.
+// the pipe with 19 magnets and without, and the pipe with software stamps and lost packets; for
+// σ coverage also an IMU turned twice in the hand, without a path (sunsided's recordings).
 
 #include <vector>
 
@@ -13,6 +14,7 @@ struct RigFamily {
   const char* label;
   const char* scenario;
   sim::Parameters overrides;
+  const char* device = "";  ///< the trial file's "device" (device_models.hpp), when not the BMI160
 };
 
 inline std::vector<RigFamily> rigFamilies() {
@@ -36,6 +38,26 @@ inline std::vector<RigFamily> rigFamilies() {
         {"timestamp_noise_ms", 2},
         {"lost_fraction", 0.02}}},
   };
+}
+
+/// The rigs, and turns in the hand in place without a path: a MetaWear's BMI160, and a device
+/// with an MPU6050's datasheet figures (logged by a host that polls its buffer), each turned
+/// about a horizontal axis and about the vertical.
+inline std::vector<RigFamily> coverageFamilies() {
+  std::vector<RigFamily> families = rigFamilies();
+  const sim::Parameters about_z{{"turn_axis_x", 0}, {"turn_axis_z", 1}};
+  // σ of the datasheet's tolerances taken as 2σ (sensitivity ±3 %, cross-axis ±2 %, zero-g ±80 mg).
+  const sim::Parameters mpu6050{{"gyro_scale_sigma", 0.015},        {"gyro_misalignment_sigma", 0.01},
+                                {"gyro_noise_dps_per_rthz", 0.005}, {"accel_scale_sigma", 0.015},
+                                {"accel_misalignment_sigma", 0.01}, {"accel_bias_sigma_mg", 40},
+                                {"accel_noise_ug_per_rthz", 400},   {"host_read_ms", 10}};
+  sim::Parameters mpu6050_about_z = mpu6050;
+  mpu6050_about_z.insert(about_z.begin(), about_z.end());
+  families.push_back({"hand turns about x, no path", "hand-turns", {}});
+  families.push_back({"hand turns about z, no path", "hand-turns", about_z});
+  families.push_back({"hand turns about x, no path, MPU6050", "hand-turns", mpu6050, "mpu6050"});
+  families.push_back({"hand turns about z, no path, MPU6050", "hand-turns", mpu6050_about_z, "mpu6050"});
+  return families;
 }
 
 }  // namespace imutrace::test

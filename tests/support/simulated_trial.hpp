@@ -62,9 +62,18 @@ inline void keepGyroscopeBiasOnly(Calibration& calibration) {
   calibration.gyroscope.matrix_fitted = false;
 }
 
-/// The calibration of the simulated device `seed` from its own simulated calibration recording.
-inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string& name) {
-  const auto recording = sim::simulate("calibration", seed + 1000, {{"sensor_seed", seed}});
+/// The calibration of the simulated device `seed` from its own simulated calibration recording,
+/// with the sensors' and the logger's parameters among a trial's `overrides` (the same device;
+/// its link's losses and the trial's motion are the trial's own).
+inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string& name,
+                                               const sim::Parameters& trial_overrides = {}) {
+  sim::Parameters overrides{{"sensor_seed", seed}};
+  for (const auto& [key, value] : trial_overrides) {
+    for (const char* device : {"accel_", "gyro_", "mag_", "host_read"}) {
+      if (key.starts_with(device)) overrides[key] = value;
+    }
+  }
+  const auto recording = sim::simulate("calibration", seed + 1000, overrides);
   if (!recording) return recording.error();
   const auto calibration_trial = throughExport(*recording, name + "-calibration");
   if (!calibration_trial) return calibration_trial.error();
@@ -80,7 +89,7 @@ inline Expected<SimulatedRun> simulatedRun(const std::string& scenario, unsigned
   overrides["sensor_seed"] = seed;
   std::optional<Calibration> calibration;
   if (device != Device::Uncalibrated) {
-    auto fitted = deviceCalibration(seed, name);
+    auto fitted = deviceCalibration(seed, name, overrides);
     if (!fitted) return fitted.error();
     calibration = std::move(*fitted);
     if (device == Device::GyroscopeBiasOnly) keepGyroscopeBiasOnly(*calibration);
