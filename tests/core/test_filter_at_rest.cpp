@@ -298,6 +298,40 @@ class TestFilterAtRest : public QObject {
     QCOMPARE(held_before.rateSigma(0.1), held_before.rateSigma(1.0) * std::sqrt(10.0));
     QCOMPARE(held_before.velocitySigma(0.1), held_before.force_spread_mps2 * 0.1 * std::sqrt(10.0));
   }
+
+  void aTremorsExcursionIsItsIntegralsSpread() {
+    // A hand's tremor, closed form: turned by A sin(ωt) about x and moved at V sin(ωt) along y,
+    // over whole periods. The running integrals of the readings less their mean are those
+    // sinusoids, whose RMS distance from their mean is A/√2 and V/√2: how far the first sample
+    // may lie from where the rest's mean reading puts it.
+    constexpr double A = 0.002, V = 0.008, w = 2 * kPi * 2.0, g = 9.81;
+    std::vector<InertialSample> s(201);
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const double t = 0.01 * static_cast<double>(k);
+      s[k].time_s = t;
+      s[k].rate_imu_radps = {A * w * std::cos(w * t), 0, 0};
+      s[k].specific_force_imu_mps2 = {0, V * w * std::cos(w * t), g};
+    }
+    const RestStillness held = stillnessBetween(s, 0.0, 2.0);
+    IMUTRACE_COMPARE_NEAR(held.angle_spread_rad, A / std::sqrt(2.0), 0.01 * A, 0);
+    IMUTRACE_COMPARE_NEAR(held.velocity_spread_mps, V / std::sqrt(2.0), 0.01 * V, 0);
+    QVERIFY(held.moved());
+    // In the start's covariance it is a tilt of that σ about both horizontal axes, none about
+    // gravity, on top of what the bias gives.
+    InitialUncertainty sigma;
+    sigma.accel_bias_mps2 = 0.3;
+    sigma.yaw_rad = 0.05;
+    const Eigen::Vector3d force(0.5, -0.3, 9.8);
+    const ErrorCovariance still = initialState(force, Eigen::Vector3d::Zero(), 0.0, sigma).covariance;
+    sigma.rest_tilt_rad = held.angle_spread_rad;
+    const ErrorCovariance tremor = initialState(force, Eigen::Vector3d::Zero(), 0.0, sigma).covariance;
+    const Eigen::Vector3d up = force.normalized();
+    const Eigen::Matrix3d added = tremor.block<3, 3>(kAtt, kAtt) - still.block<3, 3>(kAtt, kAtt);
+    IMUTRACE_COMPARE_NEAR(up.dot(added * up), 0.0, 1e-15, 0);
+    const Eigen::Vector3d across = up.cross(Eigen::Vector3d::UnitX()).normalized();
+    IMUTRACE_COMPARE_NEAR(across.dot(added * across), sigma.rest_tilt_rad * sigma.rest_tilt_rad, 1e-12, 0);
+    QCOMPARE((tremor - still).norm(), added.norm());  // nothing else changes
+  }
 };
 
 QTEST_APPLESS_MAIN(TestFilterAtRest)

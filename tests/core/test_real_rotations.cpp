@@ -111,30 +111,23 @@ class TestRealRotations : public QObject {
     QTest::addColumn<QString>("folder");
     // Why the end is not yet within 3σ with the MPU6050's figures (an expected failure), or empty.
     QTest::addColumn<QString>("not_covered");
-    QTest::newRow("about z, z up")
-        << "rotate-ccw-around-z-pointing-up"
-        << "its pause between the turns, a stop, narrows the sigma and not the error (above)";
+    QTest::newRow("about z, z up") << "rotate-ccw-around-z-pointing-up"
+                                   << "";
     QTest::newRow("about y, y left") << "rotate-ccw-around-y-pointing-left"
                                      << "";
-    QTest::newRow("about x, x forward")
-        << "rotate-ccw-around-x-pointing-forward"
-        << "its gyroscope's scale, 2 % off and not calibrated: beyond what a linearised filter holds (above)";
+    QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward"
+                                        << "";
     QTest::newRow("about x, x up") << "rotate-ccw-around-x-pointing-up"
-                                   << "two turns about x: beyond what a linearised filter holds (above)";
+                                   << "its first 1.2 s, set as a rest, turn at up to 0.26 rad/s (above)";
   }
   void theMpu6050sFiguresMakeItsSigmaHonest() {
     // The calibration gives the gyroscope's axes and its bias from the static recording, not its
-    // scale and misalignment (matrix_fitted false): the filter takes the device's σ for them. With
-    // a BMI160's σ (the defaults) the ends are 3.5-21 σ from the start; with the MPU6050's
-    // datasheet 2.1-27 σ. Left over: about x, a scale error of 1.4-2.1 % over two turns (the
-    // gyroscope integrates 705-710° of 720°) is an attitude error of 10-15° by the end, beyond
-    // what a filter linearised along its own estimate holds (the likely cause; not yet shown).
-    // While the calibration claimed the gyroscope's matrix to 0.1 %, x pointing forward ended
-    // 2.2 σ off, at a σ of 5 m. About z, the pause between the two turns is taken for a stop (a
-    // recording without a path), which narrows the σ and not the error (5.2 σ): the uncalibrated
-    // accelerometer's bias turning about gravity with the IMU, as on the uncalibrated spinning
-    // rail. Linearising the runs again about the smoothed sensor errors (as on a path) made every
-    // one worse (3.9-15 σ, x pointing forward refused).
+    // scale and misalignment (matrix_fitted false): the filter takes the device's σ for them. The
+    // rests are held by hand: their first sample is not where their mean reading levels it, by
+    // the tremor's angle, and that tilt is in the initial σ (before it was, the ends were 5.2-27 σ
+    // off with the MPU6050's figures; the simulator's hand-turns family shows the same). Now
+    // 1.4-1.6 σ, and x pointing up 3.3 σ: that recording starts while turning, at up to
+    // 0.26 rad/s in the 1.2 s taken for its rest, more than a hand's tremor.
     QFETCH(QString, folder);
     QFETCH(QString, not_covered);
     const double as_bmi160 = worstSigmas(root_ / folder.toStdString(), "");
@@ -170,10 +163,10 @@ class TestRealRotations : public QObject {
 
   void anUnknownGyroscopeBiasOverAHandHeldRestIsADivergence() {
     // Without the static recording's bias the prior rest, held by hand, cannot tell it: σ of
-    // 3.5 °/s, and turned about x the tilt's error grows beyond what a linearised filter follows.
-    // The rests after it then lie far from the filter's prediction (37 σ at the end), and the
-    // run fails there (before that check: 141 m from its start at a σ of 3.6 m; before the pause
-    // between the turns was used as a stop, the tilt's σ passed half a radian at 14 s).
+    // 5.5 °/s, and turned about x the tilt's σ passes what a linearised filter follows (0.3 rad,
+    // at 8.5 s), and the run fails there. At a limit of 0.5 rad it passed, and ended 27.6 m from
+    // its start at a σ of 4.3 m (6.4 σ); before the rests' tremor was in the initial σ, their
+    // zero-velocity updates lay 39 σ from the prediction.
     writeConventions(Eigen::Vector3d::Zero(), true, false);
     const TrialFile file = trialFile(root_ / "rotate-ccw-around-x-pointing-forward", 23.9, "mpu6050");
     auto trial = importTrial(file);
@@ -182,7 +175,7 @@ class TestRealRotations : public QObject {
     writeConventions(bias_radps_);
     QVERIFY(!result.ok());
     qInfo("%s", result.error().message.c_str());
-    QVERIFY(result.error().message.find("a zero-velocity update lay") != std::string::npos);
+    QVERIFY(result.error().message.find("the tilt's σ reached") != std::string::npos);
   }
 
   void anUnknownDeviceIsRefusedNamingTheKnownOnes() {

@@ -80,6 +80,9 @@ InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_
   x.gravity_mps2 = force.norm();
   const UnknownsMap T = errorsOfUnknowns(force, f - bias);
   out.covariance = T * D * T.transpose();
+  const Eigen::Vector3d up = force.normalized();
+  out.covariance.block<3, 3>(kAtt, kAtt) +=
+      sigma.rest_tilt_rad * sigma.rest_tilt_rad * (Eigen::Matrix3d::Identity() - up * up.transpose());
   return out;
 }
 

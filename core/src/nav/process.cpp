@@ -823,6 +823,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // the mean rate with that spread as σ.
   Eigen::Vector3d gyro_bias0 = mean_rate;
   if (prior_stillness.moved()) {
+    // Its first sample is not where its mean reading levels it, nor still.
+    sigma0.rest_tilt_rad = prior_stillness.angle_spread_rad;
+    sigma0.velocity_mps = std::hypot(sigma0.velocity_mps, prior_stillness.velocity_spread_mps);
     if (calibrated_errors.gyro_bias) {
       gyro_bias0.setZero();
       result.notes.push_back(

@@ -23,6 +23,22 @@ RestStillness restStillness(const std::vector<InertialSample>& samples, std::siz
     force_variance += (samples[k].specific_force_imu_mps2 - force_mean).cwiseAbs2() / n;
     rate_variance += (samples[k].rate_imu_radps - rate_mean).cwiseAbs2() / n;
   }
+  // Running integrals of the readings less their mean, and the RMS distance from their mean.
+  Eigen::Vector3d angle = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angle_sum = Eigen::Vector3d::Zero(), velocity_sum = Eigen::Vector3d::Zero();
+  double angle_sq = 0, velocity_sq = 0;
+  for (std::size_t k = first; k <= last; ++k) {
+    if (k > first) {
+      const double h = samples[k].time_s - samples[k - 1].time_s;
+      angle += 0.5 * h * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps - 2 * rate_mean);
+      velocity +=
+          0.5 * h * (samples[k - 1].specific_force_imu_mps2 + samples[k].specific_force_imu_mps2 - 2 * force_mean);
+    }
+    angle_sum += angle, velocity_sum += velocity;
+    angle_sq += angle.squaredNorm(), velocity_sq += velocity.squaredNorm();
+  }
+  out.angle_spread_rad = std::sqrt(std::max(0.0, angle_sq / n - (angle_sum / n).squaredNorm()));
+  out.velocity_spread_mps = std::sqrt(std::max(0.0, velocity_sq / n - (velocity_sum / n).squaredNorm()));
   out.force_spread_mps2 = std::sqrt(force_variance.maxCoeff());
   out.rate_spread_radps = std::sqrt(rate_variance.maxCoeff());
   // White noise of density N per √Hz, sampled at f: N √f per sample.

@@ -35,6 +35,9 @@ struct InitialUncertainty {
   double accel_matrix = 0;     ///< of each element of S_a (scale and misalignment)
   double gyro_matrix = 0;      ///< of each element of S_g
   double yaw_rad = 0;          ///< about gravity
+  /// Tilt of the first sample from the attitude levelled on the rest's mean reading, independent
+  /// of the bias: none for a still rest, a hand's tremor for one held (RestStillness).
+  double rest_tilt_rad = 0;
 };
 
 /// The sensors' errors a start is linearised at: none on a first run. A later run starts near

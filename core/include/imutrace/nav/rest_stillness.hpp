@@ -23,6 +23,11 @@ struct RestStillness {
   double force_spread_mps2 = 0;  ///< the accelerometer's
   double rate_noise_radps = 0;   ///< per sample, from the noise density and the sample rate
   double force_noise_mps2 = 0;
+  /// How far the rest strays: the RMS distance of the readings' running integrals (less their
+  /// mean reading) from their mean. A hand's tremor turns the IMU by milliradians and moves it
+  /// at mm/s about where the rest's mean reading puts it, so its first sample is not there.
+  double angle_spread_rad = 0;
+  double velocity_spread_mps = 0;
   /// A spread beyond this many times the sensor's noise is motion.
   static constexpr double kMovedAbove = 4;
 
