@@ -325,11 +325,11 @@ class TestFilter : public QObject {
   void aHandHeldTurnIsCoveredFromItsFirstSample() {
     // Turned twice by hand about the vertical, without a path, its rests held (the hand-turns
     // scenario): at its first sample the hand's tremor moves the IMU at mm/s and tilts it from
-    // where the rest's mean reading levels it (2 mrad, a tilt the bias does not explain). With
-    // neither in the initial σ, 32 % of these samples were within 3σ on every axis (on a perfect
-    // device the estimate left the prior rest at 4 cm/s and ended 0.93 m off at a σ of 0.59 m);
-    // with the tilt alone 79 %. (The velocity alone gives 100 % here; the tilt is what sunsided's
-    // turns about x need: 20.5 σ without it, test_real_rotations.)
+    // where the rest's plain mean reading levels it (2 mrad). With the first sample taken as
+    // still, 78 % of these samples were within 3σ on every axis; levelled on the plain mean as
+    // well, 32 % (on a perfect device the estimate left the prior rest at 4 cm/s and ended
+    // 0.93 m off at a σ of 0.59 m). (Levelled on the plain mean alone: 100 % here, 20.5 σ on
+    // sunsided's turns about x, test_real_rotations.)
     const double share = shareWithin3Sigma("hand-turns", {1, 2}, {{"turn_axis_x", 0}, {"turn_axis_z", 1}}, "motion_end",
                                            test::Device::Calibrated);
     QVERIFY(share > 0.99);

@@ -16,6 +16,7 @@
 #include "sunsided_samples.hpp"
 #include "test_support.hpp"
 
+#include "imutrace/nav/baseline.hpp"
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/initial_state.hpp"
 #include "imutrace/nav/measurements.hpp"
@@ -299,38 +300,60 @@ class TestFilterAtRest : public QObject {
     QCOMPARE(held_before.velocitySigma(0.1), held_before.force_spread_mps2 * 0.1 * std::sqrt(10.0));
   }
 
-  void aTremorsExcursionIsItsIntegralsSpread() {
-    // A hand's tremor, closed form: turned by A sin(ωt) about x and moved at V sin(ωt) along y,
-    // over whole periods. The running integrals of the readings less their mean are those
-    // sinusoids, whose RMS distance from their mean is A/√2 and V/√2: how far the first sample
-    // may lie from where the rest's mean reading puts it.
-    constexpr double A = 0.002, V = 0.008, w = 2 * kPi * 2.0, g = 9.81;
+  void aHandsTremorMovesTheFirstSampleBy() {
+    // Moved at V sin(ωt) along y over whole periods: the specific force's running integral less
+    // its mean is that sinusoid, whose RMS distance from its mean is V/√2.
+    constexpr double V = 0.008, w = 2 * kPi * 2.0, g = 9.81;
     std::vector<InertialSample> s(201);
     for (std::size_t k = 0; k < s.size(); ++k) {
       const double t = 0.01 * static_cast<double>(k);
       s[k].time_s = t;
-      s[k].rate_imu_radps = {A * w * std::cos(w * t), 0, 0};
       s[k].specific_force_imu_mps2 = {0, V * w * std::cos(w * t), g};
     }
     const RestStillness held = stillnessBetween(s, 0.0, 2.0);
-    IMUTRACE_COMPARE_NEAR(held.angle_spread_rad, A / std::sqrt(2.0), 0.01 * A, 0);
     IMUTRACE_COMPARE_NEAR(held.velocity_spread_mps, V / std::sqrt(2.0), 0.01 * V, 0);
     QVERIFY(held.moved());
-    // In the start's covariance it is a tilt of that σ about both horizontal axes, none about
-    // gravity, on top of what the bias gives.
+  }
+
+  void aTurningRestIsLevelledAtItsFirstSample() {
+    // Held by hand and turning at 0.2 rad/s about x for a second (the gyroscope's bias b on top):
+    // its plain mean reading levels the attitude of no sample and is shorter than gravity; turned
+    // into the first sample's frame by the rate less b it is gravity there. With the bias wrong
+    // by δb, the start tilts by δb times the samples' mean time from the first, as the initial
+    // covariance says it may.
+    constexpr double rate = 0.2, g = 9.81;
+    const Eigen::Vector3d bias(0.01, -0.02, 0.005), gravity_first(0.3, -0.4, g);
+    std::vector<InertialSample> s(101);
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      const double t = 0.01 * static_cast<double>(k);
+      s[k].time_s = t;
+      s[k].rate_imu_radps = Eigen::Vector3d(rate, 0, 0) + bias;
+      s[k].specific_force_imu_mps2 = Eigen::AngleAxisd(-rate * t, Eigen::Vector3d::UnitX()) * gravity_first;
+    }
+    const RestStillness plain = stillnessBetween(s, 0.0, 1.0);
+    const FirstFrameRest turned = firstFrameRest(s, 0, 100, bias);
+    QVERIFY(gravity_first.norm() - plain.mean_force_imu_mps2.norm() > 0.015);
+    IMUTRACE_COMPARE_NEAR((turned.mean_force_imu_mps2 - gravity_first).norm(), 0.0, 1e-6, 0);
+    QCOMPARE(turned.mean_time_s, 0.5);
+    // The bias 2 mrad/s off about y: the start's tilt off by about 1 mrad, its sign and size
+    // those of the covariance's column for the bias.
+    const Eigen::Vector3d bias_error(0, 0.002, 0);  // true − estimated
+    const FirstFrameRest off = firstFrameRest(s, 0, 100, bias - bias_error);
+    const Quaternion q_estimated = levelAttitude(off.mean_force_imu_mps2, 0.0);
+    const Quaternion q_true = levelAttitude(gravity_first, 0.0);
+    const Eigen::AngleAxisd tilt(q_estimated.conjugate() * q_true);  // q_true = q̂ ⊗ Exp(δθ)
+    const Eigen::Vector3d delta_theta = tilt.angle() * tilt.axis();
+    const Eigen::Vector3d up = gravity_first.normalized();
+    const Eigen::Vector3d expected = turned.mean_time_s * (bias_error - up.dot(bias_error) * up);
+    IMUTRACE_COMPARE_NEAR((delta_theta - up.dot(delta_theta) * up - expected).norm(), 0.0, 0.05 * expected.norm(), 0);
     InitialUncertainty sigma;
-    sigma.accel_bias_mps2 = 0.3;
-    sigma.yaw_rad = 0.05;
-    const Eigen::Vector3d force(0.5, -0.3, 9.8);
-    const ErrorCovariance still = initialState(force, Eigen::Vector3d::Zero(), 0.0, sigma).covariance;
-    sigma.rest_tilt_rad = held.angle_spread_rad;
-    const ErrorCovariance tremor = initialState(force, Eigen::Vector3d::Zero(), 0.0, sigma).covariance;
-    const Eigen::Vector3d up = force.normalized();
-    const Eigen::Matrix3d added = tremor.block<3, 3>(kAtt, kAtt) - still.block<3, 3>(kAtt, kAtt);
-    IMUTRACE_COMPARE_NEAR(up.dot(added * up), 0.0, 1e-15, 0);
-    const Eigen::Vector3d across = up.cross(Eigen::Vector3d::UnitX()).normalized();
-    IMUTRACE_COMPARE_NEAR(across.dot(added * across), sigma.rest_tilt_rad * sigma.rest_tilt_rad, 1e-12, 0);
-    QCOMPARE((tremor - still).norm(), added.norm());  // nothing else changes
+    sigma.gyro_bias_radps = 0.002;
+    sigma.rest_turned_for_s = turned.mean_time_s;
+    const ErrorCovariance P = initialState(gravity_first, bias, 0.0, sigma).covariance;
+    const Eigen::Matrix3d attitude_bias = P.block<3, 3>(kAtt, kGyroBias);
+    IMUTRACE_COMPARE_NEAR(
+        (attitude_bias - 0.5 * 0.002 * 0.002 * (Eigen::Matrix3d::Identity() - up * up.transpose())).norm(), 0.0, 1e-12,
+        0);
   }
 };
 

@@ -50,7 +50,7 @@ inline std::vector<RigFamily> coverageFamilies() {
   const sim::Parameters mpu6050{{"gyro_scale_sigma", 0.015},        {"gyro_misalignment_sigma", 0.01},
                                 {"gyro_noise_dps_per_rthz", 0.005}, {"accel_scale_sigma", 0.015},
                                 {"accel_misalignment_sigma", 0.01}, {"accel_bias_sigma_mg", 40},
-                                {"accel_noise_ug_per_rthz", 400},   {"host_read_ms", 10}};
+                                {"accel_noise_ug_per_rthz", 400},   {"host_read_ms", 55}};
   sim::Parameters mpu6050_about_z = mpu6050;
   mpu6050_about_z.insert(about_z.begin(), about_z.end());
   families.push_back({"hand turns about x, no path", "hand-turns", {}});

@@ -13,8 +13,9 @@ enum : int { zPos = 0, zVel = 3, zBias = 6, zYaw = 9, zGyroBias = 10, zAccelMatr
 
 /// The error state as T z of the independent unknowns z = (δp, δv, δb_a, δψ, δb_g, δS_a, δS_g)
 /// for a start levelled on the specific force f at rest, whose matrix error acts on `unscaled`
-/// (the reading less the bias: δS_a (f̃ − b̂)).
-UnknownsMap errorsOfUnknowns(const Eigen::Vector3d& f, const Eigen::Vector3d& unscaled) {
+/// (the reading less the bias: δS_a (f̃ − b̂)), and whose readings were turned into the first
+/// sample's frame over a mean `turned_for_s` (then δθ⊥ = turned_for_s · δb_g⊥).
+UnknownsMap errorsOfUnknowns(const Eigen::Vector3d& f, const Eigen::Vector3d& unscaled, double turned_for_s) {
   UnknownsMap T = UnknownsMap::Zero();
   const Eigen::Vector3d u = f.normalized();
   T.block<3, 3>(kPos, zPos).setIdentity();
@@ -25,6 +26,7 @@ UnknownsMap errorsOfUnknowns(const Eigen::Vector3d& f, const Eigen::Vector3d& un
   T.block<1, 3>(kGravity, zBias) = -u.transpose();
   T.block<3, 1>(kAtt, zYaw) = u;
   T.block<3, 3>(kGyroBias, zGyroBias).setIdentity();
+  T.block<3, 3>(kAtt, zGyroBias) = turned_for_s * (Eigen::Matrix3d::Identity() - u * u.transpose());
   T.block<9, 9>(kAccelMatrix, zAccelMatrix).setIdentity();
   T.block<9, 9>(kGyroMatrix, zGyroMatrix).setIdentity();
   // Column j of δS_a adds −unscaled_j times itself to the bias seen at rest.
@@ -53,7 +55,8 @@ InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_
   const Eigen::Vector3d linearised_force = (Eigen::Matrix3d::Identity() + matrix_error) * (f - bias);
   // The local gravity's magnitude tells the bias along it: z given |f̄| + δg = g (unless
   // nothing is uncertain).
-  const Eigen::Matrix<double, 1, kUnknowns> h = errorsOfUnknowns(linearised_force, f - bias).row(kGravity);
+  const Eigen::Matrix<double, 1, kUnknowns> h =
+      errorsOfUnknowns(linearised_force, f - bias, sigma.rest_turned_for_s).row(kGravity);
   const double innovation_variance =
       gravity ? (h * D * h.transpose())(0, 0) + gravity->sigma_mps2 * gravity->sigma_mps2 : 0.0;
   if (innovation_variance > 0) {
@@ -78,11 +81,8 @@ InitialState initialState(const Eigen::Vector3d& f, const Eigen::Vector3d& mean_
   x.accel_matrix_error = matrix_error;
   x.gyro_matrix_error = linearised_at.gyro_matrix_error;
   x.gravity_mps2 = force.norm();
-  const UnknownsMap T = errorsOfUnknowns(force, f - bias);
+  const UnknownsMap T = errorsOfUnknowns(force, f - bias, sigma.rest_turned_for_s);
   out.covariance = T * D * T.transpose();
-  const Eigen::Vector3d up = force.normalized();
-  out.covariance.block<3, 3>(kAtt, kAtt) +=
-      sigma.rest_tilt_rad * sigma.rest_tilt_rad * (Eigen::Matrix3d::Identity() - up * up.transpose());
   return out;
 }
 

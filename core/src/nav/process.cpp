@@ -822,10 +822,10 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // its rate's spread: a calibrated gyroscope keeps its calibration's bias, an uncalibrated one
   // the mean rate with that spread as σ.
   Eigen::Vector3d gyro_bias0 = mean_rate;
+  // The start is levelled on the prior rest's mean reading: for a rest that moved, in its first
+  // sample's frame (FirstFrameRest), and the first sample is not still.
+  Eigen::Vector3d start_force = mean_force;
   if (prior_stillness.moved()) {
-    // Its first sample is not where its mean reading levels it, nor still.
-    sigma0.rest_tilt_rad = prior_stillness.angle_spread_rad;
-    sigma0.velocity_mps = std::hypot(sigma0.velocity_mps, prior_stillness.velocity_spread_mps);
     if (calibrated_errors.gyro_bias) {
       gyro_bias0.setZero();
       result.notes.push_back(
@@ -833,6 +833,10 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     } else {
       sigma0.gyro_bias_radps = std::hypot(sigma0.gyro_bias_radps, prior_stillness.rate_spread_radps);
     }
+    const FirstFrameRest held = firstFrameRest(samples, prior_range.first, prior_range.last, gyro_bias0);
+    start_force = held.mean_force_imu_mps2;
+    sigma0.rest_turned_for_s = held.mean_time_s;
+    sigma0.velocity_mps = std::hypot(sigma0.velocity_mps, prior_stillness.velocity_spread_mps);
   }
   FilterProblem problem;
   problem.samples = &samples;
@@ -897,7 +901,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   SensorErrorEstimate sensor_errors;
   FilterResult filtered;
   for (int round = 1;; ++round) {
-    const InitialState start = initialState(mean_force, gyro_bias0, heading_rad, sigma0, gravity, sensor_errors);
+    const InitialState start = initialState(start_force, gyro_bias0, heading_rad, sigma0, gravity, sensor_errors);
     problem.initial = start.state;
     problem.initial_covariance = start.covariance;
     plan.assigned.assign(detected.size(), std::nullopt);

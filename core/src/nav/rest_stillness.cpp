@@ -23,21 +23,18 @@ RestStillness restStillness(const std::vector<InertialSample>& samples, std::siz
     force_variance += (samples[k].specific_force_imu_mps2 - force_mean).cwiseAbs2() / n;
     rate_variance += (samples[k].rate_imu_radps - rate_mean).cwiseAbs2() / n;
   }
-  // Running integrals of the readings less their mean, and the RMS distance from their mean.
-  Eigen::Vector3d angle = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();
-  Eigen::Vector3d angle_sum = Eigen::Vector3d::Zero(), velocity_sum = Eigen::Vector3d::Zero();
-  double angle_sq = 0, velocity_sq = 0;
+  // The running integral of the force less its mean, and its RMS distance from its mean.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), velocity_sum = Eigen::Vector3d::Zero();
+  double velocity_sq = 0;
   for (std::size_t k = first; k <= last; ++k) {
     if (k > first) {
       const double h = samples[k].time_s - samples[k - 1].time_s;
-      angle += 0.5 * h * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps - 2 * rate_mean);
       velocity +=
           0.5 * h * (samples[k - 1].specific_force_imu_mps2 + samples[k].specific_force_imu_mps2 - 2 * force_mean);
     }
-    angle_sum += angle, velocity_sum += velocity;
-    angle_sq += angle.squaredNorm(), velocity_sq += velocity.squaredNorm();
+    velocity_sum += velocity;
+    velocity_sq += velocity.squaredNorm();
   }
-  out.angle_spread_rad = std::sqrt(std::max(0.0, angle_sq / n - (angle_sum / n).squaredNorm()));
   out.velocity_spread_mps = std::sqrt(std::max(0.0, velocity_sq / n - (velocity_sum / n).squaredNorm()));
   out.force_spread_mps2 = std::sqrt(force_variance.maxCoeff());
   out.rate_spread_radps = std::sqrt(rate_variance.maxCoeff());
@@ -45,6 +42,26 @@ RestStillness restStillness(const std::vector<InertialSample>& samples, std::siz
   const double rate_hz = (n - 1) / std::max(samples[last].time_s - samples[first].time_s, 1e-9);
   out.force_noise_mps2 = accel_noise_density * std::sqrt(rate_hz);
   out.rate_noise_radps = gyro_noise_density * std::sqrt(rate_hz);
+  return out;
+}
+
+FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::size_t first, std::size_t last,
+                              const Eigen::Vector3d& gyro_bias_imu_radps) {
+  FirstFrameRest out;
+  if (last <= first || last >= samples.size()) return out;
+  Quaternion q_first_k = Quaternion::Identity();
+  for (std::size_t k = first; k <= last; ++k) {
+    if (k > first) {
+      const double h = samples[k].time_s - samples[k - 1].time_s;
+      const Eigen::Vector3d mean_rate = 0.5 * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps);
+      q_first_k = (q_first_k * rotationFromVector(h * (mean_rate - gyro_bias_imu_radps))).normalized();
+    }
+    out.mean_force_imu_mps2 += q_first_k * samples[k].specific_force_imu_mps2;
+    out.mean_time_s += samples[k].time_s - samples[first].time_s;
+  }
+  const double n = static_cast<double>(last - first + 1);
+  out.mean_force_imu_mps2 /= n;
+  out.mean_time_s /= n;
   return out;
 }
 

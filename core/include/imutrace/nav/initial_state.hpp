@@ -35,9 +35,10 @@ struct InitialUncertainty {
   double accel_matrix = 0;     ///< of each element of S_a (scale and misalignment)
   double gyro_matrix = 0;      ///< of each element of S_g
   double yaw_rad = 0;          ///< about gravity
-  /// Tilt of the first sample from the attitude levelled on the rest's mean reading, independent
-  /// of the bias: none for a still rest, a hand's tremor for one held (RestStillness).
-  double rest_tilt_rad = 0;
+  /// For a rest held by hand, whose mean reading is taken in its first sample's frame (turned
+  /// there by the gyroscope less its bias): the samples' mean time from the first
+  /// (FirstFrameRest), by which an error of that bias tilts the start. 0: a still rest's mean.
+  double rest_turned_for_s = 0;
 };
 
 /// The sensors' errors a start is linearised at: none on a first run. A later run starts near

@@ -23,10 +23,9 @@ struct RestStillness {
   double force_spread_mps2 = 0;  ///< the accelerometer's
   double rate_noise_radps = 0;   ///< per sample, from the noise density and the sample rate
   double force_noise_mps2 = 0;
-  /// How far the rest strays: the RMS distance of the readings' running integrals (less their
-  /// mean reading) from their mean. A hand's tremor turns the IMU by milliradians and moves it
-  /// at mm/s about where the rest's mean reading puts it, so its first sample is not there.
-  double angle_spread_rad = 0;
+  /// How fast a rest held by hand moves about its mean: the RMS distance of the specific force's
+  /// running integral (less its mean) from its mean. A hand's tremor moves the IMU at mm/s, and
+  /// its first sample is not still.
   double velocity_spread_mps = 0;
   /// A spread beyond this many times the sensor's noise is motion.
   static constexpr double kMovedAbove = 4;
@@ -56,6 +55,18 @@ struct RestStillness {
     return std::sqrt(std::max(1.0, kMotionCorrelation_s / std::max(interval_s, 1e-3)));
   }
 };
+
+/// A rest's mean specific force in the frame of its first sample: each reading turned there by
+/// the rate less `gyro_bias_imu_radps`, integrated. A rest held by hand turns (sunsided's by up
+/// to 6°, 0.26 rad/s at most): its readings' plain mean levels the attitude of no sample, and is
+/// shorter than gravity (by 0.02 m/s², turned about the vertical by up to 0.26 rad/s). An error
+/// δb of the bias turns the mean by δb times the samples' mean time from the first, `mean_time_s`.
+struct FirstFrameRest {
+  Eigen::Vector3d mean_force_imu_mps2 = Eigen::Vector3d::Zero();
+  double mean_time_s = 0;
+};
+[[nodiscard]] FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::size_t first,
+                                            std::size_t last, const Eigen::Vector3d& gyro_bias_imu_radps);
 
 /// The mean reading and the stillness of samples [first, last], with the sensors' noise
 /// densities (per √Hz).
