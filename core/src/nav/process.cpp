@@ -890,12 +890,14 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // step, nextLinearisation) while that moves them by more than kRelinearise_sigmas of their
   // prior. A calibrated IMU's first run is near already, and later runs, whose prior is centred
   // on the earlier run's estimate, count some of the data twice (spinning rail: 99.1 → 97.9 %
-  // along it within 3σ): it keeps its first. So does a recording without a path: the hand-held
-  // rotations' ends went from within 3σ to 3.5-6.4 σ (their stops, held by hand, still move: the
-  // later runs fit that model as well or better, by their likelihood, and the truth worse).
+  // along it within 3σ): it keeps its first. A recording without a path runs again too: turned
+  // twice in the hand about the vertical, uncalibrated, its first run had 86 % of the motion
+  // within 3σ (the simulator's hand-turns, 30 seeds; 100 % run again). (Before its rests were
+  // levelled at their first sample, sunsided's hand-held turns went from within 3σ to 3.5-6.4 σ
+  // run again: their stops, held by hand, still move, and the later runs fitted that model.)
   constexpr int kRounds = 4;
   constexpr double kRelinearise_sigmas = 0.3;
-  const bool relinearise = path && !calibrated_errors.all();
+  const bool relinearise = !calibrated_errors.all();
   if (relinearise) problem.full_covariance_at.push_back(0);  // last: the start, for nextLinearisation
   double heading_rad = result.heading_correction_rad.value_or(0.0);
   SensorErrorEstimate sensor_errors;
