@@ -600,49 +600,59 @@ Expected<FilterSettings> settingsForTrial(const TrialFile& file) {
   return settings;
 }
 
-Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, const FilterSettings& settings,
-                                     const ProcessOptions& options) {
-  auto samples_or = inertialSamples(trial);
-  if (!samples_or) return samples_or.error();
-  const std::vector<InertialSample>& samples = *samples_or;
-  auto phases = trialPhases(trial, file.phases);
-  if (!phases) return phases.error();
-  ProcessResult result;
-  result.settings = settings;
-  result.phases = *phases;
+namespace {
+
+// processTrial's stages, in the order it runs them. Each reads what the earlier ones found and
+// adds its notes to the result in that order.
+
+/// The phases processing needs: a prior static phase of 0.5 s or more and a dynamic one.
+struct ProcessPhases {
+  const Phase* prior = nullptr;
+  const Phase* dynamic = nullptr;
+  const Phase* posterior = nullptr;  ///< none: the recording ends in motion
+  const Phase* free_fall = nullptr;
+};
+
+Expected<ProcessPhases> processPhases(const std::vector<Phase>& phases, const std::string& trial_name) {
   const auto phaseOf = [&](PhaseKind kind) -> const Phase* {
-    const auto it =
-        std::find_if(result.phases.begin(), result.phases.end(), [&](const Phase& p) { return p.kind == kind; });
-    return it == result.phases.end() ? nullptr : &*it;
+    const auto it = std::find_if(phases.begin(), phases.end(), [&](const Phase& p) { return p.kind == kind; });
+    return it == phases.end() ? nullptr : &*it;
   };
-  const Phase* prior = phaseOf(PhaseKind::PriorStatic);
-  const Phase* dynamic = phaseOf(PhaseKind::Dynamic);
-  const Phase* posterior = phaseOf(PhaseKind::PosteriorStatic);
-  const Phase* free_fall = phaseOf(PhaseKind::FreeFall);
-  if (prior == nullptr || prior->end_s - prior->start_s < 0.5) {
-    return Diagnostic{trial.name, 0,
+  ProcessPhases out{phaseOf(PhaseKind::PriorStatic), phaseOf(PhaseKind::Dynamic), phaseOf(PhaseKind::PosteriorStatic),
+                    phaseOf(PhaseKind::FreeFall)};
+  if (out.prior == nullptr || out.prior->end_s - out.prior->start_s < 0.5) {
+    return Diagnostic{trial_name, 0,
                       "no prior static phase of 0.5 s or more to initialise from: the IMU must rest before it moves "
                       "(or give the phases in the trial file)"};
   }
-  if (dynamic == nullptr) return Diagnostic{trial.name, 0, "no motion found after the prior static phase"};
+  if (out.dynamic == nullptr) return Diagnostic{trial_name, 0, "no motion found after the prior static phase"};
+  return out;
+}
 
-  // Gravity and the initial attitude from the static phases.
+/// The rests: the prior one the filter starts from, and every static phase's still samples
+/// (with a note for each that moved, or is too short to use).
+struct Rests {
+  SampleRange prior_range;
+  RestStillness prior;
+  std::vector<StillRange> still;
+};
+
+Rests restsOf(const std::vector<InertialSample>& samples, const FilterSettings& settings, const ProcessPhases& phases,
+              ProcessResult& result) {
   const auto stillRange = [&](const SampleRange& r) {
     return StillRange{r, restStillness(samples, r.first, r.last, settings.accel_noise_density_mps2_per_rthz,
                                        settings.gyro_noise_density_radps_per_rthz)};
   };
-  const SampleRange prior_range{0, nearestSample(samples, prior->end_s - PhaseOptions{}.window_s)};
-  const RestStillness prior_stillness = stillRange(prior_range).stillness;
-  const Eigen::Vector3d& mean_force = prior_stillness.mean_force_imu_mps2;
-  const Eigen::Vector3d& mean_rate = prior_stillness.mean_rate_imu_radps;
-  MeasurementPlan plan;
+  Rests rests;
+  rests.prior_range = SampleRange{0, nearestSample(samples, phases.prior->end_s - PhaseOptions{}.window_s)};
+  rests.prior = stillRange(rests.prior_range).stillness;
   for (const Phase& p : result.phases) {
     if (p.kind != PhaseKind::PriorStatic && p.kind != PhaseKind::PosteriorStatic) continue;
     if (auto r = stillSamples(samples, p)) {
-      plan.still.push_back(stillRange(*r));
-      if (plan.still.back().stillness.moved()) result.notes.push_back(movedRestNote(p, plan.still.back().stillness));
+      rests.still.push_back(stillRange(*r));
+      if (rests.still.back().stillness.moved()) result.notes.push_back(movedRestNote(p, rests.still.back().stillness));
     } else {
-      // (A prior static phase under 0.5 s is refused above: this is a posterior one.)
+      // (A prior static phase under 0.5 s is refused before: this is a posterior one.)
       std::ostringstream note;
       note << "the posterior static phase (" << p.start_s << "–" << p.end_s
            << " s) is too short to be a rest once its ends are left out (" << PhaseOptions{}.window_s
@@ -650,108 +660,128 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       result.notes.push_back(note.str());
     }
   }
-  result.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : gravityAtRest(samples, plan.still);
-  if (trial.usesCorrectedStreams()) {
-    result.notes.push_back(
-        "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
-        "calibration is applied already)");
-  }
-  if (const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2, mean_rate);
-      axes.disagrees()) {
-    if (settings.check_axes)
-      return Diagnostic{file.location.string(), 0, axesNote(axes) + " (to process it as read: check_axes=0)"};
-    result.notes.push_back(axesNote(axes));
-  }
-  result.motion_start_sample = nearestSample(samples, dynamic->start_s);
-  result.final_sample = posterior ? nearestSample(samples, posterior->end_s) : samples.size() - 1;
-  if (posterior == nullptr) {
-    result.notes.push_back(
-        "no posterior static phase (the recording ends in motion, or the phases set by hand leave it out): the "
-        "final position is the last sample's");
-  }
-  const std::optional<PathSpec>& path = file.path;
-  double motion_end_s = dynamic->end_s;
-  if (path && path->exit_at_end && free_fall) {
-    // The exit is the crossing within two windows of the fall's start; of a start set by hand,
-    // within two and a half samples of it, or else the start as set (moving it moved nothing:
-    // the exit snapped back to a crossing up to 0.4 s away). Any edit marks every phase manual,
-    // so a note tells only of a start that moved the exit.
-    const double detected_window_s = 2 * PhaseOptions{}.window_s;
-    const auto crossing = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, detected_window_s);
-    result.exit_time_s = crossing.value_or(free_fall->start_s);
-    if (free_fall->manual) {
-      const std::size_t k = std::min(nearestSample(samples, free_fall->start_s), samples.size() - 2);
-      const double h = samples[k + 1].time_s - samples[k].time_s;
-      const auto near = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, 2.5 * h);
-      const double by_hand = near.value_or(free_fall->start_s);
-      if (!crossing || std::abs(by_hand - *crossing) > 1e-9) {
-        std::ostringstream note;
-        note << "the exit is at " << by_hand
-             << " s, the free fall's start set by hand (the specific force's fall through half of gravity "
-             << (near ? "next to it" : "is not within 2.5 samples of it") << ")";
-        if (crossing) note << ", not the crossing at " << *crossing << " s";
-        result.notes.push_back(note.str());
-      }
-      result.exit_time_s = by_hand;
-    }
-    result.exit_sample = nearestSample(samples, *result.exit_time_s);
-    motion_end_s = *result.exit_time_s;
-  }
-  const std::size_t motion_end_sample = nearestSample(samples, motion_end_s);
+  return rests;
+}
 
-  // The base algorithm, and the heading of both solutions from its first part of the motion, from
-  // where the IMU starts to move: a dynamic phase set by hand may start at rest (a boundary moved
-  // 2 s early gave the heading of a rest's drift, and an exit 147 σ off).
-  const std::vector<std::pair<double, double>> still_stretches = stillStretches(trial);
-  double onset_s = dynamic->start_s;
+/// A trial whose gyroscope's axes are not its accelerometer's is refused (or noted, with
+/// check_axes off).
+std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialFile& file,
+                                    const RestStillness& prior, ProcessResult& result) {
+  const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2, prior.mean_rate_imu_radps);
+  if (!axes.disagrees()) return std::nullopt;
+  if (result.settings.check_axes)
+    return Diagnostic{file.location.string(), 0, axesNote(axes) + " (to process it as read: check_axes=0)"};
+  result.notes.push_back(axesNote(axes));
+  return std::nullopt;
+}
+
+/// The pipe's exit (a free fall after a path with an exit): result.exit_time_s and exit_sample.
+/// Returns when the motion along the path ends: the exit, or the dynamic phase's end.
+double exitOf(const std::vector<InertialSample>& samples, const std::optional<PathSpec>& path,
+              const ProcessPhases& phases, ProcessResult& result) {
+  const Phase* free_fall = phases.free_fall;
+  if (!path || !path->exit_at_end || free_fall == nullptr) return phases.dynamic->end_s;
+  // The exit is the crossing within two windows of the fall's start; of a start set by hand,
+  // within two and a half samples of it, or else the start as set (moving it moved nothing: the
+  // exit snapped back to a crossing up to 0.4 s away). Any edit marks every phase manual, so a
+  // note tells only of a start that moved the exit.
+  const double detected_window_s = 2 * PhaseOptions{}.window_s;
+  const auto crossing = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, detected_window_s);
+  result.exit_time_s = crossing.value_or(free_fall->start_s);
+  if (free_fall->manual) {
+    const std::size_t k = std::min(nearestSample(samples, free_fall->start_s), samples.size() - 2);
+    const double h = samples[k + 1].time_s - samples[k].time_s;
+    const auto near = freeFallStart(samples, free_fall->start_s, result.gravity_mps2, 2.5 * h);
+    const double by_hand = near.value_or(free_fall->start_s);
+    if (!crossing || std::abs(by_hand - *crossing) > 1e-9) {
+      std::ostringstream note;
+      note << "the exit is at " << by_hand
+           << " s, the free fall's start set by hand (the specific force's fall through half of gravity "
+           << (near ? "next to it" : "is not within 2.5 samples of it") << ")";
+      if (crossing) note << ", not the crossing at " << *crossing << " s";
+      result.notes.push_back(note.str());
+    }
+    result.exit_time_s = by_hand;
+  }
+  result.exit_sample = nearestSample(samples, *result.exit_time_s);
+  return *result.exit_time_s;
+}
+
+/// Where the IMU starts to move: the dynamic phase's start, or the end of a still stretch it
+/// starts in (a dynamic phase set by hand may start at rest: a boundary moved 2 s early gave the
+/// heading of a rest's drift, and an exit 147 σ off), unless that leaves too little motion to
+/// tell a direction.
+double motionOnset(const std::vector<std::pair<double, double>>& still_stretches, const Phase& dynamic,
+                   double motion_end_s, double yaw_alignment_s) {
   for (const auto& [from, to] : still_stretches) {
-    // (Unless the rest leaves too little motion to tell a direction: the phase's start, then.)
-    if (from <= onset_s && onset_s < to) {
-      if (to + 0.5 * settings.yaw_alignment_s <= motion_end_s) onset_s = to;
-      break;
-    }
+    if (from <= dynamic.start_s && dynamic.start_s < to)
+      return to + 0.5 * yaw_alignment_s <= motion_end_s ? to : dynamic.start_s;
   }
-  const auto heading_from =
-      baselineAndHeading(samples, *dynamic, onset_s, motion_end_s, path, mean_force, mean_rate, result);
-  if (auto failure = nonFinite(trial, "base algorithm", result.baseline)) return *failure;
+  return dynamic.start_s;
+}
 
-  // The magnet passes (on a path), and what the trial says they are.
-  const SensorStream* mag = path ? trial.magneticField() : nullptr;
-  // Which sensors a fitted calibration corrected (a fusion recording's: the board's own).
-  const auto calibrated = [&](const SensorStream* s) { return trial.usesCorrectedStreams() || (s && s->calibrated); };
-  const double window = PhaseOptions{}.window_s;
+/// Whether a fitted calibration corrected the stream (a fusion recording's: the board's own).
+bool calibrated(const Trial& trial, const SensorStream* s) {
+  return trial.usesCorrectedStreams() || (s && s->calibrated);
+}
+
+/// The magnets' field along a path, and its peaks (none without a path or a magnetometer).
+struct MagnetEvidence {
+  const SensorStream* magnetometer = nullptr;
+  std::optional<MagnetsField> field;
+  std::vector<MagnetPeak> peaks;
+};
+
+MagnetEvidence magnetEvidence(const Trial& trial, const std::optional<PathSpec>& path, const Phase& prior,
+                              const Trajectory& baseline) {
   // An uncalibrated magnetometer's hard-iron offset: tens of µT on a BMM150.
   constexpr double kUncalibratedOffsetSigma_T = 50e-6;
-  const auto field = mag ? magnetsField(*mag, result.baseline, prior->end_s - window,
-                                        calibrated(mag) ? 0.0 : kUncalibratedOffsetSigma_T)
-                         : std::nullopt;
-  const std::vector<MagnetPeak> peaks =
-      field ? detectMagnetPeaks(mag->time_s, field->field_T, field->threshold_T) : std::vector<MagnetPeak>{};
-  if (options.baseline_only) {
-    for (const MagnetPeak& peak : peaks) result.landmarks.push_back({.peak = peak, .reason = "base algorithm only"});
-    addDeviceFusion(trial, result.baseline, result);
-    return result;
-  }
-  if (landmarksFromReferenceRun(file)) {
-    if (options.reference_landmarks) {
-      plan.landmarks = *options.reference_landmarks;
-    } else {
-      auto from_run = referenceRunLandmarks(file, options.cancelled);
-      if (!from_run) return from_run.error();
-      plan.landmarks = *from_run;
-    }
-    std::ostringstream run_note;
-    run_note << plan.landmarks.size() << " landmarks from the reference run " << file.reference_run->trial.string()
-             << " at " << file.reference_run->speed_mps << " m/s";
-    result.notes.push_back(run_note.str());
+  MagnetEvidence out;
+  out.magnetometer = path ? trial.magneticField() : nullptr;
+  if (out.magnetometer == nullptr) return out;
+  out.field = magnetsField(*out.magnetometer, baseline, prior.end_s - PhaseOptions{}.window_s,
+                           calibrated(trial, out.magnetometer) ? 0.0 : kUncalibratedOffsetSigma_T);
+  if (out.field) out.peaks = detectMagnetPeaks(out.magnetometer->time_s, out.field->field_T, out.field->threshold_T);
+  return out;
+}
+
+/// The landmarks along the path: the trial file's, or its reference run's (given, or found now).
+Expected<std::vector<double>> landmarksOf(const TrialFile& file, const ProcessOptions& options, ProcessResult& result) {
+  if (!landmarksFromReferenceRun(file)) return file.landmark_distances_m;
+  std::vector<double> landmarks;
+  if (options.reference_landmarks) {
+    landmarks = *options.reference_landmarks;
   } else {
-    plan.landmarks = file.landmark_distances_m;
+    auto from_run = referenceRunLandmarks(file, options.cancelled);
+    if (!from_run) return from_run.error();
+    landmarks = std::move(*from_run);
   }
+  std::ostringstream run_note;
+  run_note << landmarks.size() << " landmarks from the reference run " << file.reference_run->trial.string() << " at "
+           << file.reference_run->speed_mps << " m/s";
+  result.notes.push_back(run_note.str());
+  return landmarks;
+}
+
+/// The measurements' schedule: the rests and the stops within the motion, the pipe's wall, the
+/// magnet passes each fix is tried at (result.landmarks, with why the others are not), the exit
+/// and the rest on the axis.
+MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, const Trial& trial,
+                                    const TrialFile& file, const ProcessPhases& phases, const Rests& rests,
+                                    const MagnetEvidence& magnets, std::vector<double> landmarks,
+                                    const std::vector<std::pair<double, double>>& still_stretches, double motion_end_s,
+                                    ProcessResult& result) {
+  const FilterSettings& settings = result.settings;
+  const std::optional<PathSpec>& path = file.path;
+  const SensorStream* mag = magnets.magnetometer;
+  MeasurementPlan plan;
+  plan.still = rests.still;
+  plan.landmarks = std::move(landmarks);
   if (mag != nullptr) {
     const double alignment_s = std::hypot(mag->clock.offset_sigma_s, trial.specificForce()->clock.offset_sigma_s);
     // An uncalibrated magnetometer's hard iron turns with the IMU while the Earth's field, removed
     // as if it did not, stays: a turning IMU's pass peaks anywhere within its sample.
-    const double peak_s = calibrated(mag) ? 0.0 : 0.5 * mag->clock.period_s;
+    const double peak_s = calibrated(trial, mag) ? 0.0 : 0.5 * mag->clock.period_s;
     plan.pass_timing_sigma_s = std::hypot(settings.magnet_timing_sigma_s, alignment_s, peak_s);
   }
   plan.pass_sigma_m = std::hypot(
@@ -759,22 +789,25 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   if (!plan.landmarks.empty() && path && mag == nullptr) {
     result.notes.push_back("landmarks given but no magnetometer: no magnet fixes");
   }
-
-  // The measurements' schedule.
   if (!settings.use_zero_velocity) plan.still.clear();
   plan.axis_limit_m = path ? (path->inner_diameter_m > 0 ? 0.5 * path->inner_diameter_m : path->axis_tolerance_m) : 0;
+  const Phase& dynamic = *phases.dynamic;
   if (path && settings.use_pipe && plan.axis_limit_m > 0) {
     plan.in_pipe = SampleRange{result.motion_start_sample,
-                               result.exit_sample ? *result.exit_sample : nearestSample(samples, dynamic->end_s)};
+                               result.exit_sample ? *result.exit_sample : nearestSample(samples, dynamic.end_s)};
   }
   // Stops within the motion. In a pipe or on a rail a steady cruise feels as still as a stop, so
   // only the magnetometer near a magnet can confirm one; without a path (an IMU worn or carried)
   // a still stretch is a stop, as a foot-mounted navigator takes it.
-  if (settings.use_zero_velocity && (field || !path)) {
+  const double window = PhaseOptions{}.window_s;
+  if (settings.use_zero_velocity && (magnets.field || !path)) {
     for (const auto& [from, to] : still_stretches) {
-      if (from < dynamic->start_s + window || to > motion_end_s - window) continue;
-      if (path && !magnetometerConfirmsStill(*mag, *field, from + window, to - window)) continue;
-      const StillRange stop = stillRange({nearestSample(samples, from + window), nearestSample(samples, to - window)});
+      if (from < dynamic.start_s + window || to > motion_end_s - window) continue;
+      if (path && !magnetometerConfirmsStill(*mag, *magnets.field, from + window, to - window)) continue;
+      const SampleRange range{nearestSample(samples, from + window), nearestSample(samples, to - window)};
+      const StillRange stop{range,
+                            restStillness(samples, range.first, range.last, settings.accel_noise_density_mps2_per_rthz,
+                                          settings.gyro_noise_density_radps_per_rthz)};
       plan.still.push_back(stop);
       std::ostringstream note;
       note << "still from " << from << " to " << to << " s within the motion ("
@@ -786,16 +819,16 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       result.notes.push_back(note.str());
     }
   }
-  for (const MagnetPeak& peak : peaks) {
+  for (const MagnetPeak& peak : magnets.peaks) {
     LandmarkFix fix;
     fix.peak = peak;
     if (plan.landmarks.empty()) {
       fix.reason = "no landmarks in the trial file";
     } else if (!settings.use_magnets) {
       fix.reason = "magnet fixes switched off";
-    } else if (peak.time_s < dynamic->start_s || peak.time_s > motion_end_s) {
+    } else if (peak.time_s < dynamic.start_s || peak.time_s > motion_end_s) {
       fix.reason = "outside the motion along the path";
-    } else if (standingBesideAMagnet(*mag, field->reading_noise_T, still_stretches, peak.time_s)) {
+    } else if (standingBesideAMagnet(*mag, magnets.field->reading_noise_T, still_stretches, peak.time_s)) {
       fix.reason = "the magnetometer's reading stands still around it: stopped near a magnet, not passing one";
     } else {
       plan.magnet_at.emplace_back(nearestSample(samples, peak.time_s), result.landmarks.size());
@@ -803,61 +836,94 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     result.landmarks.push_back(fix);
   }
   if (result.exit_sample && settings.use_exit) plan.exit_at = result.exit_sample;
-  if (path && !path->exit_at_end && posterior && settings.use_rest_on_axis) {
-    if (auto still = stillSamples(samples, *posterior)) plan.rests_on_axis_at = still->first;
+  if (path && !path->exit_at_end && phases.posterior && settings.use_rest_on_axis) {
+    if (auto still = stillSamples(samples, *phases.posterior)) plan.rests_on_axis_at = still->first;
   }
+  return plan;
+}
 
-  // The filter, from the prior static phase, with the uncertainty of a calibrated device or of
-  // one as it comes.
+/// Where the filter starts, and how uncertain: a calibrated device's σ or one's as it comes, the
+/// gyroscope's bias, and the force the start is levelled on.
+struct FilterStart {
+  CalibratedErrors calibrated_errors;
+  InitialUncertainty sigma;
+  Eigen::Vector3d gyro_bias_imu_radps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d level_force_imu_mps2 = Eigen::Vector3d::Zero();
+};
+
+FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial& trial, const Rests& rests,
+                        ProcessResult& result) {
   const auto matrix_calibrated = [&](const SensorStream* s) {
     return trial.usesCorrectedStreams() || (s && s->calibrated && s->matrix_calibrated);
   };
-  const CalibratedErrors calibrated_errors{calibrated(trial.specificForce()), matrix_calibrated(trial.specificForce()),
-                                           calibrated(trial.angularRate()), matrix_calibrated(trial.angularRate())};
-  InitialUncertainty sigma0 = initialUncertainty(settings, calibrated_errors);
-  if (!calibrated_errors.all()) {
-    result.notes.push_back(uncalibratedNote(calibrated_errors, result.gravity_mps2, sigma0));
+  FilterStart start;
+  start.calibrated_errors = {calibrated(trial, trial.specificForce()), matrix_calibrated(trial.specificForce()),
+                             calibrated(trial, trial.angularRate()), matrix_calibrated(trial.angularRate())};
+  start.sigma = initialUncertainty(result.settings, start.calibrated_errors);
+  if (!start.calibrated_errors.all()) {
+    result.notes.push_back(uncalibratedNote(start.calibrated_errors, result.gravity_mps2, start.sigma));
   }
   // The gyroscope's bias starts as the prior rest's mean rate. A rest that moved tells it only to
   // its rate's spread: a calibrated gyroscope keeps its calibration's bias, an uncalibrated one
   // the mean rate with that spread as σ.
-  Eigen::Vector3d gyro_bias0 = mean_rate;
+  start.gyro_bias_imu_radps = rests.prior.mean_rate_imu_radps;
   // The start is levelled on the prior rest's mean reading: for a rest that moved, in its first
   // sample's frame (FirstFrameRest), and the first sample is not still.
-  Eigen::Vector3d start_force = mean_force;
-  if (prior_stillness.moved()) {
-    if (calibrated_errors.gyro_bias) {
-      gyro_bias0.setZero();
+  start.level_force_imu_mps2 = rests.prior.mean_force_imu_mps2;
+  if (rests.prior.moved()) {
+    if (start.calibrated_errors.gyro_bias) {
+      start.gyro_bias_imu_radps.setZero();
       result.notes.push_back(
           "the gyroscope's bias is its calibration's: the prior static phase moved too much to tell it");
     } else {
-      sigma0.gyro_bias_radps = std::hypot(sigma0.gyro_bias_radps, prior_stillness.rate_spread_radps);
+      start.sigma.gyro_bias_radps = std::hypot(start.sigma.gyro_bias_radps, rests.prior.rate_spread_radps);
     }
-    const FirstFrameRest held = firstFrameRest(samples, prior_range.first, prior_range.last, gyro_bias0);
-    start_force = held.mean_force_imu_mps2;
-    sigma0.rest_turned_for_s = held.mean_time_s;
-    sigma0.velocity_mps = std::hypot(sigma0.velocity_mps, prior_stillness.velocity_spread_mps);
+    const FirstFrameRest held =
+        firstFrameRest(samples, rests.prior_range.first, rests.prior_range.last, start.gyro_bias_imu_radps);
+    start.level_force_imu_mps2 = held.mean_force_imu_mps2;
+    start.sigma.rest_turned_for_s = held.mean_time_s;
+    start.sigma.velocity_mps = std::hypot(start.sigma.velocity_mps, rests.prior.velocity_spread_mps);
   }
+  return start;
+}
+
+/// The filter's problem: its samples, their process noise (raised across clipped readings), and
+/// the rest it starts from; the start itself is set per run.
+FilterProblem filterProblem(const std::vector<InertialSample>& samples, const Rests& rests,
+                            const std::vector<bool>& clipped, const ProcessResult& result) {
+  const FilterSettings& settings = result.settings;
   FilterProblem problem;
   problem.samples = &samples;
-  const KnownGravity gravity = settings.gravity_mps2 > 0
-                                   ? KnownGravity{settings.gravity_mps2, settings.gravity_sigma_mps2}
-                                   : KnownGravity{kEarthGravity_mps2, kEarthGravitySigma_mps2};
-  std::vector<bool> clipped(samples.size(), false);
-  if (const SensorStream* accel = trial.specificForce()) {
-    for (const std::size_t k : accel->saturated) clipped[k] = true;
-  }
   const ProcessNoise noise{settings.accel_noise_density_mps2_per_rthz, settings.gyro_noise_density_radps_per_rthz,
                            settings.accel_bias_walk_mps2_per_s_rthz, settings.gyro_bias_walk_radps_per_s_rthz};
   ProcessNoise clipped_noise = noise;
   clipped_noise.accel_noise_density = settings.clipped_accel_noise_density_mps2_per_rthz;
-  problem.noise = [&](std::size_t k) { return clipped[k] || clipped[k + 1] ? clipped_noise : noise; };
+  problem.noise = [&clipped, noise, clipped_noise](std::size_t k) {
+    return clipped[k] || clipped[k + 1] ? clipped_noise : noise;
+  };
   problem.smooth = settings.smoother;
   // A prior rest that moved turned the IMU: its mean reading is not where the motion was.
-  if (!prior_stillness.moved())
-    problem.initial_rest = RestSpan{prior_range.first, prior_range.last, mean_force, mean_rate};
+  if (!rests.prior.moved()) {
+    problem.initial_rest = RestSpan{rests.prior_range.first, rests.prior_range.last, rests.prior.mean_force_imu_mps2,
+                                    rests.prior.mean_rate_imu_radps};
+  }
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
+  return problem;
+}
+
+/// The filter's runs: the first, then again while its smoothed estimate places more magnet passes,
+/// turns the heading by more than its σ, or, for an uncalibrated device, moves the sensor errors
+/// it is linearised at. Returns the last run (a cancelled or diverged one is a failure).
+Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, const Trial& trial, const TrialFile& file,
+                                  const FilterStart& start, FilterProblem& problem, MeasurementPlan& plan,
+                                  std::optional<std::size_t> heading_from, std::size_t motion_end_sample,
+                                  const ProcessOptions& options, ProcessResult& result) {
+  const FilterSettings& settings = result.settings;
+  const std::optional<PathSpec>& path = file.path;
+  const KnownGravity gravity = settings.gravity_mps2 > 0
+                                   ? KnownGravity{settings.gravity_mps2, settings.gravity_sigma_mps2}
+                                   : KnownGravity{kEarthGravity_mps2, kEarthGravitySigma_mps2};
   const std::vector<LandmarkFix> detected = result.landmarks;
   const auto run = [&] {
     result.landmarks = detected;
@@ -897,15 +963,16 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   // run again: their stops, held by hand, still move, and the later runs fitted that model.)
   constexpr int kRounds = 4;
   constexpr double kRelinearise_sigmas = 0.3;
-  const bool relinearise = !calibrated_errors.all();
+  const bool relinearise = !start.calibrated_errors.all();
   if (relinearise) problem.full_covariance_at.push_back(0);  // last: the start, for nextLinearisation
   double heading_rad = result.heading_correction_rad.value_or(0.0);
   SensorErrorEstimate sensor_errors;
   FilterResult filtered;
   for (int round = 1;; ++round) {
-    const InitialState start = initialState(start_force, gyro_bias0, heading_rad, sigma0, gravity, sensor_errors);
-    problem.initial = start.state;
-    problem.initial_covariance = start.covariance;
+    const InitialState initial = initialState(start.level_force_imu_mps2, start.gyro_bias_imu_radps, heading_rad,
+                                              start.sigma, gravity, sensor_errors);
+    problem.initial = initial.state;
+    problem.initial_covariance = initial.covariance;
     plan.assigned.assign(detected.size(), std::nullopt);
     filtered = run();
     // A first run of an uncalibrated IMU whose linearisation at no sensor errors breaks (the
@@ -979,9 +1046,10 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
       }
     }
     if (relinearise) {
-      const SensorErrorEstimate learnt = nextLinearisation(sensor_errors, filtered.states.front(),
-                                                           filtered.full_covariance.back(), sigma0, calibrated_errors);
-      if (const double moved = relinearisationStep(sensor_errors, learnt, sigma0);
+      const SensorErrorEstimate learnt =
+          nextLinearisation(sensor_errors, filtered.states.front(), filtered.full_covariance.back(), start.sigma,
+                            start.calibrated_errors);
+      if (const double moved = relinearisationStep(sensor_errors, learnt, start.sigma);
           seed || moved > kRelinearise_sigmas) {
         sensor_errors = learnt;
         again = true;
@@ -993,16 +1061,89 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     }
     if (!again) break;
   }
+  return filtered;
+}
+
+}  // namespace
+
+Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, const FilterSettings& settings,
+                                     const ProcessOptions& options) {
+  auto samples_or = inertialSamples(trial);
+  if (!samples_or) return samples_or.error();
+  const std::vector<InertialSample>& samples = *samples_or;
+  auto trial_phases = trialPhases(trial, file.phases);
+  if (!trial_phases) return trial_phases.error();
+  ProcessResult result;
+  result.settings = settings;
+  result.phases = *trial_phases;
+  const auto phases = processPhases(result.phases, trial.name);
+  if (!phases) return phases.error();
+  const std::optional<PathSpec>& path = file.path;
+
+  // Gravity and the rests.
+  const Rests rests = restsOf(samples, settings, *phases, result);
+  result.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : gravityAtRest(samples, rests.still);
+  if (trial.usesCorrectedStreams()) {
+    result.notes.push_back(
+        "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
+        "calibration is applied already)");
+  }
+  if (auto refused = checkAxes(samples, file, rests.prior, result)) return *refused;
+
+  // The motion's span, to the exit.
+  result.motion_start_sample = nearestSample(samples, phases->dynamic->start_s);
+  result.final_sample = phases->posterior ? nearestSample(samples, phases->posterior->end_s) : samples.size() - 1;
+  if (phases->posterior == nullptr) {
+    result.notes.push_back(
+        "no posterior static phase (the recording ends in motion, or the phases set by hand leave it out): the "
+        "final position is the last sample's");
+  }
+  const double motion_end_s = exitOf(samples, path, *phases, result);
+  const std::size_t motion_end_sample = nearestSample(samples, motion_end_s);
+
+  // The base algorithm, and the heading of both solutions from its first part of the motion.
+  const std::vector<std::pair<double, double>> still_stretches = stillStretches(trial);
+  const double onset_s = motionOnset(still_stretches, *phases->dynamic, motion_end_s, settings.yaw_alignment_s);
+  const auto heading_from =
+      baselineAndHeading(samples, *phases->dynamic, onset_s, motion_end_s, path, rests.prior.mean_force_imu_mps2,
+                         rests.prior.mean_rate_imu_radps, result);
+  if (auto failure = nonFinite(trial, "base algorithm", result.baseline)) return *failure;
+
+  // The magnet passes (on a path), what the trial says they are, and the measurements' schedule.
+  const MagnetEvidence magnets = magnetEvidence(trial, path, *phases->prior, result.baseline);
+  if (options.baseline_only) {
+    for (const MagnetPeak& peak : magnets.peaks)
+      result.landmarks.push_back({.peak = peak, .reason = "base algorithm only"});
+    addDeviceFusion(trial, result.baseline, result);
+    return result;
+  }
+  auto landmarks = landmarksOf(file, options, result);
+  if (!landmarks) return landmarks.error();
+  MeasurementPlan plan = measurementSchedule(samples, trial, file, *phases, rests, magnets, std::move(*landmarks),
+                                             still_stretches, motion_end_s, result);
+
+  // The filter's runs, from the prior static phase.
+  const FilterStart start = filterStart(samples, trial, rests, result);
+  std::vector<bool> clipped(samples.size(), false);
+  if (const SensorStream* accel = trial.specificForce()) {
+    for (const std::size_t k : accel->saturated) clipped[k] = true;
+  }
+  FilterProblem problem = filterProblem(samples, rests, clipped, result);
+  auto filtered =
+      runFilters(samples, trial, file, start, problem, plan, heading_from, motion_end_sample, options, result);
+  if (!filtered) return filtered.error();
+
+  // The outputs.
   if (path && path->length_m > 0) {
-    if (auto why = outsideThePath(samples, *path, filtered, result.motion_start_sample, motion_end_sample))
+    if (auto why = outsideThePath(samples, *path, *filtered, result.motion_start_sample, motion_end_sample))
       return Diagnostic{trial.name, 0,
                         *why + "; no estimate is given (check the calibration, the phases and the path)"};
   }
-  result.updates = filtered.updates;
-  result.estimate = trajectoryOf(samples, filtered);
+  result.updates = filtered->updates;
+  result.estimate = trajectoryOf(samples, *filtered);
   if (auto failure = nonFinite(trial, "estimate", *result.estimate)) return *failure;
   addDeviceFusion(trial, *result.estimate, result);
-  addEstimates(samples, path, filtered, result);
+  addEstimates(samples, path, *filtered, result);
   return result;
 }
 
