@@ -70,6 +70,23 @@ class TestMainWindow : public QObject {
     QVERIFY(window.close());
   }
 
+  void savingAndExportingWaitForATrial() {
+    // With nothing open, Save went on to a file dialog and then said "nothing to save".
+    MainWindow window;
+    window.setInteractive(false);
+    window.show();
+    const auto action = [&](const QString& text) {
+      for (QAction* a : window.findChildren<QAction*>())
+        if (a->text() == text) return a;
+      qFatal("no action %s", qPrintable(text));
+    };
+    for (const char* text : {"&Save", "Save &as…", "&Export"}) QVERIFY2(!action(text)->isEnabled(), text);
+    const QString error =
+        test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/classyglass-sit-to-stand/trial.json"});
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    for (const char* text : {"&Save", "Save &as…", "&Export"}) QVERIFY2(action(text)->isEnabled(), text);
+  }
+
   void fitsALaptopScreenAndNeverResizesItself() {
     MainWindow window;
     window.setInteractive(false);

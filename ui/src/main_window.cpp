@@ -104,6 +104,11 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent), document_(new Tri
   });
   connect(document_, &TrialDocument::modifiedChanged, this, &MainWindow::updateTitle);
   connect(document_, &TrialDocument::trialChanged, this, &MainWindow::updateTitle);
+  const auto enable_trial_actions = [this] {
+    for (QAction* action : trial_actions_) action->setEnabled(document_->trial() != nullptr);
+  };
+  enable_trial_actions();
+  connect(document_, &TrialDocument::trialChanged, this, enable_trial_actions);
   connect(document_, &TrialDocument::trialChanged, this, [this] {
     frame_3d_ = true;
     // Until its first result the 3D view shows the new trial's path, not the last trial's
@@ -254,7 +259,7 @@ void MainWindow::buildMenus() {
   });
   fillRecentMenu();
   file->addSeparator();
-  file->addAction("&Save", QKeySequence::Save, this, [this] {
+  QAction* save = file->addAction("&Save", QKeySequence::Save, this, [this] {
     if (document_->filePath().isEmpty()) {
       saveAs();
     } else if (const QString error = document_->save(); !error.isEmpty()) {
@@ -263,9 +268,10 @@ void MainWindow::buildMenus() {
       statusBar()->showMessage("Saved " + document_->filePath());
     }
   });
-  file->addAction("Save &as…", QKeySequence::SaveAs, this, &MainWindow::saveAs);
+  QAction* save_as = file->addAction("Save &as…", QKeySequence::SaveAs, this, &MainWindow::saveAs);
   file->addSeparator();
   QMenu* exports = file->addMenu("&Export");
+  trial_actions_ = {save, save_as, exports->menuAction()};
   exports->addAction("Chart or 3D view as PNG, SVG or PDF…", this, &MainWindow::exportWithDialog);
   exports->addAction("Visible range as CSV…", this, [this] {
     const QString path = QFileDialog::getSaveFileName(

@@ -7,6 +7,7 @@
 #include <QMainWindow>
 #include <QStringList>
 #include <memory>
+#include <vector>
 
 class QLabel;
 class QToolButton;
@@ -104,6 +105,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<TrajectoryScene> scene_;
   VtkView* view_ = nullptr;  ///< none on Qt's offscreen platform, which cannot show OpenGL widgets
   QMenu* recent_menu_ = nullptr;
+  std::vector<QAction*> trial_actions_;  ///< what needs an open trial: saving it and exporting
   QMenu* view_menu_ = nullptr;
   QLabel* busy_ = nullptr;
   QToolButton* cancel_ = nullptr;
