@@ -25,7 +25,6 @@
 #include <thread>
 #include <vector>
 
-#include "imutrace/nav/device_models.hpp"
 #include "imutrace/nav/process.hpp"
 #include "rig_families.hpp"
 #include "simulated_trial.hpp"
@@ -111,12 +110,11 @@ RunFigures runOnce(const test::RigFamily& f, unsigned seed, test::Device device,
     out.failure = "simulation: " + run.error().str();
     return out;
   }
+  if (*f.device != '\0') run->file.document["device"] = f.device;
   auto settings = nav::settingsForTrial(run->file);
-  if (*f.device != '\0') {
-    if (auto error = nav::applyDevice(*settings, f.device, f.label)) {
-      out.failure = error->message;
-      return out;
-    }
+  if (!settings) {
+    out.failure = settings.error().message;
+    return out;
   }
   for (const auto& [key, value] : overrides.settings) {
     if (auto error = nav::setSetting(*settings, key, value)) {

@@ -301,8 +301,8 @@ class TestFilterAtRest : public QObject {
   }
 
   void aHandsTremorMovesTheFirstSampleBy() {
-    // Moved at V sin(ωt) along y over whole periods: the specific force's running integral less
-    // its mean is that sinusoid, whose RMS distance from its mean is V/√2.
+    // Moved at V sin(ωt) along y: the specific force's running integral less its mean is that
+    // sinusoid, whose RMS over whole periods is V/√2.
     constexpr double V = 0.008, w = 2 * kPi * 2.0, g = 9.81;
     std::vector<InertialSample> s(201);
     for (std::size_t k = 0; k < s.size(); ++k) {
@@ -310,31 +310,43 @@ class TestFilterAtRest : public QObject {
       s[k].time_s = t;
       s[k].specific_force_imu_mps2 = {0, V * w * std::cos(w * t), g};
     }
-    const RestStillness held = stillnessBetween(s, 0.0, 2.0);
+    QVERIFY(stillnessBetween(s, 0.0, 2.0).moved());
+    const FirstFrameRest held = firstFrameRest(s, 0, 200, Eigen::Vector3d::Zero());
     IMUTRACE_COMPARE_NEAR(held.velocity_spread_mps, V / std::sqrt(2.0), 0.01 * V, 0);
-    QVERIFY(held.moved());
+    QCOMPARE(held.mean_time_s, 1.0);
   }
 
   void aTurningRestIsLevelledAtItsFirstSample() {
-    // Held by hand and turning at 0.2 rad/s about x for a second (the gyroscope's bias b on top):
-    // its plain mean reading levels the attitude of no sample and is shorter than gravity; turned
-    // into the first sample's frame by the rate less b it is gravity there. With the bias wrong
-    // by δb, the start tilts by δb times the samples' mean time from the first, as the initial
+    // Held by hand and turning for a second about an axis that itself turns (0.2 rad/s about x,
+    // up to 0.3 about y; the gyroscope's bias b on top): its plain mean reading levels the
+    // attitude of no sample and is shorter than gravity; turned into the first sample's frame by
+    // the rate less b it is gravity there, and the IMU did not move. With the bias wrong by δb,
+    // the start tilts by δb times the samples' mean time from the first, as the initial
     // covariance says it may.
-    constexpr double rate = 0.2, g = 9.81;
+    constexpr double g = 9.81;
     const Eigen::Vector3d bias(0.01, -0.02, 0.005), gravity_first(0.3, -0.4, g);
+    const auto rate = [](double t) { return Eigen::Vector3d(0.2, 0.3 * std::cos(2 * t), 0); };
     std::vector<InertialSample> s(101);
+    Quaternion q_first_k = Quaternion::Identity();  // integrated finely, 100 steps a sample
     for (std::size_t k = 0; k < s.size(); ++k) {
       const double t = 0.01 * static_cast<double>(k);
+      if (k > 0) {
+        for (int i = 0; i < 100; ++i) {
+          const double u = t - 0.01 + 1e-4 * (i + 0.5);
+          q_first_k = (q_first_k * rotationFromVector(1e-4 * rate(u))).normalized();
+        }
+      }
       s[k].time_s = t;
-      s[k].rate_imu_radps = Eigen::Vector3d(rate, 0, 0) + bias;
-      s[k].specific_force_imu_mps2 = Eigen::AngleAxisd(-rate * t, Eigen::Vector3d::UnitX()) * gravity_first;
+      s[k].rate_imu_radps = rate(t) + bias;
+      s[k].specific_force_imu_mps2 = q_first_k.conjugate() * gravity_first;
     }
     const RestStillness plain = stillnessBetween(s, 0.0, 1.0);
     const FirstFrameRest turned = firstFrameRest(s, 0, 100, bias);
-    QVERIFY(gravity_first.norm() - plain.mean_force_imu_mps2.norm() > 0.015);
-    IMUTRACE_COMPARE_NEAR((turned.mean_force_imu_mps2 - gravity_first).norm(), 0.0, 1e-6, 0);
+    QVERIFY(gravity_first.norm() - plain.mean_force_imu_mps2.norm() > 0.02);
+    // (Turned the other way round, q = Exp(ω h) q, 2e-3 m/s² off: 50 times this.)
+    IMUTRACE_COMPARE_NEAR((turned.mean_force_imu_mps2 - gravity_first).norm(), 0.0, 2e-4, 0);
     QCOMPARE(turned.mean_time_s, 0.5);
+    QVERIFY(turned.velocity_spread_mps < 1e-4);  // turned, not moved
     // The bias 2 mrad/s off about y: the start's tilt off by about 1 mrad, its sign and size
     // those of the covariance's column for the bias.
     const Eigen::Vector3d bias_error(0, 0.002, 0);  // true − estimated
@@ -345,7 +357,7 @@ class TestFilterAtRest : public QObject {
     const Eigen::Vector3d delta_theta = tilt.angle() * tilt.axis();
     const Eigen::Vector3d up = gravity_first.normalized();
     const Eigen::Vector3d expected = turned.mean_time_s * (bias_error - up.dot(bias_error) * up);
-    IMUTRACE_COMPARE_NEAR((delta_theta - up.dot(delta_theta) * up - expected).norm(), 0.0, 0.05 * expected.norm(), 0);
+    IMUTRACE_COMPARE_NEAR((delta_theta - up.dot(delta_theta) * up - expected).norm(), 0.0, 0.1 * expected.norm(), 0);
     InitialUncertainty sigma;
     sigma.gyro_bias_radps = 0.002;
     sigma.rest_turned_for_s = turned.mean_time_s;

@@ -107,12 +107,12 @@ class TestRealRotations : public QObject {
   }
   void cleanupTestCase() { std::filesystem::remove_all(kDir); }
 
-  void theMpu6050sFiguresMakeItsSigmaHonest_data() {
+  void theMpu6050sOwnFiguresCoverItsTurns_data() {
     QTest::addColumn<QString>("folder");
     // Why the end is not within 3σ with the MPU6050's figures (an expected failure), or empty.
     QTest::addColumn<QString>("not_covered");
     QTest::newRow("about z, z up") << "rotate-ccw-around-z-pointing-up"
-                                   << "its height, 1.54 m off at σ 0.47 m once run again at the learnt sensor errors";
+                                   << "its height, 1.42 m off at σ 0.36 m, once run again at the learnt sensor errors";
     QTest::newRow("about y, y left") << "rotate-ccw-around-y-pointing-left"
                                      << "";
     QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward"
@@ -120,7 +120,7 @@ class TestRealRotations : public QObject {
     QTest::newRow("about x, x up") << "rotate-ccw-around-x-pointing-up"
                                    << "";
   }
-  void theMpu6050sFiguresMakeItsSigmaHonest() {
+  void theMpu6050sOwnFiguresCoverItsTurns() {
     // The calibration gives the gyroscope's axes and its bias from the static recording, not its
     // scale and misalignment (matrix_fitted false): the filter takes the device's σ for them. The
     // rests are held by hand, and the first turns by up to 6° in the 1.2 s taken for it: the
@@ -129,8 +129,8 @@ class TestRealRotations : public QObject {
     // the start with the MPU6050's figures; levelled on the plain mean, 2.6-20.5 σ (x forward the
     // worst); with the first sample taken as still, 2.0-3.7 σ; with neither, 5.2-27 σ. Run again
     // at the sensor errors the smoothed estimate learnt, as every uncalibrated trial now is (the
-    // simulator's hand-turns families ask it), 1.3-2.9 σ but z up 3.2 σ. With a BMI160's figures
-    // 1.8-5.8 σ: its gyroscope's scale σ (0.5 %) is less than this one's error (1.4-2.1 %).
+    // simulator's hand-turns families ask it), 1.4-2.9 σ but z up 3.9 σ. With a BMI160's figures
+    // 2.1-5.7 σ: its gyroscope's scale σ (0.5 %) is less than this one's error (1.4-2.1 %).
     QFETCH(QString, folder);
     QFETCH(QString, not_covered);
     const double as_bmi160 = worstSigmas(root_ / folder.toStdString(), "");
@@ -165,7 +165,7 @@ class TestRealRotations : public QObject {
   void anUnknownGyroscopeBiasOverAHandHeldRestIsADivergence() {
     // Without the static recording's bias the prior rest, held by hand, cannot tell it: σ of
     // 5.5 °/s, and turned about x the tilt's σ passes what a linearised filter follows (0.3 rad,
-    // at 7.7 s), and the run fails there. At a limit of 0.5 rad it passed, and ended 27.6 m from
+    // at 7.2 s), and the run fails there. At a limit of 0.5 rad it passed, and ended 27.6 m from
     // its start at a σ of 4.3 m (6.4 σ); before the start was levelled at the rest's first
     // sample, the zero-velocity updates at its end lay 39 σ from the prediction.
     writeConventions(Eigen::Vector3d::Zero(), true, false);

@@ -72,6 +72,8 @@ class TestSimulator : public QObject {
     // corrections at 100 Hz (the trajectory engine's job); at 1 kHz this integrator suffices.
     QTest::newRow("rail-spin at 1 kHz") << "rail-spin" << 1000.0;
     QTest::newRow("pipe at 1 kHz") << "pipe" << 1000.0;
+    // Turned while the tremor shakes it about the other axes (6 cm off at 100 Hz), likewise.
+    QTest::newRow("hand-turns at 1 kHz") << "hand-turns" << 1000.0;
   }
   void perfectSensorsIntegrateBackToTheTruth() {
     QFETCH(QString, scenario);

@@ -14,7 +14,7 @@ struct RigFamily {
   const char* label;
   const char* scenario;
   sim::Parameters overrides;
-  const char* device = "";  ///< the trial file's "device" (device_models.hpp), when not the BMI160
+  const char* device = "";  ///< set as the trial file's "device" (device_models.hpp), when not the BMI160
 };
 
 inline std::vector<RigFamily> rigFamilies() {
@@ -46,7 +46,9 @@ inline std::vector<RigFamily> rigFamilies() {
 inline std::vector<RigFamily> coverageFamilies() {
   std::vector<RigFamily> families = rigFamilies();
   const sim::Parameters about_z{{"turn_axis_x", 0}, {"turn_axis_z", 1}};
-  // σ of the datasheet's tolerances taken as 2σ (sensitivity ±3 %, cross-axis ±2 %, zero-g ±80 mg).
+  // The datasheet's tolerances drawn as 2σ (sensitivity ±3 %, cross-axis ±2 %, zero-g ±80 mg),
+  // where the estimator's device model takes each as one σ: these families cannot show that model
+  // too confident (sunsided's gyroscope is 1.4-2.1 % off in scale, within its 3 %).
   const sim::Parameters mpu6050{{"gyro_scale_sigma", 0.015},        {"gyro_misalignment_sigma", 0.01},
                                 {"gyro_noise_dps_per_rthz", 0.005}, {"accel_scale_sigma", 0.015},
                                 {"accel_misalignment_sigma", 0.01}, {"accel_bias_sigma_mg", 40},

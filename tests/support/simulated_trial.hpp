@@ -69,7 +69,7 @@ inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string&
                                                const sim::Parameters& trial_overrides = {}) {
   sim::Parameters overrides{{"sensor_seed", seed}};
   for (const auto& [key, value] : trial_overrides) {
-    for (const char* device : {"accel_", "gyro_", "mag_", "host_read"}) {
+    for (const char* device : {"accel_", "gyro_", "mag_", "imu_", "host_read", "perfect"}) {
       if (key.starts_with(device)) overrides[key] = value;
     }
   }

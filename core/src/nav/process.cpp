@@ -882,7 +882,7 @@ FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial&
         firstFrameRest(samples, rests.prior_range.first, rests.prior_range.last, start.gyro_bias_imu_radps);
     start.level_force_imu_mps2 = held.mean_force_imu_mps2;
     start.sigma.rest_turned_for_s = held.mean_time_s;
-    start.sigma.velocity_mps = std::hypot(start.sigma.velocity_mps, rests.prior.velocity_spread_mps);
+    start.sigma.velocity_mps = std::hypot(start.sigma.velocity_mps, held.velocity_spread_mps);
   }
   return start;
 }
@@ -958,9 +958,9 @@ Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, co
   // on the earlier run's estimate, count some of the data twice (spinning rail: 99.1 → 97.9 %
   // along it within 3σ): it keeps its first. A recording without a path runs again too: turned
   // twice in the hand about the vertical, uncalibrated, its first run had 86 % of the motion
-  // within 3σ (the simulator's hand-turns, 30 seeds; 100 % run again). (Before its rests were
-  // levelled at their first sample, sunsided's hand-held turns went from within 3σ to 3.5-6.4 σ
-  // run again: their stops, held by hand, still move, and the later runs fitted that model.)
+  // within 3σ (the simulator's hand-turns, 30 seeds; 100 % run again). (Measured before the rests
+  // were levelled at their first sample, and while the gyroscope's matrix was taken as
+  // calibrated, running sunsided's hand-held turns again took them from within 3σ to 3.5-6.4 σ.)
   constexpr int kRounds = 4;
   constexpr double kRelinearise_sigmas = 0.3;
   const bool relinearise = !start.calibrated_errors.all();

@@ -23,19 +23,6 @@ RestStillness restStillness(const std::vector<InertialSample>& samples, std::siz
     force_variance += (samples[k].specific_force_imu_mps2 - force_mean).cwiseAbs2() / n;
     rate_variance += (samples[k].rate_imu_radps - rate_mean).cwiseAbs2() / n;
   }
-  // The running integral of the force less its mean, and its RMS distance from its mean.
-  Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), velocity_sum = Eigen::Vector3d::Zero();
-  double velocity_sq = 0;
-  for (std::size_t k = first; k <= last; ++k) {
-    if (k > first) {
-      const double h = samples[k].time_s - samples[k - 1].time_s;
-      velocity +=
-          0.5 * h * (samples[k - 1].specific_force_imu_mps2 + samples[k].specific_force_imu_mps2 - 2 * force_mean);
-    }
-    velocity_sum += velocity;
-    velocity_sq += velocity.squaredNorm();
-  }
-  out.velocity_spread_mps = std::sqrt(std::max(0.0, velocity_sq / n - (velocity_sum / n).squaredNorm()));
   out.force_spread_mps2 = std::sqrt(force_variance.maxCoeff());
   out.rate_spread_radps = std::sqrt(rate_variance.maxCoeff());
   // White noise of density N per √Hz, sampled at f: N √f per sample.
@@ -49,6 +36,8 @@ FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::s
                               const Eigen::Vector3d& gyro_bias_imu_radps) {
   FirstFrameRest out;
   if (last <= first || last >= samples.size()) return out;
+  // Each reading in the first sample's frame.
+  std::vector<Eigen::Vector3d> force_first(last - first + 1);
   Quaternion q_first_k = Quaternion::Identity();
   for (std::size_t k = first; k <= last; ++k) {
     if (k > first) {
@@ -56,12 +45,22 @@ FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::s
       const Eigen::Vector3d mean_rate = 0.5 * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps);
       q_first_k = (q_first_k * rotationFromVector(h * (mean_rate - gyro_bias_imu_radps))).normalized();
     }
-    out.mean_force_imu_mps2 += q_first_k * samples[k].specific_force_imu_mps2;
+    force_first[k - first] = q_first_k * samples[k].specific_force_imu_mps2;
+    out.mean_force_imu_mps2 += force_first[k - first];
     out.mean_time_s += samples[k].time_s - samples[first].time_s;
   }
-  const double n = static_cast<double>(last - first + 1);
+  const double n = static_cast<double>(force_first.size());
   out.mean_force_imu_mps2 /= n;
   out.mean_time_s /= n;
+  // The velocity from the first sample's: the running integral of the force less its mean, in
+  // that frame (where gravity is still); its RMS, of the axis that moves most.
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
+  for (std::size_t i = 1; i < force_first.size(); ++i) {
+    const double h = samples[first + i].time_s - samples[first + i - 1].time_s;
+    velocity += 0.5 * h * (force_first[i - 1] + force_first[i] - 2 * out.mean_force_imu_mps2);
+    sum_sq += velocity.cwiseAbs2();
+  }
+  out.velocity_spread_mps = std::sqrt(sum_sq.maxCoeff() / n);
   return out;
 }
 

@@ -23,10 +23,6 @@ struct RestStillness {
   double force_spread_mps2 = 0;  ///< the accelerometer's
   double rate_noise_radps = 0;   ///< per sample, from the noise density and the sample rate
   double force_noise_mps2 = 0;
-  /// How fast a rest held by hand moves about its mean: the RMS distance of the specific force's
-  /// running integral (less its mean) from its mean. A hand's tremor moves the IMU at mm/s, and
-  /// its first sample is not still.
-  double velocity_spread_mps = 0;
   /// A spread beyond this many times the sensor's noise is motion.
   static constexpr double kMovedAbove = 4;
 
@@ -56,14 +52,23 @@ struct RestStillness {
   }
 };
 
-/// A rest's mean specific force in the frame of its first sample: each reading turned there by
-/// the rate less `gyro_bias_imu_radps`, integrated. A rest held by hand turns (sunsided's by up
-/// to 6°, 0.26 rad/s at most): its readings' plain mean levels the attitude of no sample, and is
-/// shorter than gravity (by 0.02 m/s², turned about the vertical by up to 0.26 rad/s). An error
-/// δb of the bias turns the mean by δb times the samples' mean time from the first, `mean_time_s`.
+/// A rest held by hand, seen from its first sample, where the filter starts. The hand turns it
+/// (sunsided's first 1.2 s by up to 6°, at up to 0.26 rad/s; a tremor by milliradians) and moves
+/// it: its readings' plain mean levels the attitude of no sample, and is shorter than gravity
+/// where it tilted (by 0.02 m/s² in sunsided's rest with x up). So its readings are turned into
+/// the first sample's frame by the rate less `gyro_bias_imu_radps`, integrated: their mean
+/// levels that sample's attitude, and an error δb of the bias tilts it by δb times the readings'
+/// mean time from the first, `mean_time_s`. (The sensors' other errors are applied after the
+/// turn, not before: some 1e-3 of the turn. A span of a second instead of the whole rest, for a
+/// smaller mean time, left the simulated hand-turns' height within 3σ on 53 %: a tremor's mean
+/// acceleration over a second is in the level's magnitude, the vertical.)
 struct FirstFrameRest {
   Eigen::Vector3d mean_force_imu_mps2 = Eigen::Vector3d::Zero();
   double mean_time_s = 0;
+  /// How fast the rest moves from its first sample: the RMS of the force's running integral, less
+  /// its mean, in the first sample's frame (where gravity stands still), of the axis that moves
+  /// most; mm/s for a tremor.
+  double velocity_spread_mps = 0;
 };
 [[nodiscard]] FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::size_t first,
                                             std::size_t last, const Eigen::Vector3d& gyro_bias_imu_radps);
