@@ -313,7 +313,7 @@ class TestFilterAtRest : public QObject {
     QVERIFY(stillnessBetween(s, 0.0, 2.0).moved());
     const FirstFrameRest held = firstFrameRest(s, 0, 200, Eigen::Vector3d::Zero());
     IMUTRACE_COMPARE_NEAR(held.velocity_spread_mps, V / std::sqrt(2.0), 0.01 * V, 0);
-    QCOMPARE(held.mean_time_s, 1.0);
+    QCOMPARE(held.mean_time_s, 0.5);  // the direction's: of the first second
   }
 
   void aTurningRestIsLevelledAtItsFirstSample() {

@@ -112,11 +112,12 @@ class TestRealRotations : public QObject {
     // Why the end is not within 3σ with the MPU6050's figures (an expected failure), or empty.
     QTest::addColumn<QString>("not_covered");
     QTest::newRow("about z, z up") << "rotate-ccw-around-z-pointing-up"
-                                   << "its height, 1.42 m off at σ 0.36 m, once run again at the learnt sensor errors";
+                                   << "";
     QTest::newRow("about y, y left") << "rotate-ccw-around-y-pointing-left"
                                      << "";
-    QTest::newRow("about x, x forward") << "rotate-ccw-around-x-pointing-forward"
-                                        << "";
+    QTest::newRow("about x, x forward")
+        << "rotate-ccw-around-x-pointing-forward"
+        << "its height, 4.59 m off at σ 1.36 m, once run again at the learnt sensor errors";
     QTest::newRow("about x, x up") << "rotate-ccw-around-x-pointing-up"
                                    << "";
   }
@@ -129,8 +130,10 @@ class TestRealRotations : public QObject {
     // the start with the MPU6050's figures; levelled on the plain mean, 2.6-20.5 σ (x forward the
     // worst); with the first sample taken as still, 2.0-3.7 σ; with neither, 5.2-27 σ. Run again
     // at the sensor errors the smoothed estimate learnt, as every uncalibrated trial now is (the
-    // simulator's hand-turns families ask it), 1.4-2.9 σ but z up 3.9 σ. With a BMI160's figures
-    // 2.1-5.7 σ: its gyroscope's scale σ (0.5 %) is less than this one's error (1.4-2.1 %).
+    // simulator's hand-turns families ask it), 1.4-2.4 σ but x forward 3.4 σ; levelled on the
+    // readings of the whole rest, not its first second, 1.4-2.9 σ but z up 3.9 σ. With a
+    // BMI160's figures 2.1-6.4 σ: its gyroscope's scale σ (0.5 %) is less than this one's error
+    // (1.4-2.1 %).
     QFETCH(QString, folder);
     QFETCH(QString, not_covered);
     const double as_bmi160 = worstSigmas(root_ / folder.toStdString(), "");
@@ -165,7 +168,7 @@ class TestRealRotations : public QObject {
   void anUnknownGyroscopeBiasOverAHandHeldRestIsADivergence() {
     // Without the static recording's bias the prior rest, held by hand, cannot tell it: σ of
     // 5.5 °/s, and turned about x the tilt's σ passes what a linearised filter follows (0.3 rad,
-    // at 7.2 s), and the run fails there. At a limit of 0.5 rad it passed, and ended 27.6 m from
+    // at 7.6 s), and the run fails there. At a limit of 0.5 rad it passed, and ended 27.6 m from
     // its start at a σ of 4.3 m (6.4 σ); before the start was levelled at the rest's first
     // sample, the zero-velocity updates at its end lay 39 σ from the prediction.
     writeConventions(Eigen::Vector3d::Zero(), true, false);

@@ -99,7 +99,7 @@ std::optional<std::string> unhealthy(const FilterState& x, const ErrorCovariance
   // 0.3 rad an error of 2σ is 0.6 rad, where the small-angle terms it drops are 30 % of it and a
   // tilt error puts gravity into the motion, so its σ no longer say what the error can be: a
   // divergence too. Sunsided's hand-held MPU6050 turned about x with its gyroscope's bias unknown
-  // passes it at 7.2 s (at 0.5 rad, as before, it passed, and ended 6.4 σ off); with the bias of
+  // passes it at 7.6 s (at 0.5 rad, as before, it passed, and ended 6.4 σ off); with the bias of
   // its static recording, its four turned recordings reach 0.09-0.20 rad; two minutes of a
   // body-worn MetaMotionC do not reach it. The heading is left out: without a
   // heading aid its σ may grow to anything, and its error turns the trajectory, not gravity.

@@ -36,28 +36,38 @@ FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::s
                               const Eigen::Vector3d& gyro_bias_imu_radps) {
   FirstFrameRest out;
   if (last <= first || last >= samples.size()) return out;
-  // Each reading in the first sample's frame.
+  // Each reading in the first sample's frame; their mean, and their first second's.
   std::vector<Eigen::Vector3d> force_first(last - first + 1);
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero(), early = Eigen::Vector3d::Zero();
+  std::size_t early_n = 0;
   Quaternion q_first_k = Quaternion::Identity();
   for (std::size_t k = first; k <= last; ++k) {
+    const double t = samples[k].time_s - samples[first].time_s;
     if (k > first) {
       const double h = samples[k].time_s - samples[k - 1].time_s;
       const Eigen::Vector3d mean_rate = 0.5 * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps);
       q_first_k = (q_first_k * rotationFromVector(h * (mean_rate - gyro_bias_imu_radps))).normalized();
     }
     force_first[k - first] = q_first_k * samples[k].specific_force_imu_mps2;
-    out.mean_force_imu_mps2 += force_first[k - first];
-    out.mean_time_s += samples[k].time_s - samples[first].time_s;
+    mean += force_first[k - first];
+    if (t <= FirstFrameRest::kDirectionSpan_s) {
+      early += force_first[k - first];
+      out.mean_time_s += t;
+      ++early_n;
+    }
   }
   const double n = static_cast<double>(force_first.size());
-  out.mean_force_imu_mps2 /= n;
-  out.mean_time_s /= n;
+  mean /= n;
+  out.mean_time_s /= static_cast<double>(early_n);
+  // The direction from the first second, where an error of the bias has turned the readings
+  // less; the magnitude, which no turn changes, from the whole rest.
+  out.mean_force_imu_mps2 = mean.norm() * early.normalized();
   // The velocity from the first sample's: the running integral of the force less its mean, in
-  // that frame (where gravity is still); its RMS, of the axis that moves most.
+  // that frame (where gravity stands still); its RMS, of the axis that moves most.
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), sum_sq = Eigen::Vector3d::Zero();
   for (std::size_t i = 1; i < force_first.size(); ++i) {
     const double h = samples[first + i].time_s - samples[first + i - 1].time_s;
-    velocity += 0.5 * h * (force_first[i - 1] + force_first[i] - 2 * out.mean_force_imu_mps2);
+    velocity += 0.5 * h * (force_first[i - 1] + force_first[i] - 2 * mean);
     sum_sq += velocity.cwiseAbs2();
   }
   out.velocity_spread_mps = std::sqrt(sum_sq.maxCoeff() / n);

@@ -56,13 +56,16 @@ struct RestStillness {
 /// (sunsided's first 1.2 s by up to 6°, at up to 0.26 rad/s; a tremor by milliradians) and moves
 /// it: its readings' plain mean levels the attitude of no sample, and is shorter than gravity
 /// where it tilted (by 0.02 m/s² in sunsided's rest with x up). So its readings are turned into
-/// the first sample's frame by the rate less `gyro_bias_imu_radps`, integrated: their mean
-/// levels that sample's attitude, and an error δb of the bias tilts it by δb times the readings'
-/// mean time from the first, `mean_time_s`. (The sensors' other errors are applied after the
-/// turn, not before: some 1e-3 of the turn. A span of a second instead of the whole rest, for a
-/// smaller mean time, left the simulated hand-turns' height within 3σ on 53 %: a tremor's mean
-/// acceleration over a second is in the level's magnitude, the vertical.)
+/// the first sample's frame by the rate less `gyro_bias_imu_radps`, integrated. Their mean over
+/// the first second levels that sample's attitude, and an error δb of the bias tilts it by δb
+/// times those readings' mean time from the first, `mean_time_s` (over the whole rest, a long one
+/// held by hand, whose bias's σ is its rates' spread, would start tilted by more than a
+/// linearised filter holds); the magnitude, which no turn changes, is the whole rest's (of the
+/// first second alone, a tremor's mean acceleration over it put the simulated hand-turns' height
+/// within 3σ on 53 %). The sensors' other errors are applied after the turn, not before: some
+/// 1e-3 of it.
 struct FirstFrameRest {
+  static constexpr double kDirectionSpan_s = 1.0;  ///< of the readings the direction is the mean of
   Eigen::Vector3d mean_force_imu_mps2 = Eigen::Vector3d::Zero();
   double mean_time_s = 0;
   /// How fast the rest moves from its first sample: the RMS of the force's running integral, less
