@@ -335,6 +335,18 @@ class TestFilter : public QObject {
     QVERIFY(share > 0.99);
   }
 
+  void aHandHeldRestThatSwaysIsLevelledAtItsFirstSample() {
+    // The hand sways slowly (20 mrad at 0.5 Hz): the first sample is tilted by up to 20 mrad from
+    // where the rest's plain mean reading levels it. Levelled on the readings turned into the
+    // first sample's frame, every sample of these runs is within 3σ; levelled on the plain mean,
+    // x was within 3σ on none of the motion, over 10 seeds (y on 31 %, z on none), and one of
+    // these two refused.
+    const double share = shareWithin3Sigma(
+        "hand-turns", {1, 2}, {{"turn_axis_x", 0}, {"turn_axis_z", 1}, {"tremor_hz", 0.5}, {"tremor_rad", 0.02}},
+        "motion_end", test::Device::Calibrated);
+    QVERIFY(share > 0.99);
+  }
+
   void aSeedRunIsNeverTheResult() {
     // Seed 3's first run breaks at the stop at B; without the smoother there is no later run to
     // linearise at the seed, so the trial is refused rather than given the seed's estimate.
