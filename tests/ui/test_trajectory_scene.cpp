@@ -198,6 +198,30 @@ class TestTrajectoryScene : public QObject {
     QCOMPARE(ui::axisTickLabels(axisTicks(-1e-17, 1), "m")[0], std::string("0.0 m"));
   }
 
+  void theLegendSaysWhatEachLineAndBallIs() {
+    // The faint grey line is the base algorithm, which an uncalibrated IMU without a path sends
+    // metres out of the frame: unexplained, a figure's reader takes it for a fault.
+    const ProcessedSample sample = processedSample();
+    ui::TrajectoryScene scene;
+    QCOMPARE(scene.legend(), QString());
+    scene.show(sample.result, sample.file);
+    QCOMPARE(scene.legend(), QString("estimate: coloured by speed\nbase algorithm (thesis): grey\nballs: start green, "
+                                     "exit orange, end black"));
+    const QString png = QDir::temp().filePath("imutrace-test-scene-legend.png");
+    const auto dark_grey = [](const QColor& c) { return c.lightness() < 160 && c.hsvSaturation() < 40; };
+    QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
+    const int with_legend = pixelsWhere(QImage(png), dark_grey, 1.0 / 8);
+    // A caption (a failure, the processing) takes its corner.
+    scene.setCaption("Processing…");
+    QCOMPARE(scene.legend(), QString());
+    QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
+    const int under_caption = pixelsWhere(QImage(png), dark_grey, 1.0 / 8);
+    qInfo("legend pixels in the top left corner: %d, %d under a caption", with_legend, under_caption);
+    QVERIFY(with_legend > under_caption + 100);
+    scene.setCaption({});
+    QVERIFY(!scene.legend().isEmpty());
+  }
+
   void withoutATrajectoryThePathIsShownUnderACaption() {
     const auto file = loadTrialFile(std::string(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json");
     QVERIFY(file.ok());

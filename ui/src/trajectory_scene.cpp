@@ -114,6 +114,7 @@ struct TrajectoryScene::Pipeline {
   vtkNew<vtkCubeAxesActor> axes;
   vtkNew<vtkTextActor> caption;
   vtkNew<vtkScalarBarActor> bar;  ///< of the speed's colours, with a trajectory
+  vtkNew<vtkTextActor> legend;    ///< what each line and ball is, with a trajectory
   bool has_colour_bar = false;
   bool frame_pending = false;  ///< a standard view not yet framed at the size it is drawn at
   vtkNew<vtkCallbackCommand> before_render;
@@ -130,6 +131,11 @@ TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
   text->SetVerticalJustificationToTop();
   p_->caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   p_->caption->SetPosition(0.02, 0.97);
+  vtkTextProperty* legend = p_->legend->GetTextProperty();
+  legend->SetColor(0.25, 0.25, 0.25);
+  legend->SetVerticalJustificationToTop();
+  p_->legend->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  p_->legend->SetPosition(0.02, 0.97);
   p_->before_render->SetClientData(this);
   p_->before_render->SetCallback([](vtkObject*, unsigned long, void* scene, void*) {
     auto* self = static_cast<TrajectoryScene*>(scene);
@@ -173,6 +179,16 @@ void TrajectoryScene::clear() {
   p_->renderer->AddViewProp(p_->caption);
 }
 
+void TrajectoryScene::addLegend(bool with_base_algorithm, bool with_fusion, bool with_exit) {
+  std::string text = "estimate: coloured by speed";
+  if (with_base_algorithm) text += "\nbase algorithm (thesis): grey";
+  if (with_fusion) text += "\nboard's own fusion: orange";
+  text += with_exit ? "\nballs: start green, exit orange, end black" : "\nballs: start green, end black";
+  p_->legend->SetInput(text.c_str());
+  p_->legend->SetVisibility(caption().isEmpty());
+  p_->renderer->AddViewProp(p_->legend);
+}
+
 void TrajectoryScene::addMarker(vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at) {
   p_->renderer->AddActor(actor);
   p_->markers.emplace_back(std::move(actor), at);
@@ -181,6 +197,12 @@ void TrajectoryScene::addMarker(vtkSmartPointer<vtkActor> actor, const Eigen::Ve
 void TrajectoryScene::setCaption(const QString& text) {
   p_->caption->SetInput(text.toStdString().c_str());
   p_->caption->SetVisibility(!text.isEmpty());
+  p_->legend->SetVisibility(text.isEmpty());  // the caption is where the legend is
+}
+
+QString TrajectoryScene::legend() const {
+  const bool shown = p_->legend->GetVisibility() && p_->renderer->HasViewProp(p_->legend);
+  return shown ? QString::fromUtf8(p_->legend->GetInput()) : QString();
 }
 
 QString TrajectoryScene::caption() const {
@@ -276,7 +298,8 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
     ren->AddActor(base);
   }
   // The board's own solution (a fusion recording), in orange: no σ, no colour by speed.
-  if (result.device_fusion && result.device_fusion->trajectory.size() == shown.size()) {
+  const bool fusion_shown = result.device_fusion && result.device_fusion->trajectory.size() == shown.size();
+  if (fusion_shown) {
     vtkNew<vtkPolyDataMapper> fusion_mapper;
     fusion_mapper->SetInputData(polyline(result.device_fusion->trajectory, from, to, LineScalars::None));
     vtkNew<vtkActor> fusion;
@@ -292,6 +315,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   addMarker(marker(size, 0.1, 0.6, 0.2), shown.states[result.motion_start_sample].p_global_m);
   if (result.exit_sample) addMarker(marker(size, 0.95, 0.55, 0.1), shown.states[*result.exit_sample].p_global_m);
   addMarker(marker(size, 0.1, 0.1, 0.1), shown.states[to].p_global_m);
+  addLegend(result.estimate.has_value(), fusion_shown, result.exit_sample.has_value());
 
   // The IMU at the time cursor.
   p_->shown.time_s.assign(shown.time_s.begin(), shown.time_s.end());
@@ -536,6 +560,7 @@ void TrajectoryScene::updateAxisVisibility() {
 void TrajectoryScene::setTextScale(double scale) const {
   const auto size = [scale](int pixels) { return static_cast<int>(std::lround(pixels * scale)); };
   p_->caption->GetTextProperty()->SetFontSize(size(kCaptionFont));
+  p_->legend->GetTextProperty()->SetFontSize(size(kLabelFont));
   p_->bar->GetTitleTextProperty()->SetFontSize(size(kBarTitleFont));
   p_->bar->GetLabelTextProperty()->SetFontSize(size(kLabelFont));
   p_->bar->SetMaximumWidthInPixels(size(80));

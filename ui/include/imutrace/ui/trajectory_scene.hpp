@@ -41,6 +41,8 @@ class TrajectoryScene {
   /// shown is of earlier inputs); empty: none.
   void setCaption(const QString& text);
   [[nodiscard]] QString caption() const;
+  /// The legend of what is drawn, as shown (empty: none, or hidden under a caption).
+  [[nodiscard]] QString legend() const;
 
   enum class View {
     Side,       ///< perpendicular to the path, horizontal, a little from above
@@ -84,6 +86,9 @@ class TrajectoryScene {
   /// Nothing shown but the caption.
   void clear();
   void addMarker(vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at);
+  /// What each line and ball of a trajectory is, in the top left corner (where a caption, when
+  /// there is one, goes instead).
+  void addLegend(bool with_base_algorithm, bool with_fusion, bool with_exit);
   /// The pipe (or rail) and the magnets along it, if the trial file has a path.
   void addPath(const TrialFile& file);
   /// The axes around `box`, the glyph (hidden), the stretch on everything, the camera.
