@@ -316,6 +316,24 @@ class TestFilterAtRest : public QObject {
     QCOMPARE(held.mean_time_s, 0.5);  // the direction's: of the first second
   }
 
+  void aHeldRestsDirectionIsItsFirstSecondsItsMagnitudeTheWholeRests() {
+    // Two seconds held still but for a push of 0.5 m/s² along x in the second: the level's
+    // direction is the first second's (gravity's), its magnitude the whole rest's mean force.
+    const Eigen::Vector3d gravity_first(0.3, -0.4, 9.81);
+    std::vector<InertialSample> s(201);
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < s.size(); ++k) {
+      s[k].time_s = 0.01 * static_cast<double>(k);
+      s[k].specific_force_imu_mps2 =
+          gravity_first + (s[k].time_s > 1.0 ? Eigen::Vector3d(0.5, 0, 0) : Eigen::Vector3d::Zero());
+      mean += s[k].specific_force_imu_mps2 / static_cast<double>(s.size());
+    }
+    const FirstFrameRest held = firstFrameRest(s, 0, 200, Eigen::Vector3d::Zero());
+    IMUTRACE_COMPARE_NEAR((held.level_force_imu_mps2.normalized() - gravity_first.normalized()).norm(), 0.0, 1e-12, 0);
+    IMUTRACE_COMPARE_NEAR(held.level_force_imu_mps2.norm(), mean.norm(), 1e-12, 0);
+    QVERIFY(mean.normalized().dot(gravity_first.normalized()) < 1 - 1e-4);  // the whole rest's would tilt it
+  }
+
   void aTurningRestIsLevelledAtItsFirstSample() {
     // Held by hand and turning for a second about an axis that itself turns (0.2 rad/s about x,
     // up to 0.3 about y; the gyroscope's bias b on top): its plain mean reading levels the
@@ -344,14 +362,14 @@ class TestFilterAtRest : public QObject {
     const FirstFrameRest turned = firstFrameRest(s, 0, 100, bias);
     QVERIFY(gravity_first.norm() - plain.mean_force_imu_mps2.norm() > 0.02);
     // (Turned the other way round, q = Exp(ω h) q, 2e-3 m/s² off: 50 times this.)
-    IMUTRACE_COMPARE_NEAR((turned.mean_force_imu_mps2 - gravity_first).norm(), 0.0, 2e-4, 0);
+    IMUTRACE_COMPARE_NEAR((turned.level_force_imu_mps2 - gravity_first).norm(), 0.0, 2e-4, 0);
     QCOMPARE(turned.mean_time_s, 0.5);
     QVERIFY(turned.velocity_spread_mps < 1e-4);  // turned, not moved
     // The bias 2 mrad/s off about y: the start's tilt off by about 1 mrad, its sign and size
     // those of the covariance's column for the bias.
     const Eigen::Vector3d bias_error(0, 0.002, 0);  // true − estimated
     const FirstFrameRest off = firstFrameRest(s, 0, 100, bias - bias_error);
-    const Quaternion q_estimated = levelAttitude(off.mean_force_imu_mps2, 0.0);
+    const Quaternion q_estimated = levelAttitude(off.level_force_imu_mps2, 0.0);
     const Quaternion q_true = levelAttitude(gravity_first, 0.0);
     const Eigen::AngleAxisd tilt(q_estimated.conjugate() * q_true);  // q_true = q̂ ⊗ Exp(δθ)
     const Eigen::Vector3d delta_theta = tilt.angle() * tilt.axis();

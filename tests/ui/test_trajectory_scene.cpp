@@ -205,8 +205,8 @@ class TestTrajectoryScene : public QObject {
     ui::TrajectoryScene scene;
     QCOMPARE(scene.legend(), QString());
     scene.show(sample.result, sample.file);
-    QCOMPARE(scene.legend(), QString("estimate: coloured by speed\nbase algorithm (thesis): grey\nballs: start green, "
-                                     "exit orange, end black"));
+    QCOMPARE(scene.legend(),
+             QString("estimate: by speed\nbase algorithm: grey\nstart: green, exit: orange\nend: black"));
     const QString png = QDir::temp().filePath("imutrace-test-scene-legend.png");
     const auto dark_grey = [](const QColor& c) { return c.lightness() < 160 && c.hsvSaturation() < 40; };
     QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
@@ -216,10 +216,15 @@ class TestTrajectoryScene : public QObject {
     QCOMPARE(scene.legend(), QString());
     QVERIFY(scene.renderToPng(png, 800, 500).isEmpty());
     const int under_caption = pixelsWhere(QImage(png), dark_grey, 1.0 / 8);
-    qInfo("legend pixels in the top left corner: %d, %d under a caption", with_legend, under_caption);
+    qInfo("legend pixels in the top eighth: %d, %d under a caption", with_legend, under_caption);
     QVERIFY(with_legend > under_caption + 100);
     scene.setCaption({});
     QVERIFY(!scene.legend().isEmpty());
+    // The base algorithm alone (the Filter panel's solution) is the line coloured by speed.
+    nav::ProcessResult baseline_only = sample.result;
+    baseline_only.estimate.reset();
+    scene.show(baseline_only, sample.file);
+    QCOMPARE(scene.legend(), QString("base algorithm: by speed\nstart: green, exit: orange\nend: black"));
   }
 
   void withoutATrajectoryThePathIsShownUnderACaption() {

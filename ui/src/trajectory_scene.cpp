@@ -179,11 +179,11 @@ void TrajectoryScene::clear() {
   p_->renderer->AddViewProp(p_->caption);
 }
 
-void TrajectoryScene::addLegend(bool with_base_algorithm, bool with_fusion, bool with_exit) {
-  std::string text = "estimate: coloured by speed";
-  if (with_base_algorithm) text += "\nbase algorithm (thesis): grey";
-  if (with_fusion) text += "\nboard's own fusion: orange";
-  text += with_exit ? "\nballs: start green, exit orange, end black" : "\nballs: start green, end black";
+void TrajectoryScene::addLegend(bool with_estimate, bool with_fusion, bool with_exit) {
+  // Short lines: the view may be a narrow dock, with the colour bar on its right.
+  std::string text = with_estimate ? "estimate: by speed\nbase algorithm: grey" : "base algorithm: by speed";
+  if (with_fusion) text += "\nboard's fusion: orange line";
+  text += with_exit ? "\nstart: green, exit: orange\nend: black" : "\nstart: green, end: black";
   p_->legend->SetInput(text.c_str());
   p_->legend->SetVisibility(caption().isEmpty());
   p_->renderer->AddViewProp(p_->legend);

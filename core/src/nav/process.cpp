@@ -637,19 +637,21 @@ struct Rests {
   std::vector<StillRange> still;
 };
 
-Rests restsOf(const std::vector<InertialSample>& samples, const FilterSettings& settings, const ProcessPhases& phases,
-              ProcessResult& result) {
-  const auto stillRange = [&](const SampleRange& r) {
-    return StillRange{r, restStillness(samples, r.first, r.last, settings.accel_noise_density_mps2_per_rthz,
-                                       settings.gyro_noise_density_radps_per_rthz)};
-  };
+/// A range of samples and how still it is, judged against the settings' sensor noise.
+StillRange stillRangeOf(const std::vector<InertialSample>& samples, const SampleRange& r,
+                        const FilterSettings& settings) {
+  return StillRange{r, restStillness(samples, r.first, r.last, settings.accel_noise_density_mps2_per_rthz,
+                                     settings.gyro_noise_density_radps_per_rthz)};
+}
+
+Rests restsOf(const std::vector<InertialSample>& samples, const ProcessPhases& phases, ProcessResult& result) {
   Rests rests;
   rests.prior_range = SampleRange{0, nearestSample(samples, phases.prior->end_s - PhaseOptions{}.window_s)};
-  rests.prior = stillRange(rests.prior_range).stillness;
+  rests.prior = stillRangeOf(samples, rests.prior_range, result.settings).stillness;
   for (const Phase& p : result.phases) {
     if (p.kind != PhaseKind::PriorStatic && p.kind != PhaseKind::PosteriorStatic) continue;
     if (auto r = stillSamples(samples, p)) {
-      rests.still.push_back(stillRange(*r));
+      rests.still.push_back(stillRangeOf(samples, *r, result.settings));
       if (rests.still.back().stillness.moved()) result.notes.push_back(movedRestNote(p, rests.still.back().stillness));
     } else {
       // (A prior static phase under 0.5 s is refused before: this is a posterior one.)
@@ -677,8 +679,8 @@ std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, 
 
 /// The pipe's exit (a free fall after a path with an exit): result.exit_time_s and exit_sample.
 /// Returns when the motion along the path ends: the exit, or the dynamic phase's end.
-double exitOf(const std::vector<InertialSample>& samples, const std::optional<PathSpec>& path,
-              const ProcessPhases& phases, ProcessResult& result) {
+double exitAndMotionEnd(const std::vector<InertialSample>& samples, const std::optional<PathSpec>& path,
+                        const ProcessPhases& phases, ProcessResult& result) {
   const Phase* free_fall = phases.free_fall;
   if (!path || !path->exit_at_end || free_fall == nullptr) return phases.dynamic->end_s;
   // The exit is the crossing within two windows of the fall's start; of a start set by hand,
@@ -804,10 +806,8 @@ MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, 
     for (const auto& [from, to] : still_stretches) {
       if (from < dynamic.start_s + window || to > motion_end_s - window) continue;
       if (path && !magnetometerConfirmsStill(*mag, *magnets.field, from + window, to - window)) continue;
-      const SampleRange range{nearestSample(samples, from + window), nearestSample(samples, to - window)};
-      const StillRange stop{range,
-                            restStillness(samples, range.first, range.last, settings.accel_noise_density_mps2_per_rthz,
-                                          settings.gyro_noise_density_radps_per_rthz)};
+      const StillRange stop =
+          stillRangeOf(samples, {nearestSample(samples, from + window), nearestSample(samples, to - window)}, settings);
       plan.still.push_back(stop);
       std::ostringstream note;
       note << "still from " << from << " to " << to << " s within the motion ("
@@ -867,8 +867,8 @@ FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial&
   // its rate's spread: a calibrated gyroscope keeps its calibration's bias, an uncalibrated one
   // the mean rate with that spread as σ.
   start.gyro_bias_imu_radps = rests.prior.mean_rate_imu_radps;
-  // The start is levelled on the prior rest's mean reading: for a rest that moved, in its first
-  // sample's frame (FirstFrameRest), and the first sample is not still.
+  // The start is levelled on the prior rest's mean reading; for a rest that moved, on its readings
+  // in its first sample's frame (FirstFrameRest), and the first sample is not still.
   start.level_force_imu_mps2 = rests.prior.mean_force_imu_mps2;
   if (rests.prior.moved()) {
     if (start.calibrated_errors.gyro_bias) {
@@ -880,7 +880,7 @@ FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial&
     }
     const FirstFrameRest held =
         firstFrameRest(samples, rests.prior_range.first, rests.prior_range.last, start.gyro_bias_imu_radps);
-    start.level_force_imu_mps2 = held.mean_force_imu_mps2;
+    start.level_force_imu_mps2 = held.level_force_imu_mps2;
     start.sigma.rest_turned_for_s = held.mean_time_s;
     start.sigma.velocity_mps = std::hypot(start.sigma.velocity_mps, held.velocity_spread_mps);
   }
@@ -888,7 +888,8 @@ FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial&
 }
 
 /// The filter's problem: its samples, their process noise (raised across clipped readings), and
-/// the rest it starts from; the start itself is set per run.
+/// the rest it starts from; the start itself is set per run. It refers to `samples` and
+/// `clipped`, which must outlive it.
 FilterProblem filterProblem(const std::vector<InertialSample>& samples, const Rests& rests,
                             const std::vector<bool>& clipped, const ProcessResult& result) {
   const FilterSettings& settings = result.settings;
@@ -930,7 +931,9 @@ Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, co
     TrialObserver observer(samples, file, settings, plan, result.landmarks, result.exit_time_s.value_or(0.0));
     problem.observer = [&observer](std::size_t k, Update& u) { observer(k, u); };
     ++result.filter_runs;
-    return runFilter(problem);
+    FilterResult r = runFilter(problem);
+    problem.observer = nullptr;  // the observer ends with this run
+    return r;
   };
   problem.cancelled = options.cancelled;
   const auto stopped = [&] { return Diagnostic{trial.name, 0, std::string(kCancelled), true}; };
@@ -1081,7 +1084,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   const std::optional<PathSpec>& path = file.path;
 
   // Gravity and the rests.
-  const Rests rests = restsOf(samples, settings, *phases, result);
+  const Rests rests = restsOf(samples, *phases, result);
   result.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : gravityAtRest(samples, rests.still);
   if (trial.usesCorrectedStreams()) {
     result.notes.push_back(
@@ -1098,7 +1101,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         "no posterior static phase (the recording ends in motion, or the phases set by hand leave it out): the "
         "final position is the last sample's");
   }
-  const double motion_end_s = exitOf(samples, path, *phases, result);
+  const double motion_end_s = exitAndMotionEnd(samples, path, *phases, result);
   const std::size_t motion_end_sample = nearestSample(samples, motion_end_s);
 
   // The base algorithm, and the heading of both solutions from its first part of the motion.

@@ -35,9 +35,9 @@ struct InitialUncertainty {
   double accel_matrix = 0;     ///< of each element of S_a (scale and misalignment)
   double gyro_matrix = 0;      ///< of each element of S_g
   double yaw_rad = 0;          ///< about gravity
-  /// For a rest held by hand, whose mean reading is taken in its first sample's frame (turned
-  /// there by the gyroscope less its bias): the samples' mean time from the first
-  /// (FirstFrameRest), by which an error of that bias tilts the start. 0: a still rest's mean.
+  /// For a rest held by hand, levelled on its readings turned into its first sample's frame by the
+  /// gyroscope less its bias (FirstFrameRest): the mean time from the first of the readings its
+  /// direction is taken from, by which an error of that bias tilts the start. 0: a still rest.
   double rest_turned_for_s = 0;
 };
 

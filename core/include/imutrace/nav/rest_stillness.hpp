@@ -60,17 +60,19 @@ struct RestStillness {
 /// the first second levels that sample's attitude, and an error δb of the bias tilts it by δb
 /// times those readings' mean time from the first, `mean_time_s` (over the whole rest, a long one
 /// held by hand, whose bias's σ is its rates' spread, would start tilted by more than a
-/// linearised filter holds); the magnitude, which no turn changes, is the whole rest's (of the
-/// first second alone, a tremor's mean acceleration over it put the simulated hand-turns' height
-/// within 3σ on 53 %). The sensors' other errors are applied after the turn, not before: some
-/// 1e-3 of it.
+/// linearised filter holds); the magnitude is the whole rest's (of the first second alone, a
+/// tremor's mean acceleration over it put the simulated hand-turns' height within 3σ on 53 %),
+/// which a turn the bias's error leaves shortens by only g·Θ²/24. The sensors' other errors are
+/// applied after the turn, not before: some 1e-3 of it.
 struct FirstFrameRest {
   static constexpr double kDirectionSpan_s = 1.0;  ///< of the readings the direction is the mean of
-  Eigen::Vector3d mean_force_imu_mps2 = Eigen::Vector3d::Zero();
+  /// The force the start is levelled on: the first second's mean direction, the whole rest's
+  /// mean magnitude (in the first sample's frame).
+  Eigen::Vector3d level_force_imu_mps2 = Eigen::Vector3d::Zero();
   double mean_time_s = 0;
   /// How fast the rest moves from its first sample: the RMS of the force's running integral, less
-  /// its mean, in the first sample's frame (where gravity stands still), of the axis that moves
-  /// most; mm/s for a tremor.
+  /// the whole rest's mean, in the first sample's frame (where gravity stands still), of the axis
+  /// that moves most; mm/s for a tremor.
   double velocity_spread_mps = 0;
 };
 [[nodiscard]] FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::size_t first,

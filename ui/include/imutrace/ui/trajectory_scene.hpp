@@ -88,7 +88,7 @@ class TrajectoryScene {
   void addMarker(vtkSmartPointer<vtkActor> actor, const Eigen::Vector3d& at);
   /// What each line and ball of a trajectory is, in the top left corner (where a caption, when
   /// there is one, goes instead).
-  void addLegend(bool with_base_algorithm, bool with_fusion, bool with_exit);
+  void addLegend(bool with_estimate, bool with_fusion, bool with_exit);
   /// The pipe (or rail) and the magnets along it, if the trial file has a path.
   void addPath(const TrialFile& file);
   /// The axes around `box`, the glyph (hidden), the stretch on everything, the camera.
