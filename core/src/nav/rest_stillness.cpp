@@ -60,7 +60,7 @@ FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::s
   mean /= n;
   out.mean_time_s /= static_cast<double>(early_n);
   // The direction from the first second, where an error of the bias has turned the readings
-  // less; the magnitude, which no turn changes, from the whole rest.
+  // less; the magnitude from the whole rest (rest_stillness.hpp).
   out.level_force_imu_mps2 = mean.norm() * early.normalized();
   // The velocity from the first sample's: the running integral of the force less its mean, in
   // that frame (where gravity stands still); its RMS, of the axis that moves most.
