@@ -300,7 +300,7 @@ class TestFilterAtRest : public QObject {
     QCOMPARE(held_before.velocitySigma(0.1), held_before.force_spread_mps2 * 0.1 * std::sqrt(10.0));
   }
 
-  void aHandsTremorMovesTheFirstSampleBy() {
+  void aHandsTremorIsTheFirstSamplesVelocitySigma() {
     // Moved at V sin(ωt) along y: the specific force's running integral less its mean is that
     // sinusoid, whose RMS over whole periods is V/√2.
     constexpr double V = 0.008, w = 2 * kPi * 2.0, g = 9.81;

@@ -69,8 +69,8 @@ inline Expected<Calibration> deviceCalibration(unsigned seed, const std::string&
                                                const sim::Parameters& trial_overrides = {}) {
   sim::Parameters overrides{{"sensor_seed", seed}};
   for (const auto& [key, value] : trial_overrides) {
-    for (const char* device : {"accel_", "gyro_", "mag_", "imu_", "host_read", "perfect"}) {
-      if (key.starts_with(device)) overrides[key] = value;
+    for (const char* prefix : {"accel_", "gyro_", "mag_", "imu_", "host_read", "perfect"}) {
+      if (key.starts_with(prefix)) overrides[key] = value;
     }
   }
   const auto recording = sim::simulate("calibration", seed + 1000, overrides);

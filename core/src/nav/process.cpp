@@ -633,7 +633,7 @@ Expected<ProcessPhases> processPhases(const std::vector<Phase>& phases, const st
 /// (with a note for each that moved, or is too short to use).
 struct Rests {
   SampleRange prior_range;
-  RestStillness prior;
+  RestStillness prior_stillness;
   std::vector<StillRange> still;
 };
 
@@ -647,7 +647,7 @@ StillRange stillRangeOf(const std::vector<InertialSample>& samples, const Sample
 Rests restsOf(const std::vector<InertialSample>& samples, const ProcessPhases& phases, ProcessResult& result) {
   Rests rests;
   rests.prior_range = SampleRange{0, nearestSample(samples, phases.prior->end_s - PhaseOptions{}.window_s)};
-  rests.prior = stillRangeOf(samples, rests.prior_range, result.settings).stillness;
+  rests.prior_stillness = stillRangeOf(samples, rests.prior_range, result.settings).stillness;
   for (const Phase& p : result.phases) {
     if (p.kind != PhaseKind::PriorStatic && p.kind != PhaseKind::PosteriorStatic) continue;
     if (auto r = stillSamples(samples, p)) {
@@ -725,6 +725,11 @@ double motionOnset(const std::vector<std::pair<double, double>>& still_stretches
 /// Whether a fitted calibration corrected the stream (a fusion recording's: the board's own).
 bool calibrated(const Trial& trial, const SensorStream* s) {
   return trial.usesCorrectedStreams() || (s && s->calibrated);
+}
+
+/// Whether that calibration measured the stream's matrix too, not its bias alone.
+bool matrixCalibrated(const Trial& trial, const SensorStream* s) {
+  return trial.usesCorrectedStreams() || (s && s->calibrated && s->matrix_calibrated);
 }
 
 /// The magnets' field along a path, and its peaks (none without a path or a magnetometer).
@@ -853,12 +858,9 @@ struct FilterStart {
 
 FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial& trial, const Rests& rests,
                         ProcessResult& result) {
-  const auto matrix_calibrated = [&](const SensorStream* s) {
-    return trial.usesCorrectedStreams() || (s && s->calibrated && s->matrix_calibrated);
-  };
   FilterStart start;
-  start.calibrated_errors = {calibrated(trial, trial.specificForce()), matrix_calibrated(trial.specificForce()),
-                             calibrated(trial, trial.angularRate()), matrix_calibrated(trial.angularRate())};
+  start.calibrated_errors = {calibrated(trial, trial.specificForce()), matrixCalibrated(trial, trial.specificForce()),
+                             calibrated(trial, trial.angularRate()), matrixCalibrated(trial, trial.angularRate())};
   start.sigma = initialUncertainty(result.settings, start.calibrated_errors);
   if (!start.calibrated_errors.all()) {
     result.notes.push_back(uncalibratedNote(start.calibrated_errors, result.gravity_mps2, start.sigma));
@@ -866,17 +868,17 @@ FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial&
   // The gyroscope's bias starts as the prior rest's mean rate. A rest that moved tells it only to
   // its rate's spread: a calibrated gyroscope keeps its calibration's bias, an uncalibrated one
   // the mean rate with that spread as σ.
-  start.gyro_bias_imu_radps = rests.prior.mean_rate_imu_radps;
+  start.gyro_bias_imu_radps = rests.prior_stillness.mean_rate_imu_radps;
   // The start is levelled on the prior rest's mean reading; for a rest that moved, on its readings
   // in its first sample's frame (FirstFrameRest), and the first sample is not still.
-  start.level_force_imu_mps2 = rests.prior.mean_force_imu_mps2;
-  if (rests.prior.moved()) {
+  start.level_force_imu_mps2 = rests.prior_stillness.mean_force_imu_mps2;
+  if (rests.prior_stillness.moved()) {
     if (start.calibrated_errors.gyro_bias) {
       start.gyro_bias_imu_radps.setZero();
       result.notes.push_back(
           "the gyroscope's bias is its calibration's: the prior static phase moved too much to tell it");
     } else {
-      start.sigma.gyro_bias_radps = std::hypot(start.sigma.gyro_bias_radps, rests.prior.rate_spread_radps);
+      start.sigma.gyro_bias_radps = std::hypot(start.sigma.gyro_bias_radps, rests.prior_stillness.rate_spread_radps);
     }
     const FirstFrameRest held =
         firstFrameRest(samples, rests.prior_range.first, rests.prior_range.last, start.gyro_bias_imu_radps);
@@ -904,9 +906,10 @@ FilterProblem filterProblem(const std::vector<InertialSample>& samples, const Re
   };
   problem.smooth = settings.smoother;
   // A prior rest that moved turned the IMU: its mean reading is not where the motion was.
-  if (!rests.prior.moved()) {
-    problem.initial_rest = RestSpan{rests.prior_range.first, rests.prior_range.last, rests.prior.mean_force_imu_mps2,
-                                    rests.prior.mean_rate_imu_radps};
+  if (!rests.prior_stillness.moved()) {
+    problem.initial_rest =
+        RestSpan{rests.prior_range.first, rests.prior_range.last, rests.prior_stillness.mean_force_imu_mps2,
+                 rests.prior_stillness.mean_rate_imu_radps};
   }
   problem.full_covariance_at = {result.final_sample};
   if (result.exit_sample) problem.full_covariance_at.push_back(*result.exit_sample);
@@ -1091,7 +1094,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
         "calibration is applied already)");
   }
-  if (auto refused = checkAxes(samples, file, rests.prior, result)) return *refused;
+  if (auto refused = checkAxes(samples, file, rests.prior_stillness, result)) return *refused;
 
   // The motion's span, to the exit.
   result.motion_start_sample = nearestSample(samples, phases->dynamic->start_s);
@@ -1108,8 +1111,8 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   const std::vector<std::pair<double, double>> still_stretches = stillStretches(trial);
   const double onset_s = motionOnset(still_stretches, *phases->dynamic, motion_end_s, settings.yaw_alignment_s);
   const auto heading_from =
-      baselineAndHeading(samples, *phases->dynamic, onset_s, motion_end_s, path, rests.prior.mean_force_imu_mps2,
-                         rests.prior.mean_rate_imu_radps, result);
+      baselineAndHeading(samples, *phases->dynamic, onset_s, motion_end_s, path,
+                         rests.prior_stillness.mean_force_imu_mps2, rests.prior_stillness.mean_rate_imu_radps, result);
   if (auto failure = nonFinite(trial, "base algorithm", result.baseline)) return *failure;
 
   // The magnet passes (on a path), what the trial says they are, and the measurements' schedule.
