@@ -88,6 +88,33 @@ class TestAxisAgreement : public QObject {
     }
   }
 
+  void turnsAboutOneAxisCannotTellTheOthersSigns() {
+    // Turned about x only, the orders that keep x differ by the rates about y and z alone: here a
+    // gyroscope's cross-axis sensitivity of 2 % (it reads 0.02 ωx about y) where the
+    // accelerometer's frame turns about x − 0.02 y. Flipping y then fits exactly, but it changes
+    // the predicted readings by 3 % of their change: misalignment, not axes.
+    const double g = 9.80, rate = 0.8, h = 0.01;
+    const Eigen::Vector3d axis_accelerometer = Eigen::Vector3d(1, -0.02, 0).normalized();
+    std::vector<InertialSample> samples;
+    for (int k = 0; k * h < 16; ++k) {
+      InertialSample s;
+      s.time_s = k * h;
+      const Eigen::AngleAxisd turned(rate * s.time_s, axis_accelerometer);
+      s.specific_force_imu_mps2 = turned.inverse() * Eigen::Vector3d(0, 0, g);
+      s.rate_imu_radps = rate * Eigen::Vector3d(1, 0.02, 0);
+      samples.push_back(s);
+    }
+    const AxisAgreement a = gyroscopeAxesAgainstAccelerometer(samples, g, kNoBias);
+    qInfo("%s best: misfit %.3f m/s² as read, %.3f so, %.3f apart, the change %.3f, %zu spans", a.describe().c_str(),
+          a.misfit_as_read_mps2, a.misfit_best_mps2, a.separation_mps2, a.unexplained_mps2, a.spans);
+    QCOMPARE(a.describe(), std::string("x, −y, z"));
+    QVERIFY(a.misfit_best_mps2 < 0.2 * a.misfit_as_read_mps2);
+    QVERIFY(!a.disagrees());
+    // The same turns read with x negated are still found: that order differs by twice the turn.
+    for (InertialSample& s : samples) s.rate_imu_radps = Eigen::Vector3d(-rate, 0.02 * rate, 0);
+    QVERIFY(gyroscopeAxesAgainstAccelerometer(samples, g, kNoBias).disagrees());
+  }
+
   void realBoardsWhoseAxesAgreeAreLeftAlone() {
     // A MetaMotionC worn on glasses (11 sessions, walking, reading, turning the head) and an x-io
     // board: their gyroscopes' axes are their accelerometers'.

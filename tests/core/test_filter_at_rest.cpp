@@ -300,6 +300,38 @@ class TestFilterAtRest : public QObject {
     QCOMPARE(held_before.velocitySigma(0.1), held_before.force_spread_mps2 * 0.1 * std::sqrt(10.0));
   }
 
+  void aStopHeldByHandEndsWhereItsAttitudeRunsAway() {
+    // A tremor of 2 mrad at 3.7 Hz (rates up to 0.05 rad/s) throughout; a minimum-jerk turn in
+    // the hand ends at 1 s, another starts at 4 s. For their first half second, the turns'
+    // rates are within the tremor's, so a window's mean rate cannot tell them apart.
+    constexpr double h = 0.01, w = 2 * kPi * 3.7, tremor = 0.002, turn_s = 8, turn_rate = 2 * kPi / turn_s;
+    const auto turning = [&](double since_s) {  // a minimum-jerk turn's rate, since_s into it
+      const double u = std::clamp(since_s / turn_s, 0.0, 1.0);
+      return turn_rate * 30 * u * u * (1 - u) * (1 - u);
+    };
+    const auto stop = [&](bool with_turns) {
+      std::vector<InertialSample> s(501);
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        const double t = h * static_cast<double>(k);
+        s[k].time_s = t;
+        s[k].specific_force_imu_mps2 = {0, 0, 9.81};
+        s[k].rate_imu_radps = tremor * w * Eigen::Vector3d(std::cos(w * t), std::cos(1.31 * w * t + 1), 0);
+        if (with_turns) s[k].rate_imu_radps.z() += turning(1.0 - t) + turning(t - 4.0);
+      }
+      return s;
+    };
+    const auto turned = stop(true);
+    const auto [first, last] = unturnedPart(turned, 0, turned.size() - 1, RestStillness::kMovedAbove);
+    qInfo("held from %.2f to %.2f s (the turns end at 1 s and start at 4 s)", turned[first].time_s,
+          turned[last].time_s);
+    QVERIFY(turned[first].time_s > 0.5 && turned[first].time_s < 1.0);
+    QVERIFY(turned[last].time_s > 4.0 && turned[last].time_s < 4.5);
+    // A tremor alone swings about the stop's attitude: all of it is kept.
+    const auto held = stop(false);
+    QCOMPARE(unturnedPart(held, 0, held.size() - 1, RestStillness::kMovedAbove),
+             std::make_pair(std::size_t{0}, held.size() - 1));
+  }
+
   void aHandsTremorIsTheFirstSamplesVelocitySigma() {
     // Moved at V sin(ωt) along y: the specific force's running integral less its mean is that
     // sinusoid, whose RMS over whole periods is V/√2.

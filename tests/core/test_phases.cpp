@@ -230,6 +230,29 @@ class TestPhases : public QObject {
     QVERIFY(stillStretches(*trial).size() >= 10);
   }
 
+  void aHandHeldRecordingsRestsAreFoundAmongItsTurns() {
+    // Turned twice in the hand: a tremor spreads the rates of rests and turns alike, and the
+    // turns' steady middles are most of the quietest windows; their rate was taken for the rest's,
+    // and no rest was found (the simulator's trial file sets its phases by hand for that reason).
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      const Simulated s = simulated("hand-turns", seed);
+      const auto phases = detectPhases(s.trial);
+      QVERIFY2(phases.ok(), phases.ok() ? "" : phases.error().str().c_str());
+      qInfo("seed %u: %s", seed, describe(*phases).c_str());
+      // A tremor's rest cannot be told from a turn's first second (0.8 s here): as it starts, the
+      // turn's rate is within what a window's mean rate strays by in the hand.
+      const double start = eventTime(s.truth, "motion_start"), end = eventTime(s.truth, "motion_end");
+      const double pause_s = s.truth.parameters.at("pause_s"), turn_s = s.truth.parameters.at("turn_s");
+      IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::PriorStatic).end_s, start + 0.5, 0.5, 0);
+      IMUTRACE_COMPARE_NEAR(phase(*phases, PhaseKind::PosteriorStatic).start_s, end - 0.5, 0.5, 0);
+      const double pause_middle_s = start + turn_s + 0.5 * pause_s;
+      const auto still = stillStretches(s.trial);
+      QVERIFY(std::any_of(still.begin(), still.end(), [&](const auto& stretch) {
+        return stretch.first < pause_middle_s - 0.4 * pause_s && stretch.second > pause_middle_s + 0.4 * pause_s;
+      }));
+    }
+  }
+
   void theXioRecordingStartsAtRest() {
     IMUTRACE_REQUIRE_SHARED("xio-fusion-sensor-data/sensor_data.csv", file);
     const auto trial = importSingleCsv(file.string());

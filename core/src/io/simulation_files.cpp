@@ -157,8 +157,8 @@ std::optional<Diagnostic> writeSimulation(const Simulation& sim, const std::stri
     trial.path = path;
   }
   if (sim.scenario == "hand-turns" && !sim.truth.empty()) {
-    // Held in the hand, its rests are not still enough to be detected: its user sets them, at the
-    // turns' start and end.
+    // Held in the hand, its rests are detected up to 0.8 s into the turns (as it starts, a turn's
+    // rate is within what a tremor's strays by): its user sets them, at the turns' start and end.
     const auto at = [&](const char* name) {
       for (const MotionEvent& e : sim.events)
         if (e.name == name) return e.time_s;

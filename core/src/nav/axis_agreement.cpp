@@ -20,6 +20,13 @@ constexpr std::size_t kLeastSpans = 10;
 /// disagree 0.08-0.40 (sunsided's), simulated 0.03; real axes that agree, where another order
 /// came out best, 0.83 and 1.0 (x-io, glasses; 0.78 on a session of 6 spans, too few to tell).
 constexpr double kMostMisfitShare = 0.7;
+/// And its predictions must lie this share of the reading's change from the axes' as read. Orders
+/// that agree on the axis an IMU turns about differ only by the rates about the others: on turns
+/// about one axis, its gyroscope's misalignment, 1-2 % of the turn, which an accelerometer's
+/// misalignment and bias can make another order fit better (a simulated MPU6050 turned about x:
+/// x, −y, −z at 0.66 of the misfit, 0.04 of the change apart). Measured: real and simulated axes
+/// that disagree, 0.25-1.9.
+constexpr double kLeastSeparationShare = 0.1;
 
 Eigen::Vector3d meanForce(const std::vector<InertialSample>& s, std::size_t first, std::size_t last) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
@@ -45,7 +52,8 @@ std::vector<Eigen::Matrix3d> signedOrders() {
 
 bool AxisAgreement::disagrees() const {
   return spans >= kLeastSpans && !gyroscope_to_accelerometer.isIdentity() &&
-         misfit_best_mps2 < kMostMisfitShare * misfit_as_read_mps2;
+         misfit_best_mps2 < kMostMisfitShare * misfit_as_read_mps2 &&
+         separation_mps2 >= kLeastSeparationShare * unexplained_mps2;
 }
 
 std::string AxisAgreement::describe() const {
@@ -64,7 +72,7 @@ std::string AxisAgreement::describe() const {
 AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample>& samples, double gravity_mps2,
                                                 const Eigen::Vector3d& rate_bias_imu_radps) {
   const std::vector<Eigen::Matrix3d> orders = signedOrders();
-  std::vector<double> misfit(orders.size(), 0.0);
+  std::vector<double> misfit(orders.size(), 0.0), separation(orders.size(), 0.0);
   AxisAgreement out;
   double change = 0;
   const auto within = [&](const Eigen::Vector3d& f) {
@@ -90,13 +98,17 @@ AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample
       turn += rate(k).cross(along).norm() * (samples[k + 1].time_s - samples[k].time_s);
     first = last + 1;
     if (turn < kLeastTurn_rad || !within(f_start) || !within(f_end)) continue;
+    Eigen::Vector3d predicted_as_read = Eigen::Vector3d::Zero();
     for (std::size_t o = 0; o < orders.size(); ++o) {
       Quaternion q_start_now = Quaternion::Identity();
       for (std::size_t k = from; k < to; ++k) {
         const Eigen::Vector3d mean_rate = orders[o] * (0.5 * (rate(k) + rate(k + 1)));
         q_start_now = q_start_now * rotationFromVector(mean_rate * (samples[k + 1].time_s - samples[k].time_s));
       }
-      misfit[o] += (f_end - q_start_now.conjugate() * f_start).squaredNorm();
+      const Eigen::Vector3d predicted = q_start_now.conjugate() * f_start;
+      if (o == 0) predicted_as_read = predicted;
+      misfit[o] += (f_end - predicted).squaredNorm();
+      separation[o] += (predicted - predicted_as_read).squaredNorm();
     }
     change += (f_end - f_start).squaredNorm();
     ++out.spans;
@@ -107,6 +119,7 @@ AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample
   out.gyroscope_to_accelerometer = orders[best];
   out.misfit_best_mps2 = std::sqrt(misfit[best] / n);
   out.misfit_as_read_mps2 = std::sqrt(misfit[0] / n);  // signedOrders() starts with the identity
+  out.separation_mps2 = std::sqrt(separation[best] / n);
   out.unexplained_mps2 = std::sqrt(change / n);
   return out;
 }

@@ -811,13 +811,21 @@ MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, 
     for (const auto& [from, to] : still_stretches) {
       if (from < dynamic.start_s + window || to > motion_end_s - window) continue;
       if (path && !magnetometerConfirmsStill(*mag, *magnets.field, from + window, to - window)) continue;
-      const StillRange stop =
+      StillRange stop =
           stillRangeOf(samples, {nearestSample(samples, from + window), nearestSample(samples, to - window)}, settings);
+      const bool moved = stop.stillness.moved();
+      if (moved) {
+        const auto [first, last] =
+            unturnedPart(samples, stop.samples.first, stop.samples.last, RestStillness::kMovedAbove);
+        stop = stillRangeOf(samples, {first, last}, settings);
+      }
       plan.still.push_back(stop);
       std::ostringstream note;
       note << "still from " << from << " to " << to << " s within the motion ("
            << (path ? "the magnetometer confirms it" : "no path: taken for a stop") << "): zero velocity used";
-      if (stop.stillness.moved()) {
+      if (moved) {
+        note << " from " << samples[stop.samples.first].time_s << " to " << samples[stop.samples.last].time_s
+             << " s, where its attitude holds";
         note << ", widened as it moved (rates spread by " << stop.stillness.rate_spread_radps
              << " rad/s, the specific force by " << stop.stillness.force_spread_mps2 << " m/s²)";
       }

@@ -32,6 +32,33 @@ RestStillness restStillness(const std::vector<InertialSample>& samples, std::siz
   return out;
 }
 
+std::pair<std::size_t, std::size_t> unturnedPart(const std::vector<InertialSample>& samples, std::size_t first,
+                                                 std::size_t last, double factor) {
+  if (last >= samples.size() || last < first + 7) return {first, last};
+  const std::size_t core_first = first + (last - first) / 4, core_last = last - (last - first) / 4;
+  Eigen::Vector3d core_rate = Eigen::Vector3d::Zero();
+  for (std::size_t k = core_first; k <= core_last; ++k) core_rate += samples[k].rate_imu_radps;
+  core_rate /= static_cast<double>(core_last - core_first + 1);
+  // The small angle turned since the first sample, about each axis.
+  std::vector<Eigen::Vector3d> angle(last - first + 1, Eigen::Vector3d::Zero());
+  for (std::size_t k = first + 1; k <= last; ++k) {
+    const double h = samples[k].time_s - samples[k - 1].time_s;
+    angle[k - first] =
+        angle[k - first - 1] + h * (0.5 * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps) - core_rate);
+  }
+  Eigen::Vector3d core_angle = Eigen::Vector3d::Zero();
+  for (std::size_t k = core_first; k <= core_last; ++k) core_angle += angle[k - first];
+  core_angle /= static_cast<double>(core_last - core_first + 1);
+  double sum_sq = 0;
+  for (std::size_t k = core_first; k <= core_last; ++k) sum_sq += (angle[k - first] - core_angle).squaredNorm();
+  const double bound = factor * std::sqrt(sum_sq / static_cast<double>(core_last - core_first + 1));
+  const auto strays = [&](std::size_t k) { return (angle[k - first] - core_angle).norm() > bound; };
+  std::size_t from = core_first, to = core_last;
+  while (from > first && !strays(from - 1)) --from;
+  while (to < last && !strays(to + 1)) ++to;
+  return {from, to};
+}
+
 FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::size_t first, std::size_t last,
                               const Eigen::Vector3d& gyro_bias_imu_radps) {
   FirstFrameRest out;

@@ -96,17 +96,26 @@ Expected<Stillness> analyseStillness(const SensorStream& accel, const SensorStre
     a_spread.push_back(windows[i].accel_spread), g_spread.push_back(windows[i].gyro_spread);
   out.accel_noise_mps2 = detail::quantile(a_spread, 0.1);
   out.gyro_noise_radps = detail::quantile(g_spread, 0.1);
-  // What the quiet windows read: the median of each, not the mean, as a few quiet windows may
-  // not be at rest (a fall tumbling at a steady rate is as quiet as a rest).
-  std::vector<double> quiet_norms, quiet_rates[3];
+  // What a rest reads: the medians over the slowest quarter of the quiet windows, those within
+  // twice the quietest tenth's spreads. Quiet is not enough, as a steady turn is as quiet as a
+  // rest: a fall tumbling at a steady rate, or a turn in the hand, whose tremor spreads the
+  // rests' rates as much as the turns' (a little more on the axis it shakes most, which turning
+  // mixes with the others: then the quietest tenth is all turns). A rest's rate is the
+  // gyroscope's bias, slower than any such motion.
+  std::vector<const Window*> quiet;
   for (std::size_t i = 0; i < n; i += stride) {
     const Window& w = windows[i];
-    if (w.gyro_spread <= out.gyro_noise_radps && w.accel_spread <= 2 * out.accel_noise_mps2) {
-      for (int axis = 0; axis < 3; ++axis) quiet_rates[axis].push_back(w.gyro_mean[axis]);
-      quiet_norms.push_back(w.accel_norm);
-    }
+    if (w.gyro_spread <= 2 * out.gyro_noise_radps && w.accel_spread <= 2 * out.accel_noise_mps2) quiet.push_back(&w);
   }
-  if (quiet_norms.empty()) return Diagnostic{accel.provenance.file, 0, "no still window: the IMU never rests"};
+  if (quiet.empty()) return Diagnostic{accel.provenance.file, 0, "no still window: the IMU never rests"};
+  const auto slowest = quiet.begin() + static_cast<std::ptrdiff_t>((quiet.size() + 3) / 4);
+  std::nth_element(quiet.begin(), slowest - 1, quiet.end(),
+                   [](const Window* a, const Window* b) { return a->gyro_mean.norm() < b->gyro_mean.norm(); });
+  std::vector<double> quiet_norms, quiet_rates[3];
+  for (auto w = quiet.begin(); w != slowest; ++w) {
+    for (int axis = 0; axis < 3; ++axis) quiet_rates[axis].push_back((*w)->gyro_mean[axis]);
+    quiet_norms.push_back((*w)->accel_norm);
+  }
   for (int axis = 0; axis < 3; ++axis) out.rest_rate_radps[axis] = detail::median(std::move(quiet_rates[axis]));
   out.gravity_mps2 = detail::median(std::move(quiet_norms));
 

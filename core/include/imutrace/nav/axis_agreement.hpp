@@ -26,10 +26,11 @@ struct AxisAgreement {
   double misfit_as_read_mps2 = 0;  ///< RMS over the spans of the reading's misfit with the axes as read
   double misfit_best_mps2 = 0;     ///< with gyroscope_to_accelerometer
   double unexplained_mps2 = 0;     ///< RMS of the reading's change itself (as if nothing turned)
+  double separation_mps2 = 0;      ///< RMS of how far the best order's predictions lie from the axes' as read
   std::size_t spans = 0;           ///< spans in which the IMU turned, gently enough to tell
 
-  /// Another order fits far better (its misfit under 0.7 of the axes' as read), on ten spans of
-  /// turning or more.
+  /// Another order fits far better (its misfit under 0.7 of the axes' as read) and predicts
+  /// otherwise (by a tenth of the reading's change or more), on ten spans of turning or more.
   [[nodiscard]] bool disagrees() const;
   /// "−x, −y, z": the accelerometer's axis each of the gyroscope's x, y and z is.
   [[nodiscard]] std::string describe() const;
