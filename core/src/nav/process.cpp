@@ -14,9 +14,11 @@
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/initial_state.hpp"
 #include "imutrace/nav/measurements.hpp"
+#include "imutrace/nav/process_stages.hpp"
 #include "imutrace/nav/rest_stillness.hpp"
 
 namespace imutrace::nav {
+using namespace stages;
 namespace {
 
 /// Index of the sample nearest to time t.
@@ -39,14 +41,6 @@ constexpr std::array<int, kSensorErrors> kSensorErrorRows = [] {
   for (int i = 0; i < 9; ++i) rows[3 + i] = kAccelMatrix + i, rows[12 + i] = kGyroMatrix + i;
   return rows;
 }();
-
-/// Which of the inertial sensors' errors a fitted calibration measured. A gyroscope calibrated
-/// from poses whose turns do not determine its matrix has its bias alone: its scale errors are
-/// still the device's own (an MPU6050's 2 %, where a calibrated matrix is claimed to 0.1 %).
-struct CalibratedErrors {
-  bool accel_bias = false, accel_matrix = false, gyro_bias = false, gyro_matrix = false;
-  [[nodiscard]] bool all() const { return accel_bias && accel_matrix && gyro_bias && gyro_matrix; }
-};
 
 SensorErrorVector asVector(const SensorErrorEstimate& e) {
   SensorErrorVector v;
@@ -133,12 +127,6 @@ std::optional<std::string> outsideThePath(const std::vector<InertialSample>& sam
   return std::nullopt;
 }
 
-/// A time range of samples, [first, last].
-struct SampleRange {
-  std::size_t first = 0, last = 0;
-  [[nodiscard]] bool contains(std::size_t k) const { return k >= first && k <= last; }
-};
-
 /// The samples of a static phase to use as still: one detection window less at each end but the
 /// recording's start (the recording's end loses it too, 0.2 s of rest). Detected boundaries are
 /// known to a window, and those set by hand are often detected ones kept (editing one boundary
@@ -151,12 +139,6 @@ std::optional<SampleRange> stillSamples(const std::vector<InertialSample>& s, co
   if (to <= from) return std::nullopt;
   return SampleRange{nearestSample(s, from), nearestSample(s, to)};
 }
-
-/// A range of samples at rest, and how still it is.
-struct StillRange {
-  SampleRange samples;
-  RestStillness stillness;
-};
 
 /// Whether a magnet peak at `time_s` was seen standing still beside a magnet, not passing it:
 /// within a still stretch (inertially; a steady cruise is one too) the magnetometer's own
@@ -208,26 +190,6 @@ std::optional<double> freeFallStart(const std::vector<InertialSample>& s, double
 Estimate3 estimate3(const Eigen::Vector3d& value, const Eigen::Matrix3d& covariance) {
   return {value, covariance.diagonal().cwiseMax(0.0).cwiseSqrt(), covariance};
 }
-
-/// Everything the measurements need, fixed before the filter runs.
-struct MeasurementPlan {
-  std::vector<StillRange> still;
-  std::optional<SampleRange> in_pipe;
-  std::vector<double> landmarks;                               ///< distances along the path
-  std::vector<std::pair<std::size_t, std::size_t>> magnet_at;  ///< (sample, index of the fix)
-  std::vector<std::optional<double>> assigned;                 ///< per fix: its landmark, when known before the pass
-  std::optional<std::size_t> exit_at;
-
-  std::optional<std::size_t> rests_on_axis_at;  ///< first still sample after the motion on a path without exit
-  /// σ of a pass's time besides its own peak's: the setting's allowance for what the epochs
-  /// cannot show, the magnetometer's placement against the accelerometer's as their clock models
-  /// measured it, and, for an uncalibrated magnetometer, half a sample.
-  double pass_timing_sigma_s = 0;
-  /// σ of a pass's place along the path besides its timing: the setting's, and how far a
-  /// leaning magnet's field peaks from abreast of it.
-  double pass_sigma_m = 0;
-  double axis_limit_m = 0;  ///< the pipe's inner radius or the rail's tolerance
-};
 
 class TrialObserver {
  public:
@@ -600,18 +562,7 @@ Expected<FilterSettings> settingsForTrial(const TrialFile& file) {
   return settings;
 }
 
-namespace {
-
-// processTrial's stages, in the order it runs them. Each reads what the earlier ones found and
-// adds its notes to the result in that order.
-
-/// The phases processing needs: a prior static phase of 0.5 s or more and a dynamic one.
-struct ProcessPhases {
-  const Phase* prior = nullptr;
-  const Phase* dynamic = nullptr;
-  const Phase* posterior = nullptr;  ///< none: the recording ends in motion
-  const Phase* free_fall = nullptr;
-};
+namespace stages {
 
 Expected<ProcessPhases> processPhases(const std::vector<Phase>& phases, const std::string& trial_name) {
   const auto phaseOf = [&](PhaseKind kind) -> const Phase* {
@@ -629,15 +580,6 @@ Expected<ProcessPhases> processPhases(const std::vector<Phase>& phases, const st
   return out;
 }
 
-/// The rests: the prior one the filter starts from, and every static phase's still samples
-/// (with a note for each that moved, or is too short to use).
-struct Rests {
-  SampleRange prior_range;
-  RestStillness prior_stillness;
-  std::vector<StillRange> still;
-};
-
-/// A range of samples and how still it is, judged against the settings' sensor noise.
 StillRange stillRangeOf(const std::vector<InertialSample>& samples, const SampleRange& r,
                         const FilterSettings& settings) {
   return StillRange{r, restStillness(samples, r.first, r.last, settings.accel_noise_density_mps2_per_rthz,
@@ -665,8 +607,6 @@ Rests restsOf(const std::vector<InertialSample>& samples, const ProcessPhases& p
   return rests;
 }
 
-/// A trial whose gyroscope's axes are not its accelerometer's is refused (or noted, with
-/// check_axes off).
 std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialFile& file,
                                     const RestStillness& prior, ProcessResult& result) {
   const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2, prior.mean_rate_imu_radps);
@@ -677,8 +617,6 @@ std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, 
   return std::nullopt;
 }
 
-/// The pipe's exit (a free fall after a path with an exit): result.exit_time_s and exit_sample.
-/// Returns when the motion along the path ends: the exit, or the dynamic phase's end.
 double exitAndMotionEnd(const std::vector<InertialSample>& samples, const std::optional<PathSpec>& path,
                         const ProcessPhases& phases, ProcessResult& result) {
   const Phase* free_fall = phases.free_fall;
@@ -709,10 +647,6 @@ double exitAndMotionEnd(const std::vector<InertialSample>& samples, const std::o
   return *result.exit_time_s;
 }
 
-/// Where the IMU starts to move: the dynamic phase's start, or the end of a still stretch it
-/// starts in (a dynamic phase set by hand may start at rest: a boundary moved 2 s early gave the
-/// heading of a rest's drift, and an exit 147 σ off), unless that leaves too little motion to
-/// tell a direction.
 double motionOnset(const std::vector<std::pair<double, double>>& still_stretches, const Phase& dynamic,
                    double motion_end_s, double yaw_alignment_s) {
   for (const auto& [from, to] : still_stretches) {
@@ -722,22 +656,13 @@ double motionOnset(const std::vector<std::pair<double, double>>& still_stretches
   return dynamic.start_s;
 }
 
-/// Whether a fitted calibration corrected the stream (a fusion recording's: the board's own).
 bool calibrated(const Trial& trial, const SensorStream* s) {
   return trial.usesCorrectedStreams() || (s && s->calibrated);
 }
 
-/// Whether that calibration measured the stream's matrix too, not its bias alone.
 bool matrixCalibrated(const Trial& trial, const SensorStream* s) {
   return trial.usesCorrectedStreams() || (s && s->calibrated && s->matrix_calibrated);
 }
-
-/// The magnets' field along a path, and its peaks (none without a path or a magnetometer).
-struct MagnetEvidence {
-  const SensorStream* magnetometer = nullptr;
-  std::optional<MagnetsField> field;
-  std::vector<MagnetPeak> peaks;
-};
 
 MagnetEvidence magnetEvidence(const Trial& trial, const std::optional<PathSpec>& path, const Phase& prior,
                               const Trajectory& baseline) {
@@ -752,7 +677,6 @@ MagnetEvidence magnetEvidence(const Trial& trial, const std::optional<PathSpec>&
   return out;
 }
 
-/// The landmarks along the path: the trial file's, or its reference run's (given, or found now).
 Expected<std::vector<double>> landmarksOf(const TrialFile& file, const ProcessOptions& options, ProcessResult& result) {
   if (!landmarksFromReferenceRun(file)) return file.landmark_distances_m;
   std::vector<double> landmarks;
@@ -770,9 +694,6 @@ Expected<std::vector<double>> landmarksOf(const TrialFile& file, const ProcessOp
   return landmarks;
 }
 
-/// The measurements' schedule: the rests and the stops within the motion, the pipe's wall, the
-/// magnet passes each fix is tried at (result.landmarks, with why the others are not), the exit
-/// and the rest on the axis.
 MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, const Trial& trial,
                                     const TrialFile& file, const ProcessPhases& phases, const Rests& rests,
                                     const MagnetEvidence& magnets, std::vector<double> landmarks,
@@ -855,15 +776,6 @@ MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, 
   return plan;
 }
 
-/// Where the filter starts, and how uncertain: a calibrated device's σ or one's as it comes, the
-/// gyroscope's bias, and the force the start is levelled on.
-struct FilterStart {
-  CalibratedErrors calibrated_errors;
-  InitialUncertainty sigma;
-  Eigen::Vector3d gyro_bias_imu_radps = Eigen::Vector3d::Zero();
-  Eigen::Vector3d level_force_imu_mps2 = Eigen::Vector3d::Zero();
-};
-
 FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial& trial, const Rests& rests,
                         ProcessResult& result) {
   FilterStart start;
@@ -897,9 +809,6 @@ FilterStart filterStart(const std::vector<InertialSample>& samples, const Trial&
   return start;
 }
 
-/// The filter's problem: its samples, their process noise (raised across clipped readings), and
-/// the rest it starts from; the start itself is set per run. It refers to `samples` and
-/// `clipped`, which must outlive it.
 FilterProblem filterProblem(const std::vector<InertialSample>& samples, const Rests& rests,
                             const std::vector<bool>& clipped, const ProcessResult& result) {
   const FilterSettings& settings = result.settings;
@@ -924,9 +833,6 @@ FilterProblem filterProblem(const std::vector<InertialSample>& samples, const Re
   return problem;
 }
 
-/// The filter's runs: the first, then again while its smoothed estimate places more magnet passes,
-/// turns the heading by more than its σ, or, for an uncalibrated device, moves the sensor errors
-/// it is linearised at. Returns the last run (a cancelled or diverged one is a failure).
 Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, const Trial& trial, const TrialFile& file,
                                   const FilterStart& start, FilterProblem& problem, MeasurementPlan& plan,
                                   std::optional<std::size_t> heading_from, std::size_t motion_end_sample,
@@ -1078,7 +984,7 @@ Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, co
   return filtered;
 }
 
-}  // namespace
+}  // namespace stages
 
 Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, const FilterSettings& settings,
                                      const ProcessOptions& options) {

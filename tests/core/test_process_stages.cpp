@@ -1,0 +1,96 @@
+// processTrial's stages called one by one, as processTrial calls them, on simulated trials whose
+// truth says where their answers lie.
+#include <QTest>
+#include <algorithm>
+
+#include "imutrace/nav/process_stages.hpp"
+#include "simulated_trial.hpp"
+#include "simulation_figures.hpp"
+#include "test_support.hpp"
+
+using namespace imutrace;
+using namespace imutrace::nav;
+
+namespace {
+
+/// A simulated trial's samples and the result its first stages fill in.
+struct Staged {
+  test::SimulatedRun run;
+  std::vector<InertialSample> samples;
+  ProcessResult result;
+};
+
+Staged staged(const std::string& scenario, unsigned seed) {
+  auto run = test::simulatedRun(scenario, seed, {}, "imutrace-test-stages-" + scenario);
+  if (!run) qFatal("%s", run.error().str().c_str());
+  Staged out{std::move(*run), {}, {}};
+  auto samples = inertialSamples(out.run.trial);
+  auto settings = settingsForTrial(out.run.file);
+  auto phases = trialPhases(out.run.trial, out.run.file.phases);
+  if (!samples || !settings || !phases) qFatal("a simulated trial that cannot be staged");
+  out.samples = std::move(*samples);
+  out.result.settings = *settings;
+  out.result.phases = std::move(*phases);
+  return out;
+}
+
+}  // namespace
+
+class TestProcessStages : public QObject {
+  Q_OBJECT
+ private slots:
+  void aRecordingThatNeverRestsFirstIsRefusedSayingSo() {
+    const std::vector<Phase> moving = {{PhaseKind::Dynamic, 0.0, 10.0, false}};
+    const auto phases = stages::processPhases(moving, "moving");
+    QVERIFY(!phases);
+    QVERIFY(phases.error().message.find("no prior static phase of 0.5 s or more") != std::string::npos);
+    const std::vector<Phase> short_rest = {{PhaseKind::PriorStatic, 0.0, 0.4, false},
+                                           {PhaseKind::Dynamic, 0.4, 10.0, false}};
+    QVERIFY(!stages::processPhases(short_rest, "short"));
+  }
+
+  void thePipesExitIsTimedWithinASampleOfTheTruth() {
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      Staged s = staged("pipe", seed);
+      const auto phases = stages::processPhases(s.result.phases, "pipe");
+      QVERIFY(phases.ok());
+      const double motion_end_s = stages::exitAndMotionEnd(s.samples, s.run.file.path, *phases, s.result);
+      const double truth_s = test::eventTime(s.run.truth, "pipe_exit");
+      qInfo("seed %u: exit at %.4f s, the truth's at %.4f s", seed, motion_end_s, truth_s);
+      QVERIFY(s.result.exit_time_s && s.result.exit_sample);
+      QCOMPARE(motion_end_s, *s.result.exit_time_s);
+      IMUTRACE_COMPARE_NEAR(motion_end_s, truth_s, 0.01, 0);
+      IMUTRACE_COMPARE_NEAR(s.samples[*s.result.exit_sample].time_s, truth_s, 0.01, 0);
+    }
+  }
+
+  void aPauseInTheHandIsAStopWhereItsAttitudeHolds() {
+    // Turned twice in the hand: the pause between the turns is found still up to 0.8 s into
+    // them; the schedule keeps the part where the attitude holds, within half a second of the pause
+    // (where the window shrunk at each end alone left 0.6 s).
+    Staged s = staged("hand-turns", 1);
+    const auto phases = stages::processPhases(s.result.phases, "hand-turns");
+    QVERIFY(phases.ok());
+    const stages::Rests rests = stages::restsOf(s.samples, *phases, s.result);
+    QCOMPARE(rests.still.size(), std::size_t{2});  // the rests before and after the turns
+    const double motion_end_s = stages::exitAndMotionEnd(s.samples, s.run.file.path, *phases, s.result);
+    const auto plan =
+        stages::measurementSchedule(s.samples, s.run.trial, s.run.file, *phases, rests, stages::MagnetEvidence{}, {},
+                                    stillStretches(s.run.trial), motion_end_s, s.result);
+    QCOMPARE(plan.still.size(), std::size_t{3});
+    const stages::SampleRange stop = plan.still.back().samples;
+    const double pause_from_s = test::eventTime(s.run.truth, "motion_start") + s.run.truth.parameters.at("turn_s");
+    const double pause_to_s = pause_from_s + s.run.truth.parameters.at("pause_s");
+    const double from_s = s.samples[stop.first].time_s, to_s = s.samples[stop.last].time_s;
+    qInfo("the stop's updates from %.2f to %.2f s; the pause from %.2f to %.2f s", from_s, to_s, pause_from_s,
+          pause_to_s);
+    QVERIFY(from_s > pause_from_s - 0.5 && from_s < pause_from_s + 0.3);
+    QVERIFY(to_s < pause_to_s + 0.5 && to_s > pause_to_s - 0.3);
+    QVERIFY(std::any_of(s.result.notes.begin(), s.result.notes.end(), [](const std::string& note) {
+      return note.find("where its attitude holds") != std::string::npos;
+    }));
+  }
+};
+
+QTEST_GUILESS_MAIN(TestProcessStages)
+#include "test_process_stages.moc"
