@@ -62,6 +62,11 @@ if(TARGET imutrace_ui)
            -DGUI=$<TARGET_FILE:imutrace> -DTRIAL=${PROJECT_SOURCE_DIR}/resources/samples/classyglass-sit-to-stand/trial.json
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png -P ${CMAKE_CURRENT_SOURCE_DIR}/build/gui_screenshot.cmake)
   set_tests_properties(gui_starts_renders_and_exits PROPERTIES LABELS "ui")
+  # --help and --version answer without a display (scripts, help2man on a build machine).
+  add_test(NAME gui_help_without_a_display COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY
+           QT_QPA_PLATFORM=xcb $<TARGET_FILE:imutrace> --help)
+  set_tests_properties(gui_help_without_a_display PROPERTIES LABELS "ui" PASS_REGULAR_EXPRESSION
+                       "Usage: imutrace \\[options\\] inputs")
 endif()
 
 # The layering is enforced by the build: a Qt include in core's context must not compile.

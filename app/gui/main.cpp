@@ -17,16 +17,14 @@
 
 int main(int argc, char** argv) {
   imutrace::ui::setVtkSurfaceFormat();
-
-  QApplication app(argc, argv);
   QApplication::setOrganizationName("imutrace");
   QApplication::setApplicationName("imutrace");
   QApplication::setApplicationVersion(IMUTRACE_VERSION);
 
   QCommandLineParser parser;
   parser.setApplicationDescription("imutrace: IMU logs to trustworthy 3D trajectories");
-  parser.addHelpOption();
-  parser.addVersionOption();
+  const QCommandLineOption help({"h", "help"}, "Show this help and exit.");
+  const QCommandLineOption version({"v", "version"}, "Show the version and exit.");
   parser.addPositionalArgument("inputs", "A trial file, MetaBase files or folders, or CSV files");
   const QCommandLineOption screenshot("screenshot", "Render the window to this PNG and exit.", "png");
   const QCommandLineOption size("size", "Window size for --screenshot, WxH.", "WxH", "1400x900");
@@ -37,8 +35,23 @@ int main(int argc, char** argv) {
                                       "Write every plot (PNG, SVG, PDF), the 3D view and the CSV files "
                                       "into this folder and exit.",
                                       "folder");
-  parser.addOptions({screenshot, size, cursor, range_option, export_all});
-  parser.process(app);
+  parser.addOptions({help, version, screenshot, size, cursor, range_option, export_all});
+  // Parsed before the application, which needs a display: --help and --version answer without one.
+  QStringList arguments;
+  for (int i = 0; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
+  if (!parser.parse(arguments)) {
+    std::fprintf(stderr, "%s\n", qPrintable(parser.errorText()));
+    return 2;
+  }
+  if (parser.isSet(help)) {
+    std::fputs(qPrintable(parser.helpText().replace("<executable_name>", "imutrace")), stdout);
+    return 0;
+  }
+  if (parser.isSet(version)) {
+    std::printf("imutrace %s\n", IMUTRACE_VERSION);
+    return 0;
+  }
+  QApplication app(argc, argv);
 
   imutrace::ui::MainWindow window;
   const QStringList inputs = parser.positionalArguments();
