@@ -232,6 +232,43 @@ class TestMainWindow : public QObject {
     QCOMPARE(QFileInfo(proposed).fileName(), QString("accelerometer.png"));  // the first chart shown
   }
 
+  void aFailedExportOpensItsDialogAgainAsItWas() {
+    MainWindow window;
+    window.setInteractive(false);
+    window.show();
+    QVERIFY(test::openAndWait(window, {QString(IMUTRACE_SAMPLES_DIR) + "/simulated-pipe/trial.json"}).isEmpty());
+    test::waitForProcessing(window.document());
+    QAction* export_one = nullptr;
+    for (QAction* a : window.findChildren<QAction*>())
+      if (a->text().startsWith("Chart or 3D view")) export_one = a;
+    QVERIFY(export_one != nullptr);
+    // Each modal in turn: the dialog asked to write where nothing can be, the warning, the dialog again.
+    const QString nowhere = "/proc/imutrace-no-such-folder/accelerometer.png";
+    QStringList seen;
+    QTimer poll;
+    connect(&poll, &QTimer::timeout, &window, [&] {
+      QWidget* modal = QApplication::activeModalWidget();
+      if (auto* box = qobject_cast<QMessageBox*>(modal)) {
+        seen << "warning";
+        box->accept();
+      } else if (auto* d = qobject_cast<ui::ExportDialog*>(modal)) {
+        seen << d->request().path;
+        if (seen.size() == 1) {
+          d->findChild<QLineEdit*>()->setText(nowhere);
+          d->accept();
+        } else {
+          d->reject();
+        }
+      }
+    });
+    poll.start(50);
+    export_one->trigger();
+    poll.stop();
+    QCOMPARE(seen.size(), 3);
+    QCOMPARE(seen[1], QString("warning"));
+    QCOMPARE(seen[2], nowhere);
+  }
+
   void exportAllCreatesItsFolder() {
     QTemporaryDir dir;
     MainWindow window;

@@ -497,11 +497,15 @@ void MainWindow::exportWithDialog() {
     return;
   }
   ExportDialog dialog(ExportDialog::Mode::OneFile, targets, trialFolder(), this);
-  if (dialog.exec() != QDialog::Accepted) return;
-  const ExportRequest r = dialog.request();
-  reportExport(r.path, r.target == kExport3dView
-                           ? scene_->renderToPng(r.path, r.pixels.width(), r.pixels.height())
-                           : charts_->exportPlot(r.target, r.path, r.pixels, r.dpi, r.with_cursors));
+  // A failed export opens the dialog again as it was, to mend the path or the size.
+  while (dialog.exec() == QDialog::Accepted) {
+    const ExportRequest r = dialog.request();
+    const QString error = r.target == kExport3dView
+                              ? scene_->renderToPng(r.path, r.pixels.width(), r.pixels.height())
+                              : charts_->exportPlot(r.target, r.path, r.pixels, r.dpi, r.with_cursors);
+    reportExport(r.path, error);
+    if (error.isEmpty()) return;
+  }
 }
 
 QString MainWindow::exportAll(const QString& folder, QSize chart_pixels, int dpi) {
