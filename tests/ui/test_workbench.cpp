@@ -6,6 +6,7 @@
 #include <QCheckBox>
 #include <QDir>
 #include <QDockWidget>
+#include <QHeaderView>
 #include <QImage>
 #include <QLabel>
 #include <QLegend>
@@ -655,6 +656,27 @@ class TestWorkbench : public QObject {
     QVERIFY(panel.exportTo(dir.filePath("out")).isEmpty());
     QCOMPARE(lines(dir.filePath("out/trials.csv")), 4);
     QCOMPARE(lines(dir.filePath("out/table.csv")), 3);
+    // A trial that fails says why in its row, as long as the reason is, in the width the panel
+    // has (elided, whole in its tooltip), not in a column to scroll across.
+    panel.resize(800, 400);
+    panel.show();
+    QFile broken(dir.filePath("run9/trial.json"));
+    QVERIFY(QDir().mkpath(dir.filePath("run9")) && broken.open(QIODevice::WriteOnly));
+    broken.write(R"({"format": "imutrace-trial", "version": 1, "sensors": {"accelerometer": ")" + QByteArray(300, 'x') +
+                 R"(.csv"}})");
+    broken.close();
+    panel.process({dir.path()});
+    QVERIFY(finished.wait(60000));
+    QCOMPARE(panel.trials().size(), std::size_t{4});
+    QCoreApplication::processEvents();
+    const QTableWidget* rows = panel.rows();
+    QVERIFY2(
+        rows->horizontalHeader()->length() <= rows->viewport()->width(),
+        qPrintable(
+            QString("%1 across a view of %2").arg(rows->horizontalHeader()->length()).arg(rows->viewport()->width())));
+    const QTableWidgetItem* failed = panel.rows()->item(3, 1);
+    QVERIFY(failed->text().size() > 300 && failed->toolTip() == failed->text());
+    QVERIFY(QDir(dir.filePath("run9")).removeRecursively());
     // Cancelled at once: it stops without processing them all.
     panel.process({dir.path()});
     panel.cancel();

@@ -57,6 +57,9 @@ StudyPanel::StudyPanel(QWidget* parent) : QWidget(parent) {
     t->verticalHeader()->hide();
     t->setEditTriggers(QAbstractItemView::NoEditTriggers);
   }
+  // A failure's reason can be a paragraph: the status column takes the width left and elides it
+  // (the whole reason in its tooltip), so the dock keeps its width.
+  rows_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Stretch);
   table_->setMaximumHeight(90);
   layout->addWidget(rows_, 1);
   layout->addWidget(table_);
@@ -141,6 +144,7 @@ void StudyPanel::refresh() {
     for (int a = 0; a < 3; ++a) cells << (t.final_position_m ? millimetres(t.final_position_m->sigma[a]) : "–");
     setRow(rows_, r, cells);
     rows_->item(r, 0)->setToolTip(QString::fromStdString(t.trial_file));
+    rows_->item(r, 1)->setToolTip(cells[1]);
   }
   table_->setRowCount(2);
   const auto summaryRow = [&](int row, const char* name, const nav::AxisStatistics& s) {

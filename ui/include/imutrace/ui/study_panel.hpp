@@ -36,7 +36,8 @@ class StudyPanel : public QWidget {
 
   [[nodiscard]] const std::vector<nav::StudyTrial>& trials() const { return trials_; }
   [[nodiscard]] const nav::StudySummary& summary() const { return summary_; }
-  [[nodiscard]] const QTableWidget* table() const { return table_; }
+  [[nodiscard]] const QTableWidget* table() const { return table_; }  ///< the summary
+  [[nodiscard]] const QTableWidget* rows() const { return rows_; }    ///< a row a trial
 
  signals:
   void finished();
