@@ -100,6 +100,12 @@ class TestTrajectoryScene : public QObject {
     qInfo("magenta pixels: %d, %d with the glyph, %d after", magenta_before, magenta_glyph, magenta_after);
     QVERIFY(magenta_glyph > magenta_before + 20);
     QCOMPARE(magenta_after, magenta_before);
+    // A new result of the trial (a slider moved) keeps the IMU at the cursor.
+    scene.setTimeCursor(0.5 * (result->estimate->time_s[result->motion_start_sample] + *result->exit_time_s));
+    const int magenta_again = count("glyph-again", magenta);
+    scene.show(*result, *file, ui::TrajectoryScene::Camera::Keep);
+    QCOMPARE(count("glyph-kept", magenta), magenta_again);
+    scene.setTimeCursor(1e6);
 
     // The σ tube covers more of the picture (the landing's σ is centimetres).
     const auto tinted = [](const QColor& c) { return c.lightness() < 250; };

@@ -1,6 +1,7 @@
 // The workbench on the bundled simulated pipe trial, offscreen: processing in the background,
 // phases edited (and undone) and used by processing, a slider that changes the result, exports
 // in every format, save and autosave recovery. The 3D view is test_vtk_view's (it needs GL).
+#include <QAbstractSeries>
 #include <QApplication>
 #include <QChart>
 #include <QCheckBox>
@@ -516,6 +517,30 @@ class TestWorkbench : public QObject {
     QCOMPARE(phaseOf(doc.phases(), PhaseKind::PriorStatic).end_s, boundary);
   }
 
+  void aLegendEntryHidesItsLineAndLeavesTheTimeCursor() {
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
+    test::waitForProcessing(window.document());
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    ui::SignalCharts& charts = window.charts();
+    auto* view = const_cast<ui::TimeChartView*>(charts.view("accelerometer"));
+    QVERIFY(view != nullptr);
+    QTRY_VERIFY(view->width() > 300);
+    QSignalSpy cursor(&charts, &ui::SignalCharts::timeCursorChanged);
+    const QLegend* legend = view->chart()->legend();
+    const QRect on_view = view->mapFromScene(legend->mapRectToScene(legend->boundingRect())).boundingRect();
+    // Across the legend's row until a line hides.
+    const auto hidden = [&] {
+      const auto series = view->chart()->series();
+      return std::count_if(series.begin(), series.end(), [](const QAbstractSeries* s) { return !s->isVisible(); });
+    };
+    const auto before = hidden();
+    for (int x = on_view.left() + 2; x < on_view.right() && hidden() == before; x += 4)
+      QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, QPoint(x, on_view.center().y()));
+    QCOMPARE(hidden(), before + 1);
+    QCOMPARE(cursor.count(), 0);
+  }
+
   void aSliderChangesTheResult() {
     Workbench bench(Shown::No);
     MainWindow& window = bench.window;
@@ -643,9 +668,14 @@ class TestWorkbench : public QObject {
     }
     ui::StudyPanel panel;
     QSignalSpy finished(&panel, &ui::StudyPanel::finished);
+    const QPushButton* export_csv = nullptr;
+    for (const QPushButton* b : panel.findChildren<QPushButton*>())
+      if (b->text().startsWith("Export")) export_csv = b;
+    QVERIFY(export_csv != nullptr && !export_csv->isEnabled());  // nothing to export yet
     panel.process({dir.path()});
     QVERIFY(panel.isRunning());
     QVERIFY(finished.wait(60000));
+    QVERIFY(export_csv->isEnabled());
     QCOMPARE(panel.trials().size(), std::size_t{3});
     QCOMPARE(panel.summary().estimate_error_m.count, std::size_t{3});
     QVERIFY(panel.summary().estimate_error_m.mean.norm() < 0.005);

@@ -2,6 +2,7 @@
 
 #include <QDir>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -39,11 +40,12 @@ StudyPanel::StudyPanel(QWidget* parent) : QWidget(parent) {
   add->setToolTip("Trial files, or a folder searched for trial.json files");
   cancel_ = new QPushButton("Cancel", this);
   cancel_->setEnabled(false);
-  auto* save = new QPushButton("Export CSV…", this);
+  export_ = new QPushButton("Export CSV…", this);
+  export_->setEnabled(false);
   status_ = new QLabel("No study yet.", this);
   top->addWidget(add);
   top->addWidget(cancel_);
-  top->addWidget(save);
+  top->addWidget(export_);
   top->addWidget(status_, 1);
   layout->addLayout(top);
   rows_ = new QTableWidget(0, 8, this);
@@ -69,8 +71,8 @@ StudyPanel::StudyPanel(QWidget* parent) : QWidget(parent) {
     if (!files.isEmpty()) process(files);
   });
   connect(cancel_, &QPushButton::clicked, this, &StudyPanel::cancel);
-  connect(save, &QPushButton::clicked, this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, "Export the study into");
+  connect(export_, &QPushButton::clicked, this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, "Export the study into", folder_);
     if (dir.isEmpty()) return;
     if (const QString e = exportTo(dir); !e.isEmpty()) QMessageBox::warning(this, "Export", e);
   });
@@ -80,6 +82,7 @@ StudyPanel::StudyPanel(QWidget* parent) : QWidget(parent) {
   });
   connect(&watcher_, &QFutureWatcher<void>::finished, this, [this] {
     cancel_->setEnabled(false);
+    export_->setEnabled(!trials_.empty());
     refresh();
     emit finished();
   });
@@ -99,6 +102,11 @@ void StudyPanel::process(const QStringList& inputs) {
   trials_.reserve(files.size());
   cancelled_ = std::make_shared<std::atomic<bool>>(false);
   cancel_->setEnabled(true);
+  export_->setEnabled(false);
+  if (!inputs.isEmpty()) {
+    const QFileInfo first(inputs.front());
+    folder_ = first.isDir() ? first.absoluteFilePath() : first.absolutePath();
+  }
   status_->setText(QString("Processing %1 trials…").arg(files.size()));
   // One trial after another in a worker; each finished row is handed to the GUI thread.
   watcher_.setFuture(QtConcurrent::run([this, files, cancelled = cancelled_] {

@@ -2,6 +2,7 @@
 
 #include <QContextMenuEvent>
 #include <QFontMetricsF>
+#include <QLegend>
 #include <QMouseEvent>
 #include <QValueAxis>
 #include <QWheelEvent>
@@ -156,7 +157,17 @@ void TimeChartView::drawForeground(QPainter* painter, const QRectF& rect) {
   painter->restore();
 }
 
+bool TimeChartView::onLegend(const QPointF& view_position) const {
+  const QLegend* legend = chart()->legend();
+  return legend->isVisible() &&
+         legend->mapRectToScene(legend->boundingRect()).contains(mapToScene(view_position.toPoint()));
+}
+
 void TimeChartView::mousePressEvent(QMouseEvent* event) {
+  if (onLegend(event->position())) {  // a legend entry hides or shows its line: not a time
+    QChartView::mousePressEvent(event);
+    return;
+  }
   press_x_ = current_x_ = event->position().x();
   press_range_ = visibleRange();
   const bool pan = event->button() == Qt::MiddleButton ||

@@ -31,6 +31,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -125,6 +126,7 @@ struct TrajectoryScene::Pipeline {
 TrajectoryScene::TrajectoryScene() : p_(std::make_unique<Pipeline>()) {
   p_->renderer->SetBackground(1, 1, 1);
   p_->sigma_tube->SetVisibility(false);
+  p_->glyph->SetVisibility(false);  // until a time cursor inside the trajectory shows it
   vtkTextProperty* text = p_->caption->GetTextProperty();
   text->SetColor(0.7, 0, 0);
   text->SetFontSize(kCaptionFont);
@@ -219,6 +221,9 @@ void TrajectoryScene::showPath(const TrialFile& file) {
 
 void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file, Camera camera) {
   vtkRenderer* ren = p_->renderer;
+  // The IMU shown at the time cursor stays there, on the new result.
+  const std::optional<double> glyph_at =
+      p_->glyph->GetVisibility() ? std::optional<double>(p_->glyph_time_s) : std::nullopt;
   clear();
   const nav::Trajectory& shown = result.estimate ? *result.estimate : result.baseline;
   const std::size_t from = result.motion_start_sample > 50 ? result.motion_start_sample - 50 : 0;
@@ -321,6 +326,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   p_->shown.time_s.assign(shown.time_s.begin(), shown.time_s.end());
   p_->shown.states.assign(shown.states.begin(), shown.states.end());
   finish(box, pipe_radius, camera);
+  if (glyph_at) setTimeCursor(*glyph_at);
 }
 
 void TrajectoryScene::addPath(const TrialFile& file) {

@@ -48,6 +48,8 @@ class StudyPanel : public QWidget {
 
   QLabel* status_ = nullptr;
   QPushButton* cancel_ = nullptr;
+  QPushButton* export_ = nullptr;  ///< enabled once a study has trials
+  QString folder_;                 ///< of the study's first input: where its export is offered
   QTableWidget* rows_ = nullptr;
   QTableWidget* table_ = nullptr;
   std::vector<nav::StudyTrial> trials_;

@@ -73,6 +73,8 @@ class TimeChartView : public QChartView {
  private:
   enum class Drag { None, Zoom, Pan, Boundary };
   [[nodiscard]] std::optional<double> boundaryNear(double x) const;
+  /// Whether a point of the view lies on the chart's legend, whose entries take their clicks.
+  [[nodiscard]] bool onLegend(const QPointF& view_position) const;
   [[nodiscard]] std::pair<double, double> visibleRange() const;
   /// The font of the labels drawn over the chart: the axes', in pixels of the widget (a font in
   /// points would grow again with an export's DPI on top of its scaling).
