@@ -32,11 +32,10 @@ elseif(HELP2MAN)
       continue()
     endif()
     set(page ${CMAKE_CURRENT_BINARY_DIR}/packaging/${program}.1)
-    # The workbench answers --help without a display on Qt's offscreen platform.
+    # (The workbench answers --help and --version without a display.)
     add_custom_command(OUTPUT ${page}
-                       COMMAND ${CMAKE_COMMAND} -E env QT_QPA_PLATFORM=offscreen XDG_RUNTIME_DIR=${CMAKE_CURRENT_BINARY_DIR}
-                               ${HELP2MAN} --no-info --section=1 --include=${linux}/${program}.h2m
-                               --output=${page} $<TARGET_FILE:${program}>
+                       COMMAND ${HELP2MAN} --no-info --section=1 --include=${linux}/${program}.h2m --output=${page}
+                               $<TARGET_FILE:${program}>
                        DEPENDS ${program} ${linux}/${program}.h2m VERBATIM)
     imutrace_gzip_install(${page} ${CMAKE_INSTALL_MANDIR}/man1)
   endforeach()

@@ -36,22 +36,19 @@ int main(int argc, char** argv) {
                                       "into this folder and exit.",
                                       "folder");
   parser.addOptions({help, version, screenshot, size, cursor, range_option, export_all});
-  // Parsed before the application, which needs a display: --help and --version answer without one.
+  // --help and --version answer before the application, which needs a display; the rest is
+  // parsed by it, which takes Qt's own options (-platform, -style, …) out first.
   QStringList arguments;
   for (int i = 0; i < argc; ++i) arguments << QString::fromLocal8Bit(argv[i]);
-  if (!parser.parse(arguments)) {
-    std::fprintf(stderr, "%s\n", qPrintable(parser.errorText()));
-    return 2;
-  }
-  if (parser.isSet(help)) {
+  if (const bool parsed = parser.parse(arguments); parsed && parser.isSet(help)) {
     std::fputs(qPrintable(parser.helpText().replace("<executable_name>", "imutrace")), stdout);
     return 0;
-  }
-  if (parser.isSet(version)) {
+  } else if (parsed && parser.isSet(version)) {
     std::printf("imutrace %s\n", IMUTRACE_VERSION);
     return 0;
   }
   QApplication app(argc, argv);
+  parser.process(app);
 
   imutrace::ui::MainWindow window;
   const QStringList inputs = parser.positionalArguments();

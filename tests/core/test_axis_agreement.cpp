@@ -109,6 +109,7 @@ class TestAxisAgreement : public QObject {
           a.misfit_as_read_mps2, a.misfit_best_mps2, a.separation_mps2, a.unexplained_mps2, a.spans);
     QCOMPARE(a.describe(), std::string("x, −y, z"));
     QVERIFY(a.misfit_best_mps2 < 0.2 * a.misfit_as_read_mps2);
+    QVERIFY(a.separation_mps2 > 0.01 * a.unexplained_mps2 && a.separation_mps2 < 0.1 * a.unexplained_mps2);
     QVERIFY(!a.disagrees());
     // The same turns read with x negated are still found: that order differs by twice the turn.
     for (InertialSample& s : samples) s.rate_imu_radps = Eigen::Vector3d(-rate, 0.02 * rate, 0);

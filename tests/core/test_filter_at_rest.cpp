@@ -321,15 +321,17 @@ class TestFilterAtRest : public QObject {
       return s;
     };
     const auto turned = stop(true);
-    const auto [first, last] = unturnedPart(turned, 0, turned.size() - 1, RestStillness::kMovedAbove);
+    constexpr double gyro_noise = 1e-4;  // rad/s/√Hz
+    const auto [first, last] = unturnedPart(turned, 0, turned.size() - 1, gyro_noise);
     qInfo("held from %.2f to %.2f s (the turns end at 1 s and start at 4 s)", turned[first].time_s,
           turned[last].time_s);
     QVERIFY(turned[first].time_s > 0.5 && turned[first].time_s < 1.0);
     QVERIFY(turned[last].time_s > 4.0 && turned[last].time_s < 4.5);
     // A tremor alone swings about the stop's attitude: all of it is kept.
     const auto held = stop(false);
-    QCOMPARE(unturnedPart(held, 0, held.size() - 1, RestStillness::kMovedAbove),
-             std::make_pair(std::size_t{0}, held.size() - 1));
+    QCOMPARE(unturnedPart(held, 0, held.size() - 1, gyro_noise), std::make_pair(std::size_t{0}, held.size() - 1));
+    // Too short to tell: as it is.
+    QCOMPARE(unturnedPart(turned, 0, 6, gyro_noise), std::make_pair(std::size_t{0}, std::size_t{6}));
   }
 
   void aHandsTremorIsTheFirstSamplesVelocitySigma() {

@@ -7,6 +7,7 @@
 #include "imutrace/io/trial_file.hpp"
 #include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/phases/phases.hpp"
+#include "imutrace/phases/stillness.hpp"
 #include "imutrace/sim/simulator.hpp"
 #include "simulated_trial.hpp"
 #include "test_support.hpp"
@@ -228,6 +229,35 @@ class TestPhases : public QObject {
     QCOMPARE(phases->back().kind, PhaseKind::Dynamic);
     QCOMPARE(phases->back().end_s, trial->specificForce()->time_s.back() + trial->specificForce()->clock.period_s);
     QVERIFY(stillStretches(*trial).size() >= 10);
+  }
+
+  void aGapInTheGyroscopeIsNotARest() {
+    // Rests of 5 s either side of 10 s of shaking, the gyroscope biased by 0.05 rad/s and silent
+    // for 2 s of the first rest. Its gap's windows hold no rate, not a rate of zero: taken for
+    // the slowest windows, they made the rest's rate zero, and the rests moving at 0.05 rad/s.
+    std::mt19937 rng(3);
+    std::normal_distribution<double> noise(0.0, 1.0);
+    SensorStream accel, gyro;
+    accel.kind = SensorKind::Accelerometer, gyro.kind = SensorKind::Gyroscope;
+    accel.clock.period_s = gyro.clock.period_s = 0.01;
+    accel.channel_names = gyro.channel_names = {"x", "y", "z"};
+    for (int k = 0; k < 2000; ++k) {
+      const double t = 0.01 * k;
+      const bool shaking = t >= 5 && t < 15;
+      accel.time_s.push_back(t), accel.raw_epoch_s.push_back(t);
+      accel.values.insert(accel.values.end(), {0.02 * noise(rng) + (shaking ? 2 * std::sin(9 * t) : 0.0),
+                                               0.02 * noise(rng), 9.81 + 0.02 * noise(rng)});
+      if (t >= 1 && t < 3) continue;
+      gyro.time_s.push_back(t), gyro.raw_epoch_s.push_back(t);
+      gyro.values.insert(gyro.values.end(), {0.05 + 0.002 * noise(rng) + (shaking ? std::cos(7 * t) : 0.0),
+                                             0.002 * noise(rng), 0.002 * noise(rng)});
+    }
+    const auto s = analyseStillness(accel, &gyro);
+    QVERIFY2(s.ok(), s.ok() ? "" : s.error().str().c_str());
+    qInfo("rest rate %.4f rad/s, gyroscope noise %.4f rad/s", s->rest_rate_radps.x(), s->gyro_noise_radps);
+    IMUTRACE_COMPARE_NEAR(s->rest_rate_radps.x(), 0.05, 0.002, 0);
+    QVERIFY(s->gyro_noise_radps > 0.001);
+    QVERIFY(s->still[50] && s->still[400] && s->still[1700] && !s->still[1000]);
   }
 
   void aHandHeldRecordingsRestsAreFoundAmongItsTurns() {

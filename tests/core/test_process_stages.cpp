@@ -13,17 +13,20 @@ using namespace imutrace::nav;
 
 namespace {
 
-/// A simulated trial's samples and the result its first stages fill in.
+/// A simulated trial's samples, and its first stages as processTrial runs them: the phases, the
+/// rests and gravity (into `result`).
 struct Staged {
   test::SimulatedRun run;
   std::vector<InertialSample> samples;
   ProcessResult result;
+  stages::ProcessPhases phases;
+  stages::Rests rests;
 };
 
 Staged staged(const std::string& scenario, unsigned seed) {
   auto run = test::simulatedRun(scenario, seed, {}, "imutrace-test-stages-" + scenario);
   if (!run) qFatal("%s", run.error().str().c_str());
-  Staged out{std::move(*run), {}, {}};
+  Staged out{std::move(*run), {}, {}, {}, {}};
   auto samples = inertialSamples(out.run.trial);
   auto settings = settingsForTrial(out.run.file);
   auto phases = trialPhases(out.run.trial, out.run.file.phases);
@@ -31,6 +34,11 @@ Staged staged(const std::string& scenario, unsigned seed) {
   out.samples = std::move(*samples);
   out.result.settings = *settings;
   out.result.phases = std::move(*phases);
+  auto process_phases = stages::processPhases(out.result.phases, scenario);
+  if (!process_phases) qFatal("%s", process_phases.error().str().c_str());
+  out.phases = *process_phases;
+  out.rests = stages::restsOf(out.samples, out.phases, out.result);
+  out.result.gravity_mps2 = stages::gravityOf(out.samples, out.rests, out.result.settings);
   return out;
 }
 
@@ -50,17 +58,30 @@ class TestProcessStages : public QObject {
   }
 
   void thePipesExitIsTimedWithinASampleOfTheTruth() {
+    // Where the specific force crosses half of gravity, between samples; a free fall's start set
+    // by hand is the crossing within 2.5 samples of it, or else the start as set.
     for (unsigned seed = 1; seed <= 3; ++seed) {
       Staged s = staged("pipe", seed);
-      const auto phases = stages::processPhases(s.result.phases, "pipe");
-      QVERIFY(phases.ok());
-      const double motion_end_s = stages::exitAndMotionEnd(s.samples, s.run.file.path, *phases, s.result);
+      QVERIFY(std::abs(s.result.gravity_mps2 - 9.8017) < 0.5);  // uncalibrated: within its errors
+      const double motion_end_s = stages::exitAndMotionEnd(s.samples, s.run.file.path, s.phases, s.result);
       const double truth_s = test::eventTime(s.run.truth, "pipe_exit");
       qInfo("seed %u: exit at %.4f s, the truth's at %.4f s", seed, motion_end_s, truth_s);
       QVERIFY(s.result.exit_time_s && s.result.exit_sample);
       QCOMPARE(motion_end_s, *s.result.exit_time_s);
       IMUTRACE_COMPARE_NEAR(motion_end_s, truth_s, 0.01, 0);
       IMUTRACE_COMPARE_NEAR(s.samples[*s.result.exit_sample].time_s, truth_s, 0.01, 0);
+      const auto setByHand = [&](double late_s) {
+        Phase by_hand = *s.phases.free_fall;
+        by_hand.start_s += late_s;
+        by_hand.manual = true;
+        stages::ProcessPhases phases = s.phases;
+        phases.free_fall = &by_hand;
+        return stages::exitAndMotionEnd(s.samples, s.run.file.path, phases, s.result);
+      };
+      QCOMPARE(setByHand(0.01), motion_end_s);  // the crossing beside it
+      const double far_s = s.phases.free_fall->start_s + 0.08;
+      QCOMPARE(setByHand(0.08), far_s);  // none within 2.5 samples: as set, and a note says so
+      QVERIFY(s.result.notes.back().find("is not within 2.5 samples of it") != std::string::npos);
     }
   }
 
@@ -69,13 +90,10 @@ class TestProcessStages : public QObject {
     // them; the schedule keeps the part where the attitude holds, within half a second of the pause
     // (where the window shrunk at each end alone left 0.6 s).
     Staged s = staged("hand-turns", 1);
-    const auto phases = stages::processPhases(s.result.phases, "hand-turns");
-    QVERIFY(phases.ok());
-    const stages::Rests rests = stages::restsOf(s.samples, *phases, s.result);
-    QCOMPARE(rests.still.size(), std::size_t{2});  // the rests before and after the turns
-    const double motion_end_s = stages::exitAndMotionEnd(s.samples, s.run.file.path, *phases, s.result);
+    QCOMPARE(s.rests.still.size(), std::size_t{2});  // the rests before and after the turns
+    const double motion_end_s = stages::exitAndMotionEnd(s.samples, s.run.file.path, s.phases, s.result);
     const auto plan =
-        stages::measurementSchedule(s.samples, s.run.trial, s.run.file, *phases, rests, stages::MagnetEvidence{}, {},
+        stages::measurementSchedule(s.samples, s.run.trial, s.run.file, s.phases, s.rests, stages::MagnetEvidence{}, {},
                                     stillStretches(s.run.trial), motion_end_s, s.result);
     QCOMPARE(plan.still.size(), std::size_t{3});
     const stages::SampleRange stop = plan.still.back().samples;

@@ -98,17 +98,19 @@ AxisAgreement gyroscopeAxesAgainstAccelerometer(const std::vector<InertialSample
       turn += rate(k).cross(along).norm() * (samples[k + 1].time_s - samples[k].time_s);
     first = last + 1;
     if (turn < kLeastTurn_rad || !within(f_start) || !within(f_end)) continue;
-    Eigen::Vector3d predicted_as_read = Eigen::Vector3d::Zero();
-    for (std::size_t o = 0; o < orders.size(); ++o) {
+    const auto predicted = [&](const Eigen::Matrix3d& order) {
       Quaternion q_start_now = Quaternion::Identity();
       for (std::size_t k = from; k < to; ++k) {
-        const Eigen::Vector3d mean_rate = orders[o] * (0.5 * (rate(k) + rate(k + 1)));
+        const Eigen::Vector3d mean_rate = order * (0.5 * (rate(k) + rate(k + 1)));
         q_start_now = q_start_now * rotationFromVector(mean_rate * (samples[k + 1].time_s - samples[k].time_s));
       }
-      const Eigen::Vector3d predicted = q_start_now.conjugate() * f_start;
-      if (o == 0) predicted_as_read = predicted;
-      misfit[o] += (f_end - predicted).squaredNorm();
-      separation[o] += (predicted - predicted_as_read).squaredNorm();
+      return Eigen::Vector3d(q_start_now.conjugate() * f_start);
+    };
+    const Eigen::Vector3d as_read = predicted(Eigen::Matrix3d::Identity());
+    for (std::size_t o = 0; o < orders.size(); ++o) {
+      const Eigen::Vector3d so = predicted(orders[o]);
+      misfit[o] += (f_end - so).squaredNorm();
+      separation[o] += (so - as_read).squaredNorm();
     }
     change += (f_end - f_start).squaredNorm();
     ++out.spans;

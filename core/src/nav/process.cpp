@@ -309,53 +309,6 @@ class TrialObserver {
   double next_wall_s_ = -INFINITY;
 };
 
-/// Gravity's magnitude as the rests read it: the mean specific force over their samples.
-double gravityAtRest(const std::vector<InertialSample>& samples, const std::vector<StillRange>& still) {
-  double sum = 0;
-  std::size_t count = 0;
-  for (const StillRange& r : still) {
-    for (std::size_t k = r.samples.first; k <= r.samples.last; ++k, ++count)
-      sum += samples[k].specific_force_imu_mps2.norm();
-  }
-  return sum / static_cast<double>(count);
-}
-
-/// The base algorithm (result.baseline) from the prior rest's mean force and rate, turned so
-/// that the motion's first `yaw_alignment_s` from `onset_s`, where the IMU starts to move, runs
-/// along the path when there is one (result.heading_correction_rad, and a note). Returns the
-/// onset's sample, from which the smoothed estimate's heading is measured again.
-std::optional<std::size_t> baselineAndHeading(const std::vector<InertialSample>& samples, const Phase& dynamic,
-                                              double onset_s, double motion_end_s, const std::optional<PathSpec>& path,
-                                              const Eigen::Vector3d& mean_force, const Eigen::Vector3d& mean_rate,
-                                              ProcessResult& result) {
-  const FilterSettings& settings = result.settings;
-  // Integrated from two detection windows before the detected start: a smooth start looks still
-  // for a while, and the speed gained then would be missed.
-  result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic.start_s - 2 * PhaseOptions{}.window_s),
-                                      levelAttitude(mean_force, 0.0), mean_rate, result.gravity_mps2);
-  std::optional<std::size_t> heading_from;
-  if (path) {
-    const std::size_t from = nearestSample(samples, onset_s),
-                      to = nearestSample(samples, std::min(onset_s + settings.yaw_alignment_s, motion_end_s));
-    heading_from = from;
-    if (to > from) {
-      result.heading_correction_rad = headingCorrection(
-          result.baseline.states[to].p_global_m - result.baseline.states[from].p_global_m, path->direction_global);
-    }
-  }
-  std::ostringstream note;
-  if (result.heading_correction_rad) {
-    turnHeading(result.baseline, *result.heading_correction_rad);
-    note << "heading turned by " << *result.heading_correction_rad / kDegree_rad << "° so that the motion's first "
-         << settings.yaw_alignment_s << " s runs along the path";
-  } else {
-    note << "heading: the IMU's own at the start ("
-         << (path ? "the first motion gives no horizontal direction" : "no path in the trial file") << ")";
-  }
-  result.notes.push_back(note.str());
-  return heading_from;
-}
-
 /// The filter's start's σ: for each sensor error, a calibration's, or the device's as it comes.
 InitialUncertainty initialUncertainty(const FilterSettings& s, const CalibratedErrors& calibrated) {
   InitialUncertainty sigma;
@@ -607,6 +560,17 @@ Rests restsOf(const std::vector<InertialSample>& samples, const ProcessPhases& p
   return rests;
 }
 
+double gravityOf(const std::vector<InertialSample>& samples, const Rests& rests, const FilterSettings& settings) {
+  if (settings.gravity_mps2 > 0) return settings.gravity_mps2;
+  double sum = 0;
+  std::size_t count = 0;
+  for (const StillRange& r : rests.still) {
+    for (std::size_t k = r.samples.first; k <= r.samples.last; ++k, ++count)
+      sum += samples[k].specific_force_imu_mps2.norm();
+  }
+  return sum / static_cast<double>(count);
+}
+
 std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialFile& file,
                                     const RestStillness& prior, ProcessResult& result) {
   const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2, prior.mean_rate_imu_radps);
@@ -654,6 +618,38 @@ double motionOnset(const std::vector<std::pair<double, double>>& still_stretches
       return to + 0.5 * yaw_alignment_s <= motion_end_s ? to : dynamic.start_s;
   }
   return dynamic.start_s;
+}
+
+std::optional<std::size_t> baselineAndHeading(const std::vector<InertialSample>& samples, const Phase& dynamic,
+                                              double onset_s, double motion_end_s, const std::optional<PathSpec>& path,
+                                              const Eigen::Vector3d& mean_force, const Eigen::Vector3d& mean_rate,
+                                              ProcessResult& result) {
+  const FilterSettings& settings = result.settings;
+  // Integrated from two detection windows before the detected start: a smooth start looks still
+  // for a while, and the speed gained then would be missed.
+  result.baseline = integrateBaseline(samples, nearestSample(samples, dynamic.start_s - 2 * PhaseOptions{}.window_s),
+                                      levelAttitude(mean_force, 0.0), mean_rate, result.gravity_mps2);
+  std::optional<std::size_t> heading_from;
+  if (path) {
+    const std::size_t from = nearestSample(samples, onset_s),
+                      to = nearestSample(samples, std::min(onset_s + settings.yaw_alignment_s, motion_end_s));
+    heading_from = from;
+    if (to > from) {
+      result.heading_correction_rad = headingCorrection(
+          result.baseline.states[to].p_global_m - result.baseline.states[from].p_global_m, path->direction_global);
+    }
+  }
+  std::ostringstream note;
+  if (result.heading_correction_rad) {
+    turnHeading(result.baseline, *result.heading_correction_rad);
+    note << "heading turned by " << *result.heading_correction_rad / kDegree_rad << "° so that the motion's first "
+         << settings.yaw_alignment_s << " s runs along the path";
+  } else {
+    note << "heading: the IMU's own at the start ("
+         << (path ? "the first motion gives no horizontal direction" : "no path in the trial file") << ")";
+  }
+  result.notes.push_back(note.str());
+  return heading_from;
 }
 
 bool calibrated(const Trial& trial, const SensorStream* s) {
@@ -734,19 +730,23 @@ MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, 
       if (path && !magnetometerConfirmsStill(*mag, *magnets.field, from + window, to - window)) continue;
       StillRange stop =
           stillRangeOf(samples, {nearestSample(samples, from + window), nearestSample(samples, to - window)}, settings);
-      const bool moved = stop.stillness.moved();
-      if (moved) {
+      // A stop held by hand is found reaching into the turns either side: only the part where
+      // its attitude holds is used.
+      const bool held_by_hand = stop.stillness.moved();
+      if (held_by_hand) {
         const auto [first, last] =
-            unturnedPart(samples, stop.samples.first, stop.samples.last, RestStillness::kMovedAbove);
+            unturnedPart(samples, stop.samples.first, stop.samples.last, settings.gyro_noise_density_radps_per_rthz);
         stop = stillRangeOf(samples, {first, last}, settings);
       }
       plan.still.push_back(stop);
       std::ostringstream note;
       note << "still from " << from << " to " << to << " s within the motion ("
            << (path ? "the magnetometer confirms it" : "no path: taken for a stop") << "): zero velocity used";
-      if (moved) {
+      if (held_by_hand) {
         note << " from " << samples[stop.samples.first].time_s << " to " << samples[stop.samples.last].time_s
              << " s, where its attitude holds";
+      }
+      if (stop.stillness.moved()) {
         note << ", widened as it moved (rates spread by " << stop.stillness.rate_spread_radps
              << " rad/s, the specific force by " << stop.stillness.force_spread_mps2 << " m/s²)";
       }
@@ -1002,7 +1002,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
 
   // Gravity and the rests.
   const Rests rests = restsOf(samples, *phases, result);
-  result.gravity_mps2 = settings.gravity_mps2 > 0 ? settings.gravity_mps2 : gravityAtRest(samples, rests.still);
+  result.gravity_mps2 = gravityOf(samples, rests, settings);
   if (trial.usesCorrectedStreams()) {
     result.notes.push_back(
         "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "

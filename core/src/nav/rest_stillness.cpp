@@ -33,27 +33,32 @@ RestStillness restStillness(const std::vector<InertialSample>& samples, std::siz
 }
 
 std::pair<std::size_t, std::size_t> unturnedPart(const std::vector<InertialSample>& samples, std::size_t first,
-                                                 std::size_t last, double factor) {
+                                                 std::size_t last, double gyro_noise_density) {
   if (last >= samples.size() || last < first + 7) return {first, last};
-  const std::size_t core_first = first + (last - first) / 4, core_last = last - (last - first) / 4;
-  Eigen::Vector3d core_rate = Eigen::Vector3d::Zero();
-  for (std::size_t k = core_first; k <= core_last; ++k) core_rate += samples[k].rate_imu_radps;
-  core_rate /= static_cast<double>(core_last - core_first + 1);
+  const std::size_t quarter = (last - first + 1) / 4;
+  const std::size_t middle_first = first + quarter, middle_last = last - quarter;
+  const double middle_n = static_cast<double>(middle_last - middle_first + 1);
+  Eigen::Vector3d middle_rate = Eigen::Vector3d::Zero();
+  for (std::size_t k = middle_first; k <= middle_last; ++k) middle_rate += samples[k].rate_imu_radps;
+  middle_rate /= middle_n;
   // The small angle turned since the first sample, about each axis.
   std::vector<Eigen::Vector3d> angle(last - first + 1, Eigen::Vector3d::Zero());
   for (std::size_t k = first + 1; k <= last; ++k) {
     const double h = samples[k].time_s - samples[k - 1].time_s;
     angle[k - first] =
-        angle[k - first - 1] + h * (0.5 * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps) - core_rate);
+        angle[k - first - 1] + h * (0.5 * (samples[k - 1].rate_imu_radps + samples[k].rate_imu_radps) - middle_rate);
   }
-  Eigen::Vector3d core_angle = Eigen::Vector3d::Zero();
-  for (std::size_t k = core_first; k <= core_last; ++k) core_angle += angle[k - first];
-  core_angle /= static_cast<double>(core_last - core_first + 1);
+  Eigen::Vector3d middle_angle = Eigen::Vector3d::Zero();
+  for (std::size_t k = middle_first; k <= middle_last; ++k) middle_angle += angle[k - first];
+  middle_angle /= middle_n;
   double sum_sq = 0;
-  for (std::size_t k = core_first; k <= core_last; ++k) sum_sq += (angle[k - first] - core_angle).squaredNorm();
-  const double bound = factor * std::sqrt(sum_sq / static_cast<double>(core_last - core_first + 1));
-  const auto strays = [&](std::size_t k) { return (angle[k - first] - core_angle).norm() > bound; };
-  std::size_t from = core_first, to = core_last;
+  for (std::size_t k = middle_first; k <= middle_last; ++k) sum_sq += (angle[k - first] - middle_angle).squaredNorm();
+  // At least the gyroscope's own random walk from the middle to an end (a quantised reading that
+  // holds still has no RMS to speak of).
+  const double walk_rad = gyro_noise_density * std::sqrt(0.5 * (samples[last].time_s - samples[first].time_s));
+  const double bound = kUnturnedWithinRms * std::max(std::sqrt(sum_sq / middle_n), walk_rad);
+  const auto strays = [&](std::size_t k) { return (angle[k - first] - middle_angle).norm() > bound; };
+  std::size_t from = middle_first, to = middle_last;
   while (from > first && !strays(from - 1)) --from;
   while (to < last && !strays(to + 1)) ++to;
   return {from, to};

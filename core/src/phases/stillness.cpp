@@ -39,6 +39,7 @@ class MomentSums {
 struct Window {
   double accel_spread = 0, gyro_spread = 0, accel_norm = 0;
   Eigen::Vector3d gyro_mean = Eigen::Vector3d::Zero();
+  bool has_rate = false;  ///< two gyroscope samples or more in its span
 };
 
 }  // namespace
@@ -86,31 +87,41 @@ Expected<Stillness> analyseStillness(const SensorStream& accel, const SensorStre
     while (g_begin < gyro->size() && gyro->time_s[g_begin] < t0) ++g_begin;
     g_end = std::max(g_end, g_begin);
     while (g_end < gyro->size() && gyro->time_s[g_end] < t1) ++g_end;
-    if (g_end > g_begin + 1) std::tie(w.gyro_mean, w.gyro_spread) = g_sums.over(g_begin, g_end);
+    w.has_rate = g_end > g_begin + 1;
+    if (w.has_rate) std::tie(w.gyro_mean, w.gyro_spread) = g_sums.over(g_begin, g_end);
   }
 
-  // The sensor's noise: the quietest tenth of the windows.
+  // The sensor's noise: the quietest tenth of the windows (the gyroscope's, of those it has
+  // samples in: a gap in its stream reads as no spread at all).
   std::vector<double> a_spread, g_spread;
   const std::size_t stride = std::max<std::size_t>(1, n / 65536);
-  for (std::size_t i = 0; i < n; i += stride)
-    a_spread.push_back(windows[i].accel_spread), g_spread.push_back(windows[i].gyro_spread);
+  for (std::size_t i = 0; i < n; i += stride) {
+    a_spread.push_back(windows[i].accel_spread);
+    if (windows[i].has_rate) g_spread.push_back(windows[i].gyro_spread);
+  }
   out.accel_noise_mps2 = detail::quantile(a_spread, 0.1);
   out.gyro_noise_radps = detail::quantile(g_spread, 0.1);
   // What a rest reads: the medians over the slowest quarter of the quiet windows, those within
-  // twice the quietest tenth's spreads. Quiet is not enough, as a steady turn is as quiet as a
-  // rest: a fall tumbling at a steady rate, or a turn in the hand, whose tremor spreads the
-  // rests' rates as much as the turns' (a little more on the axis it shakes most, which turning
-  // mixes with the others: then the quietest tenth is all turns). A rest's rate is the
-  // gyroscope's bias, slower than any such motion.
+  // twice the quietest tenth's spreads (all of them without a gyroscope). Quiet is not enough, as
+  // a steady turn is as quiet as a rest: a fall tumbling at a steady rate, or a turn in the hand,
+  // whose tremor spreads the rests' rates as much as the turns' (a little more on the axis it
+  // shakes most, which turning mixes with the others: then the quietest tenth is all turns). A
+  // rest's rate is the gyroscope's bias, slower than such motions (the slowest of the rests'
+  // windows lean toward zero by a window's noise, well within the still test's four).
   std::vector<const Window*> quiet;
   for (std::size_t i = 0; i < n; i += stride) {
     const Window& w = windows[i];
-    if (w.gyro_spread <= 2 * out.gyro_noise_radps && w.accel_spread <= 2 * out.accel_noise_mps2) quiet.push_back(&w);
+    if ((w.has_rate || !has_gyro) && w.gyro_spread <= 2 * out.gyro_noise_radps &&
+        w.accel_spread <= 2 * out.accel_noise_mps2)
+      quiet.push_back(&w);
   }
   if (quiet.empty()) return Diagnostic{accel.provenance.file, 0, "no still window: the IMU never rests"};
-  const auto slowest = quiet.begin() + static_cast<std::ptrdiff_t>((quiet.size() + 3) / 4);
-  std::nth_element(quiet.begin(), slowest - 1, quiet.end(),
-                   [](const Window* a, const Window* b) { return a->gyro_mean.norm() < b->gyro_mean.norm(); });
+  auto slowest = quiet.end();
+  if (has_gyro) {
+    slowest = quiet.begin() + static_cast<std::ptrdiff_t>((quiet.size() + 3) / 4);
+    std::nth_element(quiet.begin(), slowest - 1, quiet.end(),
+                     [](const Window* a, const Window* b) { return a->gyro_mean.norm() < b->gyro_mean.norm(); });
+  }
   std::vector<double> quiet_norms, quiet_rates[3];
   for (auto w = quiet.begin(); w != slowest; ++w) {
     for (int axis = 0; axis < 3; ++axis) quiet_rates[axis].push_back((*w)->gyro_mean[axis]);

@@ -1,8 +1,9 @@
 #pragma once
 /// \file process_stages.hpp
-/// processTrial's stages (process.hpp), in the order it runs them, and what they hand on: each
-/// reads what the earlier ones found and adds its notes to the result in that order. Public so
-/// that a reader can find each and a test can call it.
+/// processTrial's stages (process.hpp), in the order it runs them, what they hand on, and the
+/// helpers they share (stillRangeOf, calibrated, matrixCalibrated): each stage reads what the
+/// earlier ones found and adds its notes to the result in that order. Public so that a reader
+/// can find each and a test can call it.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -107,6 +108,11 @@ struct FilterStart {
 [[nodiscard]] Rests restsOf(const std::vector<InertialSample>& samples, const ProcessPhases& phases,
                             ProcessResult& result);
 
+/// Gravity's magnitude: the settings', else as the rests read it (the mean specific force over
+/// their samples).
+[[nodiscard]] double gravityOf(const std::vector<InertialSample>& samples, const Rests& rests,
+                               const FilterSettings& settings);
+
 /// A trial whose gyroscope's axes are not its accelerometer's is refused (or noted, with
 /// check_axes off).
 [[nodiscard]] std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialFile& file,
@@ -123,6 +129,16 @@ struct FilterStart {
 /// tell a direction.
 [[nodiscard]] double motionOnset(const std::vector<std::pair<double, double>>& still_stretches, const Phase& dynamic,
                                  double motion_end_s, double yaw_alignment_s);
+
+/// The base algorithm (result.baseline) from the prior rest's mean force and rate, turned so
+/// that the motion's first `yaw_alignment_s` from `onset_s`, where the IMU starts to move, runs
+/// along the path when there is one (result.heading_correction_rad, and a note). Returns the
+/// onset's sample, from which the smoothed estimate's heading is measured again.
+[[nodiscard]] std::optional<std::size_t> baselineAndHeading(const std::vector<InertialSample>& samples,
+                                                            const Phase& dynamic, double onset_s, double motion_end_s,
+                                                            const std::optional<PathSpec>& path,
+                                                            const Eigen::Vector3d& mean_force,
+                                                            const Eigen::Vector3d& mean_rate, ProcessResult& result);
 
 /// Whether a fitted calibration corrected the stream (a fusion recording's: the board's own).
 [[nodiscard]] bool calibrated(const Trial& trial, const SensorStream* s);

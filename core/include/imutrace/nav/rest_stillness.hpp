@@ -79,15 +79,21 @@ struct FirstFrameRest {
 [[nodiscard]] FirstFrameRest firstFrameRest(const std::vector<InertialSample>& samples, std::size_t first,
                                             std::size_t last, const Eigen::Vector3d& gyro_bias_imu_radps);
 
+/// How far, in RMS of a stop's middle half, its attitude may stray before the stop is taken to turn.
+inline constexpr double kUnturnedWithinRms = 4;
+
 /// The part of a stop held by hand that did not turn: samples [first, last] less their ends
 /// where the attitude, integrated from the rate less the middle half's mean, strays from the
-/// middle half's by more than `factor` times its RMS there (a tremor's milliradians). A window's
-/// mean rate cannot tell a tremor from a turn's start: as it starts, a turn in the hand is within
-/// what a tremor strays by for 0.5-0.8 s, and the stop the detector finds reaches that far into
-/// the turns on either side. Their attitude, though, runs away from the stop's, where a tremor's
-/// swings about it. Returns [first, last] unchanged for fewer than 8 samples.
+/// middle half's by more than kUnturnedWithinRms times its RMS there (a tremor's milliradians;
+/// at least the gyroscope's random walk, from its noise density per √Hz). A window's mean rate
+/// cannot tell a tremor from a turn's start: as it starts, a turn in the hand is within what a
+/// tremor strays by for 0.5-0.8 s, and the stop the detector finds reaches that far into the
+/// turns on either side. Their attitude, though, runs away from the stop's, where a tremor's
+/// swings about it. [first, last] comes back unchanged for fewer than 8 samples, or a `last`
+/// beyond the samples.
 [[nodiscard]] std::pair<std::size_t, std::size_t> unturnedPart(const std::vector<InertialSample>& samples,
-                                                               std::size_t first, std::size_t last, double factor);
+                                                               std::size_t first, std::size_t last,
+                                                               double gyro_noise_density);
 
 /// The mean reading and the stillness of samples [first, last], with the sensors' noise
 /// densities (per √Hz).

@@ -7,11 +7,12 @@
 /// standard deviation of the accelerometer and of the gyroscope over it (the gyroscope's samples
 /// of the same time span, on its own clock), and the gyroscope's mean. The sensor's own noise is
 /// measured as the spread of the quietest tenth of these windows; a window is still when both
-/// spreads stay within `noise_factor` times that and its mean rate is a rest's (the median of the
-/// slowest quarter of the quiet windows: a slow steady turn has little spread but another rate). A sample is still when
-/// some still window holds it, so a still stretch ends at the first sample that moves, not half a window before it.
-/// Falling is sample-wise too: the accelerometer's magnitude (a median of three, so one noisy sample neither makes nor
-/// breaks a fall) under half of the gravity read while still.
+/// spreads stay within `noise_factor` times that and its mean rate is a rest's: the median of the
+/// slowest quarter of the quiet windows, those within twice the noise (a slow steady turn has
+/// little spread but another rate). A sample is still when some still window holds it, so a
+/// still stretch ends at the first sample that moves, not half a window before it. Falling is
+/// sample-wise too: the accelerometer's magnitude (a median of three, so one noisy sample neither
+/// makes nor breaks a fall) under half of the gravity read while still.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -31,7 +32,7 @@ struct StillnessOptions {
 struct Stillness {
   std::vector<bool> still;                                    ///< per accelerometer sample
   std::vector<bool> falling;                                  ///< per accelerometer sample
-  double accel_noise_mps2 = 0, gyro_noise_radps = 0;          ///< spread of the quiet windows
+  double accel_noise_mps2 = 0, gyro_noise_radps = 0;          ///< the quietest tenth's spread
   double gravity_mps2 = 0;                                    ///< the median magnitude of the slowest quiet windows
   Eigen::Vector3d rest_rate_radps = Eigen::Vector3d::Zero();  ///< a rest's rate: the slowest quiet windows' median
   std::size_t window_samples = 0;
