@@ -6,6 +6,7 @@ add_library(imutrace_ui STATIC
   src/calibration_scene.cpp
   src/chart_data.cpp
   src/decimation.cpp
+  src/plot_clipping.cpp
   src/export_dialog.cpp
   src/filter_panel.cpp
   src/help.cpp

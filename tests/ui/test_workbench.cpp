@@ -13,6 +13,7 @@
 #include <QLegend>
 #include <QLineEdit>
 #include <QMenu>
+#include <QPainter>
 #include <QPdfWriter>
 #include <QPushButton>
 #include <QSettings>
@@ -20,10 +21,12 @@
 #include <QSlider>
 #include <QStandardPaths>
 #include <QStatusBar>
+#include <QSvgRenderer>
 #include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QWheelEvent>
+#include <QXYSeries>
 #include <QXmlStreamReader>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +43,7 @@
 #include "imutrace/ui/filter_panel.hpp"
 #include "imutrace/ui/main_window.hpp"
 #include "imutrace/ui/phase_panel.hpp"
+#include "imutrace/ui/plot_clipping.hpp"
 #include "imutrace/ui/results_panel.hpp"
 #include "imutrace/ui/signal_charts.hpp"
 #include "imutrace/ui/study_panel.hpp"
@@ -93,6 +97,24 @@ class TestWorkbench : public QObject {
   Q_OBJECT
  private slots:
   void initTestCase() { QStandardPaths::setTestModeEnabled(true); }
+
+  void aLineIsCutToThePlotAreaWhereItLeavesIt() {
+    const QRectF area(QPointF(0, 0), QPointF(10, 1));  // x 0..10, y 0..1
+    // Out through the top at x = 2.5, back in at 7.5, to the end: two runs, cut at the edge.
+    const QList<QPointF> arch{{0, 0.5}, {5, 1.5}, {10, 0.5}};
+    const auto runs = ui::runsWithin(arch, area);
+    QCOMPARE(runs.size(), std::size_t{2});
+    QCOMPARE(runs[0], (QList<QPointF>{{0, 0.5}, {2.5, 1}}));
+    QCOMPARE(runs[1], (QList<QPointF>{{7.5, 1}, {10, 0.5}}));
+    // Wholly outside: nothing; wholly inside: itself, one run.
+    QVERIFY(ui::runsWithin({{1, 2}, {9, 3}}, area).empty());
+    const QList<QPointF> inside{{1, 0.1}, {2, 0.2}, {3, 0.9}};
+    QCOMPARE(ui::runsWithin(inside, area), (std::vector<QList<QPointF>>{inside}));
+    // Across the area from below left to above right: the part between the edges.
+    QCOMPARE(ui::runsWithin({{-5, -0.5}, {15, 1.5}}, area), (std::vector<QList<QPointF>>{{{0, 0}, {10, 1}}}));
+    // A band's edge is held at the border.
+    QCOMPARE(ui::clampedInto({{-1, 2}, {5, -3}}, area), (QList<QPointF>{{0, 1}, {5, 0}}));
+  }
 
   void decimationKeepsEveryExtremeInFewPoints() {
     // One hour at 100 Hz, a spike in the middle: 1000 columns draw it in at most 4002 points.
@@ -712,6 +734,43 @@ class TestWorkbench : public QObject {
     panel.cancel();
     QVERIFY(finished.wait(60000));
     QVERIFY(panel.trials().size() < 3);
+  }
+
+  void aZoomedSvgShowsWhatThePngShows() {
+    QTemporaryDir dir;
+    Workbench bench(Shown::Yes);
+    MainWindow& window = bench.window;
+    test::waitForProcessing(window.document());
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    // Zoomed, the SVG shows what the PNG shows: its lines cut to the plot area, where the base
+    // algorithm's drift ran across the axes and labels (Qt 6.4's SVG writer ignores clipping).
+    ui::SignalCharts& charts = window.charts();
+    charts.setPlotShown("position", true);
+    charts.setTimeRange(9, 12);
+    QCoreApplication::processEvents();
+    const auto points = [&] {
+      qsizetype n = 0;
+      for (const QAbstractSeries* series : charts.view("position")->chart()->series())
+        if (const auto* xy = qobject_cast<const QXYSeries*>(series)) n += xy->count();
+      return n;
+    };
+    const qsizetype on_screen = points();
+    const QSize size(800, 400);
+    QVERIFY(charts.exportPlot("position", dir.filePath("zoomed.svg"), size, 96).isEmpty());
+    QVERIFY(charts.exportPlot("position", dir.filePath("zoomed.png"), size, 96).isEmpty());
+    QCOMPARE(points(), on_screen);  // the chart on screen as it was
+    QImage from_svg(size, QImage::Format_ARGB32);
+    from_svg.fill(Qt::white);
+    QPainter painter(&from_svg);
+    QSvgRenderer(dir.filePath("zoomed.svg")).render(&painter);
+    painter.end();
+    const QImage png(dir.filePath("zoomed.png"));
+    int astray = 0;
+    for (int x = 0; x < size.width(); ++x)
+      for (int y = 0; y < size.height(); ++y)
+        astray += QColor(from_svg.pixel(x, y)).hsvSaturation() > 60 && QColor(png.pixel(x, y)).lightness() > 250;
+    // Coloured in the SVG where the PNG is white: 118 pixels of the base algorithm's dashes when uncut.
+    QVERIFY2(astray < 20, qPrintable(QString("%1 pixels astray").arg(astray)));
   }
 
   void exportsEveryFormat() {

@@ -31,6 +31,7 @@
 
 #include "imutrace/phases/phase_edits.hpp"
 #include "imutrace/ui/decimation.hpp"
+#include "imutrace/ui/plot_clipping.hpp"
 #include "imutrace/ui/trial_document.hpp"
 
 namespace imutrace::ui {
@@ -578,6 +579,63 @@ void SignalCharts::showContextMenu(const QString& id, double t_s, const QPoint& 
   menu.exec(global);
 }
 
+namespace {
+
+/// What cutToPlotArea changed beyond what refreshLines draws again: the later runs of lines that
+/// leave the area and come back, as series of their own, and the markers as they were.
+struct CutForExport {
+  std::vector<QLineSeries*> runs;
+  std::vector<std::pair<QScatterSeries*, QList<QPointF>>> markers;
+};
+
+/// Cuts the chart's lines, bands and markers to its axes' ranges in their data, for an SVG (Qt
+/// 6.4's writer ignores the plot area's clip, and drew a zoomed chart's lines across its axes).
+CutForExport cutToPlotArea(QChart* chart, QValueAxis* x, QValueAxis* y, const std::vector<QLineSeries*>& lines,
+                           const std::vector<std::pair<QLineSeries*, QLineSeries*>>& band_edges,
+                           const std::vector<QScatterSeries*>& markers) {
+  const QRectF area(QPointF(x->min(), y->min()), QPointF(x->max(), y->max()));
+  CutForExport cut;
+  for (QLineSeries* line : lines) {
+    if (!line->isVisible()) continue;
+    const std::vector<QList<QPointF>> runs = runsWithin(line->points(), area);
+    line->replace(runs.empty() ? QList<QPointF>{} : runs.front());
+    for (std::size_t i = 1; i < runs.size(); ++i) {
+      auto* run = new QLineSeries;
+      run->setPen(line->pen());
+      run->replace(runs[i]);
+      chart->addSeries(run);
+      run->attachAxis(x);
+      run->attachAxis(y);
+      for (QLegendMarker* m : chart->legend()->markers(run)) m->setVisible(false);
+      cut.runs.push_back(run);
+    }
+  }
+  for (const auto& [lower, upper] : band_edges) {
+    lower->replace(clampedInto(lower->points(), area));
+    upper->replace(clampedInto(upper->points(), area));
+  }
+  for (QScatterSeries* m : markers) {
+    if (m == nullptr) continue;
+    cut.markers.emplace_back(m, m->points());
+    QList<QPointF> inside;
+    for (const QPointF& p : m->points())
+      if (area.contains(p)) inside.push_back(p);
+    m->replace(inside);
+  }
+  return cut;
+}
+
+/// Undoes what refreshLines does not.
+void restore(QChart* chart, const CutForExport& cut) {
+  for (QLineSeries* run : cut.runs) {
+    chart->removeSeries(run);
+    delete run;
+  }
+  for (const auto& [series, points] : cut.markers) series->replace(points);
+}
+
+}  // namespace
+
 QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize pixels, int dpi,
                                  bool with_cursors) const {
   const auto it = std::find_if(charts_.begin(), charts_.end(), [&](const auto& c) { return c->plot->id == id; });
@@ -625,12 +683,15 @@ QString SignalCharts::exportPlot(const QString& id, const QString& path, QSize p
     svg.setViewBox(QRect(QPoint(0, 0), logical));
     svg.setResolution(static_cast<int>(kScreenDpi));
     svg.setTitle(c.plot->title);
+    const CutForExport cut = cutToPlotArea(c.chart, c.x, c.y, c.lines, c.band_edges, {c.accepted, c.rejected});
     QPainter painter;
     if (!painter.begin(&svg)) {
       error = path + ": cannot write the SVG";
     } else {
       draw(painter, QRectF(QPointF(0, 0), QSizeF(logical)));
     }
+    painter.end();
+    restore(c.chart, cut);
   } else if (suffix == "pdf") {
     QPdfWriter pdf(path);
     pdf.setTitle(c.plot->title);

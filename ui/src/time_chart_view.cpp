@@ -124,9 +124,12 @@ void TimeChartView::drawForeground(QPainter* painter, const QRectF& rect) {
   const auto sceneX = [&](double t) { return chart()->mapToScene(chart()->mapToPosition(QPointF(t, 0))).x(); };
   painter->save();
   painter->setClipRect(plot);
+  // Cut to the plot area here too: an SVG (Qt 6.4's writer) ignores the clip.
   for (const Phase& p : *phases_) {
-    const double x0 = sceneX(p.start_s), x1 = sceneX(p.end_s);
+    const double x0 = std::max(sceneX(p.start_s), plot.left()), x1 = std::min(sceneX(p.end_s), plot.right());
+    if (x1 <= x0) continue;
     painter->fillRect(QRectF(QPointF(x0, plot.top()), QPointF(x1, plot.bottom())), phaseColor(p.kind));
+    if (sceneX(p.start_s) < plot.left()) continue;  // its start is off the plot
     QColor edge = phaseColor(p.kind);
     edge.setAlpha(160);
     painter->setPen(QPen(edge, 1, Qt::DashLine));
@@ -137,6 +140,7 @@ void TimeChartView::drawForeground(QPainter* painter, const QRectF& rect) {
   const auto cursorLine = [&](const std::optional<double>& t, const QColor& color, const QString& label) {
     if (!t || !cursors_shown_) return;
     const double x = sceneX(*t);
+    if (x < plot.left() || x > plot.right()) return;
     painter->setPen(QPen(color, 1.5));
     painter->drawLine(QPointF(x, plot.top()), QPointF(x, plot.bottom()));
     painter->drawText(QPointF(x + 3, plot.top() + line_height), label);
