@@ -189,7 +189,11 @@ Expected<TimeColumn> mapTime(const CsvLayout& layout, const GenericCsvFormat& fo
       return l.starts_with("time") || l == "t" || l.starts_with("epoch") || l.starts_with("epoc") ||
              l.starts_with("elapsed");
     });
-    if (it == header.names.end()) return layout.problem("no time column found: name it, e.g. --time-column 1");
+    if (it == header.names.end())
+      return layout.problem(
+          "no time column found (a header starting \"time\", \"epoch\" or \"elapsed\", or \"t\"): name it, "
+          "e.g. \"time_column\": \"1\" in the trial file's entry of the sensor, or --time-column 1 on the command "
+          "line");
     time.column = static_cast<std::size_t>(it - header.names.begin());
   }
   time.unit = format.time_unit;
