@@ -31,7 +31,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <optional>
 #include <string>
 #include <utility>
 
@@ -222,8 +221,8 @@ void TrajectoryScene::showPath(const TrialFile& file) {
 void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& file, Camera camera) {
   vtkRenderer* ren = p_->renderer;
   // The IMU shown at the time cursor stays there, on the new result.
-  const std::optional<double> glyph_at =
-      p_->glyph->GetVisibility() ? std::optional<double>(p_->glyph_time_s) : std::nullopt;
+  const bool glyph_shown = p_->glyph->GetVisibility() != 0;
+  const double glyph_at_s = p_->glyph_time_s;
   clear();
   const nav::Trajectory& shown = result.estimate ? *result.estimate : result.baseline;
   const std::size_t from = result.motion_start_sample > 50 ? result.motion_start_sample - 50 : 0;
@@ -326,7 +325,7 @@ void TrajectoryScene::show(const nav::ProcessResult& result, const TrialFile& fi
   p_->shown.time_s.assign(shown.time_s.begin(), shown.time_s.end());
   p_->shown.states.assign(shown.states.begin(), shown.states.end());
   finish(box, pipe_radius, camera);
-  if (glyph_at) setTimeCursor(*glyph_at);
+  if (glyph_shown) setTimeCursor(glyph_at_s);
 }
 
 void TrajectoryScene::addPath(const TrialFile& file) {
