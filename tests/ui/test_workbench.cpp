@@ -108,7 +108,7 @@ class TestWorkbench : public QObject {
     QCOMPARE(runs[1], (QList<QPointF>{{7.5, 1}, {10, 0.5}}));
     // Wholly outside: nothing; wholly inside: itself, one run.
     QVERIFY(ui::runsWithin({{1, 2}, {9, 3}}, area).empty());
-    const QList<QPointF> inside{{1, 0.1}, {2, 0.2}, {3, 0.9}};
+    const QList<QPointF> inside{{9.56, 0.95}, {0.57, 0.08}, {3, 0.9}};  // one run, its own points
     QCOMPARE(ui::runsWithin(inside, area), (std::vector<QList<QPointF>>{inside}));
     // Across the area from below left to above right: the part between the edges.
     QCOMPARE(ui::runsWithin({{-5, -0.5}, {15, 1.5}}, area), (std::vector<QList<QPointF>>{{{0, 0}, {10, 1}}}));

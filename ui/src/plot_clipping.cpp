@@ -35,14 +35,19 @@ std::optional<std::pair<double, double>> segmentWithin(const QPointF& a, const Q
 std::vector<QList<QPointF>> runsWithin(const QList<QPointF>& points, const QRectF& area) {
   std::vector<QList<QPointF>> runs;
   if (points.size() == 1 && area.contains(points.front())) runs.push_back(points);
+  bool open = false;  // the last run ends at points[i], inside: the next segment goes on with it
   for (qsizetype i = 0; i + 1 < points.size(); ++i) {
     const QPointF a = points[i], b = points[i + 1];
     const auto part = segmentWithin(a, b, area);
-    if (!part) continue;
-    const QPointF from = a + part->first * (b - a), to = a + part->second * (b - a);
-    // A segment entering the area, or the first one, starts a run.
-    if (runs.empty() || part->first > 0 || runs.back().back() != from) runs.push_back({from});
-    runs.back().push_back(to);
+    if (!part) {
+      open = false;
+      continue;
+    }
+    const auto [u0, u1] = *part;
+    // Kept exact where the segment is inside at an end, so a run goes on by its points.
+    if (!open || u0 > 0) runs.push_back({u0 > 0 ? a + u0 * (b - a) : a});
+    runs.back().push_back(u1 < 1 ? a + u1 * (b - a) : b);
+    open = u1 >= 1;
   }
   return runs;
 }
