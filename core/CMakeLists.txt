@@ -28,6 +28,7 @@ add_library(imutrace_core STATIC
   src/nav/magnet_peaks.cpp
   src/nav/measurements.cpp
   src/nav/process.cpp
+  src/nav/trial_setup.cpp
   src/nav/rest_stillness.cpp
   src/io/noise_file.cpp
   src/io/process_outputs.cpp

@@ -393,9 +393,10 @@ class TestFilter : public QObject {
     const Eigen::Vector3d error = r->final_position_m->value - *p->file.reference_final_position_m;
     QVERIFY(error.cwiseAbs().maxCoeff() < 0.01);
     // Landmarks found before (the workbench keeps them across its runs) give the same result.
-    nav::ProcessOptions kept;
-    kept.reference_landmarks = std::make_shared<const std::vector<double>>(*landmarks);
-    const auto again = nav::processTrial(p->trial, p->file, *nav::settingsForTrial(p->file), kept);
+    const auto kept = nav::trialSetup(p->file, {}, &*landmarks);
+    QVERIFY(kept.ok());
+    QCOMPARE(kept->landmark_distances_m, *landmarks);
+    const auto again = nav::processTrial(p->trial, *kept, *nav::settingsForTrial(p->file));
     QVERIFY(again.ok());
     QCOMPARE(again->final_position_m->value, r->final_position_m->value);
     QVERIFY(std::count_if(again->notes.begin(), again->notes.end(), [](const std::string& n) {

@@ -85,6 +85,33 @@ class TestProcessStages : public QObject {
     }
   }
 
+  void theEstimatorReadsItsSetupNotTheTrialFile() {
+    // A setup written in code, with no trial file behind it, processes as the trial file does;
+    // what the file says once its setup is built changes nothing, and the setup's magnets do.
+    auto run = test::simulatedRun("rail-straight", 3, {}, "imutrace-test-stages-setup");
+    QVERIFY(run.ok());
+    QVERIFY(!run->file.landmark_distances_m.empty());
+    const FilterSettings settings = *settingsForTrial(run->file);
+    const auto from_file = processTrial(run->trial, run->file, settings);
+    QVERIFY(from_file.ok());
+    const TrialSetup in_code{
+        .source = "in code", .path = run->file.path, .landmark_distances_m = run->file.landmark_distances_m};
+    run->file.path.reset();
+    run->file.landmark_distances_m.clear();
+    const auto from_setup = processTrial(run->trial, in_code, settings);
+    QVERIFY(from_setup.ok());
+    QCOMPARE(from_setup->final_position_m->value, from_file->final_position_m->value);
+    QCOMPARE(from_setup->final_position_m->sigma, from_file->final_position_m->sigma);
+
+    TrialSetup moved = in_code;
+    for (double& d : moved.landmark_distances_m) d += 0.01;
+    const auto with_moved = processTrial(run->trial, moved, settings);
+    QVERIFY(with_moved.ok());
+    const double shift_m = (with_moved->final_position_m->value - from_file->final_position_m->value).norm();
+    qInfo("magnets 10 mm farther along: the end %.2f mm away", 1e3 * shift_m);
+    QVERIFY(shift_m > 1e-3);
+  }
+
   void aPauseInTheHandIsAStopWhereItsAttitudeHolds() {
     // Turned twice in the hand: the pause between the turns is found still up to 0.8 s into
     // them; the schedule keeps the part where the attitude holds, within half a second of the pause
@@ -93,8 +120,8 @@ class TestProcessStages : public QObject {
     QCOMPARE(s.rests.still.size(), std::size_t{2});  // the rests before and after the turns
     const double motion_end_s = stages::exitAndMotionEnd(s.samples, s.run.file.path, s.phases, s.result);
     const auto plan =
-        stages::measurementSchedule(s.samples, s.run.trial, s.run.file, s.phases, s.rests, stages::MagnetEvidence{}, {},
-                                    stillStretches(s.run.trial), motion_end_s, s.result);
+        stages::measurementSchedule(s.samples, s.run.trial, *trialSetup(s.run.file), s.phases, s.rests,
+                                    stages::MagnetEvidence{}, stillStretches(s.run.trial), motion_end_s, s.result);
     QCOMPARE(plan.still.size(), std::size_t{3});
     const stages::SampleRange stop = plan.still.back().samples;
     const double pause_from_s = test::eventTime(s.run.truth, "motion_start") + s.run.truth.parameters.at("turn_s");

@@ -400,16 +400,15 @@ void TrialDocument::computeOutcome(const Trial& trial, const TrialFile& file, co
   nav::ProcessOptions options;
   options.baseline_only = edits.baseline_only;
   options.cancelled = [cancel] { return cancel->load(std::memory_order_relaxed); };
-  options.reference_landmarks = reference;
-  if (!reference && nav::landmarksFromReferenceRun(file) && !edits.baseline_only) {
-    // Found once per trial file and kept: the magnets' places do not change with a slider. (When
-    // they cannot be found, processTrial tries again and says why.)
-    if (auto found = nav::referenceRunLandmarks(file, options.cancelled)) {
-      outcome.reference_landmarks = std::make_shared<const std::vector<double>>(std::move(*found));
-      options.reference_landmarks = outcome.reference_landmarks;
-    }
-  }
-  auto result = nav::processTrial(trial, file, edits.settings, options);
+  // A reference run's landmarks are found once per trial file and kept: the magnets' places do
+  // not change with a slider. The base algorithm alone gives the passes none.
+  const std::vector<double> no_landmarks;
+  const std::vector<double>* known = edits.baseline_only ? &no_landmarks : reference.get();
+  auto setup = nav::trialSetup(file, options.cancelled, known);
+  if (setup && known == nullptr && nav::landmarksFromReferenceRun(file))
+    outcome.reference_landmarks = std::make_shared<const std::vector<double>>(setup->landmark_distances_m);
+  auto result =
+      setup ? nav::processTrial(trial, *setup, edits.settings, options) : Expected<nav::ProcessResult>(setup.error());
   if (result) {
     outcome.result = std::make_shared<const nav::ProcessResult>(std::move(*result));
   } else {

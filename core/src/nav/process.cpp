@@ -7,10 +7,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "../statistics.hpp"
-#include "imutrace/io/noise_file.hpp"
 #include "imutrace/nav/axis_agreement.hpp"
-#include "imutrace/nav/device_models.hpp"
 #include "imutrace/nav/filter.hpp"
 #include "imutrace/nav/initial_state.hpp"
 #include "imutrace/nav/measurements.hpp"
@@ -193,9 +190,10 @@ Estimate3 estimate3(const Eigen::Vector3d& value, const Eigen::Matrix3d& covaria
 
 class TrialObserver {
  public:
-  TrialObserver(const std::vector<InertialSample>& samples, const TrialFile& file, const FilterSettings& settings,
-                const MeasurementPlan& plan, std::vector<LandmarkFix>& fixes, double exit_time_s)
-      : s_(samples), file_(file), settings_(settings), plan_(plan), fixes_(fixes), exit_time_s_(exit_time_s) {}
+  TrialObserver(const std::vector<InertialSample>& samples, const std::optional<PathSpec>& path,
+                const FilterSettings& settings, const MeasurementPlan& plan, std::vector<LandmarkFix>& fixes,
+                double exit_time_s)
+      : s_(samples), path_(path), settings_(settings), plan_(plan), fixes_(fixes), exit_time_s_(exit_time_s) {}
 
   void operator()(std::size_t k, Update& u) {
     stillUpdates(k, u);
@@ -205,7 +203,7 @@ class TrialObserver {
     }
     if (plan_.exit_at && *plan_.exit_at == k) exitUpdate(k, u);
     if (plan_.rests_on_axis_at && *plan_.rests_on_axis_at == k) {
-      u.apply(onAxis(u.state(), file_.path->direction_global, settings_.rest_on_axis_sigma_m));
+      u.apply(onAxis(u.state(), path_->direction_global, settings_.rest_on_axis_sigma_m));
     }
   }
 
@@ -239,7 +237,7 @@ class TrialObserver {
   /// Once per zero-velocity interval: the truncation is repeated as the estimate moves, not at
   /// every sample.
   void wallUpdate(std::size_t k, Update& u) {
-    const PathSpec& path = *file_.path;
+    const PathSpec& path = *path_;
     const Eigen::Vector3d& d = path.direction_global;
     if (s_[k].time_s < next_wall_s_ || d.dot(u.state().nav.p_global_m) > path.length_m) return;
     next_wall_s_ = s_[k].time_s + settings_.zero_velocity_interval_s;
@@ -248,7 +246,7 @@ class TrialObserver {
 
   void magnetUpdate(std::size_t k, std::size_t index, Update& u) {
     LandmarkFix& fix = fixes_[index];
-    const Eigen::Vector3d& d = file_.path->direction_global;
+    const Eigen::Vector3d& d = path_->direction_global;
     const double dt = fix.peak.time_s - s_[k].time_s;
     const FilterState& x = u.state();
     const double along_mps = std::abs(d.dot(x.nav.v_global_mps));
@@ -288,16 +286,16 @@ class TrialObserver {
   }
 
   void exitUpdate(std::size_t k, Update& u) {
-    const Eigen::Vector3d& d = file_.path->direction_global;
+    const Eigen::Vector3d& d = path_->direction_global;
     const double dt = exit_time_s_ - s_[k].time_s;
     const double h = k + 1 < s_.size() ? s_[k + 1].time_s - s_[k].time_s : s_[k].time_s - s_[k - 1].time_s;
     const double speed = std::abs(d.dot(u.state().nav.v_global_mps));
     const double sigma = std::hypot(settings_.exit_sigma_m, speed * kWithinIntervalSigma * h);
-    u.apply(alongPath(u.state(), d, dt, file_.path->length_m, sigma));
+    u.apply(alongPath(u.state(), d, dt, path_->length_m, sigma));
   }
 
   const std::vector<InertialSample>& s_;
-  const TrialFile& file_;
+  const std::optional<PathSpec>& path_;
   const FilterSettings& settings_;
   const MeasurementPlan& plan_;
   std::vector<LandmarkFix>& fixes_;
@@ -449,72 +447,6 @@ void addDeviceFusion(const Trial& trial, const Trajectory& reference, ProcessRes
 
 }  // namespace
 
-Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file, const std::function<bool()>& cancelled) {
-  const ReferenceRun& run = *file.reference_run;
-  const std::string where = run.trial.string();
-  if (!file.path) return Diagnostic{file.location.string(), 0, "a reference run needs the trial's path"};
-  auto reference_file = loadTrialFile(where);
-  if (!reference_file) return reference_file.error();
-  auto reference = importTrial(*reference_file);
-  if (!reference) return reference.error();
-  reference_file->path = file.path;  // the same rig
-  reference_file->landmark_distances_m.clear();
-  reference_file->reference_run.reset();
-  // The run's own estimate, without landmarks (its rests, the path's wall or tolerance), with its
-  // own settings: the magnets' places are the rig's, not a setting of the trial.
-  auto settings = settingsForTrial(*reference_file);
-  if (!settings) return settings.error();
-  ProcessOptions options;
-  options.cancelled = cancelled;
-  const auto r = processTrial(*reference, *reference_file, *settings, options);
-  if (!r && r.error().cancelled) return r.error();
-  if (!r) return Diagnostic{where, 0, "the reference run cannot be processed: " + r.error().message};
-  // t₀: when a motion at the run's speed from its start would have begun, from its distance one
-  // alignment time into the motion (the ramp up to speed over by then).
-  const Trajectory& e = *r->estimate;
-  const Eigen::Vector3d& d = file.path->direction_global;
-  const double t_start = e.time_s[r->motion_start_sample];
-  const auto sampleAt = [&](double t) {
-    const auto at = std::lower_bound(e.time_s.begin(), e.time_s.end(), t);
-    return static_cast<std::size_t>(std::min(at - e.time_s.begin(), static_cast<std::ptrdiff_t>(e.size()) - 1));
-  };
-  const std::size_t k = sampleAt(t_start + settings->yaw_alignment_s);
-  const double t0 = e.time_s[k] - d.dot(e.states[k].p_global_m) / run.speed_mps;
-  // Only passes at the run's constant speed, not those of its ramps or its stop: within a
-  // tenth of the speed the run's estimate keeps over its passes (its median), which its own
-  // errors (a residual bias drifts it by some per cent) do not move as they move the speed itself.
-  std::vector<double> speeds;
-  for (const LandmarkFix& f : r->landmarks) {
-    if (f.peak.time_s > t_start) speeds.push_back(d.dot(e.states[sampleAt(f.peak.time_s)].v_global_mps));
-  }
-  const double cruise = speeds.empty() ? run.speed_mps : detail::median(std::move(speeds));
-  std::vector<double> distances;
-  for (const LandmarkFix& f : r->landmarks) {
-    const double speed = d.dot(e.states[sampleAt(f.peak.time_s)].v_global_mps);
-    if (f.peak.time_s > t_start && std::abs(speed - cruise) < 0.1 * cruise)
-      distances.push_back(run.start_m + run.speed_mps * (f.peak.time_s - t0));
-  }
-  if (distances.empty()) return Diagnostic{where, 0, "the reference run shows no magnet pass at its constant speed"};
-  return distances;
-}
-
-Expected<FilterSettings> settingsForTrial(const TrialFile& file) {
-  FilterSettings settings;
-  if (const auto device = file.document.find("device"); device != file.document.end()) {
-    const std::string where = file.location.string() + ": \"device\"";
-    if (!device->is_string()) return Diagnostic{where, 0, "expected the device's name, e.g. \"mpu6050\""};
-    if (auto error = applyDevice(settings, device->get<std::string>(), where)) return *error;
-  }
-  if (file.noise) {
-    if (auto error = applyNoiseFile(settings, file.noise->string())) return *error;
-  }
-  if (file.document.contains("filter")) {
-    if (auto error = applyJson(settings, file.document["filter"], file.location.string() + ": \"filter\""))
-      return *error;
-  }
-  return settings;
-}
-
 namespace stages {
 
 Expected<ProcessPhases> processPhases(const std::vector<Phase>& phases, const std::string& trial_name) {
@@ -571,12 +503,12 @@ double gravityOf(const std::vector<InertialSample>& samples, const Rests& rests,
   return sum / static_cast<double>(count);
 }
 
-std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialFile& file,
+std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialSetup& setup,
                                     const RestStillness& prior, ProcessResult& result) {
   const AxisAgreement axes = gyroscopeAxesAgainstAccelerometer(samples, result.gravity_mps2, prior.mean_rate_imu_radps);
   if (!axes.disagrees()) return std::nullopt;
   if (result.settings.check_axes)
-    return Diagnostic{file.location.string(), 0, axesNote(axes) + " (to process it as read: check_axes=0)"};
+    return Diagnostic{setup.source, 0, axesNote(axes) + " (to process it as read: check_axes=0)"};
   result.notes.push_back(axesNote(axes));
   return std::nullopt;
 }
@@ -673,34 +605,17 @@ MagnetEvidence magnetEvidence(const Trial& trial, const std::optional<PathSpec>&
   return out;
 }
 
-Expected<std::vector<double>> landmarksOf(const TrialFile& file, const ProcessOptions& options, ProcessResult& result) {
-  if (!landmarksFromReferenceRun(file)) return file.landmark_distances_m;
-  std::vector<double> landmarks;
-  if (options.reference_landmarks) {
-    landmarks = *options.reference_landmarks;
-  } else {
-    auto from_run = referenceRunLandmarks(file, options.cancelled);
-    if (!from_run) return from_run.error();
-    landmarks = std::move(*from_run);
-  }
-  std::ostringstream run_note;
-  run_note << landmarks.size() << " landmarks from the reference run " << file.reference_run->trial.string() << " at "
-           << file.reference_run->speed_mps << " m/s";
-  result.notes.push_back(run_note.str());
-  return landmarks;
-}
-
 MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, const Trial& trial,
-                                    const TrialFile& file, const ProcessPhases& phases, const Rests& rests,
-                                    const MagnetEvidence& magnets, std::vector<double> landmarks,
+                                    const TrialSetup& setup, const ProcessPhases& phases, const Rests& rests,
+                                    const MagnetEvidence& magnets,
                                     const std::vector<std::pair<double, double>>& still_stretches, double motion_end_s,
                                     ProcessResult& result) {
   const FilterSettings& settings = result.settings;
-  const std::optional<PathSpec>& path = file.path;
+  const std::optional<PathSpec>& path = setup.path;
   const SensorStream* mag = magnets.magnetometer;
   MeasurementPlan plan;
   plan.still = rests.still;
-  plan.landmarks = std::move(landmarks);
+  plan.landmarks = setup.landmark_distances_m;
   if (mag != nullptr) {
     const double alignment_s = std::hypot(mag->clock.offset_sigma_s, trial.specificForce()->clock.offset_sigma_s);
     // An uncalibrated magnetometer's hard iron turns with the IMU while the Earth's field, removed
@@ -833,19 +748,18 @@ FilterProblem filterProblem(const std::vector<InertialSample>& samples, const Re
   return problem;
 }
 
-Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, const Trial& trial, const TrialFile& file,
-                                  const FilterStart& start, FilterProblem& problem, MeasurementPlan& plan,
-                                  std::optional<std::size_t> heading_from, std::size_t motion_end_sample,
-                                  const ProcessOptions& options, ProcessResult& result) {
+Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, const Trial& trial,
+                                  const std::optional<PathSpec>& path, const FilterStart& start, FilterProblem& problem,
+                                  MeasurementPlan& plan, std::optional<std::size_t> heading_from,
+                                  std::size_t motion_end_sample, const ProcessOptions& options, ProcessResult& result) {
   const FilterSettings& settings = result.settings;
-  const std::optional<PathSpec>& path = file.path;
   const KnownGravity gravity = settings.gravity_mps2 > 0
                                    ? KnownGravity{settings.gravity_mps2, settings.gravity_sigma_mps2}
                                    : KnownGravity{kEarthGravity_mps2, kEarthGravitySigma_mps2};
   const std::vector<LandmarkFix> detected = result.landmarks;
   const auto run = [&] {
     result.landmarks = detected;
-    TrialObserver observer(samples, file, settings, plan, result.landmarks, result.exit_time_s.value_or(0.0));
+    TrialObserver observer(samples, path, settings, plan, result.landmarks, result.exit_time_s.value_or(0.0));
     problem.observer = [&observer](std::size_t k, Update& u) { observer(k, u); };
     ++result.filter_runs;
     FilterResult r = runFilter(problem);
@@ -986,19 +900,19 @@ Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, co
 
 }  // namespace stages
 
-Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, const FilterSettings& settings,
+Expected<ProcessResult> processTrial(const Trial& trial, const TrialSetup& setup, const FilterSettings& settings,
                                      const ProcessOptions& options) {
   auto samples_or = inertialSamples(trial);
   if (!samples_or) return samples_or.error();
   const std::vector<InertialSample>& samples = *samples_or;
-  auto trial_phases = trialPhases(trial, file.phases);
+  auto trial_phases = trialPhases(trial, setup.phases_by_hand);
   if (!trial_phases) return trial_phases.error();
   ProcessResult result;
   result.settings = settings;
   result.phases = *trial_phases;
   const auto phases = processPhases(result.phases, trial.name);
   if (!phases) return phases.error();
-  const std::optional<PathSpec>& path = file.path;
+  const std::optional<PathSpec>& path = setup.path;
 
   // Gravity and the rests.
   const Rests rests = restsOf(samples, *phases, result);
@@ -1008,7 +922,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
         "processed from the board's corrected acceleration and angular velocity (a fusion recording: the board's own "
         "calibration is applied already)");
   }
-  if (auto refused = checkAxes(samples, file, rests.prior_stillness, result)) return *refused;
+  if (auto refused = checkAxes(samples, setup, rests.prior_stillness, result)) return *refused;
 
   // The motion's span, to the exit.
   result.motion_start_sample = nearestSample(samples, phases->dynamic->start_s);
@@ -1037,10 +951,9 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
     addDeviceFusion(trial, result.baseline, result);
     return result;
   }
-  auto landmarks = landmarksOf(file, options, result);
-  if (!landmarks) return landmarks.error();
-  MeasurementPlan plan = measurementSchedule(samples, trial, file, *phases, rests, magnets, std::move(*landmarks),
-                                             still_stretches, motion_end_s, result);
+  if (!setup.landmarks_origin.empty()) result.notes.push_back(setup.landmarks_origin);
+  MeasurementPlan plan =
+      measurementSchedule(samples, trial, setup, *phases, rests, magnets, still_stretches, motion_end_s, result);
 
   // The filter's runs, from the prior static phase.
   const FilterStart start = filterStart(samples, trial, rests, result);
@@ -1050,7 +963,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   }
   FilterProblem problem = filterProblem(samples, rests, clipped, result);
   auto filtered =
-      runFilters(samples, trial, file, start, problem, plan, heading_from, motion_end_sample, options, result);
+      runFilters(samples, trial, path, start, problem, plan, heading_from, motion_end_sample, options, result);
   if (!filtered) return filtered.error();
 
   // The outputs.
@@ -1065,6 +978,15 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, 
   addDeviceFusion(trial, *result.estimate, result);
   addEstimates(samples, path, *filtered, result);
   return result;
+}
+
+Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file, const FilterSettings& settings,
+                                     const ProcessOptions& options) {
+  // The base algorithm alone gives the passes no landmark: no reference run to process for it.
+  const std::vector<double> no_landmarks;
+  auto setup = trialSetup(file, options.cancelled, options.baseline_only ? &no_landmarks : nullptr);
+  if (!setup) return setup.error();
+  return processTrial(trial, *setup, settings, options);
 }
 
 }  // namespace imutrace::nav

@@ -7,7 +7,6 @@
 
 #include <Eigen/Core>
 #include <functional>
-#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -20,6 +19,7 @@
 #include "imutrace/nav/error_state.hpp"
 #include "imutrace/nav/filter_settings.hpp"
 #include "imutrace/nav/magnet_peaks.hpp"
+#include "imutrace/nav/trial_setup.hpp"
 #include "imutrace/phases/phases.hpp"
 #include "imutrace/trial.hpp"
 
@@ -74,32 +74,18 @@ struct ProcessOptions {
   /// the background and drops stale runs): true makes processTrial fail with a Diagnostic marked
   /// `cancelled` (its message kCancelled).
   std::function<bool()> cancelled;
-  /// The landmarks of the trial file's reference run when they were found before (the workbench
-  /// keeps them across its runs): the reference run is then not processed again.
-  std::shared_ptr<const std::vector<double>> reference_landmarks;
 };
 
 /// The message of a processTrial that was cancelled (told by Diagnostic::cancelled).
 inline constexpr std::string_view kCancelled = "cancelled";
 
-/// Defaults, then the trial's noise file, then its "filter" object.
-[[nodiscard]] Expected<FilterSettings> settingsForTrial(const TrialFile& file);
-
-/// Whether the trial's landmarks come from its reference run (it names one and lists none).
-[[nodiscard]] inline bool landmarksFromReferenceRun(const TrialFile& file) {
-  return file.reference_run && file.landmark_distances_m.empty();
-}
-
-/// The landmarks a trial's reference run gives (TrialFile::reference_run): its magnet passes
-/// while it moves at its speed (within a tenth), placed at start + speed · (t − t₀), with t₀
-/// from its own estimate (without landmarks) one alignment time into its motion. The run is
-/// processed with its own trial file's settings, so its landmarks do not move with the trial's.
-/// Fails, marked cancelled, when `cancelled` says so.
-[[nodiscard]] Expected<std::vector<double>> referenceRunLandmarks(const TrialFile& file,
-                                                                  const std::function<bool()>& cancelled = {});
-
 /// Fails (with the reason) when the trial has no prior static phase to initialise from, or no
 /// motion after it. With baseline_only the magnet passes are found but given no landmark.
+[[nodiscard]] Expected<ProcessResult> processTrial(const Trial& trial, const TrialSetup& setup,
+                                                   const FilterSettings& settings, const ProcessOptions& options = {});
+
+/// The trial processed once: its trial file's setup (trialSetup, a reference run processed now),
+/// then processTrial.
 [[nodiscard]] Expected<ProcessResult> processTrial(const Trial& trial, const TrialFile& file,
                                                    const FilterSettings& settings, const ProcessOptions& options = {});
 

@@ -19,6 +19,7 @@
 #include "imutrace/nav/magnet_peaks.hpp"
 #include "imutrace/nav/process.hpp"
 #include "imutrace/nav/rest_stillness.hpp"
+#include "imutrace/nav/trial_setup.hpp"
 #include "imutrace/phases/phases.hpp"
 #include "imutrace/trial.hpp"
 
@@ -115,7 +116,7 @@ struct FilterStart {
 
 /// A trial whose gyroscope's axes are not its accelerometer's is refused (or noted, with
 /// check_axes off).
-[[nodiscard]] std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialFile& file,
+[[nodiscard]] std::optional<Diagnostic> checkAxes(const std::vector<InertialSample>& samples, const TrialSetup& setup,
                                                   const RestStillness& prior, ProcessResult& result);
 
 /// The pipe's exit (a free fall after a path with an exit): result.exit_time_s and exit_sample.
@@ -150,17 +151,12 @@ struct FilterStart {
 [[nodiscard]] MagnetEvidence magnetEvidence(const Trial& trial, const std::optional<PathSpec>& path, const Phase& prior,
                                             const Trajectory& baseline);
 
-/// The landmarks along the path: the trial file's, or its reference run's (given, or found now).
-[[nodiscard]] Expected<std::vector<double>> landmarksOf(const TrialFile& file, const ProcessOptions& options,
-                                                        ProcessResult& result);
-
 /// The measurements' schedule: the rests and the stops within the motion, the pipe's wall, the
-/// magnet passes each fix is tried at (result.landmarks, with why the others are not), the exit
-/// and the rest on the axis.
+/// magnet passes each fix is tried at against the setup's landmarks (result.landmarks, with why
+/// the others are not), the exit and the rest on the axis.
 [[nodiscard]] MeasurementPlan measurementSchedule(const std::vector<InertialSample>& samples, const Trial& trial,
-                                                  const TrialFile& file, const ProcessPhases& phases,
+                                                  const TrialSetup& setup, const ProcessPhases& phases,
                                                   const Rests& rests, const MagnetEvidence& magnets,
-                                                  std::vector<double> landmarks,
                                                   const std::vector<std::pair<double, double>>& still_stretches,
                                                   double motion_end_s, ProcessResult& result);
 
@@ -178,9 +174,9 @@ struct FilterStart {
 /// turns the heading by more than its σ, or, for an uncalibrated device, moves the sensor errors
 /// it is linearised at. Returns the last run (a cancelled or diverged one is a failure).
 [[nodiscard]] Expected<FilterResult> runFilters(const std::vector<InertialSample>& samples, const Trial& trial,
-                                                const TrialFile& file, const FilterStart& start, FilterProblem& problem,
-                                                MeasurementPlan& plan, std::optional<std::size_t> heading_from,
-                                                std::size_t motion_end_sample, const ProcessOptions& options,
-                                                ProcessResult& result);
+                                                const std::optional<PathSpec>& path, const FilterStart& start,
+                                                FilterProblem& problem, MeasurementPlan& plan,
+                                                std::optional<std::size_t> heading_from, std::size_t motion_end_sample,
+                                                const ProcessOptions& options, ProcessResult& result);
 
 }  // namespace imutrace::nav::stages
