@@ -1,5 +1,6 @@
-# imutrace_core: the algorithms. Eigen, nlohmann/json and the standard library only; nothing of
-# Qt or VTK is reachable from here, so an include of theirs fails to compile.
+# imutrace_core: the algorithms. Eigen, nlohmann/json and the standard library only (and, in io/,
+# Nettle's SHA-256 for the inputs' digests); nothing of Qt or VTK is reachable from here, so an
+# include of theirs fails to compile.
 add_library(imutrace_core STATIC
   src/calib/allan.cpp
   src/calib/calibration.cpp
@@ -8,6 +9,7 @@ add_library(imutrace_core STATIC
   src/diagnostic.cpp
   src/io/atomic_file.cpp
   src/io/calibration_file.cpp
+  src/io/file_hash.cpp
   src/io/generic_csv.cpp
   src/io/json_access.cpp
   src/io/line_reader.cpp
@@ -15,6 +17,7 @@ add_library(imutrace_core STATIC
   src/io/recordings.cpp
   src/io/simulation_files.cpp
   src/io/study_outputs.cpp
+  src/io/study_file.cpp
   src/io/trial_file.cpp
   src/nav/axis_agreement.cpp
   src/nav/baseline.cpp
@@ -46,9 +49,14 @@ add_library(imutrace_core STATIC
   src/timing/timing_report.cpp
   src/trial.cpp
   src/units.cpp
+  src/version.cpp
 )
 add_library(imutrace::core ALIAS imutrace_core)
 target_include_directories(imutrace_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(imutrace_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+target_link_libraries(imutrace_core PRIVATE PkgConfig::NETTLE)
+target_compile_definitions(imutrace_core PRIVATE IMUTRACE_VERSION="${PROJECT_VERSION}")
 imutrace_target_settings(imutrace_core)

@@ -136,12 +136,33 @@ class TestCli : public QObject {
     QFile table(dir + "/out/table.csv");
     QVERIFY(table.open(QIODevice::ReadOnly));
     const QList<QByteArray> lines = table.readAll().split('\n');
-    QCOMPARE(lines[0], QByteArray("solution,trials,mean_x_m,mean_y_m,mean_z_m,sd_x_m,sd_y_m,sd_z_m"));
-    QVERIFY(lines[1].startsWith("base algorithm,2,"));
-    QVERIFY(lines[2].startsWith("filter,2,"));
+    QCOMPARE(lines[0], QByteArray("group,solution,trials,mean_x_m,mean_y_m,mean_z_m,sd_x_m,sd_y_m,sd_z_m"));
+    QVERIFY(lines[1].startsWith("all,base algorithm,2,"));
+    QVERIFY(lines[2].startsWith("all,filter,2,"));
     const QList<QByteArray> filter = lines[2].split(',');
-    for (int a = 2; a < 5; ++a) QVERIFY2(std::abs(filter[a].toDouble()) < 0.005, lines[2].constData());  // mm
-    QVERIFY(QFile::exists(dir + "/out/trials.csv"));
+    for (int a = 3; a < 6; ++a) QVERIFY2(std::abs(filter[a].toDouble()) < 0.005, lines[2].constData());  // mm
+    for (const char* name : {"trials.csv", "table.md", "table.tex", "summary.json", "trials/001-run1/trajectory.csv"})
+      QVERIFY2(QFile::exists(dir + "/out/" + name), name);
+    // A study file's groups, two at a time: a table row per group and one for all.
+    QFile study(dir + "/study.json");
+    QVERIFY(study.open(QIODevice::WriteOnly));
+    study.write(R"({"format": "imutrace-study", "version": 1,
+      "groups": [{"name": "first", "trials": ["trials/run1"]}, {"name": "second", "trials": ["trials/run2"]}]})");
+    study.close();
+    const Run grouped = runCli({"study", dir + "/study.json", "--jobs", "2"});
+    QCOMPARE(grouped.exit_code, 0);
+    QVERIFY2(grouped.out.find("second: filter (w/ KF)") != std::string::npos, grouped.out.c_str());
+    QVERIFY2(grouped.out.find("[first] ") != std::string::npos, grouped.out.c_str());
+    QVERIFY(study.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    study.write(
+        "{\"format\": \"imutrace-study\", \"version\": 1,\n\"groups\": [{\"name\": \"none\", \"trials\": "
+        "[\"nowhere\"]}]}");
+    study.close();
+    const Run empty = runCli({"study", dir + "/study.json"});
+    QCOMPARE(empty.exit_code, 2);
+    QVERIFY2(empty.err.find("study.json:2: group \"none\": " + dir.toStdString() + "/nowhere is neither") !=
+                 std::string::npos,
+             empty.err.c_str());
     // A trial that cannot be processed is listed and makes the exit code 2.
     const Run bad =
         runCli({"study", dir + "/trials/run1/trial.json", QString(IMUTRACE_TEST_DATA_DIR) + "/bad/invalid-json.json"});

@@ -6,8 +6,11 @@
 #include <filesystem>
 #include <fstream>
 
+#include "imutrace/io/file_hash.hpp"
 #include "imutrace/io/simulation_files.hpp"
+#include "imutrace/io/study_file.hpp"
 #include "imutrace/io/study_outputs.hpp"
+#include "imutrace/io/trial_file.hpp"
 #include "imutrace/nav/study.hpp"
 #include "imutrace/sim/simulator.hpp"
 
@@ -54,8 +57,9 @@ class TestStudy : public QObject {
     QVERIFY((summary.estimate_error_m.mean - Eigen::Vector3d(0, 0.1, 0)).norm() < 1e-12);
     QVERIFY(std::abs(summary.estimate_error_m.sd.x() - std::sqrt(0.02)) < 1e-12);
     QVERIFY((summary.baseline_error_m.mean - Eigen::Vector3d(0, 0, 0)).norm() < 1e-12);
-    const std::string table = nav::studyTableCsv(summary);
-    QVERIFY(table.starts_with("solution,trials,mean_x_m,mean_y_m,mean_z_m,sd_x_m,sd_y_m,sd_z_m\nbase algorithm,2,"));
+    const std::string table = nav::studyTableCsv({summary});
+    QVERIFY(
+        table.starts_with("group,solution,trials,mean_x_m,mean_y_m,mean_z_m,sd_x_m,sd_y_m,sd_z_m\n,base algorithm,2,"));
     const std::string rows = nav::studyTrialsCsv(trials);
     QCOMPARE(std::count(rows.begin(), rows.end(), '\n'), 5);
     QVERIFY(rows.find(",no prior static phase,") != std::string::npos);
@@ -90,13 +94,169 @@ class TestStudy : public QObject {
     // named NAME; other JSON files are not trials.
     std::filesystem::copy_file(dir / "run-1" / "trial.json", dir / "run-1" / "bench-high.trial.json");
     std::ofstream(dir / "run-1" / "notes.json") << "{}";
-    const std::vector<std::string> found = nav::studyTrialFiles({dir.string()});
+    const std::vector<std::string> found = studyTrialFiles({dir.string()});
     QCOMPARE(found.size(), std::size_t{4});
     QVERIFY(std::count_if(found.begin(), found.end(),
                           [](const std::string& f) { return f.ends_with("bench-high.trial.json"); }) == 1);
     const auto named = nav::processStudyTrial((dir / "run-1" / "bench-high.trial.json").string(), {});
     QVERIFY2(named.processed(), named.error.c_str());
     QCOMPARE(QString::fromStdString(named.name), QString("bench-high"));
+    std::filesystem::remove_all(dir);
+  }
+
+  void inputsAreNamedByTheirSha256() {
+    // FIPS 180-4's examples, and a file read in blocks as a whole.
+    QCOMPARE(sha256OfText("abc"), std::string("ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"));
+    QCOMPARE(sha256OfText(""), std::string("e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855"));
+    const auto file = std::filesystem::temp_directory_path() / "imutrace-test-sha256";
+    std::ofstream(file, std::ios::binary) << std::string(200'000, 'a');
+    QCOMPARE(*sha256OfFile(file.string()), sha256OfText(std::string(200'000, 'a')));
+    std::filesystem::remove(file);
+    QVERIFY(!sha256OfFile(file.string()));
+  }
+
+  void aTrialsOwnKeysWinOverItsGroupsAndThoseOverTheStudys() {
+    // A filter setting in the study, its group and the trial: the trial's wins, then the
+    // group's, then the study's; a calibration named in the study is found beside the study file.
+    const auto dir = std::filesystem::temp_directory_path() / "imutrace-test-study-shared";
+    std::filesystem::remove_all(dir);
+    const auto s = sim::simulate("rail-straight", 1, {{"sensor_seed", 7}});
+    QVERIFY(s.ok());
+    for (const char* run : {"a/run", "b/run"}) QVERIFY(!sim::writeSimulation(*s, (dir / run).string()));
+    nlohmann::json own = nlohmann::json::parse(std::ifstream(dir / "b" / "run" / "trial.json"));
+    own["filter"] = {{"magnet_timing_sigma_s", 0.003}};
+    std::ofstream(dir / "b" / "run" / "trial.json") << own.dump();
+    std::ofstream(dir / "study.json") << R"({"format": "imutrace-study", "version": 1, "name": "precedence",
+      "shared": {"filter": {"magnet_timing_sigma_s": 0.001, "magnet_sigma_m": 0.004}, "noise": "noise.json"},
+      "groups": [{"name": "study's", "trials": ["a"]},
+                 {"name": "group's", "trials": ["a", "b"],
+                  "shared": {"filter": {"magnet_timing_sigma_s": 0.002}}}]})";
+    const auto study = loadStudyFile((dir / "study.json").string());
+    QVERIFY2(study.ok(), study.ok() ? "" : study.error().str().c_str());
+    QCOMPARE(study->name, std::string("precedence"));
+    QCOMPARE(study->groups.size(), std::size_t{2});
+    QCOMPARE(study->groups[1].trial_files.size(), std::size_t{2});
+    QCOMPARE(study->groups[0].shared["noise"].get<std::string>(), (dir / "noise.json").string());
+    const auto timingSigma = [&](std::size_t group, std::size_t trial) {
+      const auto file = loadTrialFile(study->groups[group].trial_files[trial], study->groups[group].shared);
+      if (!file) qFatal("%s", file.error().str().c_str());
+      nlohmann::json filter = file->document["filter"];
+      filter.erase("magnet_sigma_m");  // the study's, under every trial
+      return filter.value("magnet_timing_sigma_s", 0.0);
+    };
+    QCOMPARE(timingSigma(0, 0), 0.001);
+    QCOMPARE(timingSigma(1, 0), 0.002);
+    QCOMPARE(timingSigma(1, 1), 0.003);
+    const auto both = loadTrialFile(study->groups[1].trial_files[1], study->groups[1].shared);
+    QVERIFY(both.ok());
+    QCOMPARE(both->document["filter"]["magnet_sigma_m"].get<double>(), 0.004);  // merged, not replaced
+    QCOMPARE(both->noise->string(), (dir / "noise.json").string());
+    std::filesystem::remove_all(dir);
+  }
+
+  void aStudyFileThatCannotBeReadSaysWhereAndWhy() {
+    const auto dir = std::filesystem::temp_directory_path() / "imutrace-test-study-bad";
+    std::filesystem::create_directories(dir / "empty");
+    const auto refused = [&](const std::string& text, const std::string& expected, std::size_t line) {
+      const auto study = parseStudyFile(text, dir / "study.json");
+      if (study) return false;
+      qInfo("%s", study.error().str().c_str());
+      return study.error().message.find(expected) != std::string::npos && study.error().line == line;
+    };
+    QVERIFY(refused(R"({"format": "imutrace-trial", "version": 1})", "format: expected \"imutrace-study\"", 1));
+    QVERIFY(refused("{\"format\": \"imutrace-study\", \"version\": 2,\n\"trials\": [\"empty\"]}",
+                    "newer than this imutrace reads", 1));
+    QVERIFY(
+        refused("{\"format\": \"imutrace-study\", \"version\": 1,\n\"trials\": [\"empty\"],\n"
+                "\"shared\": {\"sensors\": {}}}",
+                "sensors, phases and reference are each trial's own", 3));
+    QVERIFY(
+        refused("{\"format\": \"imutrace-study\", \"version\": 1,\n\"groups\": [{\"name\": \"Exp. 1\",\n"
+                "\"trials\": [\"empty\"]}]}",
+                "group \"Exp. 1\": no trial files", 2));
+    std::filesystem::remove_all(dir);
+  }
+
+  void theTablesAreTable72sLayoutPerGroup() {
+    nav::StudySummary exp1{.group = "Exp. 1 & 2", .trials = 3, .processed = 3, .with_reference = 2};
+    exp1.baseline_error_m = nav::axisStatistics({{0.2, 0.0, 0.5}, {0.1, 0.1, 0.4}});
+    exp1.estimate_error_m = nav::axisStatistics({{0.002, 0.01, 0.08}, {0.004, 0.02, 0.09}});
+    nav::StudySummary all = exp1;
+    all.group = "all";
+    const std::string md = nav::studyTableMarkdown({exp1, all});
+    QVERIFY(md.starts_with("| | n | X w/ KF | X w/o KF | Y w/ KF | Y w/o KF | Z w/ KF | Z w/o KF |\n|---|"));
+    QVERIFY(md.find("| Exp. 1 & 2 | 2 | 0.0030 (0.0014) | 0.1500 (0.0707) | 0.0150 (0.0071) | 0.0500 (0.0707) | "
+                    "0.0850 (0.0071) | 0.4500 (0.0707) |\n") != std::string::npos);
+    const std::string tex = nav::studyTableLatex({exp1, all});
+    QVERIFY(tex.find("\\begin{tabular}{lrllllll}") != std::string::npos);
+    QVERIFY(tex.find("Exp. 1 \\& 2 & 2 & 0.0030 (0.0014) & 0.1500 (0.0707)") != std::string::npos);
+    QVERIFY(tex.find("\\end{table}") != std::string::npos);
+  }
+
+  void aStudyGivesTheSameOutputsWhateverItsJobsAndCarriesOnPastACorruptTrial() {
+    // Two groups of simulated rails and a trial whose accelerometer file is cut short: its row
+    // says why, the others are what processing each alone gives, and every output file is the
+    // same byte for byte with one job and with two.
+    const auto dir = std::filesystem::temp_directory_path() / "imutrace-test-study-jobs";
+    std::filesystem::remove_all(dir);
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      const auto s = sim::simulate("rail-straight", seed, {{"sensor_seed", 7}});
+      QVERIFY(s.ok());
+      QVERIFY(
+          !sim::writeSimulation(*s, (dir / (seed <= 2 ? "exp1" : "exp2") / ("run-" + std::to_string(seed))).string()));
+    }
+    std::filesystem::copy(dir / "exp2" / "run-4", dir / "exp2" / "run-5");
+    for (const auto& entry : std::filesystem::directory_iterator(dir / "exp2" / "run-5")) {
+      if (entry.path().filename().string().find("Accelerometer") != std::string::npos)
+        std::ofstream(entry.path()) << "epoch (ms),time (-13:00),elapsed (s),x-axis (g)\n1,2,x";
+    }
+    std::ofstream(dir / "study.json") << R"({"format": "imutrace-study", "version": 1, "name": "jobs",
+      "groups": [{"name": "Exp. 1", "trials": ["exp1"]}, {"name": "Exp. 2", "trials": ["exp2"]}]})";
+    const auto study = loadStudyFile((dir / "study.json").string());
+    QVERIFY(study.ok());
+    std::vector<std::vector<nav::StudyTrial>> runs;
+    for (const unsigned jobs : {1u, 2u}) {
+      const std::string out = (dir / ("out-" + std::to_string(jobs))).string();
+      std::size_t told = 0;
+      runs.push_back(
+          nav::processStudy(*study, {}, jobs, out, [&](std::size_t, const auto&, std::size_t done, std::size_t total) {
+            QCOMPARE(total, std::size_t{5});
+            told = std::max(told, done);
+          }));
+      QCOMPARE(told, std::size_t{5});
+      QVERIFY(!nav::writeStudyOutputs(runs.back(), {.name = study->name, .study_file = study->location.string()}, out));
+    }
+    const std::vector<nav::StudyTrial>& rows = runs.front();
+    QCOMPARE(rows.size(), std::size_t{5});
+    QVERIFY(!rows[4].processed());
+    QVERIFY2(rows[4].error.find("Accelerometer") != std::string::npos, rows[4].error.c_str());
+    for (std::size_t i = 0; i < 4; ++i) {
+      QVERIFY2(rows[i].processed(), rows[i].error.c_str());
+      const nav::StudyTrial alone = nav::processStudyTrial(rows[i].trial_file, {});
+      QCOMPARE(alone.final_position_m->value, rows[i].final_position_m->value);
+      QCOMPARE(rows[i].group, std::string(i < 2 ? "Exp. 1" : "Exp. 2"));
+      QVERIFY(rows[i].motion.distance_m > 0.5 && rows[i].motion.peak_speed_mps > rows[i].motion.mean_speed_mps);
+    }
+    const auto summaries = nav::studySummaries(rows);
+    QCOMPARE(summaries.size(), std::size_t{3});  // the two groups and the study
+    QCOMPARE(summaries[1].trials, std::size_t{3});
+    QCOMPARE(summaries[1].processed, std::size_t{2});
+    const auto differing = [&] {
+      std::vector<std::string> out;
+      for (const auto& entry : std::filesystem::recursive_directory_iterator(dir / "out-1")) {
+        if (!entry.is_regular_file()) continue;
+        const auto relative = std::filesystem::relative(entry.path(), dir / "out-1");
+        std::ifstream a(entry.path(), std::ios::binary), b(dir / "out-2" / relative, std::ios::binary);
+        const std::string ta{std::istreambuf_iterator<char>(a), {}}, tb{std::istreambuf_iterator<char>(b), {}};
+        if (ta != tb || !b) out.push_back(relative.string());
+      }
+      return out;
+    }();
+    QVERIFY2(differing.empty(), differing.empty() ? "" : differing.front().c_str());
+    QVERIFY(std::filesystem::exists(dir / "out-2" / "trials" / "004-run-4" / "trajectory.csv"));
+    const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out-1" / "summary.json"));
+    QCOMPARE(summary["trials"][0]["inputs"].size(), std::size_t{4});  // the trial file and its three recordings
+    QCOMPARE(summary["trials"][0]["inputs"][0]["sha256"].get<std::string>().size(), std::size_t{64});
     std::filesystem::remove_all(dir);
   }
 };

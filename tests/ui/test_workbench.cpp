@@ -729,11 +729,41 @@ class TestWorkbench : public QObject {
     const QTableWidgetItem* failed = panel.rows()->item(3, 1);
     QVERIFY(failed->text().size() > 300 && failed->toolTip() == failed->text());
     QVERIFY(QDir(dir.filePath("run9")).removeRecursively());
-    // Cancelled at once: it stops without processing them all.
+    // Cancelled at once: it stops without processing them all, and the rows not begun say so.
     panel.process({dir.path()});
     panel.cancel();
     QVERIFY(finished.wait(60000));
-    QVERIFY(panel.trials().size() < 3);
+    QCOMPARE(panel.trials().size(), std::size_t{3});
+    QVERIFY(std::any_of(panel.trials().begin(), panel.trials().end(),
+                        [](const nav::StudyTrial& t) { return t.error == nav::kCancelled; }));
+  }
+
+  void aStudyFileGivesATableRowPerGroup() {
+    QTemporaryDir dir;
+    for (unsigned seed = 1; seed <= 4; ++seed) {
+      auto s = sim::simulate("rail-straight", seed);
+      QVERIFY(s.ok());
+      const QString group = seed <= 2 ? "exp1" : "exp2";
+      QVERIFY(!sim::writeSimulation(*s, dir.filePath(QString("%1/run%2").arg(group).arg(seed)).toStdString()));
+    }
+    QFile study(dir.filePath("study.json"));
+    QVERIFY(study.open(QIODevice::WriteOnly));
+    study.write(R"({"format": "imutrace-study", "version": 1, "name": "two",
+      "groups": [{"name": "Exp. 1", "trials": ["exp1"]}, {"name": "Exp. 2", "trials": ["exp2"]}]})");
+    study.close();
+    ui::StudyPanel panel;
+    QSignalSpy finished(&panel, &ui::StudyPanel::finished);
+    panel.process({study.fileName()});
+    QVERIFY(finished.wait(60000));
+    QCOMPARE(panel.trials().size(), std::size_t{4});
+    QVERIFY(panel.rows()->item(2, 0)->text().startsWith("Exp. 2 / "));
+    QCOMPARE(panel.table()->rowCount(), 6);  // each group's two rows and the study's
+    QCOMPARE(panel.table()->item(2, 0)->text(), QString("Exp. 2: base algorithm (w/o KF)"));
+    QCOMPARE(panel.table()->item(3, 1)->text(), QString("2"));
+    QVERIFY(panel.exportTo(dir.filePath("out")).isEmpty());
+    QVERIFY(QFile::exists(dir.filePath("out/table.tex")));
+    const auto summary = nlohmann::json::parse(std::ifstream(dir.filePath("out/summary.json").toStdString()));
+    QCOMPARE(summary["study"].get<std::string>(), std::string("two"));
   }
 
   void aZoomedSvgShowsWhatThePngShows() {

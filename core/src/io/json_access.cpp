@@ -19,4 +19,10 @@ Expected<nlohmann::json> parseJson(const std::string& text, const std::string& f
   }
 }
 
+std::size_t lineOfKey(const std::string& text, const std::string& key) {
+  const std::size_t at = text.find("\"" + key + "\"");
+  if (at == std::string::npos) return 0;
+  return static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + 1;
+}
+
 }  // namespace imutrace

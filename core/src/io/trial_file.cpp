@@ -16,13 +16,6 @@ using nlohmann::json;
 namespace imutrace {
 namespace {
 
-/// Best-effort line of a key in the JSON text, for messages (nlohmann keeps no positions).
-std::size_t lineOfKey(const std::string& text, const std::string& key) {
-  const std::size_t at = text.find("\"" + key + "\"");
-  if (at == std::string::npos) return 0;
-  return static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) + 1;
-}
-
 struct Reader {
   const std::string& text;
   std::string file;
@@ -263,6 +256,26 @@ Expected<TrialFile> loadTrialFile(const std::string& path) {
   std::ostringstream text;
   text << in.rdbuf();
   return parseTrialFile(text.str(), path);
+}
+
+json sharedUnder(json shared, const json& over) {
+  if (!shared.is_object()) shared = json::object();
+  for (const auto& [key, value] : over.items()) {
+    if (key == "filter" && value.is_object() && shared.contains(key) && shared[key].is_object()) {
+      for (const auto& [name, setting] : value.items()) shared[key][name] = setting;
+    } else {
+      shared[key] = value;
+    }
+  }
+  return shared;
+}
+
+Expected<TrialFile> loadTrialFile(const std::string& path, const json& shared) {
+  auto own = loadTrialFile(path);  // its own faults, at its own lines
+  if (!own || shared.empty()) return own;
+  auto merged = parseTrialFile(sharedUnder(shared, own->document).dump(2), path);
+  if (!merged) return Diagnostic{path, 0, "with the study's shared keys: " + merged.error().message};
+  return merged;
 }
 
 std::string serializeTrialFile(const TrialFile& trial, const fs::path& location) {

@@ -16,6 +16,10 @@ namespace imutrace {
 /// of the fault (when the parser knows it).
 [[nodiscard]] Expected<nlohmann::json> parseJson(const std::string& text, const std::string& file);
 
+/// Best-effort line of `key`'s first occurrence in the JSON text, for messages (nlohmann keeps no
+/// positions); 0 when it is not there.
+[[nodiscard]] std::size_t lineOfKey(const std::string& text, const std::string& key);
+
 /// Whether `j` holds a T (a number for double, an unsigned integer for std::size_t, ...).
 template <class T>
 [[nodiscard]] bool holds(const nlohmann::json& j) {

@@ -1,8 +1,10 @@
 #pragma once
 /// \file study_outputs.hpp
-/// The files of `imutrace-cli study`: trials.csv (one row a trial) and table.csv (the thesis's
-/// Table 7.2), columns documented in the README.
+/// The files of `imutrace-cli study` (columns documented in the README): trials.csv (one row a
+/// trial), the thesis's Table 7.2 per group as table.csv, table.md and table.tex, and
+/// summary.json (the imutrace version, the settings, every input file's SHA-256).
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,14 +14,33 @@
 
 namespace imutrace::nav {
 
-/// trial_file,name,status,reference_{x,y,z}_m,baseline_final_{x,y,z}_m,final_{x,y,z}_m,
-/// sigma_final_{x,y,z}_m,baseline_error_{x,y,z}_m,error_{x,y,z}_m (empty where unknown).
-[[nodiscard]] std::string studyTrialsCsv(const std::vector<StudyTrial>& trials);
-/// The table: solution,trials,mean_{x,y,z}_m,sd_{x,y,z}_m for "base algorithm" and "filter".
-[[nodiscard]] std::string studyTableCsv(const StudySummary& summary);
+/// What a study was made of and how, for its outputs.
+struct StudyProvenance {
+  std::string name;
+  std::string study_file;  ///< "" for a study of trials named on the command line
+  SettingOverrides overrides;
+};
 
-/// Writes trials.csv and table.csv into `folder` (created), each atomically.
+/// group,trial_file,name,status,outputs, the seconds of each phase kind, reference, base algorithm
+/// and filter final positions, σ, the exit with σ, the motion's figures, the errors against the
+/// reference, inputs_sha256 (empty where unknown).
+[[nodiscard]] std::string studyTrialsCsv(const std::vector<StudyTrial>& trials);
+/// group,solution,trials,mean_{x,y,z}_m,sd_{x,y,z}_m: "base algorithm" and "filter" for each of
+/// `summaries` (per group, then the whole study as "all").
+[[nodiscard]] std::string studyTableCsv(const std::vector<StudySummary>& summaries);
+/// Table 7.2's layout: a row per group, per axis "mean (sd)" with and without the filter.
+[[nodiscard]] std::string studyTableMarkdown(const std::vector<StudySummary>& summaries);
+/// The same as a LaTeX table for a standard article (no packages).
+[[nodiscard]] std::string studyTableLatex(const std::vector<StudySummary>& summaries);
+[[nodiscard]] nlohmann::json studySummaryJson(const std::vector<StudyTrial>& trials,
+                                              const std::vector<StudySummary>& summaries,
+                                              const StudyProvenance& provenance);
+/// The groups' summaries, then the whole study's ("all").
+[[nodiscard]] std::vector<StudySummary> studySummaries(const std::vector<StudyTrial>& trials);
+
+/// Writes trials.csv, table.csv, table.md, table.tex and summary.json into `folder` (created),
+/// each atomically.
 [[nodiscard]] std::optional<Diagnostic> writeStudyOutputs(const std::vector<StudyTrial>& trials,
-                                                          const StudySummary& summary, const std::string& folder);
+                                                          const StudyProvenance& provenance, const std::string& folder);
 
 }  // namespace imutrace::nav

@@ -67,6 +67,11 @@ struct TrialFile {
 /// Checks the document; `sensors` must name the accelerometer, whose first row is time 0.
 [[nodiscard]] Expected<TrialFile> parseTrialFile(const std::string& json_text, const std::filesystem::path& location);
 [[nodiscard]] Expected<TrialFile> loadTrialFile(const std::string& path);
+/// The trial file at `path` read over `shared` (a study's keys for its trials, paths absolute):
+/// each key the file has wins, but "filter", whose settings the file's win one by one.
+[[nodiscard]] Expected<TrialFile> loadTrialFile(const std::string& path, const nlohmann::json& shared);
+/// `shared` with `over`'s keys over it, as loadTrialFile reads them.
+[[nodiscard]] nlohmann::json sharedUnder(nlohmann::json shared, const nlohmann::json& over);
 
 /// The JSON text of a trial file to be stored at `location`: the document with the known keys
 /// brought up to date, paths made relative to `location`'s folder.

@@ -1,9 +1,10 @@
 #pragma once
-// The Study panel: many trial files processed alike in the background (progress, cancel), one
-// row per trial (its final-position error against its reference, with σ, or why it failed) and
-// the thesis's table beneath: per axis the mean and standard deviation of the error for the
-// base algorithm and the filter. The rows and the table export as the CLI's trials.csv and
-// table.csv; a double-clicked row opens its trial in the workbench.
+// The Study panel: a study file's trials, or trial files, processed alike in the background on
+// every core (progress, cancel), one row per trial (its group, its final-position error against
+// its reference, with σ, or why it failed) and the thesis's table beneath: per group and axis the
+// mean and standard deviation of the error for the base algorithm and the filter. It exports as
+// the CLI's study outputs (trials.csv, table.csv, .md, .tex, summary.json); a double-clicked row
+// opens its trial in the workbench.
 
 #include <QFutureWatcher>
 #include <QStringList>
@@ -12,6 +13,7 @@
 #include <memory>
 #include <vector>
 
+#include "imutrace/io/study_outputs.hpp"
 #include "imutrace/nav/study.hpp"
 
 class QLabel;
@@ -26,18 +28,18 @@ class StudyPanel : public QWidget {
   explicit StudyPanel(QWidget* parent = nullptr);
   ~StudyPanel() override;
 
-  /// Starts processing the trial files `inputs` name (files, or folders searched for trial.json);
-  /// finished() when done or cancelled.
+  /// Starts processing a study file, or the trial files `inputs` name (files, or folders searched
+  /// for trial.json); finished() when done or cancelled (the rows not begun then say so).
   void process(const QStringList& inputs);
   void cancel();
   [[nodiscard]] bool isRunning() const { return watcher_.isRunning(); }
-  /// Writes trials.csv and table.csv into `folder`; the message of what failed, or empty.
+  /// Writes the study's outputs into `folder`; the message of what failed, or empty.
   QString exportTo(const QString& folder) const;
 
   [[nodiscard]] const std::vector<nav::StudyTrial>& trials() const { return trials_; }
-  [[nodiscard]] const nav::StudySummary& summary() const { return summary_; }
-  [[nodiscard]] const QTableWidget* table() const { return table_; }  ///< the summary
-  [[nodiscard]] const QTableWidget* rows() const { return rows_; }    ///< a row a trial
+  [[nodiscard]] const nav::StudySummary& summary() const { return summary_; }  ///< of all its trials
+  [[nodiscard]] const QTableWidget* table() const { return table_; }           ///< the summary
+  [[nodiscard]] const QTableWidget* rows() const { return rows_; }             ///< a row a trial
 
  signals:
   void finished();
@@ -54,8 +56,9 @@ class StudyPanel : public QWidget {
   QTableWidget* table_ = nullptr;
   std::vector<nav::StudyTrial> trials_;
   nav::StudySummary summary_;
+  nav::StudyProvenance provenance_;
   std::shared_ptr<std::atomic<bool>> cancelled_;
-  QFutureWatcher<void> watcher_;
+  QFutureWatcher<std::vector<nav::StudyTrial>> watcher_;
 };
 
 }  // namespace imutrace::ui
