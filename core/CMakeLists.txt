@@ -28,6 +28,7 @@ add_library(imutrace_core STATIC
   src/nav/filter.cpp
   src/nav/filter_settings.cpp
   src/nav/initial_state.cpp
+  src/nav/kinetics.cpp
   src/nav/magnet_peaks.cpp
   src/nav/measurements.cpp
   src/nav/process.cpp

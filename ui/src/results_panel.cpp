@@ -104,7 +104,19 @@ QString ResultsPanel::resultHtml(const nav::ProcessResult& result) const {
               .arg(result.updates)
               .arg(result.filter_runs)
               .arg(result.filter_runs == 1 ? "" : "s");
-  html += "<p><b>Notes</b></p><ul>";
+  html += "<p><b>Collisions</b> (contact acceleration |a − g| above " +
+          QString::number(result.settings.collision_threshold_g) + " g): ";
+  if (result.collisions.empty()) html += "none";
+  for (std::size_t i = 0; i < result.collisions.size(); ++i) {
+    const nav::Collision& c = result.collisions[i];
+    html += QString("%1%2 g at %3 s%4%5")
+                .arg(i == 0 ? "" : "; ")
+                .arg(c.peak_mps2 / kStandardGravity_mps2, 0, 'f', 1)
+                .arg(c.time_s, 0, 'f', 3)
+                .arg(c.phase ? QString(" (%1)").arg(QString::fromUtf8(phaseKindName(*c.phase).data())) : QString())
+                .arg(c.clipped ? ", clipped: at least that" : "");
+  }
+  html += ".</p><p><b>Notes</b></p><ul>";
   for (const std::string& note : result.notes) html += "<li>" + QString::fromStdString(note).toHtmlEscaped() + "</li>";
   html += "</ul>";
   return html;

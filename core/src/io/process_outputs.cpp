@@ -1,5 +1,6 @@
 #include "imutrace/io/process_outputs.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
@@ -179,20 +180,49 @@ std::string landmarksCsv(const std::vector<LandmarkFix>& fixes) {
   return out;
 }
 
-std::string kineticsCsv(const Trajectory& t, double mass, double gravity) {
+std::string kineticsCsv(const Trajectory& t, double mass, double gravity, const std::optional<PathSpec>& path) {
   std::string out =
       "time_s,speed_mps,fx_N,fy_N,fz_N,force_N,fx_with_gravity_N,fy_with_gravity_N,fz_with_gravity_N,"
-      "force_with_gravity_N\n";
-  out.reserve(out.size() + t.size() * 130);
+      "force_with_gravity_N,along_path_m,speed_along_mps,accel_along_mps2,accel_across_mps2,"
+      "contact_along_N,contact_across_N\n";
+  out.reserve(out.size() + t.size() * 200);
   const Eigen::Vector3d g = gravity_global_mps2(gravity);
   for (std::size_t k = 0; k < t.size(); ++k) {
-    const Eigen::Vector3d net = mass * t.accel_global_mps2[k], contact = mass * (t.accel_global_mps2[k] - g);
+    const Eigen::Vector3d& a = t.accel_global_mps2[k];
+    const Eigen::Vector3d net = mass * a, contact = mass * (a - g);
     put(out, t.time_s[k]);
     put(out, t.states[k].v_global_mps.norm());
     put3(out, net);
     put(out, net.norm());
     put3(out, contact);
-    put(out, contact.norm(), '\n');
+    put(out, contact.norm());
+    // Resolved along the path's direction d and across it (the rest's magnitude).
+    const Eigen::Vector3d d = path ? path->direction_global : Eigen::Vector3d::Constant(NAN);
+    const auto across = [&](const Eigen::Vector3d& v) { return (v - d.dot(v) * d).norm(); };
+    put(out, d.dot(t.states[k].p_global_m));
+    put(out, d.dot(t.states[k].v_global_mps));
+    put(out, d.dot(a));
+    put(out, across(a));
+    put(out, d.dot(contact));
+    put(out, across(contact), '\n');
+  }
+  return out;
+}
+
+std::string collisionsCsv(const std::vector<Collision>& collisions, double mass) {
+  std::string out = "time_s,start_s,end_s,duration_s,peak_mps2,peak_g,peak_force_N,clipped,along_path_m,phase\n";
+  for (const Collision& c : collisions) {
+    put(out, c.time_s);
+    put(out, c.start_s);
+    put(out, c.end_s);
+    put(out, c.end_s - c.start_s);
+    put(out, c.peak_mps2);
+    put(out, c.peak_mps2 / kStandardGravity_mps2, ',', 3);
+    put(out, mass * c.peak_mps2);
+    out += c.clipped ? "1," : "0,";
+    put(out, c.along_path_m.value_or(NAN));
+    out += c.phase ? std::string(phaseKindName(*c.phase)) : std::string();
+    out += '\n';
   }
   return out;
 }
@@ -249,6 +279,19 @@ nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
     if (r.final_position_m) reference["estimate_error_m"] = array3(r.final_position_m->value - ref);
     j["reference"] = reference;
   }
+  nlohmann::json collisions{{"count", r.collisions.size()},
+                            {"threshold_g", r.settings.collision_threshold_g},
+                            {"clipped", std::count_if(r.collisions.begin(), r.collisions.end(),
+                                                      [](const Collision& c) { return c.clipped; })}};
+  const auto strongest =
+      std::max_element(r.collisions.begin(), r.collisions.end(),
+                       [](const Collision& a, const Collision& b) { return a.peak_mps2 < b.peak_mps2; });
+  if (strongest != r.collisions.end()) {
+    collisions["strongest"] = {{"time_s", strongest->time_s},
+                               {"peak_g", strongest->peak_mps2 / kStandardGravity_mps2},
+                               {"clipped", strongest->clipped}};
+  }
+  j["collisions"] = collisions;
   j["settings"] = toJson(r.settings);
   j["notes"] = r.notes;
   return j;
@@ -273,7 +316,9 @@ std::optional<Diagnostic> writeProcessOutputs(const ProcessResult& r, const Tria
   }
   if (auto e = write("phases.csv", phasesCsv(r.phases))) return e;
   if (auto e = write("landmarks.csv", landmarksCsv(r.landmarks))) return e;
-  if (auto e = write("kinetics.csv", kineticsCsv(best, file.imu_mass_kg.value_or(NAN), r.gravity_mps2))) return e;
+  const double mass = file.imu_mass_kg.value_or(NAN);
+  if (auto e = write("kinetics.csv", kineticsCsv(best, mass, r.gravity_mps2, file.path))) return e;
+  if (auto e = write("collisions.csv", collisionsCsv(r.collisions, mass))) return e;
   return write("summary.json", summaryJson(r, file).dump(2) + "\n");
 }
 

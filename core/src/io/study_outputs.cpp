@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "imutrace/conventions.hpp"
 #include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/file_hash.hpp"
 #include "imutrace/version.hpp"
@@ -117,6 +118,7 @@ std::string studyTrialsCsv(const std::vector<StudyTrial>& trials) {
   for (const char* what : {"reference", "baseline_final", "final", "sigma_final", "exit", "sigma_exit"})
     out << ',' << what << "_x_m," << what << "_y_m," << what << "_z_m";
   out << ",distance_m,mean_speed_mps,peak_speed_mps,peak_accel_mps2,peak_contact_force_N";
+  out << ",collisions,strongest_collision_g,strongest_collision_clipped";
   out << ",baseline_error_x_m,baseline_error_y_m,baseline_error_z_m,error_x_m,error_y_m,error_z_m,inputs_sha256\n";
   for (const StudyTrial& t : trials) {
     const bool ok = t.processed();
@@ -144,6 +146,10 @@ std::string studyTrialsCsv(const std::vector<StudyTrial>& trials) {
     put(out, if_ok(t.motion.peak_speed_mps));
     put(out, if_ok(t.motion.peak_accel_mps2));
     put(out, t.motion.peak_contact_force_N);
+    put(out, if_ok(static_cast<double>(t.collisions)));
+    const auto& strongest = t.strongest_collision;
+    put(out, strongest ? std::optional(strongest->peak_mps2 / kStandardGravity_mps2) : std::nullopt);
+    out << ',' << (strongest ? (strongest->clipped ? "1" : "0") : "");
     put(out, ok && t.reference_m ? std::optional<Eigen::Vector3d>(t.baseline_final_m - *t.reference_m) : none);
     put(out, t.final_position_m && t.reference_m
                  ? std::optional<Eigen::Vector3d>(t.final_position_m->value - *t.reference_m)

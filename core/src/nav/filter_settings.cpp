@@ -69,6 +69,9 @@ const std::vector<Entry>& entries() {
       {{"smoother", "", "forward-backward smoother (0: filter only)", 0, 1, false}, &S::smoother},
       {{"check_axes", "", "refuse gyroscope axes that are not the accelerometer's (0: a note)", 0, 1, false},
        &S::check_axes},
+      {{"collision_threshold_g", "g", "contact acceleration |a − g| above which a peak is a collision", 1.1, 100,
+        false},
+       &S::collision_threshold_g},
   };
   return table;
 }

@@ -445,6 +445,15 @@ void addDeviceFusion(const Trial& trial, const Trajectory& reference, ProcessRes
           : "device fusion: the board's attitude only (no linear acceleration in the recording); no uncertainty");
 }
 
+/// The collisions the trajectory shows (kinetics.hpp), at the settings' threshold.
+void addCollisions(const Trial& trial, const Trajectory& t, const std::optional<PathSpec>& path,
+                   ProcessResult& result) {
+  const SensorStream* accel = trial.specificForce();
+  result.collisions =
+      collisionsOf(t, result.gravity_mps2, result.settings.collision_threshold_g * kStandardGravity_mps2,
+                   accel ? accel->saturated : std::vector<std::size_t>{}, result.phases, path);
+}
+
 }  // namespace
 
 namespace stages {
@@ -949,6 +958,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialSetup& setup
     for (const MagnetPeak& peak : magnets.peaks)
       result.landmarks.push_back({.peak = peak, .reason = "base algorithm only"});
     addDeviceFusion(trial, result.baseline, result);
+    addCollisions(trial, result.baseline, path, result);
     return result;
   }
   if (!setup.landmarks_origin.empty()) result.notes.push_back(setup.landmarks_origin);
@@ -977,6 +987,7 @@ Expected<ProcessResult> processTrial(const Trial& trial, const TrialSetup& setup
   if (auto failure = nonFinite(trial, "estimate", *result.estimate)) return *failure;
   addDeviceFusion(trial, *result.estimate, result);
   addEstimates(samples, path, *filtered, result);
+  addCollisions(trial, *result.estimate, path, result);
   return result;
 }
 

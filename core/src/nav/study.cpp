@@ -85,6 +85,11 @@ StudyTrial processStudyTrialOf(const std::string& trial_file, const SettingOverr
   row.exit_position_m = result->exit_position_m;
   row.phases = result->phases;
   row.motion = motionOf(*result, file->imu_mass_kg);
+  row.collisions = result->collisions.size();
+  const auto strongest =
+      std::max_element(result->collisions.begin(), result->collisions.end(),
+                       [](const Collision& a, const Collision& b) { return a.peak_mps2 < b.peak_mps2; });
+  if (strongest != result->collisions.end()) row.strongest_collision = *strongest;
   if (!outputs_folder.empty()) {
     if (auto error = writeProcessOutputs(*result, *file, outputs_folder)) return failed(error->str());
   }

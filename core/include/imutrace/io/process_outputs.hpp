@@ -2,7 +2,7 @@
 /// \file process_outputs.hpp
 /// The files of `imutrace-cli process` (columns fixed, documented in the README; more may follow):
 /// trajectory.csv, baseline.csv, device_fusion.csv (for a fusion recording), phases.csv,
-/// landmarks.csv, kinetics.csv and summary.json.
+/// landmarks.csv, kinetics.csv, collisions.csv and summary.json.
 
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -24,8 +24,14 @@ namespace imutrace::nav {
 [[nodiscard]] std::string phasesCsv(const std::vector<Phase>& phases);
 [[nodiscard]] std::string landmarksCsv(const std::vector<LandmarkFix>& fixes);
 /// time_s,speed_mps,fx_N,fy_N,fz_N,force_N,fx_with_gravity_N,fy_with_gravity_N,fz_with_gravity_N,force_with_gravity_N:
-/// m·a (the net force) and m·(a − g) (the force of the pipe, the air and the particles on the IMU).
-[[nodiscard]] std::string kineticsCsv(const Trajectory& trajectory, double imu_mass_kg, double gravity_mps2);
+/// m·a (the net force) and m·(a − g) (the force of the pipe, the air and the particles on the IMU);
+/// then along_path_m,speed_along_mps,accel_along_mps2,accel_across_mps2,contact_along_N,contact_across_N:
+/// resolved along the path and across it (empty without a path).
+[[nodiscard]] std::string kineticsCsv(const Trajectory& trajectory, double imu_mass_kg, double gravity_mps2,
+                                      const std::optional<PathSpec>& path);
+/// time_s,start_s,end_s,duration_s,peak_mps2,peak_g,peak_force_N,clipped,along_path_m,phase: a row a
+/// collision (kinetics.hpp); the force with the trial's imu_mass_kg.
+[[nodiscard]] std::string collisionsCsv(const std::vector<Collision>& collisions, double imu_mass_kg);
 [[nodiscard]] nlohmann::json summaryJson(const ProcessResult& result, const TrialFile& file);
 
 /// Writes every file into `folder` (created), each atomically.

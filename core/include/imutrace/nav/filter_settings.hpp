@@ -77,6 +77,8 @@ struct FilterSettings {
   /// Refuse a trial whose gyroscope's axes are not the accelerometer's (axis_agreement.hpp): its
   /// attitude, trajectory and σ would all be wrong. false: process it as read, with a note.
   bool check_axes = true;
+  /// Kinetics: a peak of the contact acceleration |a − g| above this many g is a collision.
+  double collision_threshold_g = 2;
 };
 
 /// One numeric setting for tools (CLI, sliders).

@@ -18,6 +18,7 @@
 #include "imutrace/nav/device_fusion.hpp"
 #include "imutrace/nav/error_state.hpp"
 #include "imutrace/nav/filter_settings.hpp"
+#include "imutrace/nav/kinetics.hpp"
 #include "imutrace/nav/magnet_peaks.hpp"
 #include "imutrace/nav/trial_setup.hpp"
 #include "imutrace/phases/phases.hpp"
@@ -55,6 +56,8 @@ struct ProcessResult {
   /// to and compared with the estimate (or the base algorithm without one); no σ.
   std::optional<DeviceFusion> device_fusion;
   std::vector<LandmarkFix> landmarks;
+  /// Of the estimate (the base algorithm's without one), above settings.collision_threshold_g.
+  std::vector<Collision> collisions;
   std::size_t motion_start_sample = 0;     ///< first sample after the prior static phase
   std::size_t final_sample = 0;            ///< end of the posterior static phase (or the last sample)
   std::optional<std::size_t> exit_sample;  ///< where the free fall starts, with a path that has an exit

@@ -42,6 +42,8 @@ struct StudyTrial {
   std::optional<Estimate3> exit_position_m;
   std::vector<Phase> phases;
   TrialMotion motion;
+  std::size_t collisions = 0;
+  std::optional<Collision> strongest_collision;
 
   [[nodiscard]] bool processed() const { return error.empty(); }
 };
