@@ -1,6 +1,6 @@
 # imutrace_core: the algorithms. Eigen, nlohmann/json and the standard library only (and, in io/,
-# Nettle's SHA-256 for the inputs' digests); nothing of Qt or VTK is reachable from here, so an
-# include of theirs fails to compile.
+# two C libraries: matio for MAT files, Nettle's SHA-256 for the inputs' digests); nothing of Qt
+# or VTK is reachable from here, so an include of theirs fails to compile.
 add_library(imutrace_core STATIC
   src/calib/allan.cpp
   src/calib/calibration.cpp
@@ -12,6 +12,7 @@ add_library(imutrace_core STATIC
   src/io/file_hash.cpp
   src/io/generic_csv.cpp
   src/io/json_access.cpp
+  src/io/mat_file.cpp
   src/io/line_reader.cpp
   src/io/metabase.cpp
   src/io/recordings.cpp
@@ -58,6 +59,7 @@ target_include_directories(imutrace_core PUBLIC
 target_link_libraries(imutrace_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
-target_link_libraries(imutrace_core PRIVATE PkgConfig::NETTLE)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+target_link_libraries(imutrace_core PRIVATE PkgConfig::NETTLE PkgConfig::MATIO)
 target_compile_definitions(imutrace_core PRIVATE IMUTRACE_VERSION="${PROJECT_VERSION}")
 imutrace_target_settings(imutrace_core)

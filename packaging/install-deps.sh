@@ -10,7 +10,7 @@ packages=(
   # and llvm-symbolizer by the name the sanitizers look for (llvm's, not llvm-14's), which gives
   # a sanitizer's report its files and lines.
   clang libclang-rt-14-dev llvm
-  libeigen3-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev nettle-dev
+  libeigen3-dev nlohmann-json3-dev libcli11-dev libbenchmark-dev nettle-dev libmatio-dev
   qt6-base-dev qt6-base-dev-tools libqt6opengl6-dev qt6-charts-dev qt6-svg-dev
   libgl-dev libglx-dev libgl1-mesa-dri
   libvtk9-dev

@@ -6,6 +6,7 @@
 
 #include "assignment.hpp"
 #include "commands.hpp"
+#include "imutrace/io/mat_file.hpp"
 #include "imutrace/io/process_outputs.hpp"
 #include "imutrace/nav/process.hpp"
 #include "input_options.hpp"
@@ -102,6 +103,7 @@ int runProcess(const ProcessCommandOptions& o) {
   }
   if (!o.out.empty()) {
     if (auto error = nav::writeProcessOutputs(*result, *file, o.out)) return fail(error->str());
+    if (auto error = nav::writeTrialMat(*result, *trial, *file, o.out + "/trial.mat")) return fail(error->str());
     std::printf("wrote %s\n", o.out.c_str());
   }
   return kExitOk;
@@ -115,7 +117,7 @@ std::function<int()> addProcessCommand(CLI::App& app) {
   addInputOptions(*cmd, options->input, "The trial file (imutrace-trial JSON), or one recording's files or folder");
   cmd->add_option("--out", options->out,
                   "Folder for trajectory.csv, baseline.csv, phases.csv, landmarks.csv, "
-                  "kinetics.csv and summary.json");
+                  "kinetics.csv, collisions.csv, summary.json and trial.mat");
   cmd->add_option("--set", options->sets, "NAME=VALUE: a filter setting (see the README for the list)");
   cmd->add_flag("--baseline-only", options->baseline_only, "The base algorithm alone, no filter");
   return [options] { return runProcess(*options); };

@@ -91,6 +91,8 @@ class TestCli : public QObject {
     QVERIFY(firstLine("phases.csv").starts_with("kind,start_s,end_s"));
     QVERIFY(firstLine("landmarks.csv").starts_with("time_s,distance_m,residual_m,status,reason"));
     QVERIFY(firstLine("kinetics.csv").starts_with("time_s,speed_mps,fx_N"));
+    QVERIFY(firstLine("collisions.csv").starts_with("time_s,start_s,end_s,duration_s,peak_mps2"));
+    QVERIFY(firstLine("trial.mat").starts_with("MATLAB 5.0 MAT-file, written by imutrace"));
     QFile summary_file(QDir(out).filePath("summary.json"));
     QVERIFY(summary_file.open(QIODevice::ReadOnly));
     const auto summary = nlohmann::json::parse(summary_file.readAll().toStdString());

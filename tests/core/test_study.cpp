@@ -1,6 +1,8 @@
 // A study's table: closed-form statistics, rows that cannot count, and simulated trials whose
 // truth is known (the filter's errors against the base algorithm's).
+#include <matio.h>
 #include <QTest>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -254,6 +256,32 @@ class TestStudy : public QObject {
     }();
     QVERIFY2(differing.empty(), differing.empty() ? "" : differing.front().c_str());
     QVERIFY(std::filesystem::exists(dir / "out-2" / "trials" / "004-run-4" / "trajectory.csv"));
+    // study.mat as Matlab's load reads it: the table, a row a trial, each processed trial's own
+    // struct with its signals and trajectory.
+    mat_t* mat = Mat_Open((dir / "out-1" / "study.mat").string().c_str(), MAT_ACC_RDONLY);
+    QVERIFY(mat != nullptr);
+    matvar_t* table = Mat_VarRead(mat, "study");
+    matvar_t* trials_var = Mat_VarRead(mat, "trials");
+    matvar_t* first = Mat_VarRead(mat, "trial_001");
+    QVERIFY(table && trials_var && first);
+    QVERIFY(Mat_VarRead(mat, "trial_005") == nullptr);  // the corrupt one has none
+    const auto text = [](matvar_t* v) { return std::string(static_cast<const char*>(v->data), v->nbytes); };
+    const auto doubles = [](matvar_t* v) { return static_cast<const double*>(v->data); };
+    QCOMPARE(text(Mat_VarGetStructFieldByName(table, "name", 0)), std::string("jobs"));
+    QVERIFY(Mat_VarGetNumberOfFields(trials_var) > 10 && trials_var->dims[1] == 5);
+    QCOMPARE(text(Mat_VarGetStructFieldByName(trials_var, "group", 3)), std::string("Exp. 2"));
+    const double* final_m = doubles(Mat_VarGetStructFieldByName(trials_var, "final_m", 0));
+    for (int a = 0; a < 3; ++a) QCOMPARE(final_m[a], rows[0].final_position_m->value[a]);
+    matvar_t* position =
+        Mat_VarGetStructFieldByName(Mat_VarGetStructFieldByName(first, "estimate", 0), "position_m", 0);
+    QCOMPARE(position->dims[1], std::size_t{3});
+    const std::size_t n = position->dims[0];
+    QVERIFY(n > 1000);
+    matvar_t* accel = Mat_VarGetStructFieldByName(
+        Mat_VarGetStructFieldByName(Mat_VarGetStructFieldByName(first, "signals", 0), "accelerometer", 0), "values", 0);
+    QCOMPARE(accel->dims[0], n);  // the estimate at every accelerometer sample
+    for (matvar_t* v : {table, trials_var, first}) Mat_VarFree(v);
+    Mat_Close(mat);
     const nlohmann::json summary = nlohmann::json::parse(std::ifstream(dir / "out-1" / "summary.json"));
     QCOMPARE(summary["trials"][0]["inputs"].size(), std::size_t{4});  // the trial file and its three recordings
     QCOMPARE(summary["trials"][0]["inputs"][0]["sha256"].get<std::string>().size(), std::size_t{64});

@@ -8,6 +8,7 @@
 #include "imutrace/conventions.hpp"
 #include "imutrace/io/atomic_file.hpp"
 #include "imutrace/io/file_hash.hpp"
+#include "imutrace/io/mat_file.hpp"
 #include "imutrace/version.hpp"
 
 namespace imutrace::nav {
@@ -259,7 +260,7 @@ std::optional<Diagnostic> writeStudyOutputs(const std::vector<StudyTrial>& trial
         std::pair{"summary.json", studySummaryJson(trials, summaries, provenance).dump(2) + "\n"}}) {
     if (auto error = writeFileAtomically(folder + "/" + name, text)) return error;
   }
-  return std::nullopt;
+  return writeStudyMat(trials, summaries, provenance, folder);
 }
 
 }  // namespace imutrace::nav

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "imutrace/io/file_hash.hpp"
+#include "imutrace/io/mat_file.hpp"
 #include "imutrace/io/process_outputs.hpp"
 
 namespace imutrace::nav {
@@ -92,6 +93,7 @@ StudyTrial processStudyTrialOf(const std::string& trial_file, const SettingOverr
   if (strongest != result->collisions.end()) row.strongest_collision = *strongest;
   if (!outputs_folder.empty()) {
     if (auto error = writeProcessOutputs(*result, *file, outputs_folder)) return failed(error->str());
+    if (auto error = writeTrialMat(*result, *trial, *file, outputs_folder + "/trial.mat")) return failed(error->str());
   }
   return row;
 }
