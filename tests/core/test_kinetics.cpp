@@ -61,6 +61,25 @@ class TestKinetics : public QObject {
     QVERIFY(!nav::collisionsOf(t, g, 2 * g, {}, {}, std::nullopt).front().along_path_m);
   }
 
+  void theSpeedProfileIsTheForwardSpeedPerBinOfDistance() {
+    // Out at 2 m/s for 0.5 s, back at 1 m/s: the profile is the way out's, bin by bin, to 1 m.
+    nav::Trajectory t;
+    for (int k = 0; k <= 150; ++k) {
+      const double time = 0.01 * k;
+      nav::NavState s;
+      s.v_global_mps = Eigen::Vector3d(time <= 0.5 ? 2.0 : -1.0, 0, 0);
+      s.p_global_m = Eigen::Vector3d(time <= 0.5 ? 2 * time : 1 - (time - 0.5), 0.3, 0);
+      t.time_s.push_back(time);
+      t.states.push_back(s);
+      t.accel_global_mps2.push_back(Eigen::Vector3d::Zero());
+    }
+    const PathSpec path{.direction_global = Eigen::Vector3d::UnitX(), .length_m = 1};
+    const auto profile = nav::forwardSpeedProfile(t, path, 0.0, 1.5);
+    QCOMPARE(profile.size(), std::size_t{21});  // the last sample, at 1 m, opens bin 20
+    for (const double v : profile) QCOMPARE(v, 2.0);
+    QVERIFY(nav::forwardSpeedProfile(t, path, 0.6, 1.5).empty());  // only the way back
+  }
+
   void thePipesLandingIsAClippedCollisionWhereTheTruthLands() {
     auto run = test::simulatedRun("pipe", 1, {}, "imutrace-test-kinetics");
     QVERIFY(run.ok());

@@ -256,6 +256,22 @@ class TestStudy : public QObject {
     }();
     QVERIFY2(differing.empty(), differing.empty() ? "" : differing.front().c_str());
     QVERIFY(std::filesystem::exists(dir / "out-2" / "trials" / "004-run-4" / "trajectory.csv"));
+    // The rails' forward speed against the distance along them: the group's mean of its two
+    // trials in the middle of the rail is the simulated cruise, 0.125 m/s, within 2 % (the
+    // uncalibrated device's estimated speed there is 1-2 mm/s off the truth's).
+    std::ifstream mean_file(dir / "out-1" / "speed_along_path_mean.csv");
+    std::string line;
+    std::getline(mean_file, line);
+    QCOMPARE(line, std::string("group,along_path_m,trials,mean_speed_mps,sd_speed_mps"));
+    std::size_t cruising = 0;
+    while (std::getline(mean_file, line)) {
+      if (!line.starts_with("Exp. 1,0.6")) continue;  // 0.6 m along the 1.25 m rail
+      ++cruising;
+      const QStringList cells = QString::fromStdString(line).split(',');
+      QCOMPARE(cells[2], QString("2"));
+      QVERIFY2(std::abs(cells[3].toDouble() - 0.125) < 0.0025, line.c_str());
+    }
+    QCOMPARE(cruising, std::size_t{2});  // the bins centred at 0.625 and 0.675 m
     // study.mat as Matlab's load reads it: the table, a row a trial, each processed trial's own
     // struct with its signals and trajectory.
     mat_t* mat = Mat_Open((dir / "out-1" / "study.mat").string().c_str(), MAT_ACC_RDONLY);

@@ -229,31 +229,30 @@ std::optional<Diagnostic> writeStudyMat(const std::vector<StudyTrial>& trials,
   matvar_t* rows =
       structs({"group", "trial_file", "name", "status", "outputs", "phases", "reference_m", "baseline_final_m",
                "final_m", "sigma_final_m", "exit_m", "sigma_exit_m", "distance_m", "mean_speed_mps", "peak_speed_mps",
-               "peak_accel_mps2", "collisions", "strongest_collision_g", "mat_variable"},
+               "peak_accel_mps2", "collisions", "speed_profile_mps", "mat_variable"},
               trials.size(), [&](std::size_t i) {
                 const StudyTrial& t = trials[i];
                 const bool ok = t.processed();
                 const auto if_ok = [ok](double v) { return ok ? v : kNaN; };
-                return std::vector<matvar_t*>{
-                    text(t.group),
-                    text(t.trial_file),
-                    text(t.name),
-                    text(ok ? "ok" : t.error),
-                    text(t.outputs),
-                    phasesVar(t.phases),
-                    vector3(t.reference_m),
-                    vector3(ok ? std::optional(t.baseline_final_m) : std::nullopt),
-                    vector3(valueOf(t.final_position_m)),
-                    vector3(sigmaOf(t.final_position_m)),
-                    vector3(valueOf(t.exit_position_m)),
-                    vector3(sigmaOf(t.exit_position_m)),
-                    number(if_ok(t.motion.distance_m)),
-                    number(if_ok(t.motion.mean_speed_mps)),
-                    number(if_ok(t.motion.peak_speed_mps)),
-                    number(if_ok(t.motion.peak_accel_mps2)),
-                    number(if_ok(static_cast<double>(t.collisions))),
-                    number(t.strongest_collision ? t.strongest_collision->peak_mps2 / kStandardGravity_mps2 : kNaN),
-                    text(t.outputs.empty() ? "" : matName(i))};
+                return std::vector<matvar_t*>{text(t.group),
+                                              text(t.trial_file),
+                                              text(t.name),
+                                              text(ok ? "ok" : t.error),
+                                              text(t.outputs),
+                                              phasesVar(t.phases),
+                                              vector3(t.reference_m),
+                                              vector3(ok ? std::optional(t.baseline_final_m) : std::nullopt),
+                                              vector3(valueOf(t.final_position_m)),
+                                              vector3(sigmaOf(t.final_position_m)),
+                                              vector3(valueOf(t.exit_position_m)),
+                                              vector3(sigmaOf(t.exit_position_m)),
+                                              number(if_ok(t.motion.distance_m)),
+                                              number(if_ok(t.motion.mean_speed_mps)),
+                                              number(if_ok(t.motion.peak_speed_mps)),
+                                              number(if_ok(t.motion.peak_accel_mps2)),
+                                              collisionsVar(t.collisions),
+                                              column(t.speed_profile_mps),
+                                              text(t.outputs.empty() ? "" : matName(i))};
               });
   return writeMat(folder + "/study.mat", [&](mat_t* mat) {
     if (!put(mat, "study", study) || !put(mat, "trials", rows)) return false;

@@ -283,10 +283,7 @@ nlohmann::json summaryJson(const ProcessResult& r, const TrialFile& file) {
                             {"threshold_g", r.settings.collision_threshold_g},
                             {"clipped", std::count_if(r.collisions.begin(), r.collisions.end(),
                                                       [](const Collision& c) { return c.clipped; })}};
-  const auto strongest =
-      std::max_element(r.collisions.begin(), r.collisions.end(),
-                       [](const Collision& a, const Collision& b) { return a.peak_mps2 < b.peak_mps2; });
-  if (strongest != r.collisions.end()) {
+  if (const Collision* strongest = strongestCollision(r.collisions)) {
     collisions["strongest"] = {{"time_s", strongest->time_s},
                                {"peak_g", strongest->peak_mps2 / kStandardGravity_mps2},
                                {"clipped", strongest->clipped}};

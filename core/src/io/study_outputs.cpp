@@ -1,5 +1,6 @@
 #include "imutrace/io/study_outputs.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -147,8 +148,8 @@ std::string studyTrialsCsv(const std::vector<StudyTrial>& trials) {
     put(out, if_ok(t.motion.peak_speed_mps));
     put(out, if_ok(t.motion.peak_accel_mps2));
     put(out, t.motion.peak_contact_force_N);
-    put(out, if_ok(static_cast<double>(t.collisions)));
-    const auto& strongest = t.strongest_collision;
+    put(out, if_ok(static_cast<double>(t.collisions.size())));
+    const Collision* strongest = strongestCollision(t.collisions);
     put(out, strongest ? std::optional(strongest->peak_mps2 / kStandardGravity_mps2) : std::nullopt);
     out << ',' << (strongest ? (strongest->clipped ? "1" : "0") : "");
     put(out, ok && t.reference_m ? std::optional<Eigen::Vector3d>(t.baseline_final_m - *t.reference_m) : none);
@@ -212,6 +213,74 @@ std::string studyTableLatex(const std::vector<StudySummary>& summaries) {
   return text;
 }
 
+std::string studyCollisionsCsv(const std::vector<StudyTrial>& trials) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "group,trial_file,name,time_s,duration_s,peak_g,clipped,along_path_m,phase\n";
+  for (const StudyTrial& t : trials) {
+    for (const Collision& c : t.collisions) {
+      out << field(t.group) << ',' << field(t.trial_file) << ',' << field(t.name);
+      put(out, c.time_s);
+      put(out, c.end_s - c.start_s);
+      put(out, c.peak_mps2 / kStandardGravity_mps2);
+      out << ',' << (c.clipped ? 1 : 0);
+      put(out, c.along_path_m);
+      out << ',' << (c.phase ? phaseKindName(*c.phase) : "") << '\n';
+    }
+  }
+  return out.str();
+}
+
+std::string studySpeedProfilesCsv(const std::vector<StudyTrial>& trials) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "group,trial_file,along_path_m,speed_mps\n";
+  for (const StudyTrial& t : trials) {
+    for (std::size_t i = 0; i < t.speed_profile_mps.size(); ++i) {
+      if (!std::isfinite(t.speed_profile_mps[i])) continue;
+      out << field(t.group) << ',' << field(t.trial_file);
+      put(out, (static_cast<double>(i) + 0.5) * kSpeedProfileBin_m);
+      put(out, t.speed_profile_mps[i]);
+      out << '\n';
+    }
+  }
+  return out.str();
+}
+
+std::string studyMeanSpeedProfileCsv(const std::vector<StudyTrial>& trials) {
+  std::ostringstream out;
+  out.precision(9);
+  out << "group,along_path_m,trials,mean_speed_mps,sd_speed_mps\n";
+  std::vector<std::string> groups;
+  for (const StudyTrial& t : trials) {
+    if (std::find(groups.begin(), groups.end(), t.group) == groups.end()) groups.push_back(t.group);
+  }
+  for (const std::string& g : groups) {
+    std::vector<std::vector<double>> by_bin;
+    for (const StudyTrial& t : trials) {
+      if (t.group != g) continue;
+      if (t.speed_profile_mps.size() > by_bin.size()) by_bin.resize(t.speed_profile_mps.size());
+      for (std::size_t i = 0; i < t.speed_profile_mps.size(); ++i) {
+        if (std::isfinite(t.speed_profile_mps[i])) by_bin[i].push_back(t.speed_profile_mps[i]);
+      }
+    }
+    for (std::size_t i = 0; i < by_bin.size(); ++i) {
+      if (by_bin[i].empty()) continue;
+      double mean = 0, sq = 0;
+      for (const double v : by_bin[i]) mean += v / static_cast<double>(by_bin[i].size());
+      for (const double v : by_bin[i]) sq += (v - mean) * (v - mean);
+      const std::size_t n = by_bin[i].size();
+      out << field(g);
+      put(out, (static_cast<double>(i) + 0.5) * kSpeedProfileBin_m);
+      out << ',' << n;
+      put(out, mean);
+      put(out, n > 1 ? std::optional(std::sqrt(sq / static_cast<double>(n - 1))) : std::nullopt);
+      out << '\n';
+    }
+  }
+  return out.str();
+}
+
 nlohmann::json studySummaryJson(const std::vector<StudyTrial>& trials, const std::vector<StudySummary>& summaries,
                                 const StudyProvenance& provenance) {
   nlohmann::json j{{"format", "imutrace-study-summary"}, {"version", 1}};
@@ -257,6 +326,9 @@ std::optional<Diagnostic> writeStudyOutputs(const std::vector<StudyTrial>& trial
   for (const auto& [name, text] :
        {std::pair{"trials.csv", studyTrialsCsv(trials)}, std::pair{"table.csv", studyTableCsv(summaries)},
         std::pair{"table.md", studyTableMarkdown(summaries)}, std::pair{"table.tex", studyTableLatex(summaries)},
+        std::pair{"collisions.csv", studyCollisionsCsv(trials)},
+        std::pair{"speed_along_path.csv", studySpeedProfilesCsv(trials)},
+        std::pair{"speed_along_path_mean.csv", studyMeanSpeedProfileCsv(trials)},
         std::pair{"summary.json", studySummaryJson(trials, summaries, provenance).dump(2) + "\n"}}) {
     if (auto error = writeFileAtomically(folder + "/" + name, text)) return error;
   }

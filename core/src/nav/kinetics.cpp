@@ -1,6 +1,7 @@
 #include "imutrace/nav/kinetics.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "imutrace/conventions.hpp"
 
@@ -39,6 +40,27 @@ std::vector<Collision> collisionsOf(const Trajectory& t, double gravity_mps2, do
     peak.reset();
   }
   return out;
+}
+
+const Collision* strongestCollision(const std::vector<Collision>& collisions) {
+  const auto it = std::max_element(collisions.begin(), collisions.end(),
+                                   [](const Collision& a, const Collision& b) { return a.peak_mps2 < b.peak_mps2; });
+  return it == collisions.end() ? nullptr : &*it;
+}
+
+std::vector<double> forwardSpeedProfile(const Trajectory& t, const PathSpec& path, double from_s, double to_s) {
+  std::vector<double> sum, count;
+  const Eigen::Vector3d& d = path.direction_global;
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double along_mps = d.dot(t.states[k].v_global_mps), s_m = d.dot(t.states[k].p_global_m);
+    if (t.time_s[k] < from_s || t.time_s[k] > to_s || along_mps <= 0 || s_m < 0) continue;
+    const auto bin = static_cast<std::size_t>(s_m / kSpeedProfileBin_m);
+    if (bin >= sum.size()) sum.resize(bin + 1, 0.0), count.resize(bin + 1, 0.0);
+    sum[bin] += along_mps;
+    count[bin] += 1;
+  }
+  for (std::size_t i = 0; i < sum.size(); ++i) sum[i] = count[i] > 0 ? sum[i] / count[i] : NAN;
+  return sum;
 }
 
 }  // namespace imutrace::nav

@@ -86,11 +86,13 @@ StudyTrial processStudyTrialOf(const std::string& trial_file, const SettingOverr
   row.exit_position_m = result->exit_position_m;
   row.phases = result->phases;
   row.motion = motionOf(*result, file->imu_mass_kg);
-  row.collisions = result->collisions.size();
-  const auto strongest =
-      std::max_element(result->collisions.begin(), result->collisions.end(),
-                       [](const Collision& a, const Collision& b) { return a.peak_mps2 < b.peak_mps2; });
-  if (strongest != result->collisions.end()) row.strongest_collision = *strongest;
+  row.collisions = result->collisions;
+  const auto dynamic = std::find_if(result->phases.begin(), result->phases.end(),
+                                    [](const Phase& p) { return p.kind == PhaseKind::Dynamic; });
+  if (file->path && dynamic != result->phases.end()) {
+    row.speed_profile_mps = forwardSpeedProfile(result->estimate ? *result->estimate : result->baseline, *file->path,
+                                                dynamic->start_s, dynamic->end_s);
+  }
   if (!outputs_folder.empty()) {
     if (auto error = writeProcessOutputs(*result, *file, outputs_folder)) return failed(error->str());
     if (auto error = writeTrialMat(*result, *trial, *file, outputs_folder + "/trial.mat")) return failed(error->str());

@@ -32,14 +32,23 @@ struct StudyProvenance {
 [[nodiscard]] std::string studyTableMarkdown(const std::vector<StudySummary>& summaries);
 /// The same as a LaTeX table for a standard article (no packages).
 [[nodiscard]] std::string studyTableLatex(const std::vector<StudySummary>& summaries);
+/// group,trial_file,name,time_s,duration_s,peak_g,clipped,along_path_m,phase: every trial's
+/// collisions (kinetics.hpp), in the study's order.
+[[nodiscard]] std::string studyCollisionsCsv(const std::vector<StudyTrial>& trials);
+/// group,trial_file,along_path_m,speed_mps: each trial's forward speed along the path against the
+/// distance along it (StudyTrial::speed_profile_mps, at its bins' centres).
+[[nodiscard]] std::string studySpeedProfilesCsv(const std::vector<StudyTrial>& trials);
+/// group,along_path_m,trials,mean_speed_mps,sd_speed_mps: per group and bin, over the trials that
+/// passed it (the sd empty below two).
+[[nodiscard]] std::string studyMeanSpeedProfileCsv(const std::vector<StudyTrial>& trials);
 [[nodiscard]] nlohmann::json studySummaryJson(const std::vector<StudyTrial>& trials,
                                               const std::vector<StudySummary>& summaries,
                                               const StudyProvenance& provenance);
 /// The groups' summaries, then the whole study's ("all").
 [[nodiscard]] std::vector<StudySummary> studySummaries(const std::vector<StudyTrial>& trials);
 
-/// Writes trials.csv, table.csv, table.md, table.tex and summary.json into `folder` (created),
-/// each atomically.
+/// Writes trials.csv, table.csv, table.md, table.tex, collisions.csv, speed_along_path.csv,
+/// speed_along_path_mean.csv, summary.json and study.mat into `folder` (created), each atomically.
 [[nodiscard]] std::optional<Diagnostic> writeStudyOutputs(const std::vector<StudyTrial>& trials,
                                                           const StudyProvenance& provenance, const std::string& folder);
 

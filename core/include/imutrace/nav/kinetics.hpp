@@ -32,4 +32,17 @@ struct Collision {
                                                   const std::vector<Phase>& phases,
                                                   const std::optional<PathSpec>& path);
 
+/// The strongest of `collisions` (by its peak), or null for none.
+[[nodiscard]] const Collision* strongestCollision(const std::vector<Collision>& collisions);
+
+/// Width of the bins of distance along the path a speed profile is given in.
+inline constexpr double kSpeedProfileBin_m = 0.05;
+
+/// The speed along the path against the distance along it: for each kSpeedProfileBin_m from the
+/// start (bin i covers [i, i + 1)·bin), the mean speed along the path of the samples within
+/// [from_s, to_s] that move forward (speed along the path > 0) in that bin; NaN where none did.
+/// Up to the farthest bin reached.
+[[nodiscard]] std::vector<double> forwardSpeedProfile(const Trajectory& trajectory, const PathSpec& path, double from_s,
+                                                      double to_s);
+
 }  // namespace imutrace::nav

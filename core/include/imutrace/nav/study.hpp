@@ -42,8 +42,10 @@ struct StudyTrial {
   std::optional<Estimate3> exit_position_m;
   std::vector<Phase> phases;
   TrialMotion motion;
-  std::size_t collisions = 0;
-  std::optional<Collision> strongest_collision;
+  std::vector<Collision> collisions;
+  /// Its forward speed along the path per kSpeedProfileBin_m over the dynamic phase
+  /// (forwardSpeedProfile); empty without a path.
+  std::vector<double> speed_profile_mps;
 
   [[nodiscard]] bool processed() const { return error.empty(); }
 };
