@@ -21,6 +21,10 @@ include(GNUInstallDirs)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+# Core's two C libraries (in io/): MAT files and SHA-256 digests; the tests read MAT files back.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET GLOBAL matio)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET GLOBAL nettle)
 
 add_subdirectory(core)
 if(IMUTRACE_BUILD_GUI)

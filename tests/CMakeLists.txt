@@ -41,7 +41,6 @@ imutrace_add_test(test_filter SOURCES core/test_filter.cpp LABELS "core;numeric"
 imutrace_add_test(test_process_stages SOURCES core/test_process_stages.cpp LABELS "core;numeric")
 imutrace_add_test(test_study SOURCES core/test_study.cpp LABELS "core;numeric")
 # study.mat read back as Matlab would, with matio's reader.
-pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 target_link_libraries(test_study PRIVATE PkgConfig::MATIO)
 imutrace_add_test(test_kinetics SOURCES core/test_kinetics.cpp LABELS "core;numeric")
 imutrace_add_test(test_cli SOURCES cli/test_cli.cpp LABELS "cli")

@@ -105,7 +105,10 @@ int runStudy(const StudyCommandOptions& o) {
       std::cerr << error->str() << "\n";
       return kExitBadInput;
     }
-    std::printf("wrote %s: trials.csv, table.csv, table.md, table.tex, summary.json, trials/\n", o.out.c_str());
+    std::printf(
+        "wrote %s: trials.csv, table.csv, table.md, table.tex, collisions.csv, speed_along_path.csv, "
+        "speed_along_path_mean.csv, summary.json, study.mat, trials/\n",
+        o.out.c_str());
   }
   if (all.processed != all.trials) {
     std::cerr << all.trials - all.processed << " of " << all.trials << " trials not processed (see above)\n";
@@ -125,7 +128,8 @@ std::function<int()> addStudyCommand(CLI::App& app) {
                   "A study file (imutrace-study JSON), or trial files and folders searched for trial.json files")
       ->required();
   cmd->add_option("--out", options->out,
-                  "Folder for trials.csv, table.csv, table.md, table.tex, summary.json and each trial's outputs");
+                  "Folder for the study's files (trials.csv, the tables, collisions, speed along the path, "
+                  "summary.json, study.mat) and each trial's outputs");
   cmd->add_option("--jobs", options->jobs, "Trials processed at once (default: one per core)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--set", options->sets, "NAME=VALUE: a filter setting for every trial, over the files'");

@@ -68,6 +68,7 @@ void BM_Study(benchmark::State& state) {
     failed =
         static_cast<std::size_t>(std::count_if(rows.begin(), rows.end(), [](const auto& r) { return !r.processed(); }));
   }
+  if (failed > 0) state.SkipWithError("trials of the study failed");
   seconds /= static_cast<double>(state.iterations());
   if (jobs == 1) one_job_s = seconds;
   state.counters["trials"] = 30;

@@ -59,6 +59,15 @@ class TestKinetics : public QObject {
     QVERIFY(nav::collisionsOf(t, g, 2 * g, {105}, phases, path).front().clipped);
     QVERIFY(nav::collisionsOf(t, g, 6 * g, {}, phases, std::nullopt).empty());
     QVERIFY(!nav::collisionsOf(t, g, 2 * g, {}, {}, std::nullopt).front().along_path_m);
+    // A run that lasts to the last sample is closed there.
+    nav::Trajectory cut = t;
+    cut.time_s.resize(106);
+    cut.states.resize(106);
+    cut.accel_global_mps2.resize(106);
+    const auto last = nav::collisionsOf(cut, g, 2 * g, {}, phases, path);
+    QCOMPARE(last.size(), std::size_t{1});
+    QCOMPARE(last.front().end_s, cut.time_s.back());
+    QVERIFY(std::abs(last.front().time_s - 1.05) < 1e-9);
   }
 
   void theSpeedProfileIsTheForwardSpeedPerBinOfDistance() {

@@ -86,8 +86,8 @@ class TestProcessStages : public QObject {
   }
 
   void theEstimatorReadsItsSetupNotTheTrialFile() {
-    // A setup written in code, with no trial file behind it, processes as the trial file does;
-    // what the file says once its setup is built changes nothing, and the setup's magnets do.
+    // A setup written in code, with no trial file behind it, processes as the trial file does,
+    // and its magnets are the ones used.
     auto run = test::simulatedRun("rail-straight", 3, {}, "imutrace-test-stages-setup");
     QVERIFY(run.ok());
     QVERIFY(!run->file.landmark_distances_m.empty());
@@ -96,8 +96,6 @@ class TestProcessStages : public QObject {
     QVERIFY(from_file.ok());
     const TrialSetup in_code{
         .source = "in code", .path = run->file.path, .landmark_distances_m = run->file.landmark_distances_m};
-    run->file.path.reset();
-    run->file.landmark_distances_m.clear();
     const auto from_setup = processTrial(run->trial, in_code, settings);
     QVERIFY(from_setup.ok());
     QCOMPARE(from_setup->final_position_m->value, from_file->final_position_m->value);

@@ -159,11 +159,12 @@ class TestStudy : public QObject {
   void aStudyFileThatCannotBeReadSaysWhereAndWhy() {
     const auto dir = std::filesystem::temp_directory_path() / "imutrace-test-study-bad";
     std::filesystem::create_directories(dir / "empty");
+    // Parsed, then its trials looked for (as loadStudyFile does).
     const auto refused = [&](const std::string& text, const std::string& expected, std::size_t line) {
-      const auto study = parseStudyFile(text, dir / "study.json");
-      if (study) return false;
-      qInfo("%s", study.error().str().c_str());
-      return study.error().message.find(expected) != std::string::npos && study.error().line == line;
+      auto study = parseStudyFile(text, dir / "study.json");
+      const Diagnostic error = study ? findStudyTrials(*study).value_or(Diagnostic{}) : study.error();
+      qInfo("%s", error.str().c_str());
+      return error.message.find(expected) != std::string::npos && error.line == line;
     };
     QVERIFY(refused(R"({"format": "imutrace-trial", "version": 1})", "format: expected \"imutrace-study\"", 1));
     QVERIFY(refused("{\"format\": \"imutrace-study\", \"version\": 2,\n\"trials\": [\"empty\"]}",
@@ -176,6 +177,18 @@ class TestStudy : public QObject {
         refused("{\"format\": \"imutrace-study\", \"version\": 1,\n\"groups\": [{\"name\": \"Exp. 1\",\n"
                 "\"trials\": [\"empty\"]}]}",
                 "group \"Exp. 1\": no trial files", 2));
+    QVERIFY(
+        refused("{\"format\": \"imutrace-study\", \"version\": 1,\n\"groups\": [{\"name\": \"Exp. 1\",\n"
+                "\"trials\": [\"nowhere\"]}]}",
+                "group \"Exp. 1\": " + (dir / "nowhere").string() + " is neither a trial file nor a folder", 2));
+    QVERIFY(
+        refused("{\"format\": \"imutrace-study\", \"version\": 1, \"trials\": [\"empty\"],\n"
+                "\"shared\": {\"filter\": {\"magnet_sigma_m\": -1}}}",
+                "magnet_sigma_m", 2));
+    QVERIFY(
+        refused("{\"format\": \"imutrace-study\", \"version\": 1, \"groups\": [\n{\"name\": \"a\", \"trials\": []},\n"
+                "{\"name\": \"all\", \"trials\": []}]}",
+                "group \"all\": expected a name of its own", 3));
     std::filesystem::remove_all(dir);
   }
 
@@ -213,7 +226,7 @@ class TestStudy : public QObject {
         std::ofstream(entry.path()) << "epoch (ms),time (-13:00),elapsed (s),x-axis (g)\n1,2,x";
     }
     std::ofstream(dir / "study.json") << R"({"format": "imutrace-study", "version": 1, "name": "jobs",
-      "groups": [{"name": "Exp. 1", "trials": ["exp1"]}, {"name": "Exp. 2", "trials": ["exp2"]}]})";
+      "groups": [{"name": "Exp. 1", "trials": ["exp1"]}, {"name": "Exp. 2, σ", "trials": ["exp2"]}]})";
     const auto study = loadStudyFile((dir / "study.json").string());
     QVERIFY(study.ok());
     std::vector<std::vector<nav::StudyTrial>> runs;
@@ -236,7 +249,7 @@ class TestStudy : public QObject {
       QVERIFY2(rows[i].processed(), rows[i].error.c_str());
       const nav::StudyTrial alone = nav::processStudyTrial(rows[i].trial_file, {});
       QCOMPARE(alone.final_position_m->value, rows[i].final_position_m->value);
-      QCOMPARE(rows[i].group, std::string(i < 2 ? "Exp. 1" : "Exp. 2"));
+      QCOMPARE(rows[i].group, std::string(i < 2 ? "Exp. 1" : "Exp. 2, σ"));
       QVERIFY(rows[i].motion.distance_m > 0.5 && rows[i].motion.peak_speed_mps > rows[i].motion.mean_speed_mps);
     }
     const auto summaries = nav::studySummaries(rows);
@@ -255,6 +268,26 @@ class TestStudy : public QObject {
       return out;
     }();
     QVERIFY2(differing.empty(), differing.empty() ? "" : differing.front().c_str());
+    const auto files = [](const std::filesystem::path& out) {
+      return std::count_if(std::filesystem::recursive_directory_iterator(out), {},
+                           [](const auto& e) { return e.is_regular_file(); });
+    };
+    QCOMPARE(files(dir / "out-2"), files(dir / "out-1"));
+    // Every row of trials.csv has its header's columns (a field's commas quoted).
+    std::ifstream trials_csv(dir / "out-1" / "trials.csv");
+    const auto columns = [](const std::string& row) {
+      std::size_t n = 1;
+      bool quoted = false;
+      for (const char c : row) {
+        if (c == '"') quoted = !quoted;
+        if (c == ',' && !quoted) ++n;
+      }
+      return n;
+    };
+    std::string row;
+    std::getline(trials_csv, row);
+    const std::size_t header_columns = columns(row);
+    while (std::getline(trials_csv, row)) QCOMPARE(columns(row), header_columns);
     QVERIFY(std::filesystem::exists(dir / "out-2" / "trials" / "004-run-4" / "trajectory.csv"));
     // The rails' forward speed against the distance along them: the group's mean of its two
     // trials in the middle of the rail is the simulated cruise, 0.125 m/s, within 2 % (the
@@ -281,11 +314,15 @@ class TestStudy : public QObject {
     matvar_t* first = Mat_VarRead(mat, "trial_001");
     QVERIFY(table && trials_var && first);
     QVERIFY(Mat_VarRead(mat, "trial_005") == nullptr);  // the corrupt one has none
-    const auto text = [](matvar_t* v) { return std::string(static_cast<const char*>(v->data), v->nbytes); };
+    // MATLAB's chars: UTF-16.
+    const auto text = [](matvar_t* v) {
+      const auto* units = static_cast<const char16_t*>(v->data);
+      return std::u16string(units, units + v->nbytes / 2);
+    };
     const auto doubles = [](matvar_t* v) { return static_cast<const double*>(v->data); };
-    QCOMPARE(text(Mat_VarGetStructFieldByName(table, "name", 0)), std::string("jobs"));
+    QVERIFY(text(Mat_VarGetStructFieldByName(table, "name", 0)) == u"jobs");
     QVERIFY(Mat_VarGetNumberOfFields(trials_var) > 10 && trials_var->dims[1] == 5);
-    QCOMPARE(text(Mat_VarGetStructFieldByName(trials_var, "group", 3)), std::string("Exp. 2"));
+    QVERIFY(text(Mat_VarGetStructFieldByName(trials_var, "group", 3)) == u"Exp. 2, σ");
     const double* final_m = doubles(Mat_VarGetStructFieldByName(trials_var, "final_m", 0));
     for (int a = 0; a < 3; ++a) QCOMPARE(final_m[a], rows[0].final_position_m->value[a]);
     matvar_t* position =

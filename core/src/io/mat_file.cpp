@@ -2,8 +2,10 @@
 
 #include <matio.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -48,9 +50,38 @@ matvar_t* rows3(const std::vector<Eigen::Vector3d>& v) {
   return matrix(v.size(), 3, [&](std::size_t r, std::size_t c) { return v[r][static_cast<int>(c)]; });
 }
 
+/// UTF-16, MATLAB's own char: matio counts a UTF-8 text's dimensions in characters and walks
+/// that many through the bytes (beyond them, were it given the bytes' count).
+std::vector<std::uint16_t> utf16(const std::string& s) {
+  std::vector<std::uint16_t> out;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto byte = static_cast<unsigned char>(s[i]);
+    const std::size_t length = byte < 0x80         ? 1
+                               : byte >> 5 == 0x6  ? 2
+                               : byte >> 4 == 0xe  ? 3
+                               : byte >> 3 == 0x1e ? 4
+                                                   : 0;
+    char32_t c = 0xfffd;  // a byte that starts no character: the replacement character
+    if (length > 0 && i + length <= s.size()) {
+      c = length == 1 ? byte : byte & (0x7f >> length);
+      for (std::size_t k = 1; k < length; ++k) c = (c << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3f);
+    }
+    i += length > 0 ? length : 1;
+    if (c >= 0x10000) {
+      c -= 0x10000;
+      out.push_back(static_cast<std::uint16_t>(0xd800 + (c >> 10)));
+      out.push_back(static_cast<std::uint16_t>(0xdc00 + (c & 0x3ff)));
+    } else {
+      out.push_back(static_cast<std::uint16_t>(c));
+    }
+  }
+  return out;
+}
+
 matvar_t* text(const std::string& s) {
-  std::size_t dims[2] = {1, s.size()};
-  return Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UTF8, 2, dims, const_cast<char*>(s.data()), 0);
+  std::vector<std::uint16_t> units = utf16(s);
+  std::size_t dims[2] = {1, units.size()};
+  return Mat_VarCreate(nullptr, MAT_C_CHAR, MAT_T_UINT16, 2, dims, units.data(), 0);
 }
 
 /// A 1 × n struct array: `fields` names its fields, `row(i)` gives row i's values in that order.
@@ -62,7 +93,8 @@ matvar_t* structs(const std::vector<const char*>& fields, std::size_t n, Row row
   matvar_t* s = Mat_VarCreateStruct2(nullptr, 2, dims, names.data());
   for (std::size_t i = 0; i < n; ++i) {
     const std::vector<matvar_t*> values = row(i);
-    for (std::size_t f = 0; f < fields.size(); ++f) Mat_VarSetStructFieldByName(s, fields[f], i, values[f]);
+    // Each field is set once (the names are distinct): nothing is replaced, nothing to free.
+    for (std::size_t f = 0; f < fields.size(); ++f) Mat_VarSetStructFieldByIndex(s, f, i, values[f]);
   }
   return s;
 }
@@ -112,11 +144,15 @@ matvar_t* trajectoryVar(const Trajectory& t) {
 }
 
 matvar_t* signalsVar(const Trial& trial) {
+  // Field names MATLAB takes: letters, digits and '_', a letter first, each once.
   std::vector<std::string> names;
   for (const SensorStream& s : trial.streams) {
     std::string name = s.name;
     for (char& c : name) c = std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
     if (name.empty() || !std::isalpha(static_cast<unsigned char>(name.front()))) name = "s_" + name;
+    const std::string stem = name;
+    for (int k = 2; std::find(names.begin(), names.end(), name) != names.end(); ++k)
+      name = stem + "_" + std::to_string(k);
     names.push_back(name);
   }
   std::vector<const char*> fields;
@@ -142,7 +178,11 @@ std::optional<Eigen::Vector3d> sigmaOf(const std::optional<Estimate3>& e) {
   return e ? std::optional(e->sigma) : std::nullopt;
 }
 
-/// Writes the variables into `path` atomically (a file beside it, renamed over it).
+Owned owned(matvar_t* var) {
+  return Owned(var, &Mat_VarFree);
+}
+
+/// Writes into `path` atomically (a file beside it, renamed over it once closed).
 template <class Write>
 std::optional<Diagnostic> writeMat(const std::string& path, Write write) {
   const std::string partial = path + ".partial";
@@ -150,9 +190,9 @@ std::optional<Diagnostic> writeMat(const std::string& path, Write write) {
   mat_t* mat = Mat_CreateVer(partial.c_str(), header.c_str(), MAT_FT_MAT5);
   if (mat == nullptr) return Diagnostic{path, 0, "cannot create the MAT file"};
   const bool written = write(mat);
-  Mat_Close(mat);
+  const bool closed = Mat_Close(mat) == 0;
   std::error_code ec;
-  if (!written) {
+  if (!written || !closed) {
     std::filesystem::remove(partial, ec);
     return Diagnostic{path, 0, "cannot write the MAT file"};
   }
@@ -161,45 +201,39 @@ std::optional<Diagnostic> writeMat(const std::string& path, Write write) {
   return std::nullopt;
 }
 
-/// trial_NNN: the variable of the study's trial at `index`, numbered as its outputs folder.
-std::string matName(std::size_t index) {
-  const std::string place = std::to_string(index + 1);
-  return "trial_" + std::string(place.size() < 3 ? 3 - place.size() : 0, '0') + place;
-}
-
-bool put(mat_t* mat, const char* name, matvar_t* var) {
-  Owned owned(var, &Mat_VarFree);
-  if (!owned) return false;
-  std::free(owned->name);
-  owned->name = strdup(name);
-  return Mat_VarWrite(mat, owned.get(), MAT_COMPRESSION_ZLIB) == 0;
+/// Writes `var` as the variable `name`.
+bool put(mat_t* mat, const std::string& name, matvar_t& var) {
+  std::free(var.name);
+  var.name = strdup(name.c_str());
+  return Mat_VarWrite(mat, &var, MAT_COMPRESSION_ZLIB) == 0;
 }
 
 }  // namespace
 
 std::optional<Diagnostic> writeTrialMat(const ProcessResult& r, const Trial& trial, const TrialFile& file,
                                         const std::string& path) {
-  matvar_t* var = structs({"name", "trial_file", "imutrace_version", "signals", "phases", "gravity_mps2", "estimate",
-                           "baseline", "final_position_m", "sigma_final_position_m", "exit_position_m",
-                           "sigma_exit_position_m", "exit_time_s", "reference_final_position_m", "collisions"},
-                          1, [&](std::size_t) {
-                            return std::vector<matvar_t*>{text(trial.name),
-                                                          text(file.location.string()),
-                                                          text(std::string(imutraceVersion())),
-                                                          signalsVar(trial),
-                                                          phasesVar(r.phases),
-                                                          number(r.gravity_mps2),
-                                                          trajectoryVar(r.estimate ? *r.estimate : Trajectory{}),
-                                                          trajectoryVar(r.baseline),
-                                                          vector3(valueOf(r.final_position_m)),
-                                                          vector3(sigmaOf(r.final_position_m)),
-                                                          vector3(valueOf(r.exit_position_m)),
-                                                          vector3(sigmaOf(r.exit_position_m)),
-                                                          number(r.exit_time_s.value_or(kNaN)),
-                                                          vector3(file.reference_final_position_m),
-                                                          collisionsVar(r.collisions)};
-                          });
-  return writeMat(path, [&](mat_t* mat) { return put(mat, "trial", var); });
+  const Owned var =
+      owned(structs({"name", "trial_file", "imutrace_version", "signals", "phases", "gravity_mps2", "estimate",
+                     "baseline", "final_position_m", "sigma_final_position_m", "exit_position_m",
+                     "sigma_exit_position_m", "exit_time_s", "reference_final_position_m", "collisions"},
+                    1, [&](std::size_t) {
+                      return std::vector<matvar_t*>{text(trial.name),
+                                                    text(file.location.string()),
+                                                    text(std::string(imutraceVersion())),
+                                                    signalsVar(trial),
+                                                    phasesVar(r.phases),
+                                                    number(r.gravity_mps2),
+                                                    trajectoryVar(r.estimate ? *r.estimate : Trajectory{}),
+                                                    trajectoryVar(r.baseline),
+                                                    vector3(valueOf(r.final_position_m)),
+                                                    vector3(sigmaOf(r.final_position_m)),
+                                                    vector3(valueOf(r.exit_position_m)),
+                                                    vector3(sigmaOf(r.exit_position_m)),
+                                                    number(r.exit_time_s.value_or(kNaN)),
+                                                    vector3(file.reference_final_position_m),
+                                                    collisionsVar(r.collisions)};
+                    }));
+  return writeMat(path, [&](mat_t* mat) { return put(mat, "trial", *var); });
 }
 
 std::optional<Diagnostic> writeStudyMat(const std::vector<StudyTrial>& trials,
@@ -212,7 +246,7 @@ std::optional<Diagnostic> writeStudyMat(const std::vector<StudyTrial>& trials,
                                     vector3(s.count > 1 ? std::optional(s.sd) : std::nullopt)};
     });
   };
-  matvar_t* study = structs({"name", "imutrace_version", "study_file", "table"}, 1, [&](std::size_t) {
+  const Owned study = owned(structs({"name", "imutrace_version", "study_file", "table"}, 1, [&](std::size_t) {
     return std::vector<matvar_t*>{
         text(provenance.name), text(std::string(imutraceVersion())), text(provenance.study_file),
         structs({"group", "trials", "processed", "with_reference", "base_algorithm_error", "filter_error"},
@@ -225,45 +259,45 @@ std::optional<Diagnostic> writeStudyMat(const std::vector<StudyTrial>& trials,
                                                 statistics(s.baseline_error_m),
                                                 statistics(s.estimate_error_m)};
                 })};
-  });
-  matvar_t* rows =
-      structs({"group", "trial_file", "name", "status", "outputs", "phases", "reference_m", "baseline_final_m",
-               "final_m", "sigma_final_m", "exit_m", "sigma_exit_m", "distance_m", "mean_speed_mps", "peak_speed_mps",
-               "peak_accel_mps2", "collisions", "speed_profile_mps", "mat_variable"},
-              trials.size(), [&](std::size_t i) {
-                const StudyTrial& t = trials[i];
-                const bool ok = t.processed();
-                const auto if_ok = [ok](double v) { return ok ? v : kNaN; };
-                return std::vector<matvar_t*>{text(t.group),
-                                              text(t.trial_file),
-                                              text(t.name),
-                                              text(ok ? "ok" : t.error),
-                                              text(t.outputs),
-                                              phasesVar(t.phases),
-                                              vector3(t.reference_m),
-                                              vector3(ok ? std::optional(t.baseline_final_m) : std::nullopt),
-                                              vector3(valueOf(t.final_position_m)),
-                                              vector3(sigmaOf(t.final_position_m)),
-                                              vector3(valueOf(t.exit_position_m)),
-                                              vector3(sigmaOf(t.exit_position_m)),
-                                              number(if_ok(t.motion.distance_m)),
-                                              number(if_ok(t.motion.mean_speed_mps)),
-                                              number(if_ok(t.motion.peak_speed_mps)),
-                                              number(if_ok(t.motion.peak_accel_mps2)),
-                                              collisionsVar(t.collisions),
-                                              column(t.speed_profile_mps),
-                                              text(t.outputs.empty() ? "" : matName(i))};
-              });
+  }));
+  const Owned rows =
+      owned(structs({"group", "trial_file", "name", "status", "outputs", "phases", "reference_m", "baseline_final_m",
+                     "final_m", "sigma_final_m", "exit_m", "sigma_exit_m", "distance_m", "mean_speed_mps",
+                     "peak_speed_mps", "peak_accel_mps2", "collisions", "speed_profile_mps", "mat_variable"},
+                    trials.size(), [&](std::size_t i) {
+                      const StudyTrial& t = trials[i];
+                      const bool ok = t.processed();
+                      const auto if_ok = [ok](double v) { return ok ? v : kNaN; };
+                      return std::vector<matvar_t*>{text(t.group),
+                                                    text(t.trial_file),
+                                                    text(t.name),
+                                                    text(ok ? "ok" : t.error),
+                                                    text(t.outputs),
+                                                    phasesVar(t.phases),
+                                                    vector3(t.reference_m),
+                                                    vector3(ok ? std::optional(t.baseline_final_m) : std::nullopt),
+                                                    vector3(valueOf(t.final_position_m)),
+                                                    vector3(sigmaOf(t.final_position_m)),
+                                                    vector3(valueOf(t.exit_position_m)),
+                                                    vector3(sigmaOf(t.exit_position_m)),
+                                                    number(if_ok(t.motion.distance_m)),
+                                                    number(if_ok(t.motion.mean_speed_mps)),
+                                                    number(if_ok(t.motion.peak_speed_mps)),
+                                                    number(if_ok(t.motion.peak_accel_mps2)),
+                                                    collisionsVar(t.collisions),
+                                                    column(t.speed_profile_mps),
+                                                    text(t.outputs.empty() ? "" : studyPlaceName(i, "trial_"))};
+                    }));
   return writeMat(folder + "/study.mat", [&](mat_t* mat) {
-    if (!put(mat, "study", study) || !put(mat, "trials", rows)) return false;
+    if (!put(mat, "study", *study) || !put(mat, "trials", *rows)) return false;
     // Each trial's own struct, read from its trial.mat and written on, one at a time.
     for (std::size_t i = 0; i < trials.size(); ++i) {
       if (trials[i].outputs.empty()) continue;
       mat_t* own = Mat_Open((folder + "/" + trials[i].outputs + "/trial.mat").c_str(), MAT_ACC_RDONLY);
       if (own == nullptr) return false;
-      matvar_t* var = Mat_VarRead(own, "trial");
+      const Owned var = owned(Mat_VarRead(own, "trial"));
       Mat_Close(own);
-      if (!put(mat, matName(i).c_str(), var)) return false;
+      if (!var || !put(mat, studyPlaceName(i, "trial_"), *var)) return false;
     }
     return true;
   });

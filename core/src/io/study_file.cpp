@@ -8,6 +8,8 @@
 
 #include "imutrace/io/json_access.hpp"
 #include "imutrace/io/trial_file.hpp"
+#include "imutrace/nav/device_models.hpp"
+#include "imutrace/nav/filter_settings.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -30,6 +32,18 @@ Expected<json> sharedOf(const json& object, const std::string& where, const std:
                             "\" is not shared by a study's trials (calibration, calibrations, noise, device, filter, "
                             "path, landmarks, imu_mass_kg; sensors, phases and reference are each trial's own)"};
     }
+  }
+  // The settings are checked here, where the study file can be named, not at every trial.
+  nav::FilterSettings probe;
+  if (out.contains("device")) {
+    if (!out["device"].is_string())
+      return Diagnostic{where, lineOfKey(text, "device"), "device: expected the device's name, e.g. \"mpu6050\""};
+    if (auto error = nav::applyDevice(probe, out["device"].get<std::string>(), where))
+      return Diagnostic{where, lineOfKey(text, "device"), error->message};
+  }
+  if (out.contains("filter")) {
+    if (auto error = nav::applyJson(probe, out["filter"], where + ": shared.filter"))
+      return Diagnostic{where, lineOfKey(text, "filter"), error->message};
   }
   for (const char* key : {"calibration", "calibrations", "noise"}) {
     if (!out.contains(key)) continue;
@@ -57,11 +71,13 @@ std::vector<std::string> studyTrialFiles(const std::vector<std::string>& inputs)
       files.push_back(input);
       continue;
     }
+    // Folders it may not read are passed over (increment with an error code never throws).
     std::vector<std::string> found;
-    for (const auto& entry : fs::recursive_directory_iterator(input, ec)) {
-      const std::string name = entry.path().filename().string();
-      if (entry.is_regular_file() && (name == "trial.json" || name.ends_with(".trial.json")))
-        found.push_back(entry.path().string());
+    for (fs::recursive_directory_iterator it(input, fs::directory_options::skip_permission_denied, ec), end;
+         !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (it->is_regular_file(ec) && (name == "trial.json" || name.ends_with(".trial.json")))
+        found.push_back(it->path().string());
     }
     std::sort(found.begin(), found.end());
     files.insert(files.end(), found.begin(), found.end());
@@ -115,20 +131,17 @@ Expected<StudyFile> parseStudyFile(const std::string& text, const fs::path& loca
     }
     StudyGroup group;
     group.name = g["name"].get<std::string>();
-    std::vector<std::string> inputs;
+    group.line = lineOfKey(text, group.name.empty() ? "trials" : group.name);
+    // The tables name each group and the whole study "all".
+    const bool named = doc.contains("trials") || !group.name.empty();
+    if (!named || group.name == "all" ||
+        std::any_of(study.groups.begin(), study.groups.end(),
+                    [&](const StudyGroup& o) { return o.name == group.name; }))
+      return Diagnostic{where, group.line,
+                        "group \"" + group.name + "\": expected a name of its own (not empty, not \"all\", used once)"};
     for (const json& t : g["trials"]) {
       if (!t.is_string()) return Diagnostic{where, lineOfKey(text, "trials"), "trials: expected file or folder names"};
-      const fs::path input = (folder / t.get<std::string>()).lexically_normal();
-      if (std::error_code ec; !fs::exists(input, ec)) {
-        return Diagnostic{where, lineOfKey(text, t.get<std::string>()),
-                          "group \"" + group.name + "\": " + input.string() + " is neither a trial file nor a folder"};
-      }
-      inputs.push_back(input.string());
-    }
-    group.trial_files = studyTrialFiles(inputs);
-    if (group.trial_files.empty()) {
-      return Diagnostic{where, lineOfKey(text, group.name.empty() ? "trials" : group.name),
-                        "group \"" + group.name + "\": no trial files (a folder is searched for trial.json files)"};
+      group.inputs.push_back((folder / t.get<std::string>()).lexically_normal().string());
     }
     group.shared = shared;
     if (g.contains("shared")) {
@@ -139,6 +152,24 @@ Expected<StudyFile> parseStudyFile(const std::string& text, const fs::path& loca
     study.groups.push_back(std::move(group));
   }
   return study;
+}
+
+std::optional<Diagnostic> findStudyTrials(StudyFile& study) {
+  const std::string where = study.location.string();
+  for (StudyGroup& group : study.groups) {
+    for (const std::string& input : group.inputs) {
+      if (std::error_code ec; !fs::exists(input, ec)) {
+        return Diagnostic{where, group.line,
+                          "group \"" + group.name + "\": " + input + " is neither a trial file nor a folder"};
+      }
+    }
+    group.trial_files = studyTrialFiles(group.inputs);
+    if (group.trial_files.empty()) {
+      return Diagnostic{where, group.line,
+                        "group \"" + group.name + "\": no trial files (a folder is searched for trial.json files)"};
+    }
+  }
+  return std::nullopt;
 }
 
 namespace {
@@ -156,7 +187,10 @@ std::optional<std::string> textOf(const std::string& path) {
 Expected<StudyFile> loadStudyFile(const std::string& path) {
   const auto text = textOf(path);
   if (!text) return Diagnostic{path, 0, "cannot open"};
-  return parseStudyFile(*text, path);
+  auto study = parseStudyFile(*text, path);
+  if (!study) return study;
+  if (auto error = findStudyTrials(*study)) return *error;
+  return study;
 }
 
 bool isStudyFile(const std::string& path) {
@@ -169,7 +203,7 @@ bool isStudyFile(const std::string& path) {
 
 StudyFile studyOfInputs(const std::vector<std::string>& inputs) {
   StudyFile study;
-  study.groups.push_back({"", studyTrialFiles(inputs), json::object()});
+  study.groups.push_back({.name = "", .inputs = inputs, .trial_files = studyTrialFiles(inputs)});
   return study;
 }
 

@@ -16,21 +16,8 @@ std::vector<Collision> collisionsOf(const Trajectory& t, double gravity_mps2, do
     if (k < clipped.size()) clipped[k] = true;
   }
   std::vector<Collision> out;
-  std::optional<std::size_t> peak;
-  for (std::size_t k = 0; k <= t.size(); ++k) {
-    const double contact = k < t.size() ? (t.accel_global_mps2[k] - g).norm() : 0.0;
-    if (contact > threshold_mps2) {
-      if (!peak) out.push_back({.start_s = t.time_s[k]});
-      Collision& c = out.back();
-      c.end_s = t.time_s[k];
-      c.clipped = c.clipped || clipped[k];
-      if (!peak || contact > c.peak_mps2) {
-        peak = k;
-        c.peak_mps2 = contact;
-      }
-      continue;
-    }
-    if (!peak) continue;
+  std::optional<std::size_t> peak;  ///< of the run open at sample k, if one is
+  const auto close = [&] {
     Collision& c = out.back();
     c.time_s = t.time_s[*peak];
     if (path) c.along_path_m = path->direction_global.dot(t.states[*peak].p_global_m);
@@ -38,7 +25,23 @@ std::vector<Collision> collisionsOf(const Trajectory& t, double gravity_mps2, do
                                  [&](const Phase& p) { return p.start_s <= c.time_s && c.time_s <= p.end_s; });
     if (in != phases.end()) c.phase = in->kind;
     peak.reset();
+  };
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    const double contact = (t.accel_global_mps2[k] - g).norm();
+    if (contact <= threshold_mps2) {
+      if (peak) close();
+      continue;
+    }
+    if (!peak) out.push_back({.start_s = t.time_s[k]});
+    Collision& c = out.back();
+    c.end_s = t.time_s[k];
+    c.clipped = c.clipped || clipped[k];
+    if (!peak || contact > c.peak_mps2) {
+      peak = k;
+      c.peak_mps2 = contact;
+    }
   }
+  if (peak) close();  // a run to the last sample
   return out;
 }
 
@@ -51,9 +54,12 @@ const Collision* strongestCollision(const std::vector<Collision>& collisions) {
 std::vector<double> forwardSpeedProfile(const Trajectory& t, const PathSpec& path, double from_s, double to_s) {
   std::vector<double> sum, count;
   const Eigen::Vector3d& d = path.direction_global;
+  // A path without a length ends where the samples do; a trajectory far beyond its end (a base
+  // algorithm's drift) gives no bins there.
+  const double last_m = path.length_m > 0 ? path.length_m + kSpeedProfileBin_m : 1e4;
   for (std::size_t k = 0; k < t.size(); ++k) {
     const double along_mps = d.dot(t.states[k].v_global_mps), s_m = d.dot(t.states[k].p_global_m);
-    if (t.time_s[k] < from_s || t.time_s[k] > to_s || along_mps <= 0 || s_m < 0) continue;
+    if (t.time_s[k] < from_s || t.time_s[k] > to_s || !(along_mps > 0) || !(s_m >= 0 && s_m < last_m)) continue;
     const auto bin = static_cast<std::size_t>(s_m / kSpeedProfileBin_m);
     if (bin >= sum.size()) sum.resize(bin + 1, 0.0), count.resize(bin + 1, 0.0);
     sum[bin] += along_mps;

@@ -18,11 +18,12 @@ namespace {
 
 constexpr double kUnknown = std::numeric_limits<double>::quiet_NaN();
 
-/// The files a trial is made of, each once, in the order named.
-std::vector<std::string> inputFiles(const TrialFile& file) {
+/// The files a trial is made of, each once, in the order named: its trial file, its recordings,
+/// the calibration applied, its noise file, its reference run's trial file.
+std::vector<std::string> inputFiles(const TrialFile& file, const std::string& calibration_applied) {
   std::vector<std::string> files{file.location.string()};
   for (const SensorSource& s : file.sensors) files.push_back(s.file.string());
-  if (file.calibration) files.push_back(file.calibration->string());
+  if (!calibration_applied.empty()) files.push_back(calibration_applied);
   if (file.noise) files.push_back(file.noise->string());
   if (file.reference_run) files.push_back(file.reference_run->trial.string());
   std::vector<std::string> once;
@@ -32,24 +33,21 @@ std::vector<std::string> inputFiles(const TrialFile& file) {
   return once;
 }
 
-TrialMotion motionOf(const ProcessResult& result, const std::optional<double>& imu_mass_kg) {
+TrialMotion motionOf(const Trajectory& t, const Phase& dynamic, double gravity_mps2,
+                     const std::optional<double>& imu_mass_kg) {
   TrialMotion m;
-  const auto dynamic = std::find_if(result.phases.begin(), result.phases.end(),
-                                    [](const Phase& p) { return p.kind == PhaseKind::Dynamic; });
-  if (dynamic == result.phases.end()) return m;
-  const Trajectory& t = result.estimate ? *result.estimate : result.baseline;
-  const Eigen::Vector3d g = gravity_global_mps2(result.gravity_mps2);
+  const Eigen::Vector3d g = gravity_global_mps2(gravity_mps2);
   double peak_contact = 0;
   std::optional<std::size_t> last;
   for (std::size_t k = 0; k < t.size(); ++k) {
-    if (t.time_s[k] < dynamic->start_s || t.time_s[k] > dynamic->end_s) continue;
+    if (t.time_s[k] < dynamic.start_s || t.time_s[k] > dynamic.end_s) continue;
     if (last) m.distance_m += (t.states[k].p_global_m - t.states[*last].p_global_m).norm();
     last = k;
     m.peak_speed_mps = std::max(m.peak_speed_mps, t.states[k].v_global_mps.norm());
     m.peak_accel_mps2 = std::max(m.peak_accel_mps2, t.accel_global_mps2[k].norm());
     peak_contact = std::max(peak_contact, (t.accel_global_mps2[k] - g).norm());
   }
-  m.mean_speed_mps = m.distance_m / (dynamic->end_s - dynamic->start_s);
+  m.mean_speed_mps = m.distance_m / (dynamic.end_s - dynamic.start_s);
   if (imu_mass_kg) m.peak_contact_force_N = *imu_mass_kg * peak_contact;
   return m;
 }
@@ -65,11 +63,6 @@ StudyTrial processStudyTrialOf(const std::string& trial_file, const SettingOverr
   };
   const auto file = loadTrialFile(trial_file, shared);
   if (!file) return failed(file.error().str());
-  for (const std::string& input : inputFiles(*file)) {
-    auto digest = sha256OfFile(input);
-    if (!digest) return failed(digest.error().str());
-    row.input_sha256.emplace_back(input, std::move(*digest));
-  }
   row.reference_m = file->reference_final_position_m;
   auto settings = settingsForTrial(*file);
   if (!settings) return failed(settings.error().str());
@@ -79,24 +72,29 @@ StudyTrial processStudyTrialOf(const std::string& trial_file, const SettingOverr
   const auto trial = importTrial(*file);
   if (!trial) return failed(trial.error().str());
   row.name = trial->name;
+  // The calibration applied: the one named, or the one its calibrations folder gave the board.
+  for (const std::string& input : inputFiles(*file, trial->calibration)) {
+    auto digest = sha256OfFile(input);
+    if (!digest) return failed(digest.error().str());
+    row.input_sha256.emplace_back(input, std::move(*digest));
+  }
   const auto result = processTrial(*trial, *file, *settings, options);
   if (!result) return failed(result.error().message);
-  row.baseline_final_m = result->baseline.states[result->final_sample].p_global_m;
-  row.final_position_m = result->final_position_m;
-  row.exit_position_m = result->exit_position_m;
-  row.phases = result->phases;
-  row.motion = motionOf(*result, file->imu_mass_kg);
-  row.collisions = result->collisions;
-  const auto dynamic = std::find_if(result->phases.begin(), result->phases.end(),
-                                    [](const Phase& p) { return p.kind == PhaseKind::Dynamic; });
-  if (file->path && dynamic != result->phases.end()) {
-    row.speed_profile_mps = forwardSpeedProfile(result->estimate ? *result->estimate : result->baseline, *file->path,
-                                                dynamic->start_s, dynamic->end_s);
-  }
   if (!outputs_folder.empty()) {
     if (auto error = writeProcessOutputs(*result, *file, outputs_folder)) return failed(error->str());
     if (auto error = writeTrialMat(*result, *trial, *file, outputs_folder + "/trial.mat")) return failed(error->str());
   }
+  row.baseline_final_m = result->baseline.states[result->final_sample].p_global_m;
+  row.final_position_m = result->final_position_m;
+  row.exit_position_m = result->exit_position_m;
+  row.phases = result->phases;
+  row.collisions = result->collisions;
+  // processTrial answers only a trial with a dynamic phase.
+  const Phase& dynamic = *std::find_if(result->phases.begin(), result->phases.end(),
+                                       [](const Phase& p) { return p.kind == PhaseKind::Dynamic; });
+  const Trajectory& best = result->estimate ? *result->estimate : result->baseline;
+  row.motion = motionOf(best, dynamic, result->gravity_mps2, file->imu_mass_kg);
+  if (file->path) row.speed_profile_mps = forwardSpeedProfile(best, *file->path, dynamic.start_s, dynamic.end_s);
   return row;
 }
 
@@ -108,11 +106,15 @@ std::string outputsName(std::size_t index, const std::string& trial_file) {
   for (char& c : name) {
     if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '_') c = '_';
   }
-  std::string place = std::to_string(index + 1);
-  return std::string(place.size() < 3 ? 3 - place.size() : 0, '0') + place + "-" + name;
+  return studyPlaceName(index) + "-" + name;
 }
 
 }  // namespace
+
+std::string studyPlaceName(std::size_t index, const std::string& prefix) {
+  const std::string place = std::to_string(index + 1);
+  return prefix + std::string(place.size() < 3 ? 3 - place.size() : 0, '0') + place;
+}
 
 StudyTrial processStudyTrial(const std::string& trial_file, const SettingOverrides& overrides,
                              const ProcessOptions& options, const nlohmann::json& shared,

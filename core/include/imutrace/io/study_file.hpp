@@ -8,6 +8,7 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,8 +20,10 @@ inline constexpr int kStudyFileVersion = 1;
 
 struct StudyGroup {
   std::string name;
-  std::vector<std::string> trial_files;  ///< as studyTrialFiles finds them
-  nlohmann::json shared;                 ///< the study's shared keys with the group's over them, paths absolute
+  std::vector<std::string> inputs;                   ///< its trial files and folders as named, absolute
+  std::vector<std::string> trial_files;              ///< as studyTrialFiles finds them in `inputs` (findStudyTrials)
+  nlohmann::json shared = nlohmann::json::object();  ///< the study's shared keys with the group's over them
+  std::size_t line = 0;                              ///< of its name in the study file, for messages
 };
 
 struct StudyFile {
@@ -33,10 +36,15 @@ struct StudyFile {
 /// NAME.trial.json (one recording of a folder of several) under a folder, in name order.
 [[nodiscard]] std::vector<std::string> studyTrialFiles(const std::vector<std::string>& inputs);
 
-/// Checks the document: "groups" [{"name", "trials": [files or folders], "shared"}] or "trials"
-/// alone (one group), "shared" keys among calibration, calibrations, noise, device, filter, path,
-/// landmarks and imu_mass_kg; a group that finds no trial file is refused.
+/// Checks the document, without looking for its trials: "groups" [{"name", "trials": [files or
+/// folders], "shared"}] (names of their own: not empty, not "all", each once) or "trials" alone
+/// (one group), "shared" keys among calibration, calibrations, noise, device, filter, path,
+/// landmarks and imu_mass_kg, paths made absolute.
 [[nodiscard]] Expected<StudyFile> parseStudyFile(const std::string& json_text, const std::filesystem::path& location);
+/// Each group's trial files; refuses an input that is neither a file nor a folder, and a group
+/// that finds none.
+[[nodiscard]] std::optional<Diagnostic> findStudyTrials(StudyFile& study);
+/// Reads, parses and finds the trials.
 [[nodiscard]] Expected<StudyFile> loadStudyFile(const std::string& path);
 /// Whether `path` is a JSON file of format "imutrace-study" (not a trial file or a folder).
 [[nodiscard]] bool isStudyFile(const std::string& path);

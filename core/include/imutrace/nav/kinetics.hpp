@@ -41,7 +41,7 @@ inline constexpr double kSpeedProfileBin_m = 0.05;
 /// The speed along the path against the distance along it: for each kSpeedProfileBin_m from the
 /// start (bin i covers [i, i + 1)·bin), the mean speed along the path of the samples within
 /// [from_s, to_s] that move forward (speed along the path > 0) in that bin; NaN where none did.
-/// Up to the farthest bin reached.
+/// Up to the farthest bin reached, within the path's length and a bin (10 km without one).
 [[nodiscard]] std::vector<double> forwardSpeedProfile(const Trajectory& trajectory, const PathSpec& path, double from_s,
                                                       double to_s);
 

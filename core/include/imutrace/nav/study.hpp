@@ -74,6 +74,10 @@ using SettingOverrides = std::vector<std::pair<std::string, double>>;
                                            const nlohmann::json& shared = nlohmann::json::object(),
                                            const std::string& outputs_folder = {});
 
+/// `prefix` and a trial's place in the study, from 1, in three digits or more ("trial_007"): its
+/// outputs folder's name begins with it, and its variable in study.mat is it.
+[[nodiscard]] std::string studyPlaceName(std::size_t index, const std::string& prefix = "");
+
 /// Told after each trial: its place in the study and its row, and how many are done of how many.
 using StudyProgress =
     std::function<void(std::size_t index, const StudyTrial& trial, std::size_t done, std::size_t total)>;

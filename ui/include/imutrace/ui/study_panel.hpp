@@ -2,9 +2,9 @@
 // The Study panel: a study file's trials, or trial files, processed alike in the background on
 // every core (progress, cancel), one row per trial (its group, its final-position error against
 // its reference, with σ, or why it failed) and the thesis's table beneath: per group and axis the
-// mean and standard deviation of the error for the base algorithm and the filter. It exports as
-// the CLI's study outputs (trials.csv, table.csv, .md, .tex, summary.json); a double-clicked row
-// opens its trial in the workbench.
+// mean and standard deviation of the error for the base algorithm and the filter. It exports the
+// CLI's study files (not the trials' own outputs); a double-clicked row opens its trial in the
+// workbench.
 
 #include <QFutureWatcher>
 #include <QStringList>
