@@ -127,9 +127,9 @@ std::string studyTrialsCsv(const std::vector<StudyTrial>& trials) {
     out << field(t.group) << ',' << field(t.trial_file) << ',' << field(t.name) << ',' << field(ok ? "ok" : t.error)
         << ',' << field(t.outputs);
     for (const PhaseKind kind : kPhaseKinds) {
-      std::optional<double> seconds;
+      double seconds = NAN;  // empty for a kind the trial has none of
       for (const Phase& p : t.phases) {
-        if (p.kind == kind) seconds = seconds.value_or(0.0) + (p.end_s - p.start_s);
+        if (p.kind == kind) seconds = (std::isnan(seconds) ? 0.0 : seconds) + (p.end_s - p.start_s);
       }
       put(out, seconds);
     }

@@ -16,32 +16,36 @@ std::vector<Collision> collisionsOf(const Trajectory& t, double gravity_mps2, do
     if (k < clipped.size()) clipped[k] = true;
   }
   std::vector<Collision> out;
-  std::optional<std::size_t> peak;  ///< of the run open at sample k, if one is
+  // The run open at sample k, if one is, and its peak's sample (no std::optional: GCC's -O3
+  // takes one held across the loop for maybe uninitialized).
+  bool open = false;
+  std::size_t peak = 0;
   const auto close = [&] {
     Collision& c = out.back();
-    c.time_s = t.time_s[*peak];
-    if (path) c.along_path_m = path->direction_global.dot(t.states[*peak].p_global_m);
+    c.time_s = t.time_s[peak];
+    if (path) c.along_path_m = path->direction_global.dot(t.states[peak].p_global_m);
     const auto in = std::find_if(phases.begin(), phases.end(),
                                  [&](const Phase& p) { return p.start_s <= c.time_s && c.time_s <= p.end_s; });
     if (in != phases.end()) c.phase = in->kind;
-    peak.reset();
+    open = false;
   };
   for (std::size_t k = 0; k < t.size(); ++k) {
     const double contact = (t.accel_global_mps2[k] - g).norm();
     if (contact <= threshold_mps2) {
-      if (peak) close();
+      if (open) close();
       continue;
     }
-    if (!peak) out.push_back({.start_s = t.time_s[k]});
+    if (!open) out.push_back({.start_s = t.time_s[k]});
     Collision& c = out.back();
     c.end_s = t.time_s[k];
     c.clipped = c.clipped || clipped[k];
-    if (!peak || contact > c.peak_mps2) {
+    if (!open || contact > c.peak_mps2) {
       peak = k;
       c.peak_mps2 = contact;
     }
+    open = true;
   }
-  if (peak) close();  // a run to the last sample
+  if (open) close();  // a run to the last sample
   return out;
 }
 

@@ -38,11 +38,11 @@ TrialMotion motionOf(const Trajectory& t, const Phase& dynamic, double gravity_m
   TrialMotion m;
   const Eigen::Vector3d g = gravity_global_mps2(gravity_mps2);
   double peak_contact = 0;
-  std::optional<std::size_t> last;
+  const NavState* last = nullptr;  // the previous sample within the phase
   for (std::size_t k = 0; k < t.size(); ++k) {
     if (t.time_s[k] < dynamic.start_s || t.time_s[k] > dynamic.end_s) continue;
-    if (last) m.distance_m += (t.states[k].p_global_m - t.states[*last].p_global_m).norm();
-    last = k;
+    if (last != nullptr) m.distance_m += (t.states[k].p_global_m - last->p_global_m).norm();
+    last = &t.states[k];
     m.peak_speed_mps = std::max(m.peak_speed_mps, t.states[k].v_global_mps.norm());
     m.peak_accel_mps2 = std::max(m.peak_accel_mps2, t.accel_global_mps2[k].norm());
     peak_contact = std::max(peak_contact, (t.accel_global_mps2[k] - g).norm());
