@@ -251,11 +251,7 @@ std::string studyMeanSpeedProfileCsv(const std::vector<StudyTrial>& trials) {
   std::ostringstream out;
   out.precision(9);
   out << "group,along_path_m,trials,mean_speed_mps,sd_speed_mps\n";
-  std::vector<std::string> groups;
-  for (const StudyTrial& t : trials) {
-    if (std::find(groups.begin(), groups.end(), t.group) == groups.end()) groups.push_back(t.group);
-  }
-  for (const std::string& g : groups) {
+  for (const std::string& g : studyGroups(trials)) {
     std::vector<std::vector<double>> by_bin;
     for (const StudyTrial& t : trials) {
       if (t.group != g) continue;

@@ -206,13 +206,19 @@ StudySummary summarizeStudy(const std::vector<StudyTrial>& trials, const std::st
   return s;
 }
 
-std::vector<StudySummary> summarizeGroups(const std::vector<StudyTrial>& trials) {
+std::vector<std::string> studyGroups(const std::vector<StudyTrial>& trials) {
   std::vector<std::string> groups;
   for (const StudyTrial& t : trials) {
-    if (!t.group.empty() && std::find(groups.begin(), groups.end(), t.group) == groups.end()) groups.push_back(t.group);
+    if (std::find(groups.begin(), groups.end(), t.group) == groups.end()) groups.push_back(t.group);
   }
+  return groups;
+}
+
+std::vector<StudySummary> summarizeGroups(const std::vector<StudyTrial>& trials) {
   std::vector<StudySummary> out;
-  for (const std::string& g : groups) out.push_back(summarizeStudy(trials, g));
+  for (const std::string& g : studyGroups(trials)) {
+    if (!g.empty()) out.push_back(summarizeStudy(trials, g));
+  }
   return out;
 }
 

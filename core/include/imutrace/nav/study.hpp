@@ -94,6 +94,9 @@ using StudyProgress =
 [[nodiscard]] AxisStatistics axisStatistics(const std::vector<Eigen::Vector3d>& values);
 /// The trials of `group` ("" for all of them).
 [[nodiscard]] StudySummary summarizeStudy(const std::vector<StudyTrial>& trials, const std::string& group = "");
+/// The groups the trials belong to, in the order they first appear ("" among them for trials of
+/// no group).
+[[nodiscard]] std::vector<std::string> studyGroups(const std::vector<StudyTrial>& trials);
 /// One summary for each group, in the order they first appear; none for a study of one unnamed group.
 [[nodiscard]] std::vector<StudySummary> summarizeGroups(const std::vector<StudyTrial>& trials);
 
